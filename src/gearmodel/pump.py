@@ -134,9 +134,10 @@ def evaluate_pairs(teeth, X, module=None, width=None, center_distance=None, heli
         # radius; Eq 68 and BC concern dual-flank contact only (E10)
         ix = {name: k for k, name in enumerate(names)}
         G[:, ix["eq299"]] = np.where(single, settings.contact_ratio_min - cr_op, G[:, ix["eq299"]])
-        G[:, ix["eq300"]] = np.where(single, np.maximum.reduce([
-            out["root_radius"] + ra + settings.root_clearance_min, 2.0 * out["r_uc_drive"],
-            2.0 * out["r_uc_coast"]]) - 2.0 * rw_op, G[:, ix["eq300"]])
+        # (the coast flank does not mesh in single flank, so only r_uc,d bounds the pitch point)
+        G[:, ix["eq300"]] = np.where(single, np.maximum(
+            out["root_radius"] + ra + settings.root_clearance_min,
+            2.0 * out["r_uc_drive"]) - 2.0 * rw_op, G[:, ix["eq300"]])
         G[:, ix["eq301"]] = np.where(single, rw_op - ra, G[:, ix["eq301"]])
     applies = np.ones_like(G, dtype=bool)
     for name in ("eq68", "bc"):

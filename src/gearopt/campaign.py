@@ -1,0 +1,199 @@
+"""Campaign files: a pydantic schema that rejects unknown keys and names bad ones.
+
+Example (all keys but ``name`` and ``teeth`` have defaults)::
+
+    name: quickstart
+    family: involute-asymmetric        # or involute-symmetric (Table 16)
+    teeth: [12, 14, 16]                # or {from: 12, to: 19}
+    bounds:                            # Table 14 defaults; module units, degrees
+      x: [-1.0, 2.0]
+    constraints: {tip_width_min: 0.0, root_clearance_min: 0.0, eps: 1.0e-4, backlash_check: true}
+    sobol: {n_designs: 131072}
+    nsga2: {pop_size: 100, generations: 1000}
+    mcdm: {method: linear, weights: [0.5, 0.5]}
+    seed: 1
+    n_jobs: 2
+    output: runs
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from gearmodel import ConstraintSettings
+
+from .design_io import format_validation_error, read_yaml
+from .errors import InputError
+from .mcdm import METHODS
+from .problem import DesignSpace, TABLE14_BOUNDS
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ToothRange(_Strict):
+    from_: int = Field(alias="from", ge=3, le=200)
+    to: int = Field(ge=3, le=200)
+
+    @model_validator(mode="after")
+    def _order(self):
+        if self.to < self.from_:
+            raise ValueError(f"'to' ({self.to}) must be >= 'from' ({self.from_})")
+        return self
+
+
+def _bound(lo_allowed, hi_allowed):
+    return Field(default=None, description=f"[lower, upper] within [{lo_allowed}, {hi_allowed}]")
+
+
+class Bounds(_Strict):
+    x: tuple[float, float] | None = _bound(-3, 5)
+    ha: tuple[float, float] | None = _bound(0, 5)
+    hb: tuple[float, float] | None = _bound(0, 5)
+    alpha_d_deg: tuple[float, float] | None = _bound(0, 45)
+    alpha_c_deg: tuple[float, float] | None = _bound(0, 45)
+    rho_d: tuple[float, float] | None = _bound(0, 1.5)
+    rho_c: tuple[float, float] | None = _bound(0, 1.5)
+
+    @model_validator(mode="after")
+    def _ranges(self):
+        allowed = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
+                   "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5)}
+        for key, (amin, amax) in allowed.items():
+            val = getattr(self, key)
+            if val is None:
+                continue
+            lo, hi = val
+            if not lo < hi:
+                raise ValueError(f"{key}: lower bound {lo} must be below upper bound {hi}")
+            if lo < amin or hi > amax:
+                raise ValueError(f"{key}: bounds [{lo}, {hi}] must lie within [{amin}, {amax}]")
+        return self
+
+    def resolved(self):
+        out = dict(TABLE14_BOUNDS)
+        out.update({k: tuple(v) for k, v in self.model_dump().items() if v is not None})
+        return out
+
+
+class Constraints(_Strict):
+    #: one value, or a list for a sweep (Figure 202): one problem per (value, tooth count)
+    tip_width_min: float | list[float] = 0.0
+    root_clearance_min: float = Field(default=0.0, ge=0.0, le=2.0)
+    eps: float = Field(default=1e-4, gt=0.0, le=1e-1)
+    backlash_check: bool = True
+    contact_ratio_min: float = Field(default=1.0, ge=0.5, le=3.0)
+
+    @field_validator("tip_width_min")
+    @classmethod
+    def _tw(cls, v):
+        vals = v if isinstance(v, list) else [v]
+        if not vals:
+            raise ValueError("needs at least one value")
+        if any(not 0.0 <= t <= 2.0 for t in vals):
+            raise ValueError(f"values must lie within [0, 2] (module units), got {vals}")
+        if len(set(vals)) != len(vals):
+            raise ValueError("values must not repeat")
+        return v
+
+    @property
+    def tip_widths(self):
+        return list(self.tip_width_min) if isinstance(self.tip_width_min, list) else [self.tip_width_min]
+
+    def settings(self, tip_width_min=None):
+        d = self.model_dump()
+        d["tip_width_min"] = self.tip_widths[0] if tip_width_min is None else tip_width_min
+        return ConstraintSettings(**d)
+
+
+class Sobol(_Strict):
+    n_designs: int = Field(default=1 << 17, ge=16, le=1 << 24)
+
+
+class Nsga2(_Strict):
+    pop_size: int = Field(default=100, ge=4, le=10000)
+    generations: int = Field(default=1000, ge=0, le=100000)
+    crossover_eta: float = Field(default=10.0, gt=0.0, le=100.0)
+    crossover_prob: float = Field(default=0.9, ge=0.0, le=1.0)
+    mutation_eta: float = Field(default=10.0, gt=0.0, le=100.0)
+
+
+class Mcdm(_Strict):
+    method: Literal["linear", "pseudo-weights", "asf"] = "linear"
+    weights: tuple[float, float] = (0.5, 0.5)
+
+    @field_validator("weights")
+    @classmethod
+    def _weights(cls, w):
+        if min(w) < 0 or sum(w) <= 0:
+            raise ValueError("weights must be >= 0 with a positive sum")
+        return w
+
+
+class Campaign(_Strict):
+    """A campaign: one optimisation problem per tooth count."""
+
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
+    family: Literal["involute-asymmetric", "involute-symmetric"] = "involute-asymmetric"
+    teeth: list[int] | ToothRange
+    bounds: Bounds = Bounds()
+    constraints: Constraints = Constraints()
+    sobol: Sobol = Sobol()
+    nsga2: Nsga2 = Nsga2()
+    mcdm: Mcdm = Mcdm()
+    seed: int = Field(default=1, ge=0, le=2**63 - 1)
+    n_jobs: int = Field(default=1, ge=-1, le=256)
+    output: str = "runs"
+    description: str = ""
+
+    @field_validator("teeth")
+    @classmethod
+    def _teeth(cls, v):
+        if isinstance(v, list):
+            if not v:
+                raise ValueError("needs at least one tooth count")
+            bad = [z for z in v if not 3 <= z <= 200]
+            if bad:
+                raise ValueError(f"tooth counts must lie within [3, 200], got {bad}")
+            if len(set(v)) != len(v):
+                raise ValueError("tooth counts must not repeat")
+        return v
+
+    @property
+    def tooth_counts(self):
+        if isinstance(self.teeth, ToothRange):
+            return list(range(self.teeth.from_, self.teeth.to + 1))
+        return list(self.teeth)
+
+    @property
+    def cases(self):
+        """``(tip_width_min, teeth)`` per problem, in the order seeds are spawned."""
+        return [(tw, z) for tw in self.constraints.tip_widths for z in self.tooth_counts]
+
+    def space(self):
+        return DesignSpace.create(self.family, self.bounds.resolved())
+
+    def resolved(self):
+        """Plain dict of the campaign with every default filled in (saved with a run)."""
+        d = self.model_dump(mode="json", by_alias=True)
+        d["teeth"] = self.tooth_counts
+        d["bounds"] = {k: list(v) for k, v in self.bounds.resolved().items()}
+        return d
+
+
+def load_campaign(path):
+    """Read and validate a campaign file; errors are one-line :class:`InputError`."""
+    data = read_yaml(path, "campaign")
+    try:
+        return Campaign(**data)
+    except ValidationError as err:
+        raise InputError(format_validation_error(err, str(Path(path)))) from None
+    except TypeError as err:
+        raise InputError(f"{path}: {err}") from None
+
+
+__all__ = ["Campaign", "load_campaign", "METHODS"]

@@ -1,0 +1,129 @@
+"""Command line: ``gearopt run | evaluate | report | designs``.
+
+Input errors print one line naming the key and exit with status 2; nothing is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from .errors import InputError
+
+
+def _cmd_run(args):
+    from .campaign import load_campaign
+    from .runner import run_campaign
+
+    campaign = load_campaign(args.campaign)
+    t0 = time.perf_counter()
+    run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet)
+    _summary(run_dir, time.perf_counter() - t0)
+    return 0
+
+
+def _summary(run_dir, seconds):
+    import pandas as pd
+    from rich.console import Console
+    from rich.table import Table
+
+    sel = pd.read_csv(Path(run_dir) / "selected.csv")
+    table = Table(title=f"selected designs ({seconds:.1f} s) -> {run_dir}")
+    for col in ("teeth", "OF1 [%]", "OF2", "x", "h_a", "h_b", "a_d [deg]", "a_c [deg]",
+                "rho_d", "rho_c", "CR", "TW", "BC", "active"):
+        table.add_column(col)
+    for _, r in sel.iterrows():
+        table.add_row(str(r.teeth), f"{100 * r.of1:.4f}", f"{r.of2:.4f}", f"{r.x:.4f}",
+                      f"{r.ha:.4f}", f"{r.hb:.4f}", f"{r.alpha_d_deg:.3f}", f"{r.alpha_c_deg:.3f}",
+                      f"{r.rho_d:.4f}", f"{r.rho_c:.4f}", f"{r.contact_ratio:.4f}",
+                      f"{r.tip_width:.4f}", f"{r.backlash_check:.4f}", str(r.active_constraints))
+    Console(stderr=True).print(table)
+    print(run_dir)
+
+
+def _cmd_evaluate(args):
+    target = str(args.design)
+    if target.lower().endswith(".csv"):
+        from .batch import evaluate_csv
+
+        if not args.out:
+            raise InputError("evaluate DESIGNS.csv needs --out METRICS.csv")
+        t0 = time.perf_counter()
+        out, n = evaluate_csv(target, args.out, overwrite=args.overwrite)
+        dt = time.perf_counter() - t0
+        print(f"{n} designs -> {out} ({dt:.2f} s, {n / max(dt, 1e-9):,.0f} designs/s)",
+              file=sys.stderr)
+        return 0
+    from .design_io import evaluate_design, load_design
+
+    rec = evaluate_design(load_design(target))
+    if args.json:
+        print(json.dumps(rec, indent=2))
+    else:
+        width = max(len(k) for k in rec)
+        for k, v in rec.items():
+            if isinstance(v, float):
+                v = f"{v:.6g}"
+            print(f"{k:<{width}}  {v}")
+    return 0
+
+
+def _cmd_report(args):
+    from .report import build_report
+
+    run_dir = Path(args.run_dir)
+    for name in ("campaign.yaml", "pareto.csv", "selected.csv", "evaluations.parquet"):
+        if not (run_dir / name).is_file():
+            raise InputError(f"{run_dir}: not a run folder ({name} missing)")
+    print(build_report(run_dir))
+    return 0
+
+
+def _cmd_designs(args):
+    from .design_io import parameter_set_names
+
+    for name in parameter_set_names():
+        print(name)
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="gearopt", description="External gear pump design and optimisation")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run an optimisation campaign (YAML)")
+    r.add_argument("campaign")
+    r.add_argument("--out", help="parent folder of the new run folder (default: the campaign's 'output')")
+    r.add_argument("--n-jobs", type=int, default=None, help="parallel tooth counts (default: the campaign's)")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(func=_cmd_run)
+    e = sub.add_parser("evaluate", help="evaluate a design (YAML or shipped name) or a CSV of designs")
+    e.add_argument("design")
+    e.add_argument("--json", action="store_true")
+    e.add_argument("--out", help="metrics CSV for a batch")
+    e.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+    e.set_defaults(func=_cmd_evaluate)
+    rp = sub.add_parser("report", help="rebuild report.html of a run folder")
+    rp.add_argument("run_dir")
+    rp.set_defaults(func=_cmd_report)
+    d = sub.add_parser("designs", help="list the shipped reference designs")
+    d.set_defaults(func=_cmd_designs)
+    return p
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as exc:
+        print(f"gearopt: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("gearopt: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,23 @@
+"""Two-objective Pareto filtering (minimisation)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def pareto_mask(F):
+    """Mask of the non-dominated rows of ``F`` (n, 2); exact duplicates keep their first row.
+
+    Sort by the first objective (ties by the second) and keep the rows whose second objective
+    is strictly below every earlier row's: O(n log n).
+    """
+    F = np.asarray(F, dtype=float)
+    n = len(F)
+    mask = np.zeros(n, dtype=bool)
+    if n == 0:
+        return mask
+    order = np.lexsort((F[:, 1], F[:, 0]))
+    f2 = F[order, 1]
+    best_before = np.minimum.accumulate(np.concatenate([[np.inf], f2[:-1]]))
+    mask[order[f2 < best_before]] = True
+    return mask
