@@ -10,7 +10,8 @@ sobol:
   n_designs: 32768
 nsga2:
   pop_size: 60
-  generations: 300
+  generations: 100
+  islands: 4
 mcdm:
   method: linear
   weights: [0.5, 0.5]

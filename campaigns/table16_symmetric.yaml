@@ -10,7 +10,8 @@ sobol:
   n_designs: 131072
 nsga2:
   pop_size: 100
-  generations: 1000
+  generations: 150
+  islands: 8
 mcdm:
   method: linear
   weights: [0.5, 0.5]

@@ -10,7 +10,8 @@ sobol:
   n_designs: 65536
 nsga2:
   pop_size: 100
-  generations: 600
+  generations: 100
+  islands: 6
 seed: 1
 n_jobs: 2
 output: runs

@@ -9,7 +9,7 @@ Example (all keys but ``name`` and ``teeth`` have defaults)::
       x: [-1.0, 2.0]
     constraints: {tip_width_min: 0.0, root_clearance_min: 0.0, eps: 1.0e-4, backlash_check: true}
     sobol: {n_designs: 131072}
-    nsga2: {pop_size: 100, generations: 1000}
+    nsga2: {pop_size: 100, generations: 150, islands: 8}
     mcdm: {method: linear, weights: [0.5, 0.5]}
     seed: 1
     n_jobs: 2
@@ -116,7 +116,10 @@ class Sobol(_Strict):
 
 class Nsga2(_Strict):
     pop_size: int = Field(default=100, ge=4, le=10000)
-    generations: int = Field(default=1000, ge=0, le=100000)
+    #: generations per island
+    generations: int = Field(default=150, ge=0, le=100000)
+    #: independent NSGA-II runs, one per k-means cluster of the feasible Sobol designs
+    islands: int = Field(default=8, ge=1, le=64)
     crossover_eta: float = Field(default=10.0, gt=0.0, le=100.0)
     crossover_prob: float = Field(default=0.9, ge=0.0, le=1.0)
     mutation_eta: float = Field(default=10.0, gt=0.0, le=100.0)

@@ -65,7 +65,7 @@ def _solve(campaign, tw, z, seed, verbose):
     nsga = campaign.nsga2
     res = optimize_tooth_count(
         problem, sobol_n=campaign.sobol.n_designs, pop_size=nsga.pop_size,
-        generations=nsga.generations, seed=seed, crossover_eta=nsga.crossover_eta,
+        generations=nsga.generations, islands=nsga.islands, seed=seed, crossover_eta=nsga.crossover_eta,
         crossover_prob=nsga.crossover_prob, mutation_eta=nsga.mutation_eta, verbose=verbose,
         label=f"z={z}" + (f", TW={tw:g}" if len(campaign.constraints.tip_widths) > 1 else ""))
     res.tip_width_min = tw
@@ -100,7 +100,7 @@ def evaluations_table(campaign, results):
         cols = {"teeth": np.full(len(r.X), r.teeth, dtype=np.int16),
                 "tip_width_min": np.full(len(r.X), r.tip_width_min),
                 "stage": np.where(r.stage == 0, "sobol", "nsga2"),
-                "generation": r.generation}
+                "generation": r.generation, "island": r.island}
         cols.update(_user_columns(space, r.X))
         cols.update(of1=r.F[:, 0], of2=r.F[:, 1], cv=r.cv, feasible=r.feasible)
         for k, n in enumerate(names):
