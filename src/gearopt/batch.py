@@ -21,14 +21,14 @@ _RANGES = {"teeth": (3, 1000), "module_mm": (0.0, 1000.0), "profile_shift": (-10
            "helix_angle_deg": (-60.0, 60.0)}
 
 
-def _numeric(table, name, n):
+def _numeric(table, name, n, path):
     if name not in table.column_names:
         return np.full(n, np.nan)
     col = table.column(name)
     try:
         return col.cast(pa.float64()).to_numpy(zero_copy_only=False)
     except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
-        raise InputError(f"column '{name}': values must be numbers") from None
+        raise InputError(f"{path}: column '{name}': values must be numbers") from None
 
 
 def read_designs(path):
@@ -44,16 +44,16 @@ def read_designs(path):
     if unknown:
         raise InputError(f"{path}: unknown column '{unknown[0]}' (allowed: {', '.join(DESIGN_KEYS)})")
     n = table.num_rows
-    v = {k: _numeric(table, k, n) for k in DESIGN_KEYS if k not in ("name", "source", "family")}
+    v = {k: _numeric(table, k, n, path) for k in DESIGN_KEYS if k not in ("name", "source", "family")}
     for key in ("teeth", "profile_shift", "pressure_angle_drive_deg"):
         if np.isnan(v[key]).any():
             row = int(np.argmax(np.isnan(v[key]))) + 1
             raise InputError(f"{path}: column '{key}' is required (missing in data row {row})")
     for key, (lo, hi) in _RANGES.items():
         x = v[key]
-        bad = np.isfinite(x) & ((x < lo) | (x > hi))
+        bad = ~np.isnan(x) & ((x < lo) | (x > hi))          # +-inf are out of range too
         if key == "teeth":
-            bad |= np.isfinite(x) & (x != np.round(x))
+            bad |= ~np.isfinite(x) | (x != np.round(x))
         if bad.any():
             row = int(np.argmax(bad)) + 1
             raise InputError(f"{path}: column '{key}' must lie within [{lo}, {hi}]"
@@ -66,6 +66,13 @@ def read_designs(path):
             raise InputError(f"{path}: column 'family' must be one of {', '.join(FAMILIES)} "
                              f"(data row {int(np.argmax(bad)) + 1})")
         symmetric = fam == "involute-symmetric"
+        for drive, coast in (("pressure_angle_drive_deg", "pressure_angle_coast_deg"),
+                             ("fillet_radius_drive", "fillet_radius_coast"),
+                             ("fillet_radius_drive_mm", "fillet_radius_coast_mm")):
+            differ = symmetric & np.isfinite(v[coast]) & (v[coast] != v[drive])
+            if differ.any():
+                raise InputError(f"{path}: involute-symmetric rows need '{coast}' equal to "
+                                 f"'{drive}' or empty (data row {int(np.argmax(differ)) + 1})")
     m_mm = v["module_mm"]
     mu = {}
     for key in _LENGTHS:
@@ -94,7 +101,9 @@ def read_designs(path):
     X = np.column_stack([v["profile_shift"], mu["addendum"], mu["dedendum"],
                          np.radians(v["pressure_angle_drive_deg"]), np.radians(a_c),
                          mu["fillet_radius_drive"], mu["fillet_radius_coast"]])
-    return dict(teeth=v["teeth"].astype(int), X=X, module=m_mm * 1e-3, width=v["width_mm"] * 1e-3,
+    names = (np.asarray(table.column("name").cast(pa.string()).to_pylist(), dtype=object)
+             if "name" in table.column_names else None)
+    return dict(name=names, teeth=v["teeth"].astype(int), X=X, module=m_mm * 1e-3, width=v["width_mm"] * 1e-3,
                 center_distance=v["center_distance_mm"] * 1e-3,
                 helix_angle=np.radians(np.nan_to_num(v["helix_angle_deg"])))
 
@@ -110,6 +119,8 @@ def evaluate_csv(path, out, settings=None, overwrite=False):
                          center_distance=d["center_distance"], helix_angle=d["helix_angle"],
                          settings=settings)
     rec = output_record(res, d["module"], settings)
+    if d["name"] is not None:
+        rec["name"] = d["name"]
     table = pa.table({k: (pa.array(v.astype(str)) if v.dtype == object or v.dtype.kind == "U"
                           else pa.array(v)) for k, v in rec.items()})
     with atomic_path(out) as tmp:

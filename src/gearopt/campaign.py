@@ -18,14 +18,15 @@ Example (all keys but ``name`` and ``teeth`` have defaults)::
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from gearmodel import ConstraintSettings
 
-from .design_io import format_validation_error, read_yaml
+from .design_io import check_keys, format_validation_error, read_yaml
 from .errors import InputError
 from .mcdm import METHODS
 from .problem import DesignSpace, TABLE14_BOUNDS
@@ -35,44 +36,36 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class ToothRange(_Strict):
-    from_: int = Field(alias="from", ge=3, le=200)
-    to: int = Field(ge=3, le=200)
-
-    @model_validator(mode="after")
-    def _order(self):
-        if self.to < self.from_:
-            raise ValueError(f"'to' ({self.to}) must be >= 'from' ({self.from_})")
-        return self
+#: allowed range of each variable bound (module units, degrees)
+BOUND_LIMITS = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
+                "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5)}
+_TEETH_LIMITS = (3, 200)
 
 
-def _bound(lo_allowed, hi_allowed):
-    return Field(default=None, description=f"[lower, upper] within [{lo_allowed}, {hi_allowed}]")
+def _check_bound(value, info):
+    if value is None:
+        return value
+    lo, hi = value
+    amin, amax = BOUND_LIMITS[info.field_name]
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"bounds must be finite numbers within [{amin}, {amax}], got [{lo}, {hi}]")
+    if not lo < hi:
+        raise ValueError(f"lower bound {lo} must be below upper bound {hi}")
+    if lo < amin or hi > amax:
+        raise ValueError(f"bounds [{lo}, {hi}] must lie within [{amin}, {amax}]")
+    return value
 
 
 class Bounds(_Strict):
-    x: tuple[float, float] | None = _bound(-3, 5)
-    ha: tuple[float, float] | None = _bound(0, 5)
-    hb: tuple[float, float] | None = _bound(0, 5)
-    alpha_d_deg: tuple[float, float] | None = _bound(0, 45)
-    alpha_c_deg: tuple[float, float] | None = _bound(0, 45)
-    rho_d: tuple[float, float] | None = _bound(0, 1.5)
-    rho_c: tuple[float, float] | None = _bound(0, 1.5)
+    x: tuple[float, float] | None = None
+    ha: tuple[float, float] | None = None
+    hb: tuple[float, float] | None = None
+    alpha_d_deg: tuple[float, float] | None = None
+    alpha_c_deg: tuple[float, float] | None = None
+    rho_d: tuple[float, float] | None = None
+    rho_c: tuple[float, float] | None = None
 
-    @model_validator(mode="after")
-    def _ranges(self):
-        allowed = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
-                   "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5)}
-        for key, (amin, amax) in allowed.items():
-            val = getattr(self, key)
-            if val is None:
-                continue
-            lo, hi = val
-            if not lo < hi:
-                raise ValueError(f"{key}: lower bound {lo} must be below upper bound {hi}")
-            if lo < amin or hi > amax:
-                raise ValueError(f"{key}: bounds [{lo}, {hi}] must lie within [{amin}, {amax}]")
-        return self
+    _bounds = field_validator(*BOUND_LIMITS)(_check_bound)
 
     def resolved(self):
         out = dict(TABLE14_BOUNDS)
@@ -132,8 +125,8 @@ class Mcdm(_Strict):
     @field_validator("weights")
     @classmethod
     def _weights(cls, w):
-        if min(w) < 0 or sum(w) <= 0:
-            raise ValueError("weights must be >= 0 with a positive sum")
+        if not all(math.isfinite(x) for x in w) or min(w) < 0 or sum(w) <= 0:
+            raise ValueError(f"weights must be two finite numbers >= 0 with a positive sum, got {list(w)}")
         return w
 
 
@@ -142,7 +135,8 @@ class Campaign(_Strict):
 
     name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
     family: Literal["involute-asymmetric", "involute-symmetric"] = "involute-asymmetric"
-    teeth: list[int] | ToothRange
+    #: a list of tooth counts or a range ``{from: 12, to: 19}``
+    teeth: list[int]
     bounds: Bounds = Bounds()
     constraints: Constraints = Constraints()
     sobol: Sobol = Sobol()
@@ -153,23 +147,45 @@ class Campaign(_Strict):
     output: str = "runs"
     description: str = ""
 
+    @field_validator("teeth", mode="before")
+    @classmethod
+    def _tooth_range(cls, v):
+        lo, hi = _TEETH_LIMITS
+        if isinstance(v, dict):
+            extra = sorted(map(str, set(v) - {"from", "to"}))
+            if extra or not {"from", "to"} <= set(v):
+                raise ValueError("a range needs exactly the keys 'from' and 'to' "
+                                 f"(whole numbers within [{lo}, {hi}])")
+            a, b = v["from"], v["to"]
+            if not all(isinstance(t, int) and not isinstance(t, bool) for t in (a, b)):
+                raise ValueError(f"'from' and 'to' must be whole numbers within [{lo}, {hi}]")
+            if b < a:
+                raise ValueError(f"'to' ({b}) must be >= 'from' ({a})")
+            return list(range(a, b + 1))
+        return v
+
     @field_validator("teeth")
     @classmethod
     def _teeth(cls, v):
-        if isinstance(v, list):
-            if not v:
-                raise ValueError("needs at least one tooth count")
-            bad = [z for z in v if not 3 <= z <= 200]
-            if bad:
-                raise ValueError(f"tooth counts must lie within [3, 200], got {bad}")
-            if len(set(v)) != len(v):
-                raise ValueError("tooth counts must not repeat")
+        lo, hi = _TEETH_LIMITS
+        if not v:
+            raise ValueError(f"needs at least one tooth count (whole numbers within [{lo}, {hi}])")
+        bad = [z for z in v if not lo <= z <= hi]
+        if bad:
+            raise ValueError(f"tooth counts must lie within [{lo}, {hi}], got {bad}")
+        if len(set(v)) != len(v):
+            raise ValueError("tooth counts must not repeat")
+        return v
+
+    @field_validator("n_jobs")
+    @classmethod
+    def _n_jobs(cls, v):
+        if v == 0:
+            raise ValueError("must be a positive number of processes, or -1 for all cores")
         return v
 
     @property
     def tooth_counts(self):
-        if isinstance(self.teeth, ToothRange):
-            return list(range(self.teeth.from_, self.teeth.to + 1))
         return list(self.teeth)
 
     @property
@@ -183,7 +199,6 @@ class Campaign(_Strict):
     def resolved(self):
         """Plain dict of the campaign with every default filled in (saved with a run)."""
         d = self.model_dump(mode="json", by_alias=True)
-        d["teeth"] = self.tooth_counts
         d["bounds"] = {k: list(v) for k, v in self.bounds.resolved().items()}
         return d
 
@@ -191,12 +206,11 @@ class Campaign(_Strict):
 def load_campaign(path):
     """Read and validate a campaign file; errors are one-line :class:`InputError`."""
     data = read_yaml(path, "campaign")
+    check_keys(data, str(Path(path)))
     try:
         return Campaign(**data)
     except ValidationError as err:
-        raise InputError(format_validation_error(err, str(Path(path)))) from None
-    except TypeError as err:
-        raise InputError(f"{path}: {err}") from None
+        raise InputError(format_validation_error(err, str(Path(path)), Campaign)) from None
 
 
 __all__ = ["Campaign", "load_campaign", "METHODS"]

@@ -80,7 +80,7 @@ class DesignFile(BaseModel):
         mu, mm = getattr(self, key), getattr(self, f"{key}_mm")
         return mu if mu is not None else mm / self.module_mm
 
-    def to_pair(self):
+    def to_pair(self, where="design"):
         """The :class:`gearmodel.GearPair` (module units, radians, metres)."""
         rho_d = self._mu("fillet_radius_drive")
         coast_given = not (self.fillet_radius_coast is None and self.fillet_radius_coast_mm is None)
@@ -90,7 +90,7 @@ class DesignFile(BaseModel):
                            if self.pressure_angle_coast_deg is not None
                            else self.pressure_angle_drive_deg)
         if self.family == "involute-symmetric" and coast_given and not math.isclose(rho_c, rho_d):
-            raise InputError("design: involute-symmetric needs fillet_radius_coast == "
+            raise InputError(f"{where}: involute-symmetric needs fillet_radius_coast == "
                              "fillet_radius_drive (or omit the coast value)")
         mm = 1e-3
         return GearPair(
@@ -102,16 +102,79 @@ class DesignFile(BaseModel):
             helix_angle=math.radians(self.helix_angle_deg), name=self.name)
 
 
-def format_validation_error(err, where):
-    """One line from a pydantic ``ValidationError``: the key path and what is allowed."""
+def _one_line(text):
+    return str(text).replace("\r", "\\r").replace("\n", "\\n")
+
+
+def _field_at(model, loc):
+    """(model class owning the last key of ``loc``, its FieldInfo or None)."""
+    owner, info = model, None
+    for i, key in enumerate(loc):
+        fields = getattr(owner, "model_fields", None)
+        if not fields or key not in fields:
+            return (owner if i == len(loc) - 1 else None), None
+        info = fields[key]
+        if i < len(loc) - 1:
+            ann = info.annotation
+            if isinstance(ann, type) and issubclass(ann, BaseModel):
+                owner = ann
+            else:
+                return None, info
+    return owner, info
+
+
+def _allowed(info):
+    """'allowed ...' text from a field's bounds and literal choices."""
+    if info is None:
+        return ""
+    lo = hi = None
+    for m in info.metadata:
+        lo = getattr(m, "ge", getattr(m, "gt", lo))
+        hi = getattr(m, "le", getattr(m, "lt", hi))
+    choices = getattr(info.annotation, "__args__", None)
+    if lo is not None or hi is not None:
+        return f" (allowed: {'' if lo is None else lo} .. {'' if hi is None else hi})"
+    if choices and all(isinstance(c, str) for c in choices):
+        return f" (allowed: {', '.join(choices)})"
+    return ""
+
+
+def format_validation_error(err, where, model=None):
+    """One line from a pydantic ``ValidationError``: the key path and what is allowed.
+
+    With ``model`` (the validated class) an unknown key lists the keys allowed there and a
+    bad value the field's allowed range or choices.
+    """
     first = err.errors()[0]
-    loc = ".".join(str(p) for p in first.get("loc", ()) if p != "__root__")
-    msg = first.get("msg", "invalid value").removeprefix("Value error, ")
-    if first.get("type") == "extra_forbidden":
+    loc_parts = tuple(p for p in first.get("loc", ()) if p != "__root__")
+    loc = _one_line(".".join(str(p) for p in loc_parts))
+    msg = _one_line(first.get("msg", "invalid value").removeprefix("Value error, "))
+    if model is not None and loc_parts:
+        owner, info = _field_at(model, loc_parts)
+        if first.get("type") == "extra_forbidden":
+            keys = ", ".join(getattr(owner, "model_fields", {})) if owner else ""
+            msg = "unknown key" + (f" (allowed keys: {keys})" if keys else "")
+        elif first.get("type", "").endswith(("_parsing", "_type")) or "Input should" in msg:
+            msg += _allowed(info)
+    elif first.get("type") == "extra_forbidden":
         msg = "unknown key"
     more = len(err.errors()) - 1
     tail = f" (+{more} more error{'s' if more > 1 else ''})" if more else ""
-    return f"{where}: {loc + ': ' if loc else ''}{msg}{tail}"
+    return f"{_one_line(where)}: {loc + ': ' if loc else ''}{msg}{tail}"
+
+
+def check_keys(data, where, path=()):
+    """Raise :class:`InputError` for a mapping key that is not a string (YAML ``on:``, ``3:``)."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if not isinstance(k, str):
+                at = ".".join(path + (repr(k),))
+                raise InputError(f"{_one_line(where)}: key {_one_line(at)} is not a name "
+                                 f"(YAML reads it as {type(k).__name__}; quote it)")
+            check_keys(v, where, path + (k,))
+    elif isinstance(data, list):
+        for v in data:
+            check_keys(v, where, path)
 
 
 def parameter_set_names():
@@ -148,10 +211,11 @@ def load_design(name_or_path):
             raise InputError(f"design '{text}' is neither a file nor a shipped design "
                              f"({', '.join(parameter_set_names())})")
         data, where = read_yaml(text, "design"), text
+    check_keys(data, where)
     try:
-        return DesignFile(**data).to_pair()
+        return DesignFile(**data).to_pair(where)
     except ValidationError as err:
-        raise InputError(format_validation_error(err, where)) from None
+        raise InputError(format_validation_error(err, where, DesignFile)) from None
 
 
 def output_record(res, module, settings=None):

@@ -2,7 +2,8 @@
 
 ``linear``: the dissertation's linear MCDM, equal weights by default, on objectives normalised
 over the front (min-max); ``pseudo-weights`` (Deb's pseudo-weight vector closest to the
-weights); ``asf`` (achievement scalarising function to the ideal point, weights as given).
+weights); ``asf`` (weighted Chebyshev distance to the ideal point). In all three a larger
+weight makes its objective more important: weights (1, 0) pick the OF1 minimum.
 pymoo 0.6.2's CompromiseProgramming is not used (it is broken in that release).
 """
 
@@ -50,9 +51,15 @@ def pseudo_weights(F):
 
 
 def asf_scores(F, weights):
-    """Achievement scalarising function ``max_i (f_i - z_i*) / w_i`` on normalised objectives."""
-    w = np.maximum(np.asarray(weights, dtype=float), 1e-12)
-    return np.max(normalise(F) / w, axis=1)
+    """Weighted Chebyshev achievement ``max_i w_i (f_i - z_i*)`` on normalised objectives.
+
+    The usual ASF divides by a direction vector, ``max_i (f_i - z_i*) / d_i``; with
+    ``d_i = 1/w_i`` a larger weight means a more important objective, as for ``linear``.
+    Ties (a zero weight) are broken by the weighted sum.
+    """
+    w = np.asarray(weights, dtype=float)
+    N = normalise(F)
+    return np.max(N * w, axis=1) + 1e-9 * (N @ w)
 
 
 def select(F, method="linear", weights=(0.5, 0.5)):
