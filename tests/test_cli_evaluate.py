@@ -150,8 +150,7 @@ def test_module_units_equal_mm_asymmetric_in_process(tmp_path):
 def test_batch_one_row_per_design_with_the_json_columns(cli):
     assert len(cli["batch"]) == len(BATCH_ROWS)
     assert cli["batch_stderr"].startswith(f"{len(BATCH_ROWS)} designs -> metrics.csv")
-    expected = [k for k in cli["gear1"] if k != "name"]
-    assert cli["batch_columns"] == expected
+    assert cli["batch_columns"] == list(cli["gear1"])     # the same keys, name included
 
 
 def test_batch_carries_the_design_name(cli):
