@@ -12,7 +12,7 @@ import yaml
 
 from gearmodel import evaluate
 from gearopt.campaign import Campaign
-from gearopt.optimize import island_pools
+from gearopt.seeding import island_pools
 from gearopt.pareto import pareto_mask
 from gearopt.problem import DesignSpace, InvolutePumpProblem
 from gearopt.runner import run_campaign

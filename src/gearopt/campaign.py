@@ -13,6 +13,7 @@ Example (all keys but ``name`` and ``teeth`` have defaults)::
     mcdm: {method: linear, weights: [0.5, 0.5]}
     seed: 1
     n_jobs: 2
+    execution: {backend: loky}         # or dask with scheduler: local | tcp://HOST:PORT, workers
     output: runs
 """
 
@@ -130,6 +131,17 @@ class Mcdm(_Strict):
         return w
 
 
+class Execution(_Strict):
+    """How tasks run; does not change results (not part of the config hash)."""
+
+    backend: Literal["loky", "dask"] = "loky"
+    #: "local" starts a Dask LocalCluster; otherwise the address of a running scheduler
+    scheduler: str = Field(default="local", pattern=r"^(local|tcp://[^\s]+:\d+)$")
+    workers: int = Field(default=2, ge=1, le=1024)
+    #: pymoo state of every island is saved every this many generations
+    checkpoint_every: int = Field(default=25, ge=1, le=100000)
+
+
 class Campaign(_Strict):
     """A campaign: one optimisation problem per tooth count."""
 
@@ -144,6 +156,7 @@ class Campaign(_Strict):
     mcdm: Mcdm = Mcdm()
     seed: int = Field(default=1, ge=0, le=2**63 - 1)
     n_jobs: int = Field(default=1, ge=-1, le=256)
+    execution: Execution = Execution()
     output: str = "runs"
     description: str = ""
 

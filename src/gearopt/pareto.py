@@ -21,3 +21,18 @@ def pareto_mask(F):
     best_before = np.minimum.accumulate(np.concatenate([[np.inf], f2[:-1]]))
     mask[order[f2 < best_before]] = True
     return mask
+
+
+def hypervolume_2d(F, ref):
+    """Area dominated by the points ``F`` (n, 2) and bounded by ``ref`` (minimisation).
+
+    Points not strictly better than ``ref`` in both objectives add nothing.
+    """
+    F = np.asarray(F, dtype=float).reshape(-1, 2)
+    F = F[np.all(F < np.asarray(ref, dtype=float), axis=1)]
+    if len(F) == 0:
+        return 0.0
+    F = F[pareto_mask(F)]
+    F = F[np.argsort(F[:, 0], kind="stable")]
+    widths = np.diff(np.append(F[:, 0], ref[0]))
+    return float(np.sum(widths * (ref[1] - F[:, 1])))

@@ -8,12 +8,22 @@
   design variables with angles in degrees, ``of1`` as a fraction, ``of2``, ``cv``, ``feasible``);
 * ``pareto.csv``: the per-tooth-count fronts (``front == "teeth"``) and the global front
   (``front == "global"``);
-* ``selected.csv``: one selected design per tooth count.
+* ``selected.csv``: one selected design per tooth count;
+* ``convergence.csv``: hypervolume per generation (``teeth, tip_width_min, island,
+  generation, hv, front_size``; ``island == -1``: all islands pooled), normalised by each
+  problem's reference point.
+
+``pareto.csv`` may carry ``active_constraints`` (``;``-joined names) and, like
+``selected.csv``, ``tip_width_min``; with more than one TW value (a tip-width sweep) the fronts
+and curves are drawn per (TW, z).
 
 Sections: (a) Pareto fronts OF2 vs OF1 per tooth count and the global front (Figure 202 of
 the dissertation), (b) the feasible Sobol designs with the front, per tooth count (Figure 203),
 (c) the selected designs, (d) each selected pair meshing at its dual-flank centre distance
-(Figure 201), (e) its kinematic flow over one pitch (Eq 125, Figure 75). Lengths are in module
+(Figure 201), (e) its kinematic flow over one pitch (Eq 125, Figure 75), (f) the hypervolume
+convergence, (g) the front designs in parallel coordinates, (h) the share of front designs on
+which each constraint is active, (i) the MCDM pick as the OF1 weight sweeps 0..1 (see
+:func:`mcdm_sweep`). Lengths are in module
 units. Missing files or tooth counts without a feasible design are reported in the page; the
 report is still written.
 """
@@ -30,11 +40,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["build_report", "REPORT_NAME", "FIGURE_IDS"]
+__all__ = ["build_report", "REPORT_NAME", "FIGURE_IDS", "mcdm_sweep", "active_fractions"]
 
 REPORT_NAME = "report.html"
 #: div ids of the figures, in page order
-FIGURE_IDS = ("fig-pareto", "fig-cloud", "fig-selected", "fig-pairs", "fig-flow")
+FIGURE_IDS = ("fig-pareto", "fig-cloud", "fig-selected", "fig-pairs", "fig-flow",
+              "fig-convergence", "fig-parcoords", "fig-active", "fig-mcdm")
 
 _DESIGN_COLS = ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")
 _PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b",
@@ -113,8 +124,9 @@ def _load(run_dir):
     ev = _read_table(run_dir / "evaluations.parquet", notes, pd.read_parquet)
     pareto = _read_table(run_dir / "pareto.csv", notes, pd.read_csv)
     selected = _read_table(run_dir / "selected.csv", notes, pd.read_csv)
+    conv = _read_table(run_dir / "convergence.csv", notes, pd.read_csv)
     num = ("teeth", "generation", "of1", "of2", "cv", "contact_ratio", "tip_width",
-           "backlash_check") + _DESIGN_COLS
+           "backlash_check", "tip_width_min") + _DESIGN_COLS
     # missing columns become empty ones, so that every section can filter on them
     ev = _with_columns(ev, ("teeth", "stage", "generation", "of1", "of2", "feasible") + _DESIGN_COLS)
     pareto = _with_columns(pareto, ("front", "teeth", "of1", "of2") + _DESIGN_COLS)
@@ -128,7 +140,10 @@ def _load(run_dir):
         ev["feasible"] = _bool(ev["feasible"])
     if "extreme" in selected.columns:
         selected["extreme"] = _bool(selected["extreme"])
-    return campaign, ev, pareto, selected, notes
+    conv = _with_columns(conv, ("teeth", "generation", "hv"))
+    _numeric(conv, ("teeth", "tip_width_min", "island", "generation", "hv", "front_size"))
+    conv = conv[np.isfinite(conv["teeth"].to_numpy(dtype=float))]
+    return campaign, ev, pareto, selected, conv, notes
 
 
 def _valid_designs(selected):
@@ -148,37 +163,94 @@ def _color(i):
 # figures
 
 
+_DASHES = ("solid", "dash", "dot", "dashdot", "longdash", "longdashdot")
+_SYMBOLS = ("circle", "square", "triangle-up", "diamond", "cross", "x", "pentagon", "hexagon")
+
+
+def _tip_widths(*frames):
+    """Distinct finite ``tip_width_min`` values over ``frames`` (a TW sweep when more than one)."""
+    vals = set()
+    for df in frames:
+        if "tip_width_min" in df.columns:
+            v = pd.to_numeric(df["tip_width_min"], errors="coerce").to_numpy(dtype=float)
+            vals.update(float(x) for x in v[np.isfinite(v)])
+    return sorted(vals)
+
+
+def _groups(df, teeth, tws):
+    """``(label, rows, colour index, TW index)`` per tooth count, or per (TW, tooth count) when
+    ``tws`` holds more than one value (a tip-width sweep); empty groups are skipped."""
+    if df.empty or "teeth" not in df.columns:
+        return []
+    out = []
+    if len(tws) > 1 and "tip_width_min" in df.columns:
+        tw_col = pd.to_numeric(df["tip_width_min"], errors="coerce").to_numpy(dtype=float)
+        for j, tw in enumerate(tws):
+            on_tw = np.isclose(tw_col, tw, rtol=0.0, atol=1e-12)
+            for i, z in enumerate(teeth):
+                sub = df[on_tw & (df["teeth"] == z).to_numpy()]
+                if not sub.empty:
+                    out.append((f"TW = {tw:g}, z = {z}", sub, i, j))
+        return out
+    for i, z in enumerate(teeth):
+        sub = df[df["teeth"] == z]
+        if not sub.empty:
+            out.append((f"z = {z}", sub, i, 0))
+    return out
+
+
+def _teeth_front(pareto):
+    if not {"front", "teeth", "of1", "of2"}.issubset(pareto.columns):
+        return pareto.iloc[0:0]
+    return pareto[pareto["front"].astype(str) == "teeth"]
+
+
 def _fig_pareto(pareto, selected, teeth):
     import plotly.graph_objects as go
 
     fig = go.Figure()
     have = {"teeth", "of1", "of2"}.issubset(pareto.columns)
     front = pareto[pareto["front"].astype(str) == "teeth"] if have and "front" in pareto else pareto.iloc[0:0]
-    for i, z in enumerate(teeth):
-        f = front[front["teeth"] == z].sort_values("of1")
-        if f.empty:
-            continue
+    tws = _tip_widths(pareto, selected)
+    sweep = len(tws) > 1
+    for label, f, i, j in _groups(front, teeth, tws):
+        f = f.sort_values("of1")
         fig.add_trace(go.Scatter(x=100.0 * f["of1"], y=f["of2"], mode="lines+markers",
-                                 name=f"z = {z}", line=dict(color=_color(i), width=1.5),
-                                 marker=dict(size=5, color=_color(i)),
-                                 hovertemplate=f"z = {z}<br>OF1 %{{x:.4f}} %<br>OF2 %{{y:.4f}}<extra></extra>"))
+                                 name=label, line=dict(color=_color(i), width=1.5,
+                                                       dash=_DASHES[j % len(_DASHES)]),
+                                 marker=dict(size=5, color=_color(i),
+                                             symbol=_SYMBOLS[j % len(_SYMBOLS)]),
+                                 hovertemplate=f"{label}<br>OF1 %{{x:.4f}} %<br>OF2 %{{y:.4f}}<extra></extra>"))
     glob = pareto[pareto["front"].astype(str) == "global"].sort_values("of1") if have and "front" in pareto else pareto.iloc[0:0]
-    if not glob.empty:
+    glob_sets = ([(f"global front, TW = {tw:g}", g) for tw, g in
+                  ((tw, glob[np.isclose(glob["tip_width_min"].to_numpy(dtype=float), tw, rtol=0.0, atol=1e-12)])
+                   for tw in tws) if not g.empty]
+                 if sweep and "tip_width_min" in glob.columns else [("global front", glob)])
+    for j, (gname, g) in enumerate(glob_sets):
+        if g.empty:
+            continue
         fig.add_trace(go.Scatter(
-            x=100.0 * glob["of1"], y=glob["of2"], mode="lines+markers", name="global front",
-            line=dict(color="black", width=2.5, dash="dot"), marker=dict(size=7, color="black", symbol="diamond-open"),
-            text=[f"z = {int(z)}" for z in glob["teeth"]] if "teeth" in glob else None,
-            hovertemplate="global, %{text}<br>OF1 %{x:.4f} %<br>OF2 %{y:.4f}<extra></extra>"))
+            x=100.0 * g["of1"], y=g["of2"], mode="lines+markers", name=gname,
+            line=dict(color="black", width=2.5, dash="dot"),
+            marker=dict(size=7, color="black", symbol=("diamond-open", "square-open", "circle-open",
+                                                       "triangle-up-open")[j % 4]),
+            text=[f"z = {int(z)}" for z in g["teeth"]] if "teeth" in g else None,
+            hovertemplate=f"{gname}, %{{text}}<br>OF1 %{{x:.4f}} %<br>OF2 %{{y:.4f}}<extra></extra>"))
     if not selected.empty and {"of1", "of2"}.issubset(selected.columns):
+        text = [f"z = {int(z)}" for z in selected["teeth"]]
+        if sweep and "tip_width_min" in selected.columns:
+            text = [f"TW = {tw:g}, {t}" if _finite(tw) else t
+                    for tw, t in zip(selected["tip_width_min"], text)]
         fig.add_trace(go.Scatter(
             x=100.0 * selected["of1"], y=selected["of2"], mode="markers", name="selected (MCDM)",
             marker=dict(size=13, symbol="star", color="gold", line=dict(color="black", width=1)),
-            text=[f"z = {int(z)}" for z in selected["teeth"]],
+            text=text,
             hovertemplate="selected, %{text}<br>OF1 %{x:.4f} %<br>OF2 %{y:.4f}<extra></extra>"))
     if not fig.data:
         return None
     fig.update_layout(template=_TEMPLATE, height=560,
-                      title="Pareto fronts per tooth count and global front",
+                      title="Pareto fronts per tooth count and global front"
+                            + (" (tip-width sweep: line style = TW)" if sweep else ""),
                       xaxis_title="OF1: flow non-uniformity δ/Q_mean [%]",
                       yaxis_title="OF2: pump volume / displacement V̂_pump/Q̂_mean [-]",
                       legend=dict(orientation="v"))
@@ -396,6 +468,288 @@ def _fig_flow(designs, notes):
     return fig
 
 
+def _fig_convergence(conv, teeth, tws, notes):
+    import plotly.graph_objects as go
+
+    if conv.empty:
+        return None
+    if not np.isfinite(conv["hv"].to_numpy(dtype=float)).any():
+        notes.append("convergence.csv has no finite hypervolume (column hv).")
+        return None
+    conv = conv[np.isfinite(conv["generation"].to_numpy(dtype=float))
+                & np.isfinite(conv["hv"].to_numpy(dtype=float))]
+    island = (conv["island"].to_numpy(dtype=float) if "island" in conv.columns
+              else np.full(len(conv), -1.0))
+    conv = conv.assign(_island=np.where(np.isfinite(island), island, -1.0))
+    fig = go.Figure()
+    for label, g, i, j in _groups(conv, teeth, tws):
+        pooled = g[g["_island"] < 0].sort_values("generation")
+        isl = g[g["_island"] >= 0]
+        has_pooled = not pooled.empty
+        if has_pooled:
+            if pooled["generation"].duplicated().any():      # resumed runs may repeat rows
+                pooled = pooled.drop_duplicates("generation", keep="last")
+            fig.add_trace(go.Scatter(
+                x=pooled["generation"], y=pooled["hv"], mode="lines", name=label,
+                legendgroup=label, line=dict(color=_color(i), width=2.5, dash=_DASHES[j % len(_DASHES)]),
+                customdata=pooled["front_size"] if "front_size" in pooled.columns else None,
+                hovertemplate=(f"{label}, all islands<br>generation %{{x}}<br>HV %{{y:.5f}}"
+                               + ("<br>front size %{customdata}" if "front_size" in pooled.columns else "")
+                               + "<extra></extra>")))
+        ids = sorted(int(k) for k in isl["_island"].unique())
+        for n, k in enumerate(ids):
+            c = isl[isl["_island"] == k].sort_values("generation").drop_duplicates("generation", keep="last")
+            fig.add_trace(go.Scatter(
+                x=c["generation"], y=c["hv"], mode="lines",
+                name=f"{label}: islands ({len(ids)})", legendgroup=f"{label} islands",
+                showlegend=n == 0, visible="legendonly" if has_pooled else True,
+                opacity=0.45, line=dict(color=_color(i), width=1, dash=_DASHES[j % len(_DASHES)]),
+                hovertemplate=f"{label}, island {k}<br>generation %{{x}}<br>HV %{{y:.5f}}<extra></extra>"))
+    if not fig.data:
+        return None
+    fig.update_layout(template=_TEMPLATE, height=500,
+                      title="Hypervolume per generation (thick: all islands pooled; "
+                            "click the 'islands' legend entries to show single islands)",
+                      xaxis_title="generation",
+                      yaxis_title="normalised hypervolume [-] (objectives / reference point)",
+                      legend=dict(groupclick="togglegroup"))
+    return fig
+
+
+def _fig_parcoords(pareto, teeth, tws):
+    import plotly.graph_objects as go
+
+    front = _teeth_front(pareto)
+    if front.empty:
+        return None
+    front = front.assign(of1_pct=100.0 * front["of1"])
+    spec = [("teeth", "z"), ("x", "x [m]"), ("ha", "h_a [m]"), ("hb", "h_b [m]"),
+            ("alpha_d_deg", "α_d [deg]"), ("alpha_c_deg", "α_c [deg]"), ("rho_d", "ρ_d [m]"),
+            ("rho_c", "ρ_c [m]"), ("of1_pct", "OF1 [%]"), ("of2", "OF2 [-]")]
+    if len(tws) > 1 and "tip_width_min" in front.columns:
+        spec.insert(1, ("tip_width_min", "TW [m]"))
+    spec = [(c, h) for c, h in spec if c in front.columns
+            and np.isfinite(front[c].to_numpy(dtype=float)).any()]
+    if len(spec) < 2 or spec[0][0] != "teeth":
+        return None
+    cols = [c for c, _ in spec]
+    data = front[np.all(np.isfinite(front[cols].to_numpy(dtype=float)), axis=1)]
+    if data.empty:
+        return None
+    zs = [z for z in teeth if (data["teeth"] == z).any()]
+    k = data["teeth"].map({z: n for n, z in enumerate(zs)}).to_numpy(dtype=float)
+    m = max(len(zs), 1)
+    scale = []
+    for n, z in enumerate(zs):   # stepwise colour scale: one palette colour per tooth count
+        scale += [[n / m, _color(teeth.index(z))], [(n + 1) / m, _color(teeth.index(z))]]
+    if len(zs) == 1:
+        scale = [[0.0, scale[0][1]], [1.0, scale[0][1]]]
+    dims = []
+    for c, h in spec:
+        v = data[c].to_numpy(dtype=float)
+        d = dict(label=h, values=v)
+        if c == "teeth":
+            d.update(tickvals=zs, ticktext=[str(z) for z in zs])
+            if len(zs) == 1:
+                d["range"] = [zs[0] - 1, zs[0] + 1]
+        dims.append(d)
+    fig = go.Figure(go.Parcoords(
+        line=dict(color=k + 0.5, colorscale=scale, cmin=0.0, cmax=float(m), showscale=False),
+        dimensions=dims, labelangle=0, labelside="top"))
+    fig.update_layout(template=_TEMPLATE, height=520, margin=dict(l=60, r=60, t=110, b=40),
+                      title=f"Front designs in parallel coordinates ({len(data)} designs; colour: z = "
+                            + ", ".join(f"{z}" for z in zs) + " as in the other figures)")
+    return fig
+
+
+#: short labels of the constraints for the axis of the binding-constraint chart
+_SHORT = {
+    "eq291": "fillet fits (drive)", "eq292": "fillet fits (coast)", "eq293": "cutter tooth closes",
+    "eq294": "cutter space closes", "eq295": "flat cutter tip", "eq296": "involute exists",
+    "eq297": "α_d ≥ α_c", "eq68": "dual-flank distance", "eq298": "tip width TW",
+    "eq299": "contact ratio CR", "eq300": "no interference", "eq301": "r'_p < r_a",
+    "eq302_drive": "fillet meets involute (drive)", "eq302_coast": "fillet meets involute (coast)",
+    "bc": "backlash check BC",
+}
+
+
+def _split_active(v):
+    if _missing(v):
+        return []
+    return [t.strip() for t in str(v).split(";") if t.strip() and t.strip().lower() != "nan"]
+
+
+def active_fractions(pareto, teeth=None, tws=None):
+    """Share of each group's front designs on which each constraint is active.
+
+    Parameters
+    ----------
+    pareto : pandas.DataFrame
+        ``pareto.csv`` rows; only ``front == "teeth"`` rows are counted. ``active_constraints``
+        holds ``;``-joined constraint names (empty or NaN: none active).
+    teeth, tws : list, optional
+        Tooth counts (default: those in the frame) and ``tip_width_min`` values (a sweep when
+        more than one: one group per (TW, z)).
+
+    Returns
+    -------
+    (pandas.DataFrame, pandas.DataFrame, pandas.Series)
+        Fractions and counts (index: group label, columns: constraint names in the order of
+        :mod:`gearmodel.constraints`, then unknown names) and the front size per group.
+    """
+    from gearmodel.constraints import EXPLICIT, IMPLICIT
+
+    front = _teeth_front(pareto)
+    if "active_constraints" not in front.columns:
+        raise KeyError("active_constraints")
+    if teeth is None:
+        teeth = sorted(int(z) for z in front["teeth"].dropna().unique())
+    tws = _tip_widths(front) if tws is None else tws
+    rows, sizes = {}, {}
+    for label, g, _, _ in _groups(front, teeth, tws):
+        cnt = {}
+        for v in g["active_constraints"]:
+            for name in set(_split_active(v)):
+                cnt[name] = cnt.get(name, 0) + 1
+        rows[label], sizes[label] = cnt, len(g)
+    names = {n for c in rows.values() for n in c}
+    order = [n for n in EXPLICIT + IMPLICIT if n in names] + sorted(names - set(EXPLICIT + IMPLICIT))
+    counts = pd.DataFrame([[rows[g].get(n, 0) for n in order] for g in rows],
+                          index=list(rows), columns=order, dtype=int)
+    size = pd.Series(sizes, dtype=int)
+    frac = counts.div(size.where(size > 0, 1), axis=0) if len(order) else counts.astype(float)
+    return frac, counts, size
+
+
+def _fig_active(pareto, teeth, tws, notes):
+    import plotly.graph_objects as go
+
+    from gearmodel.constraints import DESCRIPTIONS
+
+    front = _teeth_front(pareto)
+    if front.empty:
+        return None
+    if "active_constraints" not in front.columns:
+        notes.append("pareto.csv has no active_constraints column (written by newer runs).")
+        return None
+    frac, counts, size = active_fractions(pareto, teeth, tws)
+    if frac.empty or frac.shape[1] == 0:
+        notes.append("No constraint is active on any front design.")
+        return None
+    names = list(frac.columns)
+    groups = list(frac.index)
+    xt = [f"{n}<br>{_SHORT.get(n, '')}" for n in names]
+    hover = [[f"{g}: {n}<br>{DESCRIPTIONS.get(n, 'unknown constraint')}<br>"
+              f"active on {counts.loc[g, n]} of {size[g]} front designs ({100 * frac.loc[g, n]:.0f} %)"
+              for n in names] for g in groups]
+    text = [[f"{100 * frac.loc[g, n]:.0f}%<br>{counts.loc[g, n]}/{size[g]}" for n in names]
+            for g in groups]
+    fig = go.Figure(go.Heatmap(
+        z=frac.to_numpy(dtype=float), x=xt, y=[f"{g} (n = {size[g]})" for g in groups],
+        zmin=0.0, zmax=1.0, colorscale="Blues", text=text, texttemplate="%{text}",
+        customdata=hover, hovertemplate="%{customdata}<extra></extra>",
+        colorbar=dict(title="fraction", tickformat=".0%"), xgap=2, ygap=2))
+    fig.update_layout(template=_TEMPLATE, height=max(260, 160 + 48 * len(groups)),
+                      title="Fraction of the front designs on which each constraint is active "
+                            "(hover for the constraint)",
+                      xaxis=dict(side="bottom", tickangle=0), yaxis=dict(autorange="reversed"))
+    return fig
+
+
+def mcdm_sweep(F, method="linear", n=21):
+    """MCDM picks on the front ``F`` (m, 2) as the OF1 weight ``w`` goes from 0 to 1.
+
+    Returns ``(w, index)``: ``n`` weights and the row of ``F`` that
+    :func:`gearopt.mcdm.select` picks with weights ``(w, 1 - w)``.
+    """
+    from gearopt.mcdm import select
+
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    w = np.linspace(0.0, 1.0, int(n))
+    idx = np.array([select(F, method, (wi, 1.0 - wi)).index for wi in w], dtype=int)
+    return w, idx
+
+
+def _campaign_mcdm(campaign, notes):
+    from gearopt.mcdm import METHODS
+
+    m = campaign.get("mcdm") if isinstance(campaign.get("mcdm"), dict) else {}
+    method = str(m.get("method") or "linear")
+    if method not in METHODS:
+        notes.append(f"campaign.yaml: unknown mcdm.method {method!r}; the weight sweep uses 'linear'.")
+        method = "linear"
+    weights = m.get("weights", (0.5, 0.5))
+    try:
+        weights = tuple(float(v) for v in weights)
+        if len(weights) != 2 or min(weights) < 0 or not sum(weights) > 0 or not all(map(math.isfinite, weights)):
+            raise ValueError
+    except (TypeError, ValueError):
+        notes.append(f"campaign.yaml: mcdm.weights {weights!r} are not two weights >= 0; "
+                     "the sweep marks (0.5, 0.5).")
+        weights = (0.5, 0.5)
+    return method, weights
+
+
+def _fig_mcdm(pareto, teeth, tws, method, weights):
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    from gearopt.mcdm import select
+
+    front = _teeth_front(pareto)
+    if front.empty:
+        return None
+    w0 = weights[0] / (weights[0] + weights[1])
+    fig = make_subplots(rows=2, cols=1, shared_xaxes=True, vertical_spacing=0.08,
+                        subplot_titles=("picked OF1 [%]", "picked OF2 [-]"))
+    star_legend = True
+    owner = []          # group label of each trace, for the dropdown
+    for label, g, i, j in _groups(front, teeth, tws):
+        g = g[np.isfinite(g[["of1", "of2"]].to_numpy(dtype=float)).all(axis=1)]
+        if g.empty:
+            continue
+        owner += [label] * 4
+        F = g[["of1", "of2"]].to_numpy(dtype=float)
+        w, idx = mcdm_sweep(F, method)
+        own = select(F, method, weights).index
+        for r, (col, scale, fmt) in enumerate(((0, 100.0, ".4f"), (1, 1.0, ".4f"))):
+            fig.add_trace(go.Scatter(
+                x=w, y=scale * F[idx, col], mode="lines+markers", name=label, legendgroup=label,
+                showlegend=r == 0, line=dict(color=_color(i), width=2, dash=_DASHES[j % len(_DASHES)],
+                                             shape="hv"),
+                marker=dict(size=5, color=_color(i)),
+                customdata=np.stack([idx, 100.0 * F[idx, 0], F[idx, 1]], axis=1),
+                hovertemplate=(f"{label}<br>w(OF1) = %{{x:.2f}}<br>pick #%{{customdata[0]}}: "
+                               "OF1 %{customdata[1]:.4f} %, OF2 %{customdata[2]:.4f}<extra></extra>")),
+                row=r + 1, col=1)
+            fig.add_trace(go.Scatter(
+                x=[w0], y=[scale * F[own, col]], mode="markers", name="campaign weights",
+                legendgroup="campaign", showlegend=star_legend,
+                marker=dict(size=13, symbol="star", color="gold", line=dict(color="black", width=1)),
+                hovertemplate=(f"{label}, campaign weights {weights}<br>%{{y:{fmt}}}<extra></extra>")),
+                row=r + 1, col=1)
+            star_legend = False
+    if not fig.data:
+        return None
+    fig.add_vline(x=w0, line=dict(color="gray", dash="dash", width=1))
+    shown = list(dict.fromkeys(owner))
+    if len(shown) > 1:   # fronts of different z lie far apart: one at a time shows the steps
+        buttons = [dict(label="all", method="restyle", args=[{"visible": [True] * len(owner)}])]
+        buttons += [dict(label=g, method="restyle", args=[{"visible": [o == g for o in owner]}])
+                     for g in shown]
+        fig.update_layout(updatemenus=[dict(type="dropdown", buttons=buttons, x=1.0,
+                                            xanchor="right", y=1.1, yanchor="top", active=0)])
+    fig.update_xaxes(range=[-0.02, 1.02], row=1, col=1)
+    fig.update_xaxes(title_text="weight of OF1, w (weights (w, 1 − w))", range=[-0.02, 1.02],
+                     row=2, col=1)
+    fig.update_yaxes(title_text="OF1 [%]", row=1, col=1)
+    fig.update_yaxes(title_text="OF2 [-]", row=2, col=1)
+    fig.update_layout(template=_TEMPLATE, height=700,
+                      title=f"MCDM pick ('{method}') against the OF1 weight; dashed line and stars: "
+                            f"the campaign's weights ({weights[0]:g}, {weights[1]:g})")
+    return fig
+
+
 # --------------------------------------------------------------------------------------
 # page
 
@@ -442,7 +796,7 @@ def _render(fig, div_id, first):
 
 
 def _page(run_dir):
-    campaign, ev, pareto, selected, notes = _load(run_dir)
+    campaign, ev, pareto, selected, conv, notes = _load(run_dir)
     name = str(campaign.get("name") or run_dir.name)
     teeth = _campaign_teeth(campaign)
     for df in (ev, pareto, selected):
@@ -498,6 +852,40 @@ def _page(run_dir):
         "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
         "the coast and the drive flank in dual-flank operation; compare Figure 75.",
         _safe(_fig_flow, notes, designs, notes), FIGURE_IDS[4], "No selected design to evaluate."))
+
+    tws = _tip_widths(pareto, selected)
+    sweep_note = (" In this tip-width sweep each (TW, z) problem has its own curve." if len(tws) > 1 else "")
+    sections.append((
+        "(f) Convergence",
+        "Hypervolume of the feasible non-dominated set per NSGA-II generation, with the "
+        "objectives divided by each problem's reference point so that all tooth counts share "
+        "one axis. Thick lines: all islands of a problem pooled; the single islands are thin "
+        "and hidden (click their legend entries)." + sweep_note,
+        _safe(_fig_convergence, notes, conv, teeth, tws, notes), FIGURE_IDS[5],
+        "No convergence history is available (convergence.csv)."))
+    sections.append((
+        "(g) Front designs in parallel coordinates",
+        "Every design on the per-tooth-count Pareto fronts as one line through its tooth count, "
+        "design variables (module units, degrees) and objectives, coloured by tooth count; drag "
+        "along an axis to filter.",
+        _safe(_fig_parcoords, notes, pareto, teeth, tws), FIGURE_IDS[6],
+        "No Pareto front is available."))
+    sections.append((
+        "(h) Binding constraints on the front",
+        "For each tooth count, the share of its front designs on which each constraint is at "
+        "its bound (Section 8.1.3 observes that the optima sit on the contact-ratio bound "
+        "Eq 299 and the tip-width bound Eq 298). Hover over a cell for the constraint.",
+        _safe(_fig_active, notes, pareto, teeth, tws, notes), FIGURE_IDS[7],
+        "No binding-constraint information is available."))
+    method, weights = _campaign_mcdm(campaign, notes)
+    sections.append((
+        "(i) MCDM pick against the weights",
+        f"The design the MCDM method '{method}' picks on each tooth count's front as the weight "
+        "of OF1 goes from 0 to 1 in 21 steps (weights (w, 1 − w); w = 1 picks the OF1 minimum, "
+        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. Choose "
+        "one tooth count in the menu to zoom in on its front.",
+        _safe(_fig_mcdm, notes, pareto, teeth, tws, method, weights), FIGURE_IDS[8],
+        "No Pareto front is available."))
 
     parts = []
     first = True

@@ -1,19 +1,26 @@
-"""Run a campaign: one problem per tooth count in parallel, then fronts, picks and files.
+"""Run a campaign: Sobol chunks, then NSGA-II islands, for every problem, then the outputs.
 
-A run never overwrites anything: it makes a new folder ``OUTPUT/NAME-YYYYmmdd-HHMMSS`` and
-writes every file atomically:
+A campaign has one problem per ``(tip_width_min, teeth)`` case. The work is a flat list of
+tasks run through :mod:`gearopt.execution` (local processes or Dask): first the Sobol chunks
+of all cases, then the islands of all cases. Every result is streamed into the run folder
+(:mod:`gearopt.store`) as it arrives, so an interrupted run resumes where it stopped
+(``resume=RUN_DIR``) and ends with the same files as an uninterrupted one.
 
-``campaign.yaml``       the resolved campaign (defaults filled in)
-``meta.json``           versions, seed, timings, Sobol statistics per tooth count
-``evaluations.parquet`` every evaluated design (Sobol and NSGA-II)
-``pareto.csv``          the fronts per tooth count and the global front
-``selected.csv``        the MCDM pick per tooth count (a Table-15-like table)
+Files of a finished run, written atomically:
+
+``campaign.yaml``       the resolved campaign; ``config.json`` its hash (checked on resume)
+``meta.json``           versions, seed, timings, Sobol statistics per case, warnings
+``evaluations.parquet`` every evaluated design (Sobol and NSGA-II), merged from ``cases/``
+``pareto.csv``          the front per case and the global front
+``selected.csv``        the MCDM pick per case (a Table-15-like table)
+``convergence.csv``     hypervolume per generation, per island and per case
 ``report.html``         the plotly report
 """
 
 from __future__ import annotations
 
 import json
+import math
 import platform
 import sys
 import time
@@ -25,22 +32,29 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import yaml
-from joblib import Parallel, delayed
 
 from gearmodel import evaluate
 
+from . import store
 from .atomic import atomic_path, new_run_dir, write_text
+from .errors import InputError
+from .execution import executor
+from .islands import CaseSpec, IslandConfig, island_history, island_parts, run_island
 from .mcdm import select
-from .optimize import optimize_tooth_count
-from .pareto import pareto_mask
-from .problem import InvolutePumpProblem
+from .seeding import island_pools
+from .pareto import hypervolume_2d, pareto_mask
+from .progress import CampaignProgress
+from .records import decision_matrix, evaluation_records
+from .seeding import initial_population
+from .sobol import CHUNK, MAX_DRAW_FACTOR, evaluate_chunk
 
 USER_VARS = ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")
-#: a constraint counts as active at a selected design when its margin is within this
-#: distance of zero (module units; about 1/1000 of a module). Eq 302's margin is
-#: ``|g| - eps`` with ``g`` ~ 1e-15 at a solution, so it is active only when ``|g|`` comes
-#: within a tenth of ``eps``.
+#: a constraint counts as active at a design when its margin is within this distance of
+#: zero (module units; about 1/1000 of a module). Eq 302's margin is ``|g| - eps`` with
+#: ``g`` ~ 1e-15 at a solution, so it is active only when ``|g|`` comes within eps/10.
 ACTIVE_TOL = 1e-3
+#: the hypervolume reference point is the worst feasible Sobol design times this factor
+REF_FACTOR = 1.05
 
 
 def active_constraints(names, margins, eps):
@@ -60,100 +74,225 @@ def _versions():
     return out
 
 
-def _solve(campaign, tw, z, seed, verbose):
-    problem = InvolutePumpProblem(z, campaign.space(), campaign.constraints.settings(tw))
-    nsga = campaign.nsga2
-    res = optimize_tooth_count(
-        problem, sobol_n=campaign.sobol.n_designs, pop_size=nsga.pop_size,
-        generations=nsga.generations, islands=nsga.islands, seed=seed, crossover_eta=nsga.crossover_eta,
-        crossover_prob=nsga.crossover_prob, mutation_eta=nsga.mutation_eta, verbose=verbose,
-        label=f"z={z}" + (f", TW={tw:g}" if len(campaign.constraints.tip_widths) > 1 else ""))
-    res.tip_width_min = tw
-    return res
+class Case:
+    """One problem of a campaign, its seeds and its folder in the run store."""
+
+    def __init__(self, campaign, tw, z, seed_seq, run_dir):
+        c = campaign
+        self.spec = CaseSpec(teeth=z, tip_width_min=tw, family=c.family,
+                             bounds=tuple(sorted(c.bounds.resolved().items())),
+                             settings=c.constraints.settings(tw).__dict__)
+        self.teeth, self.tip_width_min = z, tw
+        self.islands = max(c.nsga2.islands, 1)
+        s_sobol, s_cluster, *s_islands = seed_seq.spawn(2 + self.islands)
+        self.sobol_seed = int(s_sobol.generate_state(1)[0])
+        self.cluster_seed = int(s_cluster.generate_state(1)[0])
+        self.island_seeds = [tuple(int(s.generate_state(1)[0]) for s in si.spawn(2))
+                             for si in s_islands]
+        self.dir = Path(run_dir) / "cases" / self.spec.case_id
+        self.label = f"z={z}" + (f", TW={tw:g}" if len(c.constraints.tip_widths) > 1 else "")
+
+    @property
+    def sobol_dir(self):
+        return self.dir / "sobol"
+
+    def island_dir(self, k):
+        return self.dir / f"island-{k:02d}"
 
 
-def solve_all(campaign, n_jobs=None, verbose=True):
-    """Results per case (tip-width value, tooth count), in the campaign's order.
+def _cases(campaign, run_dir):
+    seeds = np.random.SeedSequence(campaign.seed).spawn(len(campaign.cases))
+    return [Case(campaign, tw, z, s, run_dir) for (tw, z), s in zip(campaign.cases, seeds)]
 
-    Each case gets its own child of ``SeedSequence(campaign.seed)``, spawned in the order of
-    :attr:`Campaign.cases`, so the same file and seed give the same result for any n_jobs.
+
+# ---- stage 1: Sobol chunks -------------------------------------------------------------
+
+def _sobol_task(spec, seed, index):
+    problem = spec.problem()
+    r = evaluate_chunk(problem, seed, index, CHUNK)
+    return spec.case_id, r
+
+
+def _sobol_stage(campaign, cases, run_tasks, progress):
+    n = campaign.sobol.n_designs
+    state = {}
+    for c in cases:
+        done = c.sobol_dir / "done.json"
+        parts = store.sobol_parts(c.dir)
+        kept = sum(pq.ParquetFile(p).metadata.num_rows for p in parts)
+        state[c.spec.case_id] = {"case": c, "kept": kept, "next": len(parts),
+                                 "done": done.exists(), "feasible": None}
+        progress.sobol(c, kept, n)
+    by_id = {c.spec.case_id: c for c in cases}
+    while True:
+        todo = [s for s in state.values() if not s["done"] and s["kept"] < n]
+        if not todo:
+            break
+        tasks = []
+        for s in todo:
+            c = s["case"]
+            rate = s["kept"] / (s["next"] * CHUNK) if s["next"] else 0.0
+            need = n - s["kept"]
+            count = 1 if rate <= 0 else max(1, math.ceil(need / (rate * CHUNK)))
+            limit = MAX_DRAW_FACTOR * max(n, CHUNK) // CHUNK - s["next"]
+            for i in range(s["next"], s["next"] + min(count, max(limit, 0))):
+                tasks.append((c.spec, c.sobol_seed, i))
+            if limit <= 0:
+                s["done"] = True
+        for cid, r in run_tasks(_sobol_task, tasks):
+            s = state[cid]
+            c = by_id[cid]
+            if s["done"] or s["kept"] >= n or r["index"] != s["next"]:
+                continue                      # a chunk beyond what the case needs
+            take = min(len(r["X"]), n - s["kept"])
+            problem = c.spec.problem()
+            table = evaluation_records(problem.space, problem.constraint_names, c.teeth,
+                                       c.tip_width_min, "sobol", -1, -1, r["X"][:take],
+                                       r["F"][:take], r["G"][:take])
+            store.write_table(c.sobol_dir / f"chunk-{r['index']:06d}.parquet", table)
+            s["kept"] += take
+            s["next"] += 1
+            progress.sobol(c, s["kept"], n)
+    for s in state.values():
+        c = s["case"]
+        done = c.sobol_dir / "done.json"
+        if not done.exists():
+            c.sobol_dir.mkdir(parents=True, exist_ok=True)
+            feas = sum(int(pq.read_table(p, columns=["feasible"]).column(0).to_numpy().sum())
+                       for p in store.sobol_parts(c.dir))
+            store.write_json(done, {"kept": s["kept"], "drawn": s["next"] * CHUNK,
+                                    "feasible": feas})
+
+
+# ---- stage 2: seeding and islands ------------------------------------------------------
+
+def _seed_pools(campaign, case):
+    """Initial populations of the islands and the hypervolume reference of one case.
+
+    Reads the Sobol parts chunk by chunk and keeps only what seeding needs: the feasible
+    designs and the least violating ones (bounded memory for large Sobol searches).
     """
-    cases = campaign.cases
-    seeds = np.random.SeedSequence(campaign.seed).spawn(len(cases))
-    n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
-    if n_jobs == 1 or len(cases) == 1:
-        return [_solve(campaign, tw, z, s, verbose) for (tw, z), s in zip(cases, seeds)]
-    return Parallel(n_jobs=n_jobs, backend="loky")(
-        delayed(_solve)(campaign, tw, z, s, verbose) for (tw, z), s in zip(cases, seeds))
+    problem = case.spec.problem()
+    names = list(problem.constraint_names)
+    keep_infeasible = 2 * campaign.nsga2.pop_size * case.islands
+    Xf, Ff, Gf, Xi, Fi, Gi = [], [], [], [], [], []
+    for p in store.sobol_parts(case.dir):
+        t = pq.read_table(p)
+        X = decision_matrix(t, problem.space)
+        F = np.column_stack([t.column("of1").to_numpy(), t.column("of2").to_numpy()])
+        G = np.column_stack([t.column(nm).to_numpy().astype(float) for nm in names])
+        feas = t.column("feasible").to_numpy(zero_copy_only=False)
+        Xf.append(X[feas]), Ff.append(F[feas]), Gf.append(G[feas])
+        Xi.append(X[~feas]), Fi.append(F[~feas]), Gi.append(G[~feas])
+        # running selection of the least violating infeasible designs (stable order)
+        Xc, Fc, Gc = (np.concatenate(a) for a in (Xi, Fi, Gi))
+        order = np.argsort(np.maximum(Gc, 0.0).sum(axis=1), kind="stable")[:keep_infeasible]
+        order.sort()
+        Xi, Fi, Gi = [Xc[order]], [Fc[order]], [Gc[order]]
+    Xf, Ff, Gf = (np.concatenate(a) if a else np.empty((0, k))
+                  for a, k in ((Xf, problem.n_var), (Ff, 2), (Gf, len(names))))
+    Xi, Fi, Gi = (a[0] if a else np.empty((0, k))
+                  for a, k in ((Xi, problem.n_var), (Fi, 2), (Gi, len(names))))
+    X, F, G = np.concatenate([Xf, Xi]), np.concatenate([Ff, Fi]), np.concatenate([Gf, Gi])
+    ref = (Ff.max(axis=0) * REF_FACTOR).tolist() if len(Ff) else None
+    pools = island_pools(problem, X, F, G, case.islands, case.cluster_seed)
+    inits = []
+    for k, pool in enumerate(pools):
+        pop = initial_population(problem, X[pool], F[pool], G[pool], campaign.nsga2.pop_size,
+                                 case.island_seeds[k][0])
+        inits.append({"X": pop.get("X"), "F": pop.get("F"), "G": pop.get("G")})
+    return inits, ref
 
 
-def _user_columns(space, X):
-    return space.to_user(X)
+def _island_task(spec, k, init, seed, cfg, ref, folder, stop_after=None):
+    return spec.case_id, k, run_island(spec, k, init, seed, cfg, ref, folder, stop_after)
 
 
-def evaluations_table(campaign, results):
-    """All evaluations as a pyarrow Table (variables in user units, margins as float32)."""
-    space = campaign.space()
-    names = campaign.constraints.settings().names()
-    parts = []
-    for r in results:
-        cols = {"teeth": np.full(len(r.X), r.teeth, dtype=np.int16),
-                "tip_width_min": np.full(len(r.X), r.tip_width_min),
-                "stage": np.where(r.stage == 0, "sobol", "nsga2"),
-                "generation": r.generation, "island": r.island}
-        cols.update(_user_columns(space, r.X))
-        cols.update(of1=r.F[:, 0], of2=r.F[:, 1], cv=r.cv, feasible=r.feasible)
-        for k, n in enumerate(names):
-            cols[n] = r.G[:, k].astype(np.float32)
-        parts.append(pa.table(cols))
-    return pa.concat_tables(parts)
+def _island_stage(campaign, cases, run_tasks, progress, stop_after=None):
+    n = campaign.nsga2
+    cfg = IslandConfig(pop_size=n.pop_size, generations=n.generations,
+                       crossover_eta=n.crossover_eta, crossover_prob=n.crossover_prob,
+                       mutation_eta=n.mutation_eta,
+                       checkpoint_every=campaign.execution.checkpoint_every)
+    tasks, refs = [], {}
+    for c in cases:
+        if n.generations <= 0:
+            break
+        inits, ref = _seed_pools(campaign, c)
+        refs[c.spec.case_id] = ref
+        store.write_json(c.dir / "reference.json", {"ref": ref})
+        for k in range(c.islands):
+            if k >= len(inits):
+                break
+            tasks.append((c.spec, k, inits[k], c.island_seeds[k][1], cfg, ref, c.island_dir(k),
+                          stop_after))
+    progress.islands(cases, n.generations)
+    for cid, k, summary in run_tasks(_island_task, tasks):
+        progress.island_done(cid, k, summary)
+    return refs
 
 
-def fronts_frame(campaign, results):
-    """The per-tooth-count fronts and the global front as one DataFrame (pareto.csv)."""
-    space = campaign.space()
+# ---- stage 3: outputs ------------------------------------------------------------------
+
+def _case_parts(case):
+    parts = list(store.sobol_parts(case.dir))
+    for d in store.island_dirs(case.dir):
+        parts.extend(island_parts(d))
+    return parts
+
+
+def _case_front(campaign, case):
+    """Front rows (user units), decision vectors and the number of evaluations of a case."""
+    problem = case.spec.problem()
+    cols = ["of1", "of2", "feasible", "generation", "island", *USER_VARS,
+            *(f"_d{k}" for k in range(problem.n_var))]
+    feas = []
+    n_eval = 0
+    for p in _case_parts(case):
+        t = pq.read_table(p, columns=cols)
+        n_eval += t.num_rows
+        m = t.column("feasible").to_numpy(zero_copy_only=False)
+        feas.append(t.filter(pa.array(m)))
+    t = pa.concat_tables(feas) if feas else None
+    if t is None or t.num_rows == 0:
+        return pd.DataFrame(columns=cols), np.empty((0, problem.n_var)), n_eval, problem
+    df = t.to_pandas()
+    X = decision_matrix(t, problem.space)
+    _, first = np.unique(X, axis=0, return_index=True)
+    first = np.sort(first)
+    df, X = df.iloc[first].reset_index(drop=True), X[first]
+    F = df[["of1", "of2"]].to_numpy()
+    keep = np.nonzero(pareto_mask(F))[0]
+    keep = keep[np.argsort(F[keep, 0], kind="stable")]
+    return df.iloc[keep].reset_index(drop=True), X[keep], n_eval, problem
+
+
+def _convergence(case, ref):
+    """Hypervolume per generation: each island, and the case (all islands and Sobol pooled)."""
     rows = []
-    for r in results:
-        d = {"front": "teeth", "tip_width_min": r.tip_width_min, "teeth": r.teeth,
-             "of1": r.F[r.front, 0], "of2": r.F[r.front, 1]}
-        d.update(_user_columns(space, r.X[r.front]))
-        rows.append(pd.DataFrame(d))
-    per = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
-    if len(per):
-        globs = []
-        for _, grp in per.groupby("tip_width_min", sort=False):
-            glob = grp[pareto_mask(grp[["of1", "of2"]].to_numpy())].copy()
-            glob["front"] = "global"
-            globs.append(glob.sort_values(["of1", "of2"], kind="stable"))
-        per = pd.concat([per, *globs], ignore_index=True)
-    cols = ["front", "teeth", "of1", "of2", *USER_VARS, "tip_width_min"]
-    return per.reindex(columns=cols)
-
-
-def selected_frame(campaign, results):
-    """MCDM pick per tooth count with its contact ratio, tip width, BC and active constraints."""
-    space = campaign.space()
-    rows, warnings = [], []
-    for r in results:
-        settings = campaign.constraints.settings(r.tip_width_min)
-        names = settings.names()
-        if len(r.front) == 0:
-            warnings.append(f"z={r.teeth}: no feasible design found")
-            continue
-        sel = select(r.F[r.front], campaign.mcdm.method, campaign.mcdm.weights)
-        i = r.front[sel.index]
-        e = evaluate(r.teeth, space.to_model(r.X[i:i + 1]), settings)
-        row = {"teeth": r.teeth}
-        row.update({k: v[0] for k, v in _user_columns(space, r.X[i:i + 1]).items()})
-        row.update(of1=r.F[i, 0], of2=r.F[i, 1], contact_ratio=e.contact_ratio[0],
-                   tip_width=e.tip_width[0], backlash_check=e.backlash_check[0],
-                   pitch_radius_dual_flank=e.pitch_radius_dual_flank[0],
-                   active_constraints=";".join(active_constraints(names, e.G[0], settings.eps)),
-                   mcdm_method=sel.method, extreme=sel.extreme, tip_width_min=r.tip_width_min)
-        if sel.warning():
-            warnings.append(f"z={r.teeth}: {sel.warning()}")
-        rows.append(row)
-    return pd.DataFrame(rows), warnings
+    for d in store.island_dirs(case.dir):
+        k = int(d.name.split("-")[1])
+        for gen, hv, n_front, _ in island_history(d):
+            rows.append((case.teeth, case.tip_width_min, k, gen, hv, n_front))
+    if ref is None:
+        return rows
+    ref = np.asarray(ref)
+    front = np.empty((0, 2))
+    by_gen = {}
+    for p in _case_parts(case):
+        t = pq.read_table(p, columns=["of1", "of2", "feasible", "generation"])
+        m = t.column("feasible").to_numpy(zero_copy_only=False)
+        F = np.column_stack([t.column("of1").to_numpy(), t.column("of2").to_numpy()])[m]
+        g = t.column("generation").to_numpy()[m]
+        for gen in np.unique(g):
+            by_gen.setdefault(int(gen), []).append(F[g == gen])
+    for gen in sorted(by_gen):
+        F = np.concatenate([front] + by_gen[gen])
+        front = F[pareto_mask(F)]
+        if gen >= 0:
+            rows.append((case.teeth, case.tip_width_min, -1, gen,
+                         hypervolume_2d(front / ref, (1.0, 1.0)), len(front)))
+    return rows
 
 
 def _write_csv(df, path):
@@ -161,45 +300,130 @@ def _write_csv(df, path):
         df.to_csv(tmp, index=False, float_format="%.17g")
 
 
-def write_outputs(run_dir, campaign, results, versions, seconds):
-    run_dir = Path(run_dir)
-    with atomic_path(run_dir / "evaluations.parquet") as tmp:
-        pq.write_table(evaluations_table(campaign, results), tmp, compression="zstd")
-    fronts = fronts_frame(campaign, results)
-    _write_csv(fronts, run_dir / "pareto.csv")
-    selected, warnings = selected_frame(campaign, results)
-    _write_csv(selected, run_dir / "selected.csv")
-    meta = {
-        "campaign": campaign.name, "seed": campaign.seed, "versions": versions,
-        "seconds": seconds,
-        "tooth_counts": [{
-            "teeth": r.teeth, "tip_width_min": r.tip_width_min, "sobol_designs": r.n_sobol, "sobol_drawn": r.sobol_drawn,
-            "sobol_feasible": r.n_sobol_feasible,
-            "sobol_feasible_rate": r.n_sobol_feasible / max(r.n_sobol, 1),
-            "evaluations": int(len(r.X)), "front_size": int(len(r.front)),
-            "seconds": r.seconds, "timings": r.timings} for r in results],
-        "warnings": warnings,
-    }
-    meta["selected_global"] = []
-    if len(fronts):
-        glob = fronts[fronts["front"] == "global"]
-        for _, g in glob.groupby("tip_width_min", sort=False):
-            sel = select(g[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
-            pick = g.iloc[sel.index]
-            meta["selected_global"].append({k: (v.item() if hasattr(v, "item") else v)
-                                            for k, v in pick.to_dict().items()})
-    write_text(run_dir / "meta.json", json.dumps(meta, indent=2, default=float))
+def _merge_evaluations(cases, path):
+    """Stream every part into one Parquet file (bounded memory), dropping the bit-exact
+    decision-vector columns that only the store needs."""
+    with atomic_path(path) as tmp:
+        writer = None
+        for c in cases:
+            for p in _case_parts(c):
+                t = pq.read_table(p)
+                t = t.drop_columns([n for n in t.column_names if n.startswith("_d")])
+                if writer is None:
+                    writer = pq.ParquetWriter(tmp, t.schema, compression="zstd")
+                writer.write_table(t)
+        if writer is None:
+            pq.write_table(pa.table({"teeth": pa.array([], pa.int16())}), tmp)
+        else:
+            writer.close()
+
+
+def _outputs(run_dir, campaign, cases, refs, versions, seconds):
+    fronts, selected, warnings, meta_cases = [], [], [], []
+    for c in cases:
+        df, X, n_eval, problem = _case_front(campaign, c)
+        settings = problem.settings
+        names = settings.names()
+        sob = store.read_json(c.sobol_dir / "done.json")
+        islands = [store.load_checkpoint(d / "checkpoint.pkl")["summary"]
+                   for d in store.island_dirs(c.dir) if (d / "checkpoint.pkl").exists()]
+        meta_cases.append({
+            "teeth": c.teeth, "tip_width_min": c.tip_width_min, "sobol_designs": sob["kept"],
+            "sobol_drawn": sob["drawn"], "sobol_feasible": sob["feasible"],
+            "sobol_feasible_rate": sob["feasible"] / max(sob["kept"], 1),
+            "evaluations": n_eval, "front_size": int(len(df)), "islands": islands,
+            "hv_reference": refs.get(c.spec.case_id)})
+        if len(df) == 0:
+            warnings.append(f"{c.label}: no feasible design found")
+            continue
+        e = evaluate(c.teeth, problem.space.to_model(X), settings)
+        front = pd.DataFrame({"front": "teeth", "teeth": c.teeth, "of1": df.of1, "of2": df.of2,
+                              **{k: df[k] for k in USER_VARS}, "tip_width_min": c.tip_width_min})
+        front["active_constraints"] = [";".join(active_constraints(names, g, settings.eps))
+                                       for g in e.G]
+        fronts.append(front)
+        sel = select(df[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
+        i = sel.index
+        row = {"teeth": c.teeth, **{k: df[k].iloc[i] for k in USER_VARS},
+               "of1": df.of1.iloc[i], "of2": df.of2.iloc[i],
+               "contact_ratio": e.contact_ratio[i], "tip_width": e.tip_width[i],
+               "backlash_check": e.backlash_check[i],
+               "pitch_radius_dual_flank": e.pitch_radius_dual_flank[i],
+               "active_constraints": front["active_constraints"].iloc[i],
+               "mcdm_method": sel.method, "extreme": sel.extreme,
+               "tip_width_min": c.tip_width_min}
+        if sel.warning():
+            warnings.append(f"{c.label}: {sel.warning()}")
+        selected.append(row)
+    cols = ["front", "teeth", "of1", "of2", *USER_VARS, "tip_width_min", "active_constraints"]
+    per = pd.concat(fronts, ignore_index=True) if fronts else pd.DataFrame(columns=cols)
+    globs, picks = [], []
+    for tw, grp in per.groupby("tip_width_min", sort=False):
+        glob = grp[pareto_mask(grp[["of1", "of2"]].to_numpy())].copy()
+        glob["front"] = "global"
+        glob = glob.sort_values(["of1", "of2"], kind="stable")
+        globs.append(glob)
+        sel = select(glob[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
+        picks.append({k: (v.item() if hasattr(v, "item") else v)
+                      for k, v in glob.iloc[sel.index].to_dict().items()})
+    pareto = pd.concat([per, *globs], ignore_index=True).reindex(columns=cols)
+    _write_csv(pareto, run_dir / "pareto.csv")
+    _write_csv(pd.DataFrame(selected), run_dir / "selected.csv")
+    conv = []
+    for c in cases:
+        conv.extend(_convergence(c, refs.get(c.spec.case_id)))
+    _write_csv(pd.DataFrame(conv, columns=["teeth", "tip_width_min", "island", "generation",
+                                           "hv", "front_size"]), run_dir / "convergence.csv")
+    _merge_evaluations(cases, run_dir / "evaluations.parquet")
+    meta = {"campaign": campaign.name, "seed": campaign.seed, "versions": versions,
+            "seconds": seconds, "tooth_counts": meta_cases, "selected_global": picks,
+            "warnings": warnings}
+    store.write_json(run_dir / "meta.json", meta)
     return meta
 
 
-def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True):
-    """Run ``campaign`` and return the new run folder (never an existing one)."""
+# ---- the run ---------------------------------------------------------------------------
+
+def _prepare(campaign, out_dir, resume):
+    resolved = campaign.resolved()
+    digest = store.config_hash(resolved)
+    if resume is None:
+        run_dir = new_run_dir(out_dir or campaign.output, campaign.name)
+        write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
+        store.write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
+        return run_dir
+    run_dir = Path(resume)
+    cfg = run_dir / "config.json"
+    if not cfg.is_file():
+        raise InputError(f"--resume {run_dir}: not a run folder (config.json missing)")
+    stored = store.read_json(cfg)
+    if stored["hash"] != digest:
+        keep = {k: v for k, v in stored["resolved"].items() if k not in store._NOT_RESULT_KEYS}
+        new = {k: v for k, v in resolved.items() if k not in store._NOT_RESULT_KEYS}
+        diff = "; ".join(store.flat_diff(keep, new)) or "(the hash differs)"
+        raise InputError(f"--resume {run_dir}: the campaign differs from the run's: {diff}")
+    return run_dir
+
+
+def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True, resume=None,
+                 _stop_after=None):
+    """Run ``campaign`` (or resume the run folder ``resume``) and return the run folder.
+
+    A new run never overwrites an earlier one; a resumed run keeps every finished piece and
+    recomputes only what was not committed, so its files equal an uninterrupted run's.
+    """
     t0 = time.perf_counter()
-    run_dir = new_run_dir(out_dir or campaign.output, campaign.name)
-    write_text(run_dir / "campaign.yaml", yaml.safe_dump(campaign.resolved(), sort_keys=False))
+    run_dir = _prepare(campaign, out_dir, resume)
     versions = _versions()
-    results = solve_all(campaign, n_jobs=n_jobs, verbose=verbose)
-    meta = write_outputs(run_dir, campaign, results, versions, time.perf_counter() - t0)
+    cases = _cases(campaign, run_dir)
+    n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
+    with CampaignProgress(run_dir, enabled=verbose) as progress:
+        with executor(campaign.execution, n_jobs) as run_tasks:
+            _sobol_stage(campaign, cases, run_tasks, progress)
+            refs = _island_stage(campaign, cases, run_tasks, progress, _stop_after)
+        if _stop_after is not None:
+            return run_dir
+    meta = _outputs(run_dir, campaign, cases, refs, versions, time.perf_counter() - t0)
     if report:
         from .report import build_report
 

@@ -50,3 +50,32 @@ def initial_population(problem, X, F, G, pop_size, seed):
         return pop
     return RankAndCrowding().do(problem, pop, n_survive=pop_size,
                                 random_state=np.random.default_rng(seed))
+
+
+def island_pools(problem, X, F, G, islands, seed):
+    """Split the Sobol designs into ``islands`` start pools, by basin of the design space.
+
+    The feasible designs are clustered with k-means on decision vectors scaled to the box
+    (``scipy.cluster.vq.kmeans2``, k-means++ start): the Section 8.1 problem has separate
+    feasible basins (e.g. for z = 12 one near x = -0.2, alpha = 26/22 deg and one near
+    x = 0.5, alpha = 12/6 deg) between which NSGA-II does not travel, so one island per
+    cluster finds the basins a single population misses. Each pool gets its cluster and, to
+    fill up, the least violating infeasible designs. Returns a list of index arrays.
+    """
+    from scipy.cluster.vq import kmeans2
+
+    feas = np.nonzero(np.all(G <= 0.0, axis=1))[0]
+    infeas = np.nonzero(~np.all(G <= 0.0, axis=1))[0]
+    cv = np.maximum(G[infeas], 0.0).sum(axis=1)
+    filler = infeas[np.argsort(cv, kind="stable")]
+    if islands <= 1 or len(feas) < 2 * islands:
+        labels = np.arange(len(feas)) % max(islands, 1)
+    else:
+        span = np.where(problem.xu > problem.xl, problem.xu - problem.xl, 1.0)
+        U = (X[feas] - problem.xl) / span
+        _, labels = kmeans2(U, islands, seed=np.random.default_rng(seed), minit="++")
+    pools = []
+    for k in range(max(islands, 1)):
+        own = feas[labels == k]
+        pools.append(np.concatenate([own, filler[k::max(islands, 1)]]))
+    return pools

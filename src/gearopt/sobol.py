@@ -1,4 +1,10 @@
-"""Sobol feasibility search (Section 8.1.3): explicit constraints by rejection, then the model."""
+"""Sobol feasibility search (Section 8.1.3): explicit constraints by rejection, then the model.
+
+The scrambled Sobol sequence of a problem is cut into chunks of :data:`CHUNK` points; chunk
+``i`` is points ``[i C, (i+1) C)`` of the one sequence (``fast_forward``), so chunks can be
+computed anywhere, in any order, and give the same designs. The kept designs are the first
+``n`` points, in sequence order, that satisfy Eqs 291-297 (rejection with refill).
+"""
 
 from __future__ import annotations
 
@@ -7,11 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import qmc
 
-#: designs drawn from the Sobol sequence per refill round (a power of two keeps its balance)
-_DRAW = 1 << 14
+#: raw Sobol points per chunk (a power of two keeps the sequence's balance)
+CHUNK = 1 << 16
 #: the search gives up once it has drawn this many times the requested number of designs
 #: (a design box in which almost nothing satisfies Eqs 291-297)
-_MAX_DRAW_FACTOR = 256
+MAX_DRAW_FACTOR = 256
 
 
 @dataclass
@@ -37,48 +43,45 @@ class SobolResult:
         return len(self.X) / max(self.drawn, 1)
 
 
-def explicit_sobol(problem, n, seed, chunk_callback=None):
-    """``n`` scrambled-Sobol decision vectors that satisfy the explicit constraints.
+def sobol_points(dim, seed, index, size=CHUNK):
+    """Points ``[index*size, (index+1)*size)`` of the scrambled Sobol sequence of ``seed``."""
+    sampler = qmc.Sobol(d=dim, scramble=True, seed=np.random.default_rng(seed))
+    if index:
+        sampler.fast_forward(index * size)
+    return sampler.random(size)
 
-    Draws from one scrambled Sobol sequence in blocks of :data:`_DRAW` and keeps the points
-    that satisfy Eqs 291-297 (rejection with refill), in sequence order, until ``n`` are
-    kept. Returns ``(X, drawn)``.
-    """
-    sampler = qmc.Sobol(d=problem.n_var, scramble=True, seed=np.random.default_rng(seed))
-    xl, xu = problem.xl, problem.xu
-    kept, total, drawn = [], 0, 0
-    while drawn < _MAX_DRAW_FACTOR * max(n, _DRAW):
-        U = sampler.random(_DRAW)
-        drawn += _DRAW
-        X = xl + (xu - xl) * U
-        X = X[problem.space.explicit_ok(problem.teeth, X)]
+
+def explicit_chunk(problem, seed, index, size=CHUNK):
+    """Decision vectors of chunk ``index`` that satisfy Eqs 291-297, in sequence order."""
+    X = problem.xl + (problem.xu - problem.xl) * sobol_points(problem.n_var, seed, index, size)
+    return X[problem.space.explicit_ok(problem.teeth, X)]
+
+
+def evaluate_chunk(problem, seed, index, size=CHUNK):
+    """Kept designs of one chunk with their objectives and constraint margins."""
+    X = explicit_chunk(problem, seed, index, size)
+    e = problem.evaluate_model(X)
+    return {"index": index, "drawn": size, "X": X, "F": e.F, "G": e.G}
+
+
+def explicit_sobol(problem, n, seed, size=CHUNK):
+    """The first ``n`` explicit-feasible Sobol decision vectors and the points drawn."""
+    kept, total, index = [], 0, 0
+    while total < n and index * size < MAX_DRAW_FACTOR * max(n, size):
+        X = explicit_chunk(problem, seed, index, size)
         kept.append(X)
         total += len(X)
-        if chunk_callback:
-            chunk_callback(min(total, n), n)
-        if total >= n:
-            break
+        index += 1
     X = np.concatenate(kept)[:n] if kept else np.empty((0, problem.n_var))
-    return X, drawn
+    return X, index * size
 
 
-def sobol_search(problem, n, seed, chunk=1 << 16, chunk_callback=None):
-    """Explicit-feasible Sobol designs and their evaluation (F, G, feasibility).
-
-    Parameters
-    ----------
-    problem : InvolutePumpProblem
-    n : int
-        Designs to keep (default campaign value 2^17).
-    seed : int or numpy SeedSequence-derived int
-    chunk : int
-        Designs evaluated per call (bounds memory).
-    """
-    X, drawn = explicit_sobol(problem, n, seed, chunk_callback)
+def sobol_search(problem, n, seed, size=CHUNK):
+    """Explicit-feasible Sobol designs and their evaluation, in one process."""
+    X, drawn = explicit_sobol(problem, n, seed, size)
     F = np.empty((len(X), 2))
     G = np.empty((len(X), problem.n_ieq_constr))
-    for lo in range(0, len(X), chunk):
-        e = problem.evaluate_model(X[lo:lo + chunk])
-        F[lo:lo + chunk], G[lo:lo + chunk] = e.F, e.G
-    feasible = np.all(G <= 0.0, axis=1)
-    return SobolResult(X=X, F=F, G=G, feasible=feasible, drawn=drawn)
+    for lo in range(0, len(X), size):
+        e = problem.evaluate_model(X[lo:lo + size])
+        F[lo:lo + size], G[lo:lo + size] = e.F, e.G
+    return SobolResult(X=X, F=F, G=G, feasible=np.all(G <= 0.0, axis=1), drawn=drawn)
