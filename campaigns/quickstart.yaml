@@ -17,4 +17,7 @@ mcdm:
   weights: [0.5, 0.5]
 seed: 1
 n_jobs: 2
+execution:
+  backend: loky
+  checkpoint_every: 25
 output: runs

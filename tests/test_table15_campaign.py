@@ -1,10 +1,17 @@
-"""The shipped table15 campaign reaches the Table 15 designs, reproducibly (slow: ~3 min)."""
+"""The shipped table15 campaign reaches the Table 15 designs, reproducibly, also when it is
+killed with SIGKILL and resumed (slow: about 5 minutes)."""
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 from gearopt.campaign import load_campaign
@@ -36,3 +43,28 @@ def test_table15_front_reaches_table15_and_is_reproducible(tmp_path):
     assert not misses, f"no front design within {TOL:.1%} of Table 15 for {misses}"
     b = run_campaign(c, out_dir=tmp_path, n_jobs=1, verbose=False, report=False)
     assert (a / "pareto.csv").read_bytes() == (b / "pareto.csv").read_bytes()
+
+    # SIGKILL the whole process group mid-way through the islands, then resume
+    runs = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "gearopt.cli", "run",
+           str(ROOT / "campaigns" / "table15_asymmetric.yaml"), "--out", str(runs), "--quiet"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 600
+    while time.monotonic() < deadline and proc.poll() is None:
+        done = list(runs.glob("*/cases/*/island-*/checkpoint.pkl"))
+        if len(done) >= 20:                   # about a third of the 64 islands started
+            os.killpg(proc.pid, signal.SIGKILL)
+            break
+        time.sleep(0.2)
+    proc.wait(timeout=60)
+    (run_dir,) = list(runs.iterdir())
+    assert not (run_dir / "pareto.csv").exists(), "the run finished before it was killed"
+    r = subprocess.run(cmd[:-1] + ["--resume", str(run_dir), "--quiet"], capture_output=True,
+                       text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    assert (run_dir / "pareto.csv").read_bytes() == (a / "pareto.csv").read_bytes()
+    key = ["teeth", "stage", "island", "generation", "x", "ha", "hb", "alpha_d_deg"]
+    la = pq.read_table(a / "evaluations.parquet").to_pandas().sort_values(key, kind="stable")
+    lk = pq.read_table(run_dir / "evaluations.parquet").to_pandas().sort_values(key, kind="stable")
+    pd.testing.assert_frame_equal(la.reset_index(drop=True), lk.reset_index(drop=True))

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .involute import inv_of_radius, involute_base_angle
+from .involute import involute_base_angle
 from .rack import fillet_center, flank_fillet_tangent_height
 
 # samples of the arc angle from the tangent point (0) to the arc bottom (1); the first

@@ -20,7 +20,8 @@ def _cmd_run(args):
 
     campaign = load_campaign(args.campaign)
     t0 = time.perf_counter()
-    run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet)
+    run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet,
+                           resume=args.resume)
     _summary(run_dir, time.perf_counter() - t0)
     return 0
 
@@ -97,6 +98,8 @@ def build_parser():
     r.add_argument("campaign")
     r.add_argument("--out", help="parent folder of the new run folder (default: the campaign's 'output')")
     r.add_argument("--n-jobs", type=int, default=None, help="parallel tooth counts (default: the campaign's)")
+    r.add_argument("--resume", metavar="RUN_DIR",
+                   help="continue an interrupted run of the same campaign in RUN_DIR")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=_cmd_run)
     e = sub.add_parser("evaluate", help="evaluate a design (YAML or shipped name) or a CSV of designs")

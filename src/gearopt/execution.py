@@ -33,7 +33,7 @@ def executor(execution, n_jobs):
         else:
             cluster = None
             try:
-                client = Client(execution.scheduler, timeout="20s")
+                client = Client(execution.scheduler, timeout="10s")
             except OSError as exc:
                 raise InputError(f"execution.scheduler: cannot reach {execution.scheduler}: "
                                  f"{exc}") from None

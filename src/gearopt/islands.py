@@ -185,4 +185,4 @@ def island_parts(folder):
     return [Path(folder) / p for p in store.load_checkpoint(ckpt)["parts"]]
 
 
-__all__ = ["CaseSpec", "IslandConfig", "run_island", "island_history", "island_parts", "pa"]
+__all__ = ["CaseSpec", "IslandConfig", "run_island", "island_history", "island_parts"]

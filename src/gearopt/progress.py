@@ -72,9 +72,6 @@ class CampaignProgress:
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 
-    def island_done(self, case_id, k, summary):
-        pass                                     # the poller sees the final status.json
-
     def _loop(self):
         while not self._stop.wait(self.poll):
             self._poll_once()

@@ -30,15 +30,11 @@ def evaluation_records(space, names, teeth, tip_width_min, stage, island, genera
     for k, name in enumerate(names):
         cols[name] = G[:, k].astype(np.float32) if n else np.empty(0, dtype=np.float32)
     # the decision vector itself, bit-exact, for the front and for resume checks
-    for k in range(space_nvar(space)):
+    for k in range(len(space.names)):
         cols[f"_d{k}"] = X[:, k] if n else np.empty(0)
     return pa.table(cols)
 
 
-def space_nvar(space):
-    return len(space.names)
-
-
 def decision_matrix(table, space):
     """Decision vectors of an evaluation-log table."""
-    return np.column_stack([table.column(f"_d{k}").to_numpy() for k in range(space_nvar(space))])
+    return np.column_stack([table.column(f"_d{k}").to_numpy() for k in range(len(space.names))])

@@ -19,7 +19,6 @@ Files of a finished run, written atomically:
 
 from __future__ import annotations
 
-import json
 import math
 import platform
 import sys
@@ -227,8 +226,8 @@ def _island_stage(campaign, cases, run_tasks, progress, stop_after=None):
             tasks.append((c.spec, k, inits[k], c.island_seeds[k][1], cfg, ref, c.island_dir(k),
                           stop_after))
     progress.islands(cases, n.generations)
-    for cid, k, summary in run_tasks(_island_task, tasks):
-        progress.island_done(cid, k, summary)
+    for _ in run_tasks(_island_task, tasks):
+        pass                      # progress comes from the islands' status files
     return refs
 
 
@@ -413,16 +412,17 @@ def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True,
     recomputes only what was not committed, so its files equal an uninterrupted run's.
     """
     t0 = time.perf_counter()
-    run_dir = _prepare(campaign, out_dir, resume)
-    versions = _versions()
-    cases = _cases(campaign, run_dir)
     n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
-    with CampaignProgress(run_dir, enabled=verbose) as progress:
-        with executor(campaign.execution, n_jobs) as run_tasks:
+    # connect to the workers first: an unreachable scheduler must not leave a run folder
+    with executor(campaign.execution, n_jobs) as run_tasks:
+        run_dir = _prepare(campaign, out_dir, resume)
+        versions = _versions()
+        cases = _cases(campaign, run_dir)
+        with CampaignProgress(run_dir, enabled=verbose) as progress:
             _sobol_stage(campaign, cases, run_tasks, progress)
             refs = _island_stage(campaign, cases, run_tasks, progress, _stop_after)
-        if _stop_after is not None:
-            return run_dir
+    if _stop_after is not None:
+        return run_dir
     meta = _outputs(run_dir, campaign, cases, refs, versions, time.perf_counter() - t0)
     if report:
         from .report import build_report

@@ -25,7 +25,6 @@ import os
 import pickle
 from pathlib import Path
 
-import pyarrow as pa
 import pyarrow.parquet as pq
 
 from .atomic import atomic_path, write_text
@@ -73,12 +72,6 @@ def write_table(path, table, fast=False):
         else:
             pq.write_table(table, tmp, compression="zstd")
     return Path(path)
-
-
-def read_parts(paths, columns=None, filters=None):
-    """Concatenate Parquet parts (in the given order) into one table."""
-    tables = [pq.read_table(p, columns=columns, filters=filters) for p in paths]
-    return pa.concat_tables(tables) if tables else None
 
 
 def write_json(path, data):
