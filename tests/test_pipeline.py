@@ -121,3 +121,14 @@ def test_island_pools_cover_the_feasible_designs():
     got = np.concatenate([pl[np.isin(pl, feas)] for pl in pools])
     assert sorted(got) == sorted(feas)                   # each feasible design in one pool
     assert all(len(pl) > 0 for pl in pools)
+
+
+def test_a_box_with_no_buildable_design_ends_with_a_reason(tmp_path):
+    # r_a = z/2 + x + h_a <= 5.1 < r_b = 6 cos(alpha) for alpha <= 30 deg: Eq 296 fails
+    c = Campaign(name="empty", teeth=[12], bounds={"x": [-1.0, -0.9], "ha": [0.0, 0.1]},
+                 sobol={"n_designs": 1024}, nsga2={"pop_size": 10, "generations": 3, "islands": 2})
+    run_dir = run_campaign(c, out_dir=tmp_path, verbose=False, report=True)
+    meta = json.loads((run_dir / "meta.json").read_text())
+    assert any("eq296" in w for w in meta["warnings"])
+    assert pd.read_csv(run_dir / "selected.csv").empty
+    assert (run_dir / "report.html").is_file()

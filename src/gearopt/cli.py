@@ -23,6 +23,8 @@ def _cmd_run(args):
     run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet,
                            resume=args.resume)
     _summary(run_dir, time.perf_counter() - t0)
+    for w in json.loads((Path(run_dir) / "meta.json").read_text()).get("warnings", []):
+        print(f"gearopt: warning: {w}", file=sys.stderr)
     return 0
 
 
@@ -31,7 +33,12 @@ def _summary(run_dir, seconds):
     from rich.console import Console
     from rich.table import Table
 
-    sel = pd.read_csv(Path(run_dir) / "selected.csv")
+    sel = pd.read_csv(Path(run_dir) / "selected.csv", keep_default_na=False,
+                      na_values={"of1": [""], "of2": [""]})
+    if sel.empty:
+        print(f"no feasible design found; see {run_dir}/meta.json", file=sys.stderr)
+        print(run_dir)
+        return
     table = Table(title=f"selected designs ({seconds:.1f} s) -> {run_dir}")
     for col in ("teeth", "OF1 [%]", "OF2", "x", "h_a", "h_b", "a_d [deg]", "a_c [deg]",
                 "rho_d", "rho_c", "CR", "TW", "BC", "active"):
@@ -40,7 +47,8 @@ def _summary(run_dir, seconds):
         table.add_row(str(r.teeth), f"{100 * r.of1:.4f}", f"{r.of2:.4f}", f"{r.x:.4f}",
                       f"{r.ha:.4f}", f"{r.hb:.4f}", f"{r.alpha_d_deg:.3f}", f"{r.alpha_c_deg:.3f}",
                       f"{r.rho_d:.4f}", f"{r.rho_c:.4f}", f"{r.contact_ratio:.4f}",
-                      f"{r.tip_width:.4f}", f"{r.backlash_check:.4f}", str(r.active_constraints))
+                      f"{r.tip_width:.4f}", f"{r.backlash_check:.4f}",
+                      str(r.active_constraints).replace(";", " ") or "-")
     Console(stderr=True).print(table)
     print(run_dir)
 

@@ -22,6 +22,7 @@ class CampaignProgress:
         self.poll = poll
         self._bars = {}
         self._cases = []
+        self._feasible = {}
         self._stop = threading.Event()
         self._thread = None
         if enabled:
@@ -68,6 +69,7 @@ class CampaignProgress:
                 info = f"feasible {100 * d['feasible'] / max(d['kept'], 1):.2f} %"
             bar = self._bar(("ga", c.spec.case_id), f"{c.label:>12} NSGA-II",
                             generations * c.islands)
+            self._feasible[c.spec.case_id] = info
             self._progress.update(bar, info=info)
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
@@ -90,5 +92,6 @@ class CampaignProgress:
                 hv = max(hv, d["hv"])
             bar = self._bars.get(("ga", c.spec.case_id))
             if bar is not None:
+                sob = self._feasible.get(c.spec.case_id, "")
                 self._progress.update(bar, completed=gens,
-                                      info=f"front {front}, HV {hv:.4f}")
+                                      info=f"{sob + ', ' if sob else ''}front {front}, HV {hv:.4f}")

@@ -52,6 +52,11 @@ USER_VARS = ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")
 #: zero (module units; about 1/1000 of a module). Eq 302's margin is ``|g| - eps`` with
 #: ``g`` ~ 1e-15 at a solution, so it is active only when ``|g|`` comes within eps/10.
 ACTIVE_TOL = 1e-3
+SELECTED_COLUMNS = ("teeth", *USER_VARS, "of1", "of2", "contact_ratio", "tip_width",
+                    "backlash_check", "pitch_radius_dual_flank", "active_constraints",
+                    "mcdm_method", "extreme", "tip_width_min")
+#: chunks without a single explicit-feasible design after which a case's box is given up
+EMPTY_CHUNKS = 8
 #: the hypervolume reference point is the worst feasible Sobol design times this factor
 REF_FACTOR = 1.05
 
@@ -134,6 +139,8 @@ def _sobol_stage(campaign, cases, run_tasks, progress):
             need = n - s["kept"]
             count = 1 if rate <= 0 else max(1, math.ceil(need / (rate * CHUNK)))
             limit = MAX_DRAW_FACTOR * max(n, CHUNK) // CHUNK - s["next"]
+            if s["kept"] == 0 and s["next"] >= EMPTY_CHUNKS:
+                limit = 0                     # nothing in the box satisfies Eqs 291-297
             for i in range(s["next"], s["next"] + min(count, max(limit, 0))):
                 tasks.append((c.spec, c.sobol_seed, i))
             if limit <= 0:
@@ -221,8 +228,8 @@ def _island_stage(campaign, cases, run_tasks, progress, stop_after=None):
         refs[c.spec.case_id] = ref
         store.write_json(c.dir / "reference.json", {"ref": ref})
         for k in range(c.islands):
-            if k >= len(inits):
-                break
+            if k >= len(inits) or len(inits[k]["X"]) == 0:
+                continue                      # no Sobol design to start from
             tasks.append((c.spec, k, inits[k], c.island_seeds[k][1], cfg, ref, c.island_dir(k),
                           stop_after))
     progress.islands(cases, n.generations)
@@ -294,6 +301,18 @@ def _convergence(case, ref):
     return rows
 
 
+def _explicit_blockers(problem):
+    """Explicit constraints that reject every design of a sample of the box."""
+    from gearmodel.constraints import EXPLICIT, explicit_margins
+
+    from .sobol import sobol_points
+
+    X = problem.xl + (problem.xu - problem.xl) * sobol_points(problem.n_var, 0, 0, 4096)
+    G = explicit_margins(problem.teeth, *problem.space.to_model(X).T)
+    always = [n for n, col in zip(EXPLICIT, G.T) if np.all(col > 0)]
+    return "violated everywhere: " + ", ".join(always) if always else "jointly infeasible"
+
+
 def _write_csv(df, path):
     with atomic_path(path) as tmp:
         df.to_csv(tmp, index=False, float_format="%.17g")
@@ -333,7 +352,10 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
             "evaluations": n_eval, "front_size": int(len(df)), "islands": islands,
             "hv_reference": refs.get(c.spec.case_id)})
         if len(df) == 0:
-            warnings.append(f"{c.label}: no feasible design found")
+            why = ("no Sobol design satisfies the explicit constraints Eqs 291-297 in the "
+                   f"bounds ({_explicit_blockers(problem)})" if sob["kept"] == 0 else
+                   "no feasible design found")
+            warnings.append(f"{c.label}: {why}")
             continue
         e = evaluate(c.teeth, problem.space.to_model(X), settings)
         front = pd.DataFrame({"front": "teeth", "teeth": c.teeth, "of1": df.of1, "of2": df.of2,
@@ -367,7 +389,7 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
                       for k, v in glob.iloc[sel.index].to_dict().items()})
     pareto = pd.concat([per, *globs], ignore_index=True).reindex(columns=cols)
     _write_csv(pareto, run_dir / "pareto.csv")
-    _write_csv(pd.DataFrame(selected), run_dir / "selected.csv")
+    _write_csv(pd.DataFrame(selected, columns=SELECTED_COLUMNS), run_dir / "selected.csv")
     conv = []
     for c in cases:
         conv.extend(_convergence(c, refs.get(c.spec.case_id)))
@@ -423,12 +445,9 @@ def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True,
             refs = _island_stage(campaign, cases, run_tasks, progress, _stop_after)
     if _stop_after is not None:
         return run_dir
-    meta = _outputs(run_dir, campaign, cases, refs, versions, time.perf_counter() - t0)
+    _outputs(run_dir, campaign, cases, refs, versions, time.perf_counter() - t0)
     if report:
         from .report import build_report
 
         build_report(run_dir)
-    if verbose:
-        for w in meta["warnings"]:
-            print(f"warning: {w}", file=sys.stderr)
     return run_dir
