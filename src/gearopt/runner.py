@@ -247,58 +247,81 @@ def _case_parts(case):
     return parts
 
 
-def _case_front(campaign, case):
-    """Front rows (user units), decision vectors and the number of evaluations of a case."""
-    problem = case.spec.problem()
-    cols = ["of1", "of2", "feasible", "generation", "island", *USER_VARS,
-            *(f"_d{k}" for k in range(problem.n_var))]
-    feas = []
-    n_eval = 0
-    for p in _case_parts(case):
-        t = pq.read_table(p, columns=cols)
-        n_eval += t.num_rows
-        m = t.column("feasible").to_numpy(zero_copy_only=False)
-        feas.append(t.filter(pa.array(m)))
-    t = pa.concat_tables(feas) if feas else None
-    if t is None or t.num_rows == 0:
-        return pd.DataFrame(columns=cols), np.empty((0, problem.n_var)), n_eval, problem
-    df = t.to_pandas()
-    X = decision_matrix(t, problem.space)
-    _, first = np.unique(X, axis=0, return_index=True)
-    first = np.sort(first)
-    df, X = df.iloc[first].reset_index(drop=True), X[first]
-    F = df[["of1", "of2"]].to_numpy()
-    keep = np.nonzero(pareto_mask(F))[0]
-    keep = keep[np.argsort(F[keep, 0], kind="stable")]
-    return df.iloc[keep].reset_index(drop=True), X[keep], n_eval, problem
+class _CaseScan:
+    """One pass over a case's parts: the merged log, its feasible rows and its history.
 
+    Each part is read once; every row goes to the merged ``evaluations.parquet`` (without the
+    bit-exact decision-vector columns that only the store needs), feasible rows are kept for
+    the front and, by generation, for the convergence curve.
+    """
 
-def _convergence(case, ref):
-    """Hypervolume per generation: each island, and the case (all islands and Sobol pooled)."""
-    rows = []
-    for d in store.island_dirs(case.dir):
-        k = int(d.name.split("-")[1])
-        for gen, hv, n_front, _ in island_history(d):
-            rows.append((case.teeth, case.tip_width_min, k, gen, hv, n_front))
-    if ref is None:
+    def __init__(self, case, writer):
+        self.problem = case.spec.problem()
+        self.n_eval = 0
+        feas, self.by_gen = [], {}
+        for p in _case_parts(case):
+            t = pq.read_table(p)
+            self.n_eval += t.num_rows
+            writer.write(t.drop_columns([n for n in t.column_names if n.startswith("_d")]))
+            f = t.filter(pa.array(t.column("feasible").to_numpy(zero_copy_only=False)))
+            feas.append(f)
+            F = np.column_stack([f.column("of1").to_numpy(), f.column("of2").to_numpy()])
+            g = f.column("generation").to_numpy()
+            for gen in np.unique(g):
+                self.by_gen.setdefault(int(gen), []).append(F[g == gen])
+        self.feasible = pa.concat_tables(feas) if feas else None
+
+    def front(self):
+        """Front rows (user units) and their decision vectors, sorted by OF1."""
+        t = self.feasible
+        if t is None or t.num_rows == 0:
+            return pd.DataFrame(columns=["of1", "of2", *USER_VARS]), np.empty((0, self.problem.n_var))
+        df = t.select(["of1", "of2", *USER_VARS]).to_pandas()
+        X = decision_matrix(t, self.problem.space)
+        _, first = np.unique(X, axis=0, return_index=True)    # first occurrence of a design
+        first = np.sort(first)
+        df, X = df.iloc[first].reset_index(drop=True), X[first]
+        F = df[["of1", "of2"]].to_numpy()
+        keep = np.nonzero(pareto_mask(F))[0]
+        keep = keep[np.argsort(F[keep, 0], kind="stable")]
+        return df.iloc[keep].reset_index(drop=True), X[keep]
+
+    def convergence(self, case, ref):
+        """Hypervolume per generation: each island, and the case (islands and Sobol pooled)."""
+        rows = []
+        for d in store.island_dirs(case.dir):
+            k = int(d.name.split("-")[1])
+            for gen, hv, n_front, _ in island_history(d):
+                rows.append((case.teeth, case.tip_width_min, k, gen, hv, n_front))
+        if ref is None:
+            return rows
+        ref = np.asarray(ref)
+        front = np.empty((0, 2))
+        for gen in sorted(self.by_gen):
+            F = np.concatenate([front] + self.by_gen[gen])
+            front = F[pareto_mask(F)]
+            if gen >= 0:
+                rows.append((case.teeth, case.tip_width_min, -1, gen,
+                             hypervolume_2d(front / ref, (1.0, 1.0)), len(front)))
         return rows
-    ref = np.asarray(ref)
-    front = np.empty((0, 2))
-    by_gen = {}
-    for p in _case_parts(case):
-        t = pq.read_table(p, columns=["of1", "of2", "feasible", "generation"])
-        m = t.column("feasible").to_numpy(zero_copy_only=False)
-        F = np.column_stack([t.column("of1").to_numpy(), t.column("of2").to_numpy()])[m]
-        g = t.column("generation").to_numpy()[m]
-        for gen in np.unique(g):
-            by_gen.setdefault(int(gen), []).append(F[g == gen])
-    for gen in sorted(by_gen):
-        F = np.concatenate([front] + by_gen[gen])
-        front = F[pareto_mask(F)]
-        if gen >= 0:
-            rows.append((case.teeth, case.tip_width_min, -1, gen,
-                         hypervolume_2d(front / ref, (1.0, 1.0)), len(front)))
-    return rows
+
+
+class _LogWriter:
+    """Streams tables into one Parquet file (bounded memory)."""
+
+    def __init__(self, path):
+        self.path, self._writer = path, None
+
+    def write(self, t):
+        if self._writer is None:
+            self._writer = pq.ParquetWriter(self.path, t.schema, compression="zstd")
+        self._writer.write_table(t)
+
+    def close(self):
+        if self._writer is None:
+            pq.write_table(pa.table({"teeth": pa.array([], pa.int16())}), self.path)
+        else:
+            self._writer.close()
 
 
 def _explicit_blockers(problem):
@@ -318,28 +341,16 @@ def _write_csv(df, path):
         df.to_csv(tmp, index=False, float_format="%.17g")
 
 
-def _merge_evaluations(cases, path):
-    """Stream every part into one Parquet file (bounded memory), dropping the bit-exact
-    decision-vector columns that only the store needs."""
-    with atomic_path(path) as tmp:
-        writer = None
-        for c in cases:
-            for p in _case_parts(c):
-                t = pq.read_table(p)
-                t = t.drop_columns([n for n in t.column_names if n.startswith("_d")])
-                if writer is None:
-                    writer = pq.ParquetWriter(tmp, t.schema, compression="zstd")
-                writer.write_table(t)
-        if writer is None:
-            pq.write_table(pa.table({"teeth": pa.array([], pa.int16())}), tmp)
-        else:
-            writer.close()
-
-
 def _outputs(run_dir, campaign, cases, refs, versions, seconds):
-    fronts, selected, warnings, meta_cases = [], [], [], []
-    for c in cases:
-        df, X, n_eval, problem = _case_front(campaign, c)
+    fronts, selected, warnings, meta_cases, conv = [], [], [], [], []
+    with atomic_path(run_dir / "evaluations.parquet") as tmp:
+        log = _LogWriter(tmp)
+        scans = [_CaseScan(c, log) for c in cases]
+        log.close()
+    for c, scan in zip(cases, scans):
+        df, X = scan.front()
+        n_eval, problem = scan.n_eval, scan.problem
+        conv.extend(scan.convergence(c, refs.get(c.spec.case_id)))
         settings = problem.settings
         names = settings.names()
         sob = store.read_json(c.sobol_dir / "done.json")
@@ -390,12 +401,8 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
     pareto = pd.concat([per, *globs], ignore_index=True).reindex(columns=cols)
     _write_csv(pareto, run_dir / "pareto.csv")
     _write_csv(pd.DataFrame(selected, columns=SELECTED_COLUMNS), run_dir / "selected.csv")
-    conv = []
-    for c in cases:
-        conv.extend(_convergence(c, refs.get(c.spec.case_id)))
     _write_csv(pd.DataFrame(conv, columns=["teeth", "tip_width_min", "island", "generation",
                                            "hv", "front_size"]), run_dir / "convergence.csv")
-    _merge_evaluations(cases, run_dir / "evaluations.parquet")
     meta = {"campaign": campaign.name, "seed": campaign.seed, "versions": versions,
             "seconds": seconds, "tooth_counts": meta_cases, "selected_global": picks,
             "warnings": warnings}
