@@ -196,3 +196,15 @@ def test_batch_every_numeric_cell_finite(cli):
             if k in TEXT_COLUMNS:
                 continue
             assert math.isfinite(float(cell)), (i, k, cell)
+
+
+def test_other_families_evaluate_from_their_shipped_files():
+    from gearopt.design_io import evaluate_any
+
+    r3 = evaluate_any("ref3")                       # Table 4: 18.875 cc/rev ideal (E19)
+    assert r3["displacement_cc_rev"] == pytest.approx(18.875, rel=1e-3)
+    assert r3["helix_contact_ratio"] == pytest.approx(1.0, abs=1e-4)   # beta_p = 21.44 deg
+    assert r3["non_uniformity"] < 5e-3 and r3["feasible"]
+    c = evaluate_any("cosine-z10")                   # Figure 205 lies beyond the Eq 49 bound
+    assert not c["feasible"] and "Eq 49" in c["reasons"][0]
+    assert c["beta_min"] == pytest.approx(1.07277, abs=5e-6)            # Eq 57 (E25)

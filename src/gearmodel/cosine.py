@@ -182,9 +182,10 @@ def tip_curvature_radius(beta):
 def profile_curvature_radius(teeth, beta, theta):
     """Signed radius of curvature of the generated gear profile [module units].
 
-    Positive where the profile is convex (material on the inside when ``theta`` runs
+    ``|w'|^3 / (x''y' - x'y'')``: positive where the profile is convex (``theta`` runs
     clockwise round the gear), ``0`` at a cusp. At ``theta = pi/2`` it vanishes exactly on the
-    Eq 49 limit (E24) and is negative (swallowtail) beyond it.
+    Eq 49 limit (E24); beyond it the tip segment runs backwards (see
+    :func:`singularity_margin`), so the sign there no longer tells convexity.
     """
     _, w1, w2 = profile_complex(teeth, beta, theta, derivatives=True)
     return -_curvature_radius(w1, w2)
@@ -266,7 +267,13 @@ def beta_lower_bound():
 def is_admissible(teeth, beta):
     """``beta_lower_bound() <= beta <= beta_upper_bound(N)`` (Eqs 49, 57)."""
     b = np.asarray(beta, dtype=float)
-    return (b >= beta_lower_bound()) & (singularity_margin(teeth, b) >= 0.0)
+    return (b >= beta_lower_bound()) & ~_singular(teeth, b)
+
+
+def _singular(teeth, beta):
+    """Eq 49 violated beyond round-off (the bound itself, from Cardano, is admissible)."""
+    b = np.asarray(beta, dtype=float)
+    return singularity_margin(teeth, b) < -1e-12 * (pitch_radius(teeth) + b)
 
 
 def pressure_angle(beta, theta):
@@ -327,7 +334,7 @@ def tip_parameter(teeth, beta):
     rack, and ``theta_x < pi/2`` is the crossing.
     """
     z, b = np.broadcast_arrays(np.asarray(teeth, dtype=float), np.asarray(beta, dtype=float))
-    singular = singularity_margin(z, b) < 0.0
+    singular = _singular(z, b)
     # angular rate < 0 at the pitch point, > 0 at the tip when singular: bracket the turn
     quarter = np.full(z.shape, 0.5 * np.pi)
     turn = _bisect(lambda t: _angular_rate(z, b, t), np.zeros(z.shape), quarter)

@@ -37,9 +37,18 @@ from .helical import helix_rotation
 from .involute import base_radius, inv_of_radius, involute_base_angle
 from .rack import cutter_outline
 
-__all__ = ["CutGear", "cut_gear", "cut_involute_gear", "generating_range", "flank_points",
-           "involute_deviation", "profile_deviation", "undercut_radius_from_cut",
-           "thickness_angle", "helical_sections"]
+__all__ = [
+    "CutGear",
+    "cut_gear",
+    "cut_involute_gear",
+    "flank_points",
+    "generating_range",
+    "helical_sections",
+    "involute_deviation",
+    "profile_deviation",
+    "thickness_angle",
+    "undercut_radius_from_cut",
+]
 
 RACK_PITCH = np.pi           # rack pitch [module units]
 
@@ -332,7 +341,7 @@ def profile_deviation(points, reference):
     return np.where(inside, -dist, dist)
 
 
-def undercut_radius_from_cut(cut, pressure_angle, side="drive", tol=None):
+def undercut_radius_from_cut(cut, pressure_angle, side="drive", tol=1e-9):
     """Radius where the cut flank leaves the involute (``r_uc`` from cutting) [module units].
 
     Going down the flank from the tip, the involute deviation
@@ -348,15 +357,16 @@ def undercut_radius_from_cut(cut, pressure_angle, side="drive", tol=None):
     pressure_angle : float
         Cutter pressure angle of this flank [rad].
     side : {"drive", "coast"}
-    tol : float, optional
-        Deviation that counts as leaving the involute; default four scallop heights of the
-        involute at the tip, ``r_a dphi^2 / 2``, and at least ``1e-6``.
+    tol : float
+        Deviation below ``-tol`` counts as leaving the involute [module units]. On the
+        involute the cut points are scallop cusps or lie on a cutter flank, so their
+        deviation is ``>= 0`` up to rounding; the default ``1e-9`` therefore marks the first
+        fillet point. (A larger ``tol`` skips fillet points that cross the involute at a
+        shallow angle and biases ``r_uc`` low.)
     """
     pts = flank_points(cut, side)
     d = involute_deviation(pts, cut.teeth, cut.profile_shift, pressure_angle)
     r = np.hypot(pts[:, 0], pts[:, 1])
-    if tol is None:
-        tol = max(cut.outer_radius * cut.step ** 2 / 2.0, 1e-6)
     off = np.nonzero(d < -tol)[0]
     if off.size == 0:
         return float(r.min())
@@ -372,8 +382,9 @@ def thickness_angle(cut, radii, n_circle=4000):
     """Angular tooth thickness of tooth 0 at the given radii, from the cut polygon [rad].
 
     The circle of radius ``r`` over the sector ``|psi| <= pi/z`` (a polyline of ``n_circle``
-    segments) is intersected with the gear; the angle spanned by the piece through
-    ``psi = 0`` is the tooth thickness angle (compare Eq 67,
+    segments) is intersected with the gear; the angle spanned by the piece nearest to
+    ``psi = 0`` (an asymmetric tooth is off the centreline near its tip) is the tooth
+    thickness angle (compare Eq 67,
     :func:`gearmodel.meshing.tooth_thickness_angle`).
     """
     half = np.pi / cut.teeth
@@ -382,13 +393,16 @@ def thickness_angle(cut, radii, n_circle=4000):
         arc = LineString(_circle(r, n_circle, -half, half))
         inter = cut.gear.intersection(arc)
         pieces = getattr(inter, "geoms", [inter])
-        best = None
+        best, gap = np.nan, np.inf
         for g in pieces:
-            c = np.asarray(g.coords)
+            c = np.asarray(getattr(g, "coords", []))
+            if len(c) < 2:
+                continue
             psi = np.arctan2(c[:, 0], c[:, 1])
-            if psi.min() <= 0.0 <= psi.max():
-                best = psi.max() - psi.min()
-        out.append(np.nan if best is None else best)
+            off = max(psi.min(), 0.0) - min(psi.max(), 0.0)     # 0 when it spans psi = 0
+            if off < gap:
+                best, gap = psi.max() - psi.min(), off
+        out.append(best)
     return np.asarray(out)
 
 

@@ -32,10 +32,24 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-__all__ = ["arc_radius", "arc_end_parameter", "rotation_angle", "addendum_points",
-           "dedendum_mesh_frame", "dedendum_points", "line_of_action", "dedendum_speed",
-           "tip_radius", "root_radius", "concave_convex_bound", "cusp_onset_ratio",
-           "admissible_ratio_range", "tooth_outline", "gear_outline", "mesh_transform"]
+__all__ = [
+    "addendum_points",
+    "admissible_ratio_range",
+    "arc_end_parameter",
+    "arc_radius",
+    "concave_convex_bound",
+    "cusp_onset_ratio",
+    "dedendum_mesh_frame",
+    "dedendum_points",
+    "dedendum_speed",
+    "gear_outline",
+    "line_of_action",
+    "mesh_transform",
+    "root_radius",
+    "rotation_angle",
+    "tip_radius",
+    "tooth_outline",
+]
 
 
 def _rot(points, angle):

@@ -66,9 +66,9 @@ def _cmd_evaluate(args):
         print(f"{n} designs -> {out} ({dt:.2f} s, {n / max(dt, 1e-9):,.0f} designs/s)",
               file=sys.stderr)
         return 0
-    from .design_io import evaluate_design, load_design
+    from .design_io import evaluate_any
 
-    rec = evaluate_design(load_design(target))
+    rec = evaluate_any(target)
     if args.json:
         print(json.dumps(rec, indent=2))
     else:

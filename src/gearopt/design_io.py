@@ -199,8 +199,8 @@ def read_yaml(path, what):
     return data
 
 
-def load_design(name_or_path):
-    """Load a design from a YAML path or a shipped parameter-set name; returns a GearPair."""
+def read_design(name_or_path):
+    """``(mapping, where)`` of a design YAML path or a shipped parameter-set name."""
     text = str(name_or_path)
     if text in parameter_set_names():
         ref = resources.files("gearmodel") / "parameter_sets" / f"{text}.yaml"
@@ -212,10 +212,33 @@ def load_design(name_or_path):
                              f"({', '.join(parameter_set_names())})")
         data, where = read_yaml(text, "design"), text
     check_keys(data, where)
+    return data, where
+
+
+def load_design(name_or_path):
+    """Load an involute design from a YAML path or a shipped name; returns a GearPair."""
+    data, where = read_design(name_or_path)
+    if data.get("family") in ("cosine", "cchgp"):
+        raise InputError(f"{where}: family '{data['family']}' is not an involute design "
+                         "(gearopt evaluate handles it)")
     try:
         return DesignFile(**data).to_pair(where)
     except ValidationError as err:
         raise InputError(format_validation_error(err, where, DesignFile)) from None
+
+
+def evaluate_any(name_or_path):
+    """Metrics of a design of any family (involute, cosine, cchgp) as a JSON-ready dict."""
+    from .families import FAMILY_MODELS
+
+    data, where = read_design(name_or_path)
+    model = FAMILY_MODELS.get(data.get("family"))
+    if model is None:
+        return evaluate_design(load_design(name_or_path))
+    try:
+        return model(**data).metrics()
+    except ValidationError as err:
+        raise InputError(format_validation_error(err, where, model)) from None
 
 
 def output_record(res, module, settings=None):
