@@ -119,6 +119,9 @@ def build_parser():
     rp = sub.add_parser("report", help="rebuild report.html of a run folder")
     rp.add_argument("run_dir")
     rp.set_defaults(func=_cmd_report)
+    from .profile_cmd import add_parser as add_profile_parser
+
+    add_profile_parser(sub)
     d = sub.add_parser("designs", help="list the shipped reference designs")
     d.set_defaults(func=_cmd_designs)
     return p
