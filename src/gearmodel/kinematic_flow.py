@@ -67,6 +67,15 @@ def helical_flow_offset(helix_angle, width_over_module, alpha_d, alpha_c, dual_f
     return t * t * c / 12.0
 
 
+def helical_flow_is_exact(contact_ratio, helix_contact_ratio, dual_flank=True):
+    """Validity of Eq 157: a contact bounds the chambers on every section (Eqs 158-161).
+
+    ``CR_p - CR_helix >= 1`` for single flank (Eq 160) and ``>= 0.5`` for dual flank
+    (Eq 161). Beyond it Eq 157 remains a close estimate (Figure 90).
+    """
+    return np.asarray(contact_ratio) - np.asarray(helix_contact_ratio) >= (0.5 if dual_flank else 1.0)
+
+
 def displacement(outer_radius, pitch_radius, alpha_d, alpha_c, module, width,
                  dual_flank=True, helix_angle=0.0):
     """Kinematic displacement per revolution [m^3/rev] for module and width in metres.
