@@ -39,7 +39,7 @@ class _Strict(BaseModel):
 
 #: allowed range of each variable bound (module units, degrees)
 BOUND_LIMITS = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
-                "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5)}
+                "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5), "beta": (0.5, 5)}
 _TEETH_LIMITS = (3, 200)
 
 
@@ -65,12 +65,17 @@ class Bounds(_Strict):
     alpha_c_deg: tuple[float, float] | None = None
     rho_d: tuple[float, float] | None = None
     rho_c: tuple[float, float] | None = None
+    #: cosine family: beta = A/m (default: Eq 57 to Eq 49 for each tooth count)
+    beta: tuple[float, float] | None = None
 
     _bounds = field_validator(*BOUND_LIMITS)(_check_bound)
 
-    def resolved(self):
+    def resolved(self, family="involute-asymmetric"):
+        given = {k: tuple(v) for k, v in self.model_dump().items() if v is not None}
+        if family == "cosine":
+            return {k: v for k, v in given.items() if k == "beta"}
         out = dict(TABLE14_BOUNDS)
-        out.update({k: tuple(v) for k, v in self.model_dump().items() if v is not None})
+        out.update({k: v for k, v in given.items() if k != "beta"})
         return out
 
 
@@ -146,7 +151,7 @@ class Campaign(_Strict):
     """A campaign: one optimisation problem per tooth count."""
 
     name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
-    family: Literal["involute-asymmetric", "involute-symmetric"] = "involute-asymmetric"
+    family: Literal["involute-asymmetric", "involute-symmetric", "cosine"] = "involute-asymmetric"
     #: a list of tooth counts or a range ``{from: 12, to: 19}``
     teeth: list[int]
     bounds: Bounds = Bounds()
@@ -206,13 +211,14 @@ class Campaign(_Strict):
         """``(tip_width_min, teeth)`` per problem, in the order seeds are spawned."""
         return [(tw, z) for tw in self.constraints.tip_widths for z in self.tooth_counts]
 
-    def space(self):
-        return DesignSpace.create(self.family, self.bounds.resolved())
+    def space(self, teeth=None):
+        return DesignSpace.create(self.family, self.bounds.resolved(self.family),
+                                  teeth if teeth is not None else self.tooth_counts[0])
 
     def resolved(self):
         """Plain dict of the campaign with every default filled in (saved with a run)."""
         d = self.model_dump(mode="json", by_alias=True)
-        d["bounds"] = {k: list(v) for k, v in self.bounds.resolved().items()}
+        d["bounds"] = {k: list(v) for k, v in self.bounds.resolved(self.family).items()}
         return d
 
 

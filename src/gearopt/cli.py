@@ -40,15 +40,26 @@ def _summary(run_dir, seconds):
         print(run_dir)
         return
     table = Table(title=f"selected designs ({seconds:.1f} s) -> {run_dir}")
-    for col in ("teeth", "OF1 [%]", "OF2", "x", "h_a", "h_b", "a_d [deg]", "a_c [deg]",
-                "rho_d", "rho_c", "CR", "TW", "BC", "active"):
-        table.add_column(col)
+    skip = {"mcdm_method", "extreme", "tip_width_min", "pitch_radius_dual_flank"}
+    cols = [c for c in sel.columns if c not in skip]
+    labels = {"of1": "OF1 [%]", "of2": "OF2", "alpha_d_deg": "a_d [deg]", "alpha_c_deg": "a_c [deg]",
+              "contact_ratio": "CR", "tip_width": "TW", "backlash_check": "BC",
+              "active_constraints": "active", "ha": "h_a", "hb": "h_b"}
+    for col in cols:
+        table.add_column(labels.get(col, col))
     for _, r in sel.iterrows():
-        table.add_row(str(r.teeth), f"{100 * r.of1:.4f}", f"{r.of2:.4f}", f"{r.x:.4f}",
-                      f"{r.ha:.4f}", f"{r.hb:.4f}", f"{r.alpha_d_deg:.3f}", f"{r.alpha_c_deg:.3f}",
-                      f"{r.rho_d:.4f}", f"{r.rho_c:.4f}", f"{r.contact_ratio:.4f}",
-                      f"{r.tip_width:.4f}", f"{r.backlash_check:.4f}",
-                      str(r.active_constraints).replace(";", " ") or "-")
+        cells = []
+        for col in cols:
+            v = r[col]
+            if col == "of1":
+                cells.append(f"{100 * v:.4f}")
+            elif col == "active_constraints":
+                cells.append(str(v).replace(";", " ") or "-")
+            elif isinstance(v, float):
+                cells.append(f"{v:.4f}")
+            else:
+                cells.append(str(v))
+        table.add_row(*cells)
     Console(stderr=True).print(table)
     print(run_dir)
 

@@ -25,7 +25,7 @@ from gearmodel import ConstraintSettings
 
 from . import store
 from .pareto import hypervolume_2d
-from .problem import DesignSpace, InvolutePumpProblem
+from .problem import make_problem
 from .records import evaluation_records
 from .seeding import evaluated_population
 
@@ -41,10 +41,8 @@ class CaseSpec:
     settings: dict = field(default_factory=dict)
 
     def problem(self):
-        space = DesignSpace.create(self.family, dict(self.bounds))
-        return InvolutePumpProblem(self.teeth, space,
-                                   ConstraintSettings(**{**self.settings,
-                                                         "tip_width_min": self.tip_width_min}))
+        settings = ConstraintSettings(**{**self.settings, "tip_width_min": self.tip_width_min})
+        return make_problem(self.teeth, self.family, dict(self.bounds), settings)
 
     @property
     def case_id(self):

@@ -23,6 +23,8 @@ TABLE14_BOUNDS = {
 }
 ASYMMETRIC_VARS = ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")
 SYMMETRIC_VARS = ("x", "ha", "hb", "alpha_d_deg", "rho_d")
+COSINE_VARS = ("beta",)
+INVOLUTE_FAMILIES = ("involute-asymmetric", "involute-symmetric")
 
 
 @dataclass(frozen=True)
@@ -38,11 +40,24 @@ class DesignSpace:
     bounds: tuple
 
     @classmethod
-    def create(cls, family="involute-asymmetric", bounds=None):
+    def create(cls, family="involute-asymmetric", bounds=None, teeth=None):
+        """The space of ``family``; the cosine family's default ``beta`` bounds are Eqs 57 and
+        49 for ``teeth`` (Section 8.2)."""
+        if family == "cosine":
+            from gearmodel import cosine
+
+            b = {"beta": (cosine.beta_lower_bound(), float(cosine.beta_upper_bound(teeth)))}
+            b.update({k: v for k, v in (bounds or {}).items() if k in COSINE_VARS and v})
+            return cls(family, (("beta", tuple(map(float, b["beta"]))),))
         names = SYMMETRIC_VARS if family == "involute-symmetric" else ASYMMETRIC_VARS
         b = dict(TABLE14_BOUNDS)
-        b.update(bounds or {})
+        b.update({k: v for k, v in (bounds or {}).items() if k in TABLE14_BOUNDS})
         return cls(family, tuple((n, tuple(map(float, b[n]))) for n in names))
+
+    @property
+    def user_names(self):
+        """Columns of a design in user units (pareto.csv, the evaluation log)."""
+        return COSINE_VARS if self.family == "cosine" else ASYMMETRIC_VARS
 
     @property
     def names(self):
@@ -64,8 +79,10 @@ class DesignSpace:
         return np.array([hi for _, (_lo, hi) in self.bounds]) * self._scale()
 
     def to_model(self, X):
-        """``(n, 7)`` model variables from decision vectors ``(n, n_var)``."""
+        """``(n, 7)`` model variables from decision vectors ``(n, n_var)`` (cosine: ``beta``)."""
         X = np.atleast_2d(X)
+        if self.family == "cosine":
+            return X
         if self.symmetric:
             x, ha, hb, a, rho = X.T
             return np.column_stack([x, ha, hb, a, a, rho, rho])
@@ -74,12 +91,16 @@ class DesignSpace:
     def to_user(self, X):
         """Decision vectors as a dict of columns in user units (degrees for the angles)."""
         M = self.to_model(X)
+        if self.family == "cosine":
+            return {"beta": M[:, 0]}
         return {"x": M[:, 0], "ha": M[:, 1], "hb": M[:, 2],
                 "alpha_d_deg": np.degrees(M[:, 3]), "alpha_c_deg": np.degrees(M[:, 4]),
                 "rho_d": M[:, 5], "rho_c": M[:, 6]}
 
     def explicit_ok(self, teeth, X):
         """Mask of decision vectors that satisfy the explicit constraints Eqs 291-297."""
+        if self.family == "cosine":
+            return np.ones(len(np.atleast_2d(X)), dtype=bool)
         M = self.to_model(X)
         return np.all(explicit_margins(teeth, *M.T) <= 0.0, axis=1)
 
@@ -109,5 +130,90 @@ class InvolutePumpProblem(Problem):
         out["F"] = e.F
         out["G"] = e.G
 
+    def summary(self, X):
+        """Columns of selected.csv besides the variables and objectives."""
+        e = self.evaluate_model(X)
+        return {"contact_ratio": e.contact_ratio, "tip_width": e.tip_width,
+                "backlash_check": e.backlash_check,
+                "pitch_radius_dual_flank": e.pitch_radius_dual_flank}, e.G
 
-__all__ = ["DesignSpace", "InvolutePumpProblem", "TABLE14_BOUNDS", "EXPLICIT"]
+
+@dataclass
+class CosineEvaluation:
+    F: np.ndarray
+    G: np.ndarray
+    tip_radius: np.ndarray
+
+
+class CosinePumpProblem(Problem):
+    """Section 8.2: cosine-rack gears, one variable ``beta`` per tooth count.
+
+    Objectives: OF1, the flow non-uniformity of Eq 308 (from Eq 307 over one pitch), and OF2,
+    the bounding-box volume per mean flow as Eq 306 (``4 r_a (r_p + r_a) / Q_mean`` with the
+    cosine tip radius). Constraints: ``beta >= `` Eq 57 (contact ratio) and ``beta <=`` Eq 49
+    (no cusp), as margins named ``eq57`` and ``eq49``.
+    """
+
+    NAMES = ("eq57", "eq49")
+    #: designs per block of the flow evaluation (bounds memory)
+    BLOCK = 64
+
+    def __init__(self, teeth, space=None):
+        self.teeth = int(teeth)
+        self.space = space or DesignSpace.create("cosine", None, teeth)
+        self.settings = None
+        super().__init__(n_var=1, n_obj=2, n_ieq_constr=2, xl=self.space.xl, xu=self.space.xu)
+
+    @property
+    def constraint_names(self):
+        return self.NAMES
+
+    def evaluate_model(self, X):
+        from gearmodel import cosine
+        from gearmodel.objectives import OBJECTIVE_CAP
+
+        beta = np.atleast_2d(X)[:, 0]
+        z = self.teeth
+        G = np.column_stack([cosine.beta_lower_bound() - beta,
+                             beta - cosine.beta_upper_bound(z)])
+        ok = np.isfinite(beta) & (beta > 0)
+        b = np.where(ok, beta, 1.0)
+        q, ptp, ra = np.empty_like(b), np.empty_like(b), np.empty_like(b)
+        with np.errstate(all="ignore"):
+            for lo in range(0, len(b), self.BLOCK):      # the flow grid is (designs, angles)
+                sl = slice(lo, lo + self.BLOCK)
+                q[sl] = cosine.mean_flow(z, b[sl])
+                ptp[sl] = cosine.flow_peak_to_peak(z, b[sl])
+                ra[sl] = cosine.tip_radius(z, b[sl])
+            of1 = ptp / q
+            of2 = 4.0 * ra * (z / 2.0 + ra) / q
+        F = np.column_stack([of1, of2])
+        F = np.where(np.isfinite(F) & (F > 0) & ok[:, None], np.minimum(F, OBJECTIVE_CAP),
+                     OBJECTIVE_CAP)
+        G = np.where(np.isfinite(G), G, 1.0)
+        return CosineEvaluation(F=F, G=G, tip_radius=np.where(ok, ra, 0.0))
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        e = self.evaluate_model(X)
+        out["F"], out["G"] = e.F, e.G
+
+    def summary(self, X):
+        from gearmodel import cosine
+
+        e = self.evaluate_model(X)
+        beta = np.atleast_2d(X)[:, 0]
+        return {"tip_radius": e.tip_radius,
+                "equivalent_pressure_angle_deg": np.degrees(cosine.equivalent_pressure_angle(beta)),
+                "beta_min": np.full(len(beta), cosine.beta_lower_bound()),
+                "beta_max": np.full(len(beta), float(cosine.beta_upper_bound(self.teeth)))}, e.G
+
+
+def make_problem(teeth, family="involute-asymmetric", bounds=None, settings=None):
+    """The pymoo problem of ``family`` for one tooth count."""
+    space = DesignSpace.create(family, bounds, teeth)
+    if family == "cosine":
+        return CosinePumpProblem(teeth, space)
+    return InvolutePumpProblem(teeth, space, settings)
+
+
+__all__ = ["make_problem", "CosinePumpProblem", "DesignSpace", "InvolutePumpProblem", "TABLE14_BOUNDS", "EXPLICIT"]

@@ -23,7 +23,7 @@ def evaluation_records(space, names, teeth, tip_width_min, stage, island, genera
         "generation": np.broadcast_to(np.asarray(generation, dtype=np.int32), (n,)).copy(),
     }
     cols.update({k: np.asarray(v, dtype=float) for k, v in space.to_user(X).items()} if n else
-                {k: np.empty(0) for k in ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")})
+                {k: np.empty(0) for k in space.user_names})
     cv = np.maximum(G, 0.0).sum(axis=1) if n else np.empty(0)
     cols.update(of1=F[:, 0] if n else np.empty(0), of2=F[:, 1] if n else np.empty(0), cv=cv,
                 feasible=(cv <= 0.0) if n else np.empty(0, dtype=bool))

@@ -148,8 +148,9 @@ def _load(run_dir):
 
 def _valid_designs(selected):
     """Selected rows with a complete, finite design (others count as 'no design')."""
-    cols = [c for c in ("teeth",) + _DESIGN_COLS if c in selected.columns]
-    if len(cols) < 1 + len(_DESIGN_COLS) or selected.empty:
+    design_cols = ("beta",) if "beta" in selected.columns else _DESIGN_COLS
+    cols = [c for c in ("teeth",) + design_cols if c in selected.columns]
+    if len(cols) < 1 + len(design_cols) or selected.empty:
         return selected.iloc[0:0]
     ok = np.all(np.isfinite(selected[cols].to_numpy(dtype=float)), axis=1)
     return selected[ok].sort_values("teeth")
@@ -330,6 +331,10 @@ def _fig_selected(selected):
         ("alpha_c_deg", "α_c [deg]", lambda v: _fmt(v, 3)),
         ("rho_d", "ρ_d [m]", lambda v: _fmt(v, 4)),
         ("rho_c", "ρ_c [m]", lambda v: _fmt(v, 4)),
+        ("beta", "β = A/m [-]", lambda v: _fmt(v, 6)),
+        ("beta_min", "β min (Eq 57)", lambda v: _fmt(v, 6)),
+        ("beta_max", "β max (Eq 49)", lambda v: _fmt(v, 6)),
+        ("tip_radius", "tip radius [m]", lambda v: _fmt(v, 4)),
         ("of1", "OF1 [%]", lambda v: _fmt(100.0 * float(v), 4) if _finite(v) else "–"),
         ("of2", "OF2 [-]", lambda v: _fmt(v, 4)),
         ("contact_ratio", "CR [-]", lambda v: _fmt(v, 4)),
@@ -339,7 +344,8 @@ def _fig_selected(selected):
         ("mcdm_method", "MCDM", lambda v: "" if _missing(v) else str(v)),
         ("extreme", "extreme", lambda v: "" if _missing(v) else ("yes" if bool(v) else "no")),
     ]
-    cols = [s for s in spec if s[0] in selected.columns]
+    cols = [s for s in spec if s[0] in selected.columns
+            and not selected[s[0]].map(_missing).all()]
     if not cols or selected.empty:
         return None
     values = [[fmt(v) for v in selected[c]] for c, _, fmt in cols]
@@ -429,6 +435,59 @@ def _fig_pairs(designs, notes):
                       title="Selected gear pairs at the dual-flank centre distance (module units)",
                       showlegend=False)
     return fig
+
+
+def _fig_pairs_cosine(selected, notes):
+    """Selected cosine-rack pairs meshing at the centre distance 2 r_p = N (module units)."""
+    import plotly.graph_objects as go
+
+    from gearmodel import cosine
+
+    fig = go.Figure()
+    n = 0
+    x0 = 0.0
+    for _, row in selected.sort_values("teeth").iterrows():
+        z, beta = int(row["teeth"]), float(row["beta"])
+        try:
+            g = cosine.gear_points(z, beta)
+        except Exception as exc:                      # drawing only: report and go on
+            notes.append(f"z = {z}: the cosine gear could not be drawn ({exc}).")
+            continue
+        c, s_ = np.cos(np.pi + np.pi / z), np.sin(np.pi + np.pi / z)
+        g2 = np.column_stack([c * g[:, 0] - s_ * g[:, 1] + z, s_ * g[:, 0] + c * g[:, 1]])
+        for poly, col in ((g, "#4c78a8"), (g2, "#f58518")):
+            fig.add_trace(go.Scatter(x=poly[:, 0] + x0, y=poly[:, 1], mode="lines", fill="toself",
+                                     fillcolor=col, opacity=0.75, showlegend=False,
+                                     line=dict(color="black", width=0.8), hoverinfo="skip"))
+        fig.add_annotation(x=x0 + z / 2, y=z / 2 + beta + 1.0, showarrow=False,
+                           text=f"z = {z}, β = {beta:.4f}")
+        x0 += 2 * z + 4 * beta + 2
+        n += 1
+    if not n:
+        return None
+    fig.update_layout(template=_TEMPLATE, height=520, showlegend=False,
+                      title="Selected cosine-rack gear pairs at a = 2 r_p (module units)")
+    fig.update_yaxes(scaleanchor="x", scaleratio=1.0, showgrid=False, zeroline=False)
+    fig.update_xaxes(showgrid=False, zeroline=False)
+    return fig
+
+
+def _fig_flow_cosine(selected, notes):
+    """Kinematic flow of the selected cosine pairs over one pitch (Eq 307)."""
+    import plotly.graph_objects as go
+
+    from gearmodel import cosine
+
+    fig = go.Figure()
+    for i, (_, row) in enumerate(selected.sort_values("teeth").iterrows()):
+        z, beta = int(row["teeth"]), float(row["beta"])
+        ang, q = cosine.flow_over_pitch(z, beta)
+        fig.add_trace(go.Scatter(x=np.degrees(np.ravel(ang)), y=np.ravel(q), mode="lines",
+                                 name=f"z = {z}", line=dict(color=_color(i), width=2)))
+    fig.update_layout(template=_TEMPLATE, height=480,
+                      title="Kinematic flow over one angular pitch (Eq 307)",
+                      xaxis_title="gear rotation angle [deg]", yaxis_title="Q / (m² b ω) [-]")
+    return fig if len(fig.data) else None
 
 
 def _fig_flow(designs, notes):
@@ -795,8 +854,22 @@ def _render(fig, div_id, first):
                        config={"displaylogo": False, "responsive": True})
 
 
+_FAMILY_TEXT = {
+    "involute-asymmetric": "Asymmetric involute external gear pump designs of identical gears in "
+                           "dual-flank contact, optimised for flow non-uniformity (OF1) and pump "
+                           "size (OF2), after Section 8.1 of the reference dissertation.",
+    "involute-symmetric": "Symmetric involute external gear pump designs of identical gears in "
+                          "dual-flank contact, optimised for flow non-uniformity (OF1) and pump "
+                          "size (OF2), after Section 8.1 (Table 16) of the reference dissertation.",
+    "cosine": "Cosine-rack gear pairs (one variable beta = A/m per tooth count, between the "
+              "bounds of Eqs 57 and 49), optimised for flow non-uniformity (OF1, Eq 308) and "
+              "pump size (OF2), after Section 8.2 of the reference dissertation.",
+}
+
+
 def _page(run_dir):
     campaign, ev, pareto, selected, conv, notes = _load(run_dir)
+    family = str(campaign.get("family") or "involute-asymmetric")
     name = str(campaign.get("name") or run_dir.name)
     teeth = _campaign_teeth(campaign)
     for df in (ev, pareto, selected):
@@ -838,20 +911,35 @@ def _page(run_dir):
         "degrees, OF1 in %. CR is the profile contact ratio (Eq 19), BC the backlash check "
         "(Eq 25); 'active constraints' are those at their bound.",
         _safe(_fig_selected, notes, designs), FIGURE_IDS[2], "No selected design is available."))
-    sections.append((
-        "(d) Gear pairs",
-        "Each selected gear meshing with its identical mate at the dual-flank (zero-backlash) "
-        "centre distance a = 2 r'_p (Eqs 68-70), drawn from the generated profile: rack-cut "
-        "root fillets, involutes from the undercut radius r_uc to the tip; compare Figure 201. "
-        "Blue: gear 1 (driving), orange: gear 2; dashed: the dual-flank pitch circles; lengths "
-        "in module units. Zoom in on the mesh to see the contact on both flanks.",
-        _safe(_fig_pairs, notes, designs, notes), FIGURE_IDS[3], "No selected design to draw."))
-    sections.append((
-        "(e) Kinematic flow",
-        "Instantaneous kinematic flow of each selected pair over one angular pitch, "
-        "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
-        "the coast and the drive flank in dual-flank operation; compare Figure 75.",
-        _safe(_fig_flow, notes, designs, notes), FIGURE_IDS[4], "No selected design to evaluate."))
+    if campaign.get("family") == "cosine" and "beta" in selected.columns:
+        sections.append((
+            "(d) Gear pairs",
+            "Each selected cosine-rack gear (Eqs 42-47) meshing with its identical mate; the "
+            "tooth count and beta = A/m are given above each pair; lengths in module units.",
+            _safe(_fig_pairs_cosine, notes, designs, notes), FIGURE_IDS[3],
+            "No selected design to draw."))
+        sections.append((
+            "(e) Kinematic flow",
+            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+            "Q/(m² b ω) = r_a² − r_p² − u² (Eq 307) with u the distance from the pitch point "
+            "to the nearest contact point on the meshing curve.",
+            _safe(_fig_flow_cosine, notes, designs, notes), FIGURE_IDS[4],
+            "No selected design to evaluate."))
+    else:
+        sections.append((
+            "(d) Gear pairs",
+            "Each selected gear meshing with its identical mate at the dual-flank (zero-backlash) "
+            "centre distance a = 2 r'_p (Eqs 68-70), drawn from the generated profile: rack-cut "
+            "root fillets, involutes from the undercut radius r_uc to the tip; compare Figure 201. "
+            "Blue: gear 1 (driving), orange: gear 2; dashed: the dual-flank pitch circles; lengths "
+            "in module units. Zoom in on the mesh to see the contact on both flanks.",
+            _safe(_fig_pairs, notes, designs, notes), FIGURE_IDS[3], "No selected design to draw."))
+        sections.append((
+            "(e) Kinematic flow",
+            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+            "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
+            "the coast and the drive flank in dual-flank operation; compare Figure 75.",
+            _safe(_fig_flow, notes, designs, notes), FIGURE_IDS[4], "No selected design to evaluate."))
 
     tws = _tip_widths(pareto, selected)
     sweep_note = (" In this tip-width sweep each (TW, z) problem has its own curve." if len(tws) > 1 else "")
@@ -915,9 +1003,7 @@ def _page(run_dir):
 <p class="meta">Campaign <b>{_esc(name)}</b>, run folder <code>{_esc(run_dir.name)}</code>, report written {_esc(stamp)}.
 Tooth counts: {_esc(", ".join(str(z) for z in teeth) or "none")}.</p>
 {f"<p>{_esc(desc)}</p>" if desc else ""}
-<p>Asymmetric involute external gear pump designs of identical gears in dual-flank contact,
-optimised for flow non-uniformity (OF1) and pump size (OF2), after Section 8.1 of the reference
-dissertation.</p>
+<p>{_esc(_FAMILY_TEXT.get(family, _FAMILY_TEXT["involute-asymmetric"]))}</p>
 {summary}
 {note_html}
 {''.join(parts)}

@@ -32,8 +32,6 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import yaml
 
-from gearmodel import evaluate
-
 from . import store
 from .atomic import atomic_path, new_run_dir, write_text
 from .errors import InputError
@@ -52,9 +50,7 @@ USER_VARS = ("x", "ha", "hb", "alpha_d_deg", "alpha_c_deg", "rho_d", "rho_c")
 #: zero (module units; about 1/1000 of a module). Eq 302's margin is ``|g| - eps`` with
 #: ``g`` ~ 1e-15 at a solution, so it is active only when ``|g|`` comes within eps/10.
 ACTIVE_TOL = 1e-3
-SELECTED_COLUMNS = ("teeth", *USER_VARS, "of1", "of2", "contact_ratio", "tip_width",
-                    "backlash_check", "pitch_radius_dual_flank", "active_constraints",
-                    "mcdm_method", "extreme", "tip_width_min")
+SELECTED_TAIL = ("active_constraints", "mcdm_method", "extreme", "tip_width_min")
 #: chunks without a single explicit-feasible design after which a case's box is given up
 EMPTY_CHUNKS = 8
 #: the hypervolume reference point is the worst feasible Sobol design times this factor
@@ -84,7 +80,7 @@ class Case:
     def __init__(self, campaign, tw, z, seed_seq, run_dir):
         c = campaign
         self.spec = CaseSpec(teeth=z, tip_width_min=tw, family=c.family,
-                             bounds=tuple(sorted(c.bounds.resolved().items())),
+                             bounds=tuple(sorted(c.bounds.resolved(c.family).items())),
                              settings=c.constraints.settings(tw).__dict__)
         self.teeth, self.tip_width_min = z, tw
         self.islands = max(c.nsga2.islands, 1)
@@ -111,9 +107,9 @@ def _cases(campaign, run_dir):
 
 # ---- stage 1: Sobol chunks -------------------------------------------------------------
 
-def _sobol_task(spec, seed, index):
+def _sobol_task(spec, seed, index, limit):
     problem = spec.problem()
-    r = evaluate_chunk(problem, seed, index, CHUNK)
+    r = evaluate_chunk(problem, seed, index, CHUNK, limit)
     return spec.case_id, r
 
 
@@ -142,7 +138,7 @@ def _sobol_stage(campaign, cases, run_tasks, progress):
             if s["kept"] == 0 and s["next"] >= EMPTY_CHUNKS:
                 limit = 0                     # nothing in the box satisfies Eqs 291-297
             for i in range(s["next"], s["next"] + min(count, max(limit, 0))):
-                tasks.append((c.spec, c.sobol_seed, i))
+                tasks.append((c.spec, c.sobol_seed, i, need))
             if limit <= 0:
                 s["done"] = True
         for cid, r in run_tasks(_sobol_task, tasks):
@@ -275,8 +271,9 @@ class _CaseScan:
         """Front rows (user units) and their decision vectors, sorted by OF1."""
         t = self.feasible
         if t is None or t.num_rows == 0:
-            return pd.DataFrame(columns=["of1", "of2", *USER_VARS]), np.empty((0, self.problem.n_var))
-        df = t.select(["of1", "of2", *USER_VARS]).to_pandas()
+            return (pd.DataFrame(columns=["of1", "of2", *self.problem.space.user_names]),
+                    np.empty((0, self.problem.n_var)))
+        df = t.select(["of1", "of2", *self.problem.space.user_names]).to_pandas()
         X = decision_matrix(t, self.problem.space)
         _, first = np.unique(X, axis=0, return_index=True)    # first occurrence of a design
         first = np.sort(first)
@@ -351,8 +348,9 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
         df, X = scan.front()
         n_eval, problem = scan.n_eval, scan.problem
         conv.extend(scan.convergence(c, refs.get(c.spec.case_id)))
-        settings = problem.settings
-        names = settings.names()
+        eps = problem.settings.eps if problem.settings is not None else 0.0
+        names = problem.constraint_names
+        user = problem.space.user_names
         sob = store.read_json(c.sobol_dir / "done.json")
         islands = [store.load_checkpoint(d / "checkpoint.pkl")["summary"]
                    for d in store.island_dirs(c.dir) if (d / "checkpoint.pkl").exists()]
@@ -368,26 +366,24 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
                    "no feasible design found")
             warnings.append(f"{c.label}: {why}")
             continue
-        e = evaluate(c.teeth, problem.space.to_model(X), settings)
+        extra, G = problem.summary(X)
         front = pd.DataFrame({"front": "teeth", "teeth": c.teeth, "of1": df.of1, "of2": df.of2,
-                              **{k: df[k] for k in USER_VARS}, "tip_width_min": c.tip_width_min})
-        front["active_constraints"] = [";".join(active_constraints(names, g, settings.eps))
-                                       for g in e.G]
+                              **{k: df[k] for k in user}, "tip_width_min": c.tip_width_min})
+        front["active_constraints"] = [";".join(active_constraints(names, g, eps)) for g in G]
         fronts.append(front)
         sel = select(df[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
         i = sel.index
-        row = {"teeth": c.teeth, **{k: df[k].iloc[i] for k in USER_VARS},
+        row = {"teeth": c.teeth, **{k: df[k].iloc[i] for k in user},
                "of1": df.of1.iloc[i], "of2": df.of2.iloc[i],
-               "contact_ratio": e.contact_ratio[i], "tip_width": e.tip_width[i],
-               "backlash_check": e.backlash_check[i],
-               "pitch_radius_dual_flank": e.pitch_radius_dual_flank[i],
+               **{k: v[i] for k, v in extra.items()},
                "active_constraints": front["active_constraints"].iloc[i],
                "mcdm_method": sel.method, "extreme": sel.extreme,
                "tip_width_min": c.tip_width_min}
         if sel.warning():
             warnings.append(f"{c.label}: {sel.warning()}")
         selected.append(row)
-    cols = ["front", "teeth", "of1", "of2", *USER_VARS, "tip_width_min", "active_constraints"]
+    user = cases[0].spec.problem().space.user_names if cases else USER_VARS
+    cols = ["front", "teeth", "of1", "of2", *user, "tip_width_min", "active_constraints"]
     per = pd.concat(fronts, ignore_index=True) if fronts else pd.DataFrame(columns=cols)
     globs, picks = [], []
     for tw, grp in per.groupby("tip_width_min", sort=False):
@@ -400,7 +396,10 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
                       for k, v in glob.iloc[sel.index].to_dict().items()})
     pareto = pd.concat([per, *globs], ignore_index=True).reindex(columns=cols)
     _write_csv(pareto, run_dir / "pareto.csv")
-    _write_csv(pd.DataFrame(selected, columns=SELECTED_COLUMNS), run_dir / "selected.csv")
+    sel_cols = (["teeth", *user, "of1", "of2"]
+                + [k for k in (selected[0] if selected else {}) if k not in ("teeth", *user, "of1", "of2", *SELECTED_TAIL)]
+                + list(SELECTED_TAIL))
+    _write_csv(pd.DataFrame(selected, columns=sel_cols), run_dir / "selected.csv")
     _write_csv(pd.DataFrame(conv, columns=["teeth", "tip_width_min", "island", "generation",
                                            "hv", "front_size"]), run_dir / "convergence.csv")
     meta = {"campaign": campaign.name, "seed": campaign.seed, "versions": versions,

@@ -57,9 +57,15 @@ def explicit_chunk(problem, seed, index, size=CHUNK):
     return X[problem.space.explicit_ok(problem.teeth, X)]
 
 
-def evaluate_chunk(problem, seed, index, size=CHUNK):
-    """Kept designs of one chunk with their objectives and constraint margins."""
+def evaluate_chunk(problem, seed, index, size=CHUNK, limit=None):
+    """Kept designs of one chunk with their objectives and constraint margins.
+
+    ``limit``: evaluate at most the first ``limit`` kept designs (no more can be used when the
+    search needs only ``limit`` more designs).
+    """
     X = explicit_chunk(problem, seed, index, size)
+    if limit is not None:
+        X = X[:limit]
     e = problem.evaluate_model(X)
     return {"index": index, "drawn": size, "X": X, "F": e.F, "G": e.G}
 
