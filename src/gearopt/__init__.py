@@ -15,7 +15,8 @@ __all__ = ["evaluate_design", "evaluate_designs", "load_campaign", "load_design"
 
 def __getattr__(name):
     if name in __all__ or name == "api":
-        from . import api
+        import importlib
 
+        api = importlib.import_module("gearopt.api")
         return api if name == "api" else getattr(api, name)
     raise AttributeError(f"module 'gearopt' has no attribute {name!r}")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from .batch import evaluate_csv as evaluate_designs
 from .campaign import Campaign, load_campaign
-from .design_io import evaluate_design, load_design, parameter_set_names
+from .design_io import evaluate_any, evaluate_design, load_design, parameter_set_names
 from .runner import run_campaign
 
 
@@ -24,4 +24,5 @@ def build_report(run_dir):
 
 
 __all__ = ["Campaign", "load_campaign", "run_campaign", "load_design", "evaluate_design",
+           "evaluate_any",
            "evaluate_designs", "parameter_set_names", "build_report"]
