@@ -1,0 +1,639 @@
+"""Displacement-chamber geometric model of spur external gear pumps (Chapter 3, Sections 3.1-3.4).
+
+For two identical gears at a centre distance inside a casing, at every angular step of one
+revolution of gear 1 this module computes, per tooth space of gear 1 and of gear 2, the
+displacement-chamber (DC) area ``A(phi)`` following the five rules of Section 3.1, the
+inlet/outlet variable areas ``A_var`` (Section 3.2.3) and the top/mid/bot segment lengths
+(Figures 47, 57, 58). The numerical kinematic flow of Section 4.1 is in
+:mod:`gearmodel.numerical_flow`.
+
+Lengths are in module units (areas in module units squared; multiply by ``m^2`` and the width
+for volumes), angles in radians.
+
+Frame and kinematics (Figure 55)
+--------------------------------
+Gear 1 (driver) is centred at the origin and turns clockwise by ``phi``; gear 2 is centred at
+``(a, 0)`` and turns counter-clockwise by the same angle. The outlet is on ``y > 0``, the inlet
+on ``y < 0``; tooth spaces travel through the mesh from the outlet to the inlet side. At
+``phi = 0`` the space 0 of gear 1 is centred on the line of centres. Gear 2 is the point
+reflection of gear 1 about the pitch point, rotated by the interlocking phase of
+:func:`gearmodel.outline.mesh_phase`; in single flank (backlash above ``eps``) it is rotated back
+by half the angular backlash so that the drive flanks touch (gear 2 is driven and lags).
+
+Chambers (Sections 3.2.1-3.2.4)
+-------------------------------
+A *pair* ``k`` is DC1 = space ``k`` of gear 1 (between teeth 1A and 1B, holding tooth 2A of
+gear 2) and DC2 = the space of gear 2 between 2A and 2B that holds 1B (Figure 47). The *top*
+segment joins the drive flanks of 1A and 2A, the *mid* segment the coast flanks of 2A and 1B
+(its length is the backlash when the coast flanks are near contact) and the *bot* segment the
+drive flanks of 1B and 2B; the bot segment of pair ``k`` is the top segment of pair ``k + 1``.
+Each segment is the shortest line (shapely) between the working profiles (Section 3.2.2,
+found from the profile slope with Conditions 1-2) of the two facing flanks. The deformed DC1
+is bounded by the top segment, gear 1's outline from 1A to 1B through the root, the mid
+segment and gear 2's outline over the tip of 2A; DC2 likewise. The undeformed DC is the part
+of the addendum disc outside the gear within the sector between two tooth centrelines.
+
+Since the configuration repeats every pitch, pair ``k`` at ``phi`` is pair 0 at the pair phase
+``psi = phi + 2 pi k / N`` (same coordinates). The deformed/undeformed choice follows Rules 1-3
+and Section 3.4: starting from the middle of the mesh (``psi = 0`` for DC1, ``psi = -phase``
+for DC2, where the space is centred on the line of centres) and moving outwards in either
+direction, the DC is deformed until the first phase where its deformed area exceeds the
+undeformed area *and* the undeformed shape does not intersect the other gear (Figure 48);
+from there on it stays undeformed. The transitions are searched on the union of all pair
+phases that occur on the angular grid (Rule 3: one shape per angular position), which is the
+same for every tooth space.
+
+Variable areas (Section 3.2.3): every point of the fluid domain inside the addendum discs
+belongs to the sector of a gear-1 or gear-2 space; where that DC is undeformed it covers the
+point. The variable areas are therefore the parts of the sectors of the pairs in the mesh
+window not covered by any DC; components with centroid ``y > 0`` form ``A_var,out``, the
+others ``A_var,in``. The annulus between the addendum and casing circles and the casing cusps
+are the fixed inlet/outlet areas (split at ``y = 0``). Rule 5 is checked at every step: the sum
+of all control-volume areas must equal the fluid area (casing discs minus the gears).
+
+Notes
+-----
+Resolved from first principles where the text is silent (reported in the docstrings):
+
+- Segments are computed between the *facing* flanks' working profiles (the drive flank of one
+  tooth and the drive flank of its mate, or the two coast flanks), the involute parts
+  identified with the slope conditions of Section 3.2.2.
+- The undeformed DC is bounded by the addendum circle (Figure 45); the gap to the casing is part
+  of the fixed port areas (or the radial gap over the sealed arc).
+- The parallel-shift modification of Section 3.2.4 is implemented only as a check: the
+  result reports ``needs_shift`` if a DC would be forced deformed with an area above the
+  undeformed one (does not occur for the shipped designs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon, box
+
+from .involute import addendum_radius, root_radius
+from .meshing import backlash, dual_flank_pitch_radius
+from .outline import mesh_phase, tooth_outline
+
+__all__ = ["ChamberGeometry", "ChamberResult", "chamber_areas", "working_profile_indices",
+           "DUAL_FLANK_EPS", "default_casing_radius"]
+
+#: backlash [m] below which the pair runs in dual-flank contact (Eq 90 text, eps = 3 um)
+DUAL_FLANK_EPS = 3e-6
+_GRID = None                      # snapping grid of the overlay operations [module units]
+_TIP_CLEARANCE = 0.065 / 2.89      # Ref 2: casing 19.36 mm over r_a = 19.295 mm [module units]
+
+
+def default_casing_radius(outer_radius):
+    """Casing radius used when none is given: ``r_a`` plus Ref 2's radial gap in module units."""
+    return float(outer_radius) + _TIP_CLEARANCE
+
+
+def _rot(theta):
+    c, s = np.cos(theta), np.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def working_profile_indices(tooth, tol=1e-9):
+    """Working-profile index ranges of a tooth outline by the slope rule of Section 3.2.2.
+
+    Parameters
+    ----------
+    tooth : ndarray, shape (n, 2)
+        :func:`gearmodel.outline.tooth_outline` (centreline on +y, coast flank first).
+
+    Returns
+    -------
+    (c0, c1), (d0, d1) : tuple of int
+        Coast and drive working profiles as inclusive index ranges in ring order
+        (``c0 < c1``: root to tip; ``d0 < d1``: tip to root).
+
+    Notes
+    -----
+    The slope angle ``phi`` between the profile direction (tip towards root) and the inward
+    radial direction is ``atan2(r dpsi, -dr)`` with ``psi`` the polar angle measured away from
+    the centreline; on an involute it is the pressure angle at the radius. From the tip corner
+    towards the root the working profile continues while ``phi > 0`` (Condition 1, undercut)
+    and ``phi`` does not increase (Condition 2, base circle or large fillet).
+    """
+    r = np.hypot(tooth[:, 0], tooth[:, 1])
+    psi = np.arctan2(tooth[:, 0], tooth[:, 1])
+    r_tip = r.max()
+    on_tip = np.nonzero(r >= r_tip - 1e-7)[0]
+
+    def walk(start, step):
+        j = start
+        prev = np.inf
+        while 0 <= j + step < len(r):
+            k = j + step
+            dr = r[k] - r[j]
+            dpsi = (psi[k] - psi[j]) * (1.0 if step > 0 else -1.0)
+            phi = np.arctan2(0.5 * (r[k] + r[j]) * dpsi, -dr)
+            if phi <= 0.0 or phi > prev + 1e-3 * max(abs(prev), 1e-3):
+                break
+            prev = phi
+            j = k
+        return j
+
+    d_tip = int(on_tip.max())
+    c_tip = int(on_tip.min())
+    d_end = walk(d_tip, +1)
+    c_end = walk(c_tip, -1)
+    return (c_end, c_tip), (d_tip, d_end)
+
+
+@dataclass
+class ChamberGeometry:
+    """Outlines and pair-0 geometry of a gear pair in a casing (module units, radians).
+
+    Build with :meth:`from_pair`; :meth:`evaluate_pair` gives pair-0 chambers at pair phases.
+    """
+
+    teeth: int
+    center_distance: float
+    outer_radius: float
+    root_radius: float
+    casing_radius: float
+    opening_angle: float
+    phase: float
+    backlash: float
+    module: float | None
+    ring: np.ndarray               # gear-1 outline, clockwise, space 0 centred on +x at phi = 0
+    tooth_points: int
+    coast: tuple
+    drive: tuple
+    s_ring: np.ndarray = field(repr=False, default=None)
+
+    # construction ---------------------------------------------------------------------
+    @classmethod
+    def from_pair(cls, pair, center_distance=None, casing_radius=None, opening_angle=np.pi / 3,
+                  n_involute=150, n_fillet=40, contact="auto", eps=DUAL_FLANK_EPS):
+        """Geometry of a :class:`gearmodel.GearPair`.
+
+        Parameters
+        ----------
+        pair : GearPair
+        center_distance : float, optional
+            [module units]; default ``pair.center_distance / pair.module`` or dual flank.
+        casing_radius : float, optional
+            [module units]; default :func:`default_casing_radius`.
+        opening_angle : float
+            Angle [rad] of each port opening measured at each gear centre from the line of
+            centres (Ref 2: 60 deg). Only used to flag which spaces face a port.
+        n_involute, n_fillet : int
+            Points per involute and per fillet of :func:`gearmodel.outline.tooth_outline`.
+        contact : {"auto", "dual", "single"}
+            Placement of gear 2: ``auto`` takes single flank when the backlash (ERRATA E8)
+            exceeds ``eps`` [m] (needs ``pair.module``; module units otherwise).
+        """
+        z = int(pair.teeth)
+        args = (pair.profile_shift, pair.addendum, pair.dedendum, pair.alpha_d, pair.alpha_c,
+                pair.rho_d, pair.rho_c)
+        m = pair.module
+        if center_distance is None:
+            if pair.center_distance is not None and m is not None:
+                center_distance = pair.center_distance / m
+            else:
+                center_distance = 2.0 * float(dual_flank_pitch_radius(
+                    z, pair.profile_shift, pair.alpha_d, pair.alpha_c)[0])
+        a = float(center_distance)
+        ra = float(addendum_radius(z, pair.profile_shift, pair.addendum))
+        rr = float(root_radius(z, pair.profile_shift, pair.dedendum))
+        rc = default_casing_radius(ra) if casing_radius is None else float(casing_radius)
+        tooth = tooth_outline(z, *args, n_involute=n_involute, n_fillet=n_fillet)[:-1]
+        coast, drive = working_profile_indices(tooth)
+        nt = len(tooth)
+        beta0 = -(np.pi / 2.0 - np.pi / z)
+        parts = [tooth @ _rot(-2.0 * np.pi * k / z).T for k in range(z)]
+        ring = np.concatenate(parts) @ _rot(beta0).T
+        closed = np.vstack([ring, ring[:1]])
+        phase_mid, _ = mesh_phase(z, *args, a, poly1=closed)
+        j = float(backlash(a, z, pair.profile_shift, pair.alpha_d, pair.alpha_c))
+        eps_mu = eps / m if m is not None else eps
+        single = (contact == "single") or (contact == "auto" and j > eps_mu)
+        phase = phase_mid - (0.5 * j / (0.5 * a) if single else 0.0)
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
+        return cls(z, a, ra, rr, rc, float(opening_angle), float(phase), j, m, ring, nt,
+                   coast, drive, s)
+
+    # placement ------------------------------------------------------------------------
+    def gear1(self, psi, coords=None):
+        """Gear-1 outline(s) (or gear-frame ``coords``) at rotation ``psi``: ``(..., M, 2)``."""
+        pts = self.ring if coords is None else coords
+        psi = np.asarray(psi, dtype=float)
+        c, s = np.cos(-psi)[..., None], np.sin(-psi)[..., None]
+        x, y = pts[:, 0], pts[:, 1]
+        return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+
+    def gear2(self, psi, coords=None):
+        """Gear-2 outline(s) (or gear-frame ``coords``) at rotation ``psi``: ``(..., M, 2)``."""
+        pts = self.ring if coords is None else coords
+        psi = np.asarray(psi, dtype=float)
+        t = psi + self.phase + np.pi
+        c, s = np.cos(t)[..., None], np.sin(t)[..., None]
+        x, y = pts[:, 0], pts[:, 1]
+        return np.stack([c * x - s * y + self.center_distance, s * x + c * y], axis=-1)
+
+    def _leaves_discs(self, ring, n=16):
+        """Whether a closed ring (its edges sampled) leaves both addendum discs."""
+        t = np.linspace(0.0, 1.0, n)[:, None, None]
+        nxt = np.roll(ring, -1, axis=0)
+        pts = (ring[None] * (1.0 - t) + nxt[None] * t).reshape(-1, 2)
+        r1 = np.hypot(pts[:, 0], pts[:, 1])
+        r2 = np.hypot(pts[:, 0] - self.center_distance, pts[:, 1])
+        lim = self.outer_radius * (1.0 + 1e-9)
+        return bool(np.any((r1 > lim) & (r2 > lim)))
+
+    def _idx(self, tooth, flank):
+        lo, hi = self.coast if flank == "coast" else self.drive
+        off = (tooth % self.teeth) * self.tooth_points
+        return np.arange(lo, hi + 1) + off
+
+    @property
+    def undeformed_area(self):
+        """Area of the undeformed DC (module units squared)."""
+        return float(shapely.area(Polygon(self.undeformed_coords())))
+
+    @property
+    def dc2_mid_phase(self):
+        """Pair phase at which the DC2 space is centred on the line of centres."""
+        return -self.phase
+
+    # undeformed chambers ---------------------------------------------------------------
+    def undeformed_coords(self, n_arc=120):
+        """Gear-frame ring of the undeformed space between ring teeth 0 and 1.
+
+        Gear 1's outline from the drive tip corner of tooth 0 through the root space to the
+        coast tip corner of tooth 1, closed by the addendum arc (Figure 45). Placed with
+        :meth:`gear1` it is DC1 of pair 0, with :meth:`gear2` DC2 of pair 0.
+        """
+        nt = self.tooth_points
+        d_tip, c_tip = self.drive[0], nt + self.coast[1]
+        body = self.ring[d_tip:c_tip + 1]
+        t0 = np.arctan2(body[0, 1], body[0, 0])
+        t1 = np.arctan2(body[-1, 1], body[-1, 0])
+        t = np.linspace(t1, t0, n_arc)[1:-1]
+        arc = self.outer_radius * np.column_stack([np.cos(t), np.sin(t)])
+        return np.vstack([body, arc])
+
+    def addendum_coords(self, n_arc=120):
+        """Gear-frame ring of the gear closed by addendum arcs over every space (``A_i``)."""
+        nt = self.tooth_points
+        tip = self.ring[self.coast[1]:self.drive[0] + 1]        # tooth 0 tip land and corners
+        c1 = self.ring[nt + self.coast[1]]
+        t0 = np.arctan2(tip[-1, 1], tip[-1, 0])
+        t1 = np.arctan2(c1[1], c1[0])
+        t = np.linspace(t0, t1, n_arc)[1:-1]
+        arc = self.outer_radius * np.column_stack([np.cos(t), np.sin(t)])
+        unit = np.vstack([tip, arc])
+        z = self.teeth
+        parts = [unit @ _rot(-2.0 * np.pi * k / z).T for k in range(z)]
+        return np.concatenate(parts)
+
+    # pair-0 evaluation -----------------------------------------------------------------
+    def evaluate_pair(self, psi):
+        """Deformed pair-0 chambers at pair phases ``psi`` (array).
+
+        Returns
+        -------
+        dict
+            ``dc1``, ``dc2`` (shapely polygons), ``area1``, ``area2``, ``valid1``, ``valid2``,
+            ``top``, ``mid``, ``bot`` (segment lengths) and the segment end points.
+        """
+        psi = np.atleast_1d(np.asarray(psi, dtype=float))
+        X1, X2 = self.gear1(psi), self.gear2(psi)
+        def line(X, tooth, flank):
+            return shapely.linestrings(X[:, self._idx(tooth, flank)])
+        g1t0d, g1t1c, g1t1d = line(X1, 0, "drive"), line(X1, 1, "coast"), line(X1, 1, "drive")
+        g2t1d, g2t1c, g2t0d = line(X2, 1, "drive"), line(X2, 1, "coast"), line(X2, 0, "drive")
+        segs = {}
+        for name, la, lb in (("top", g1t0d, g2t1d), ("mid", g1t1c, g2t1c), ("bot", g1t1d, g2t0d)):
+            sl = shapely.shortest_line(la, lb)
+            pts = shapely.get_coordinates(sl).reshape(-1, 2, 2)
+            pa, pb = shapely.points(pts[:, 0]), shapely.points(pts[:, 1])
+            segs[name] = dict(p1=pts[:, 0], p2=pts[:, 1],
+                              s1=shapely.line_locate_point(la, pa),
+                              s2=shapely.line_locate_point(lb, pb),
+                              length=np.hypot(*(pts[:, 1] - pts[:, 0]).T))
+        s = self.s_ring
+        base = {("g1", 0, "drive"): s[self._idx(0, "drive")[0]],
+                ("g1", 1, "coast"): s[self._idx(1, "coast")[0]],
+                ("g1", 1, "drive"): s[self._idx(1, "drive")[0]],
+                ("g2", 1, "drive"): s[self._idx(1, "drive")[0]],
+                ("g2", 1, "coast"): s[self._idx(1, "coast")[0]],
+                ("g2", 0, "drive"): s[self._idx(0, "drive")[0]]}
+        t_top1 = base["g1", 0, "drive"] + segs["top"]["s1"]
+        t_top2 = base["g2", 1, "drive"] + segs["top"]["s2"]
+        t_mid1 = base["g1", 1, "coast"] + segs["mid"]["s1"]
+        t_mid2 = base["g2", 1, "coast"] + segs["mid"]["s2"]
+        t_bot1 = base["g1", 1, "drive"] + segs["bot"]["s1"]
+        t_bot2 = base["g2", 0, "drive"] + segs["bot"]["s2"]
+        sv = s[:-1]
+        n = psi.size
+        rings1, rings2 = [], []
+        for i in range(n):
+            # DC1: top(g1) -> g1 outline -> mid(g1) -> mid(g2) -> g2 over the tip of 2A -> top(g2)
+            k1 = np.nonzero((sv > t_top1[i]) & (sv < t_mid1[i]))[0]
+            k2 = np.nonzero((sv > t_mid2[i]) & (sv < t_top2[i]))[0]
+            rings1.append(np.vstack([segs["top"]["p1"][i][None], X1[i, k1],
+                                     segs["mid"]["p1"][i][None], segs["mid"]["p2"][i][None],
+                                     X2[i, k2], segs["top"]["p2"][i][None]]))
+            # DC2: bot(g2) -> g2 outline -> mid(g2) -> mid(g1) -> g1 over the tip of 1B -> bot(g1)
+            k3 = np.nonzero((sv > t_bot2[i]) & (sv < t_mid2[i]))[0]
+            k4 = np.nonzero((sv > t_mid1[i]) & (sv < t_bot1[i]))[0]
+            rings2.append(np.vstack([segs["bot"]["p2"][i][None], X2[i, k3],
+                                     segs["mid"]["p2"][i][None], segs["mid"]["p1"][i][None],
+                                     X1[i, k4], segs["bot"]["p1"][i][None]]))
+        dc1, dc2 = _polygons(rings1), _polygons(rings2)
+        # the mobile domain ends at the addendum circles (Figure 52): clip the chambers whose
+        # segments leave both addendum discs (long segments near the transitions)
+        ah = self.addendum_coords()
+        for dc, rings in ((dc1, rings1), (dc2, rings2)):
+            # near the transitions (large chambers) a segment may also cut a tooth corner
+            big = shapely.area(dc) > 0.5 * self.undeformed_area
+            out = (np.array([self._leaves_discs(r) for r in rings]) | big) & shapely.is_valid(dc)
+            ids = np.nonzero(out)[0]
+            if ids.size:
+                a1 = shapely.polygons(self.gear1(psi[ids], ah))
+                a2 = shapely.polygons(self.gear2(psi[ids], ah))
+                g12 = shapely.union(shapely.polygons(X1[ids]), shapely.polygons(X2[ids]))
+                dc[ids] = shapely.difference(shapely.intersection(dc[ids], shapely.union(a1, a2)),
+                                             g12)
+        return dict(psi=psi, dc1=dc1, dc2=dc2, area1=shapely.area(dc1), area2=shapely.area(dc2),
+                    valid1=shapely.is_valid(dc1), valid2=shapely.is_valid(dc2),
+                    top=segs["top"]["length"], mid=segs["mid"]["length"],
+                    bot=segs["bot"]["length"])
+
+
+def _polygons(rings):
+    lens = np.array([len(r) for r in rings])
+    coords = np.vstack(rings)
+    idx = np.repeat(np.arange(len(rings)), lens)
+    return shapely.polygons(shapely.linearrings(coords, indices=idx))
+
+
+@dataclass
+class ChamberResult:
+    """Areas over one revolution (module units squared, radians).
+
+    Attributes
+    ----------
+    phi : ndarray (n,)
+        Gear-1 rotation.
+    area1, area2 : ndarray (n, N)
+        DC area of every space of gear 1 (space ``k``) and gear 2 (the space paired with
+        space ``k``).
+    deformed1, deformed2 : ndarray (n, N) of bool
+    var_in, var_out : ndarray (n,)
+        Inlet/outlet variable areas (Section 3.2.3).
+    top, mid, bot : ndarray (n, N)
+        Segment lengths of pair ``k`` (NaN outside the mesh window).
+    fixed_in, fixed_out : float
+        Constant port areas inside the casing circles (annulus and cusps, split at ``y = 0``).
+    total : ndarray (n,)
+        Fluid area: casing discs minus the gears (Rule 5 reference).
+    cv_sum : ndarray (n,)
+        Sum of all control-volume areas.
+    undeformed1, undeformed2 : float
+        Undeformed DC areas.
+    port1, port2 : ndarray (n, N) of int
+        +1 space centre in the outlet opening, -1 inlet opening, 0 sealed by the casing.
+    """
+
+    geometry: ChamberGeometry
+    phi: np.ndarray
+    area1: np.ndarray
+    area2: np.ndarray
+    deformed1: np.ndarray
+    deformed2: np.ndarray
+    var_in: np.ndarray
+    var_out: np.ndarray
+    top: np.ndarray
+    mid: np.ndarray
+    bot: np.ndarray
+    fixed_in: float
+    fixed_out: float
+    total: np.ndarray
+    cv_sum: np.ndarray
+    undeformed1: float
+    undeformed2: float
+    port1: np.ndarray
+    port2: np.ndarray
+    transitions: dict
+    needs_shift: bool
+
+    @property
+    def conservation_error(self):
+        """Max relative difference ``|sum CV - total| / total`` over the steps (Rule 5)."""
+        return float(np.max(np.abs(self.cv_sum - self.total) / self.total))
+
+
+def _wrap(x):
+    return (np.asarray(x) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def _transition_mask(psi_sorted, crit, mid):
+    """Deformed flags along sorted phases: deformed from ``mid`` outwards until ``crit``."""
+    deformed = np.ones(psi_sorted.size, dtype=bool)
+    up = psi_sorted >= mid
+    down = ~up
+    hit_up = np.cumsum(crit & up) > 0
+    deformed[up & hit_up] = False
+    rev = np.cumsum((crit & down)[::-1])[::-1] > 0
+    deformed[down & rev] = False
+    return deformed
+
+
+def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
+                  opening_angle=np.pi / 3, n_involute=150, n_fillet=40, contact="auto",
+                  window=None, geometry=None, n_jobs=1):
+    """DC, variable and segment data over one revolution (Sections 3.2-3.4).
+
+    Parameters
+    ----------
+    pair : GearPair
+    n_steps : int
+        Angular steps per revolution of gear 1.
+    center_distance, casing_radius : float, optional
+        [module units]; see :meth:`ChamberGeometry.from_pair`.
+    opening_angle : float
+        Port opening angle [rad] (Ref 2: 60 deg).
+    n_involute, n_fillet : int
+        Outline resolution.
+    contact : {"auto", "dual", "single"}
+        Placement of gear 2 (see :meth:`ChamberGeometry.from_pair`).
+    window : float, optional
+        Half width [rad] of the pair-phase window in which chambers may be deformed; default
+        lens half angle ``arccos(a / 2 r_a)`` plus 1.5 pitches.
+    geometry : ChamberGeometry, optional
+        Reuse a built geometry.
+    n_jobs : int
+        Processes (joblib) for the per-step variable-area computation.
+
+    Returns
+    -------
+    ChamberResult
+    """
+    g = geometry or ChamberGeometry.from_pair(pair, center_distance, casing_radius, opening_angle,
+                                              n_involute, n_fillet, contact)
+    z, a, ra = g.teeth, g.center_distance, g.outer_radius
+    pitch = 2.0 * np.pi / z
+    if window is None:
+        window = np.arccos(min(a / (2.0 * ra), 1.0)) + 1.5 * pitch
+    lo, hi = g.dc2_mid_phase - window, window
+    phi = 2.0 * np.pi * np.arange(n_steps) / n_steps
+    psi_all = _wrap(phi[:, None] + pitch * np.arange(z)[None, :])       # (n, N)
+    inwin = (psi_all >= lo) & (psi_all <= hi)
+    psi_list, inv = np.unique(psi_all[inwin], return_inverse=True)
+    ev = g.evaluate_pair(psi_list)
+    ug = g.undeformed_coords()
+    A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
+    # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
+    # and the undeformed shape free of the other gear
+    cand1 = (ev["area1"] > A_u1) | ~ev["valid1"]
+    cand2 = (ev["area2"] > A_u2) | ~ev["valid2"]
+    free1 = np.zeros(psi_list.size, dtype=bool)
+    free2 = np.zeros(psi_list.size, dtype=bool)
+    tol = 1e-10 * A_u1
+    for cand, free, own, other in ((cand1, free1, g.gear1, g.gear2),
+                                   (cand2, free2, g.gear2, g.gear1)):
+        ids = np.nonzero(cand)[0]
+        if ids.size:
+            us = shapely.polygons(own(psi_list[ids], ug))
+            gs = shapely.polygons(other(psi_list[ids]))
+            free[ids] = shapely.area(shapely.intersection(us, gs)) <= tol
+    crit1, crit2 = cand1 & free1, cand2 & free2
+    def1 = _transition_mask(psi_list, crit1, 0.0)
+    def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
+    # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
+    needs_shift = bool(np.any(def1 & cand1) or np.any(def2 & cand2))
+    if def1[0] or def1[-1] or def2[0] or def2[-1]:
+        raise RuntimeError("chamber window too narrow: a DC is still deformed at its edge")
+    transitions = {
+        "dc1": (psi_list[~def1 & (psi_list < 0)].max(), psi_list[~def1 & (psi_list > 0)].min()),
+        "dc2": (psi_list[~def2 & (psi_list < g.dc2_mid_phase)].max(),
+                psi_list[~def2 & (psi_list > g.dc2_mid_phase)].min()),
+    }
+
+    n = n_steps
+    area1 = np.full((n, z), A_u1)
+    area2 = np.full((n, z), A_u2)
+    d1 = np.zeros((n, z), dtype=bool)
+    d2 = np.zeros((n, z), dtype=bool)
+    top = np.full((n, z), np.nan)
+    mid = np.full((n, z), np.nan)
+    bot = np.full((n, z), np.nan)
+    d1[inwin] = def1[inv]
+    d2[inwin] = def2[inv]
+    area1[inwin] = np.where(def1[inv], ev["area1"][inv], A_u1)
+    area2[inwin] = np.where(def2[inv], ev["area2"][inv], A_u2)
+    top[inwin], mid[inwin], bot[inwin] = ev["top"][inv], ev["mid"][inv], ev["bot"][inv]
+
+    # variable areas and Rule 5 -----------------------------------------------------------
+    pos = np.full((n, z), -1)
+    pos[inwin] = inv
+    tasks = []
+    for i in range(n):
+        ks = np.nonzero(inwin[i])[0]
+        tasks.append((i, phi[i], [(psi_all[i, k], ev["dc1"][pos[i, k]] if d1[i, k] else None,
+                                   ev["dc2"][pos[i, k]] if d2[i, k] else None) for k in ks]))
+    ctx = dict(ug=ug, ah=g.addendum_coords(), g=g)
+    if n_jobs and n_jobs > 1:
+        from joblib import Parallel, delayed
+        chunks = np.array_split(np.arange(n), n_jobs)
+        outs = Parallel(n_jobs=n_jobs)(delayed(_var_chunk)([tasks[i] for i in c], ctx)
+                                       for c in chunks)
+        res = [r for o in outs for r in o]
+    else:
+        res = _var_chunk(tasks, ctx)
+    res = np.array(res)
+    var_in, var_out, fixed_in, fixed_out, total = res.T
+    cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
+
+    # port flags from the space-centre angles (opening measured from the line of centres)
+    th1 = _wrap(-psi_all)                              # gear-1 space centre angle
+    th2 = _wrap(np.pi + g.phase + psi_all - np.pi)     # gear-2 space angle from the -x axis
+    oa = g.opening_angle
+    port1 = np.where((th1 > 0) & (th1 <= oa), 1, np.where((th1 < 0) & (th1 >= -oa), -1, 0))
+    port2 = np.where((th2 < 0) & (th2 >= -oa), 1, np.where((th2 > 0) & (th2 <= oa), -1, 0))
+    return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
+                         fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
+                         transitions, needs_shift)
+
+
+def _ring_parts(poly):
+    """Exterior and interior rings of a polygon (or multipolygon parts) as coordinate arrays."""
+    out = []
+    for p in shapely.get_parts(poly):
+        out.append((np.asarray(p.exterior.coords), [np.asarray(r.coords) for r in p.interiors]))
+    return out
+
+
+def _rotated_poly(parts, theta, center):
+    R = _rot(theta)
+    c = np.asarray(center)
+    polys = []
+    for ext, holes in parts:
+        polys.append(Polygon((ext - c) @ R.T + c, [(h - c) @ R.T + c for h in holes]))
+    return polys[0] if len(polys) == 1 else shapely.MultiPolygon(polys)
+
+
+def _rotate_many(poly, thetas, center):
+    parts = _ring_parts(poly)
+    return np.array([_rotated_poly(parts, t, center) for t in thetas], dtype=object)
+
+
+def _var_chunk(tasks, ctx):
+    """Variable, fixed and total areas per step (Section 3.2.3, Rule 5)."""
+    g, ug, ah = ctx["g"], ctx["ug"], ctx["ah"]
+    a, rc = g.center_distance, g.casing_radius
+    cas = shapely.union(Point(0, 0).buffer(rc, quad_segs=1024),
+                        Point(a, 0).buffer(rc, quad_segs=1024))
+    up = box(-2 * rc, 0.0, a + 2 * rc, 2 * rc)
+    cas_up = cas.intersection(up).area
+    cas_area = cas.area
+    big = 10.0 * (a + rc)
+    out = []
+    for i, phi, items in tasks:
+        cover, dcs = [], []
+        for psi, p1, p2 in items:
+            uu1 = Polygon(g.gear1(psi, ug))
+            uu2 = Polygon(g.gear2(psi, ug))
+            cover += [uu1, uu2]
+            dcs.append(uu1 if p1 is None else p1)
+            dcs.append(uu2 if p2 is None else p2)
+        G1, G2 = Polygon(g.gear1(phi)), Polygon(g.gear2(phi))
+        A1, A2 = Polygon(g.gear1(phi, ah)), Polygon(g.gear2(phi, ah))
+        region = shapely.union_all(cover, grid_size=_GRID)
+        xmin, ymin, xmax, ymax = region.bounds
+        gears = shapely.union(shapely.clip_by_rect(G1, xmin - 1, ymin - 1, xmax + 1, ymax + 1),
+                              shapely.clip_by_rect(G2, xmin - 1, ymin - 1, xmax + 1, ymax + 1),
+                              grid_size=_GRID)
+        fluid = shapely.difference(region, gears, grid_size=_GRID)
+        rest = shapely.difference(fluid, shapely.union_all(dcs, grid_size=_GRID),
+                                  grid_size=_GRID)
+        parts = shapely.get_parts(rest)
+        if len(parts):
+            ar = shapely.area(parts)
+            cy = shapely.get_coordinates(shapely.centroid(parts))[:, 1]
+            vout, vin = float(ar[cy > 0].sum()), float(ar[cy <= 0].sum())
+        else:
+            vout = vin = 0.0
+        # fixed port areas: casing discs minus the addendum regions (tip lands included)
+        lens_box = (a - g.outer_radius - 1e-6, -g.outer_radius, g.outer_radius + 1e-6,
+                    g.outer_radius)
+        lens = shapely.intersection(shapely.clip_by_rect(A1, *lens_box),
+                                    shapely.clip_by_rect(A2, *lens_box))
+        lens_up = shapely.clip_by_rect(lens, -big, 0.0, big, big).area
+        a_up = (shapely.clip_by_rect(A1, -big, 0.0, big, big).area
+                + shapely.clip_by_rect(A2, -big, 0.0, big, big).area - lens_up)
+        a_all = A1.area + A2.area - lens.area
+        fixed_out = cas_up - a_up
+        fixed_in = (cas_area - cas_up) - (a_all - a_up)
+        gear_lens = shapely.intersection(shapely.clip_by_rect(G1, *lens_box),
+                                         shapely.clip_by_rect(G2, *lens_box)).area
+        total = cas_area - (G1.area + G2.area - gear_lens)
+        out.append((vin, vout, fixed_in, fixed_out, total))
+    return out
