@@ -133,6 +133,9 @@ def build_parser():
     from .profile_cmd import add_parser as add_profile_parser
 
     add_profile_parser(sub)
+    from .geometry_cmd import add_parser as add_geometry_parser
+
+    add_geometry_parser(sub)
     d = sub.add_parser("designs", help="list the shipped reference designs")
     d.set_defaults(func=_cmd_designs)
     return p

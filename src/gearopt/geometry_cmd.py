@@ -1,0 +1,161 @@
+"""``gearopt geometry DESIGN [--steps N] [--center-distance-mm A] --out DIR``.
+
+Runs the displacement-chamber model (Chapter 3) over one revolution and writes, into a new
+folder: ``geometry.npz`` (the geometry table with the inputs that produced it, reloadable
+with :func:`load_geometry`), ``flow.csv`` (numerical and analytical kinematic flow),
+``summary.json`` and ``geometry.html`` (area curves, segment lengths, variable areas and the
+numerical against the analytical flow).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .atomic import atomic_path, write_text
+from .errors import InputError
+
+MIN_STEPS = 60
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("geometry", help="displacement-chamber geometry and kinematic flow")
+    p.add_argument("design")
+    p.add_argument("--steps", type=int, default=1000, help="angular steps per revolution")
+    p.add_argument("--center-distance-mm", type=float, default=None)
+    p.add_argument("--casing-radius-mm", type=float, default=None)
+    p.add_argument("--n-jobs", type=int, default=2)
+    p.add_argument("--out", required=True, help="a new (or empty) folder")
+    p.set_defaults(func=run)
+    return p
+
+
+def _analytic(pair, a_mu, single):
+    from gearmodel.involute import addendum_radius
+    from gearmodel.kinematic_flow import flow_over_pitch, flow_peak_to_peak, mean_flow
+    from gearmodel.meshing import dual_flank_pitch_radius
+
+    ra = float(addendum_radius(pair.teeth, pair.profile_shift, pair.addendum))
+    rw = a_mu / 2.0 if single else float(
+        dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d, pair.alpha_c)[0])
+    dual = not single
+    ang, q = flow_over_pitch(ra, rw, pair.alpha_d, pair.alpha_c, pair.teeth, dual_flank=dual,
+                             n=2000)
+    return (float(mean_flow(ra, rw, pair.alpha_d, pair.alpha_c, dual)),
+            float(flow_peak_to_peak(pair.alpha_d, pair.alpha_c, dual)), ang, q)
+
+
+def geometry_summary(pair, result, flow, seconds):
+    """The summary.json record of a chamber-model run (flows in cc/rev)."""
+    from gearmodel.ripple import ripple
+
+    g = result.geometry
+    single = bool(np.mean(flow.single) > 0.5)
+    qa, pa, _, _ = _analytic(pair, g.center_distance, single)
+    scale = 2.0 * np.pi * pair.module ** 2 * pair.width * 1e6      # Q/(m^2 b omega) -> cc/rev
+    rp = ripple(flow.q_out)
+    return {
+        "design": pair.name, "teeth": pair.teeth,
+        "center_distance_mm": g.center_distance * pair.module * 1e3,
+        "contact_mode": "single-flank" if single else "dual-flank",
+        "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": qa * scale,
+        "peak_to_peak_numerical": flow.peak_to_peak * scale,
+        "peak_to_peak_analytical": pa * scale,
+        "non_uniformity_numerical": flow.peak_to_peak / flow.mean,
+        "non_uniformity_analytical": pa / qa,
+        "ripple_fundamental_per_rev": rp.fundamental,
+        "ripple_rms_numerical": rp.rms * scale,
+        "area_conservation_error": float(result.conservation_error),
+        "steps": int(len(result.phi)), "seconds": seconds,
+    }
+
+
+def load_geometry(path):
+    """The arrays and the inputs of a saved ``geometry.npz``."""
+    with np.load(path, allow_pickle=False) as z:
+        data = {k: z[k] for k in z.files if k != "inputs"}
+        inputs = json.loads(str(z["inputs"]))
+    return data, inputs
+
+
+def run(args):
+    from gearmodel.chambers import chamber_areas
+    from gearmodel.numerical_flow import kinematic_flow
+
+    from .design_io import load_design
+
+    out = Path(args.out)
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise InputError(f"geometry: --out '{out}' exists and is not empty (earlier results are "
+                         "never overwritten)")
+    if args.steps < MIN_STEPS:
+        raise InputError(f"geometry: --steps {args.steps} is too small (allowed: >= {MIN_STEPS})")
+    pair = load_design(args.design)
+    if pair.module is None or pair.width is None:
+        raise InputError("geometry: the design needs 'module_mm' and 'width_mm'")
+    if abs(pair.helix_angle) > 0:
+        raise InputError("geometry: helical gears are not yet supported by the chamber model "
+                         "(helix_angle_deg must be 0)")
+    mm = pair.module * 1e3
+    a = None if args.center_distance_mm is None else args.center_distance_mm / mm
+    rc = None if args.casing_radius_mm is None else args.casing_radius_mm / mm
+    t0 = time.perf_counter()
+    result = chamber_areas(pair, n_steps=args.steps, center_distance=a, casing_radius=rc,
+                           n_jobs=args.n_jobs)
+    flow = kinematic_flow(result)
+    seconds = time.perf_counter() - t0
+    summary = geometry_summary(pair, result, flow, seconds)
+    out.mkdir(parents=True, exist_ok=True)
+    inputs = {"design": args.design, "steps": args.steps, "center_distance_mu":
+              result.geometry.center_distance, "casing_radius_mu": result.geometry.casing_radius,
+              "module_m": pair.module, "width_m": pair.width}
+    with atomic_path(out / "geometry.npz") as tmp:
+        with open(tmp, "wb") as f:
+            np.savez_compressed(f, phi=result.phi, area1=result.area1, area2=result.area2,
+                                var_in=result.var_in, var_out=result.var_out, top=result.top,
+                                mid=result.mid, bot=result.bot, total=result.total,
+                                cv_sum=result.cv_sum, inputs=json.dumps(inputs))
+    single = summary["contact_mode"] == "single-flank"
+    _, _, ang, qa = _analytic(pair, result.geometry.center_distance, single)
+    pitch = 2.0 * np.pi / pair.teeth
+    qa_rev = np.interp(np.mod(result.phi, pitch), np.append(ang, pitch), np.append(qa, qa[0]))
+    lines = ["phi_deg,q_numerical,q_analytical_phase_free"] + [
+        f"{np.degrees(p):.6f},{qn:.10g},{qb:.10g}" for p, qn, qb in zip(result.phi, flow.q_out, qa_rev)]
+    write_text(out / "flow.csv", "\n".join(lines) + "\n")
+    write_text(out / "summary.json", json.dumps(summary, indent=2))
+    write_text(out / "geometry.html", _page(pair, result, flow, summary))
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
+def _page(pair, result, flow, summary):
+    import plotly.graph_objects as go
+    import plotly.io as pio
+    from plotly.subplots import make_subplots
+
+    deg = np.degrees(result.phi)
+    fig = make_subplots(rows=4, cols=1, shared_xaxes=True, vertical_spacing=0.05,
+                        subplot_titles=("Chamber areas A_1, A_2 of one tooth space (Figure 56)",
+                                        "Segment lengths of one pair (Figure 58)",
+                                        "Inlet and outlet variable areas (Section 3.2.3)",
+                                        "Outlet kinematic flow, numerical (Figure 67)"))
+    fig.add_trace(go.Scatter(x=deg, y=result.area1[:, 0], name="A_1"), row=1, col=1)
+    fig.add_trace(go.Scatter(x=deg, y=result.area2[:, 0], name="A_2"), row=1, col=1)
+    for name in ("top", "mid", "bot"):
+        fig.add_trace(go.Scatter(x=deg, y=getattr(result, name)[:, 0], name=name), row=2, col=1)
+    fig.add_trace(go.Scatter(x=deg, y=result.var_in, name="V_var,in"), row=3, col=1)
+    fig.add_trace(go.Scatter(x=deg, y=result.var_out, name="V_var,out"), row=3, col=1)
+    fig.add_trace(go.Scatter(x=deg, y=flow.q_out, name="Q_out / (m² b ω)"), row=4, col=1)
+    fig.update_layout(height=1300, template="plotly_white",
+                      title=f"{pair.name or 'design'}: {summary['contact_mode']}, "
+                            f"{summary['steps']} steps")
+    fig.update_xaxes(title_text="gear 1 rotation [deg]", row=4, col=1)
+    body = pio.to_html(fig, include_plotlyjs=True, full_html=False)
+    rows = "".join(f"<tr><td>{k}</td><td>{v:.6g}</td></tr>" if isinstance(v, float)
+                   else f"<tr><td>{k}</td><td>{v}</td></tr>" for k, v in summary.items())
+    return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt geometry</title>"
+            f"</head><body><h1>Displacement-chamber geometry</h1><table>{rows}</table>{body}"
+            f"</body></html>")
