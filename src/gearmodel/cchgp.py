@@ -42,6 +42,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .planar import repeat_teeth
+
 __all__ = [
     "arc_radius",
     "base_pitch",
@@ -68,13 +70,6 @@ __all__ = [
     "tip_radius",
     "tooth_outline",
 ]
-
-
-def _rot(points, angle):
-    """Rotate ``(n, 2)`` points counter-clockwise by ``angle`` [rad] (standard matrix)."""
-    c, s = np.cos(angle), np.sin(angle)
-    p = np.asarray(points, dtype=float)
-    return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
 
 
 def base_radius(pitch_radius, pressure_angle):
@@ -199,7 +194,7 @@ def gear_outline(pitch_radius, teeth, pressure_angle, n_arc=101, n_involute=201)
     """Closed transverse gear outline ``(n, 2)`` (first point not repeated), tooth 0 on +y."""
     t = tooth_outline(pitch_radius, teeth, pressure_angle, n_arc, n_involute)[:-1]
     z = int(teeth)
-    return np.vstack([_rot(t, -2.0 * np.pi * k / z) for k in range(z)])
+    return repeat_teeth(t, z)
 
 
 def line_of_action(pitch_radius, teeth, pressure_angle, n_line=51, n_arc=101):

@@ -27,8 +27,9 @@ from __future__ import annotations
 import numpy as np
 
 from .fillet import fillet_polar
-from .involute import (addendum_radius, base_radius, involute_polar_angle, root_radius)
+from .involute import addendum_radius, base_radius, involute_polar_angle, root_radius
 from .meshing import tooth_thickness_angle
+from .planar import repeat_teeth, rotate
 from .rack import fillet_center
 from .undercut import undercut_radius
 
@@ -251,11 +252,6 @@ def _dedupe(pts, tol=1e-12):
     return pts[keep]
 
 
-def _rotation(angle):
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, -s], [s, c]])
-
-
 def gear_outline(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, n_involute=40, n_fillet=30):
     """Closed polygon ``(N, 2)`` of the whole gear, centred at the origin [module units].
 
@@ -268,15 +264,14 @@ def gear_outline(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, n_involute=40
     tooth = tooth[:-1]                    # the last point is the next tooth's first point
     # the tooth outline runs clockwise (left to right over the top); rotate copies
     # clockwise so that the chain continues, then reverse to counter-clockwise
-    parts = [tooth @ _rotation(-2.0 * np.pi * k / z).T for k in range(z)]
-    poly = np.concatenate(parts)[::-1]
+    poly = repeat_teeth(tooth, z)[::-1]
     return np.vstack([poly, poly[:1]])
 
 
 def _place_gear2(poly1, center_distance, phase):
     """Gear 2: point reflection of gear 1 about the pitch point, rotated by ``phase``."""
     reflected = -poly1                    # rotation by pi about gear 1's centre
-    rotated = reflected @ _rotation(phase).T
+    rotated = rotate(reflected, phase)
     return rotated + np.array([center_distance, 0.0])
 
 

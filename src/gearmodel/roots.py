@@ -32,6 +32,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
+from .planar import repeat_teeth, rotate
+
 __all__ = [
     "addendum_points",
     "admissible_ratio_range",
@@ -50,13 +52,6 @@ __all__ = [
     "tip_radius",
     "tooth_outline",
 ]
-
-
-def _rot(points, angle):
-    """Rotate ``(n, 2)`` points counter-clockwise by ``angle`` [rad] (standard matrix)."""
-    c, s = np.cos(angle), np.sin(angle)
-    p = np.asarray(points, dtype=float)
-    return np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
 
 
 def arc_radius(teeth, a_over_r, pitch_radius=1.0):
@@ -176,7 +171,7 @@ def dedendum_points(teeth, a_over_r, pitch_radius=1.0, n=201, theta=None):
     With ``theta`` given, the points follow ``theta`` (no reordering).
     """
     th = _theta_grid(teeth, a_over_r, n) if theta is None else np.asarray(theta, dtype=float)
-    g = _rot(dedendum_mesh_frame(th, teeth, a_over_r, pitch_radius), -mesh_transform(teeth))
+    g = rotate(dedendum_mesh_frame(th, teeth, a_over_r, pitch_radius), -mesh_transform(teeth))
     if theta is None:
         psi = np.arctan2(g[:, 0], g[:, 1])
         if psi[-1] < psi[0]:
@@ -319,4 +314,4 @@ def gear_outline(teeth, a_over_r, pitch_radius=1.0, n=201):
     ded = dedendum_points(teeth, a_over_r, pitch_radius, n)
     period = np.vstack([add[:-1], ded[:-1]])
     z = int(teeth)
-    return np.vstack([_rot(period, -2.0 * np.pi * k / z) for k in range(z)])
+    return repeat_teeth(period, z)

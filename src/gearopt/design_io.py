@@ -163,6 +163,20 @@ def format_validation_error(err, where, model=None):
     return f"{_one_line(where)}: {loc + ': ' if loc else ''}{msg}{tail}"
 
 
+def json_ready(record):
+    """A dict with numpy scalars turned into Python ones and non-finite floats into None."""
+    out = {}
+    for k, v in record.items():
+        if isinstance(v, (np.floating, float)):
+            v = float(v) if np.isfinite(v) else None
+        elif isinstance(v, (np.bool_, bool)):
+            v = bool(v)
+        elif isinstance(v, np.integer):
+            v = int(v)
+        out[k] = v
+    return out
+
+
 def check_keys(data, where, path=()):
     """Raise :class:`InputError` for a mapping key that is not a string (YAML ``on:``, ``3:``)."""
     if isinstance(data, dict):
@@ -289,16 +303,7 @@ def evaluate_design(pair, settings=None):
         center_distance=[np.nan if pair.center_distance is None else pair.center_distance],
         helix_angle=[pair.helix_angle], settings=settings)
     rec = output_record(res, module, settings)
-    out = {}
-    for k, v in rec.items():
-        v = v[0]
-        if isinstance(v, (np.floating, float)):
-            v = float(v) if np.isfinite(v) else None
-        elif isinstance(v, (np.bool_, bool)):
-            v = bool(v)
-        elif isinstance(v, np.integer):
-            v = int(v)
-        out[k] = v
+    out = json_ready({k: v[0] for k, v in rec.items()})
     out["reasons"] = out["reasons"].split(";") if out["reasons"] else []
     out["name"] = pair.name
     return out

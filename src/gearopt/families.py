@@ -9,23 +9,11 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from gearmodel import cchgp, cosine
 
-
-def _clean(d):
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, (np.floating, float)):
-            v = float(v) if math.isfinite(v) else None
-        elif isinstance(v, (np.bool_, bool)):
-            v = bool(v)
-        elif isinstance(v, np.integer):
-            v = int(v)
-        out[k] = v
-    return out
+from .design_io import json_ready
 
 
 class CosineDesign(BaseModel):
@@ -62,7 +50,7 @@ class CosineDesign(BaseModel):
         if self.module_mm is not None and self.width_mm is not None:
             out["displacement_cc_rev"] = 2 * math.pi * q * self.module_mm ** 2 * self.width_mm / 1e3
         out.update(feasible=not reasons, reasons=reasons, name=self.name)
-        return _clean(out)
+        return json_ready(out)
 
 
 class CchgpDesign(BaseModel):
@@ -115,7 +103,7 @@ class CchgpDesign(BaseModel):
                                               float(cchgp.displacement(N, m, a, H, ra)) / 1e3),
         }
         out.update(feasible=not reasons, reasons=reasons, name=self.name)
-        return _clean(out)
+        return json_ready(out)
 
 
 FAMILY_MODELS = {"cosine": CosineDesign, "cchgp": CchgpDesign}
