@@ -1,6 +1,13 @@
-"""Chamber model timing and flow error vs the analytical flow (Ref 2 spur, Ref 1).
+"""Chamber model timing and flow error vs the analytical Bonacini flow (Ref 2 spur, Ref 1).
 
-python benchmarks/bench_chambers.py [--jobs 2]
+python benchmarks/bench_chambers.py [--jobs 2] [--steps 500 1000 3600]
+
+Prints the seconds per design at each step count (the 1000-step Ref 2 spur dual-flank line is
+the speed target, <= 20 s on 2 cores) and the relative errors of the numerical mean flow and
+peak-to-peak (sampled and refined between samples, see
+:attr:`gearmodel.numerical_flow.FlowResult.peak_to_peak_refined`) against
+:func:`gearmodel.kinematic_flow.mean_flow` / :func:`~gearmodel.kinematic_flow.flow_peak_to_peak`
+(single flank at the operating pitch radius ``a/2``).
 """
 import argparse
 import time
@@ -33,8 +40,10 @@ def main():
             r = chamber_areas(p, n_steps=n, center_distance=a, n_jobs=args.jobs)
             el = time.perf_counter() - t
             f = kinematic_flow(r)
-            print(f"{name} a={a_mm} mm {'dual' if dual else 'single'} steps={n}: {el:.1f} s, "
-                  f"mean err {f.mean / qa - 1:+.2e}, p2p err {f.peak_to_peak / pa - 1:+.2e}, "
+            print(f"{name} a={a_mm} mm {'dual' if dual else 'single'} steps={n}: "
+                  f"{el:.1f} s/design, mean err {f.mean / qa - 1:+.2e}, "
+                  f"p2p err {f.peak_to_peak / pa - 1:+.2e} "
+                  f"(refined {f.peak_to_peak_refined / pa - 1:+.2e}), "
                   f"harmonic {ripple_harmonic(f.q_out)}, Rule5 {r.conservation_error:.1e}",
                   flush=True)
 

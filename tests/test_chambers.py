@@ -5,11 +5,13 @@ order (2N dual flank, N single flank)."""
 import numpy as np
 import pytest
 
-from gearmodel.chambers import chamber_areas, working_profile_indices
+import shapely
+
+from gearmodel.chambers import ChamberGeometry, chamber_areas, working_profile_indices
 from gearmodel.involute import addendum_radius
 from gearmodel.kinematic_flow import flow_peak_to_peak, mean_flow
 from gearmodel.meshing import dual_flank_pitch_radius
-from gearmodel.numerical_flow import kinematic_flow, ripple_harmonic
+from gearmodel.numerical_flow import kinematic_flow, refined_extremum, ripple_harmonic
 from gearmodel.outline import tooth_outline
 from gearmodel.undercut import undercut_radius
 from gearopt.design_io import load_design
@@ -68,13 +70,82 @@ def test_dual_flank_flow_coarse(ref2_dual):
     assert f.balance_error < 1e-3 * qa
 
 
+REF1_A = 33.36 / 2.016          # Ref 1 operating centre distance [module units]
+
+
+def test_refined_extremum_kink_and_smooth():
+    """Kink (V) between samples and smooth parabola are located between the samples."""
+    x = np.linspace(0.0, 1.0, 200, endpoint=False)
+    v = 1.0 + 3.0 * np.abs(x - 0.50123) - 0.5 * (x - 0.50123) ** 2
+    assert refined_extremum(v, -1) == pytest.approx(1.0, abs=1e-12)
+    p = 2.0 - 7.0 * (x - 0.3031) ** 2
+    assert refined_extremum(p, +1) == pytest.approx(2.0, abs=1e-12)
+
+
+@pytest.fixture(scope="module")
+def ref1_geometry():
+    return ChamberGeometry.from_pair(load_design("ref1"), center_distance=REF1_A)
+
+
+def test_ref1_single_flank_placement_has_no_overlap(ref1_geometry):
+    """Ref 1 runs below the coast base circles (r_w < r_b,c): the E8 half-backlash lag made
+    the drive flanks penetrate (5e-3 overlap) and the chambers self-intersect; gear 2 now lags
+    until the drive flanks touch (gap of the outline discretisation, < 1e-4)."""
+    g = ref1_geometry
+    psi = np.linspace(0.0, 2.0 * np.pi / g.teeth, 121)
+    rect = (g.center_distance - g.outer_radius, -g.outer_radius, g.outer_radius, g.outer_radius)
+    d = np.array([shapely.distance(shapely.clip_by_rect(shapely.Polygon(x1), *rect),
+                                   shapely.clip_by_rect(shapely.Polygon(x2), *rect))
+                  for x1, x2 in zip(g.gear1(psi), g.gear2(psi))])
+    assert d.min() > 0.0
+    assert d.min() < 1e-4
+
+
+def test_ref1_chambers_valid_in_mesh(ref1_geometry):
+    g = ref1_geometry
+    ev = g.evaluate_pair(np.linspace(-0.9, 0.9, 181))
+    assert ev["valid1"].all() and ev["valid2"].all()
+
+
+def test_ref1_single_flank_flow_coarse():
+    """Ref 1 at 360 steps (N | n): measured mean -3.9e-4, refined peak-to-peak +3.3e-4
+    (sampled peak-to-peak -6.1e-3: the kink of the single-flank flow falls between samples)."""
+    p = load_design("ref1")
+    r = chamber_areas(p, n_steps=360, center_distance=REF1_A)
+    f = kinematic_flow(r)
+    qa, pa = _analytic(p, REF1_A, False)
+    assert r.conservation_error < 1e-6
+    assert f.mean == pytest.approx(qa, rel=1e-3)
+    assert f.peak_to_peak_refined == pytest.approx(pa, rel=1e-3)
+    assert ripple_harmonic(f.q_out) == p.teeth
+    assert f.balance_error < 1e-3 * qa
+
+
+@pytest.mark.slow
+def test_ref1_flow_against_bonacini_3600():
+    """Measured at 3600 steps: mean -6.2e-6, refined peak-to-peak -1.6e-4 (0.1 % criterion);
+    ~10 s (N = 18 divides 3600, the variable areas are computed over one pitch)."""
+    p = load_design("ref1")
+    r = chamber_areas(p, n_steps=3600, center_distance=REF1_A, n_jobs=2)
+    f = kinematic_flow(r)
+    qa, pa = _analytic(p, REF1_A, False)
+    assert r.conservation_error < 1e-6
+    assert f.mean == pytest.approx(qa, rel=1e-3)
+    assert f.peak_to_peak_refined == pytest.approx(pa, rel=1e-3)
+    assert ripple_harmonic(f.q_out) == p.teeth
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("a_mm, dual, steps, tol_mean, tol_ptp", [
-    # measured: mean -3.6e-5, peak-to-peak +4.1e-6 at 1000 steps (central differences)
+    # measured: mean -3.6e-5, peak-to-peak +4.1e-6 at 1000 steps (central differences); ~16 s
     (31.79, True, 1000, 1e-3, 1e-3),
-    # measured at 240 steps: mean -4.6e-4, peak-to-peak -3.3e-3; the issue's 0.1 % at 3600
-    # steps is not yet shown for single flank (Ref 1 still fails, see the closing note)
-    (32.01, False, 240, 1e-3, 5e-3),
+    # measured at 3520 steps (= 320 N: one pitch of variable areas, ~6 s): mean -1.4e-5,
+    # refined peak-to-peak +4.1e-5 (sampled -5.0e-3, grid-dependent kink); at 3600 steps
+    # (~60-80 s) mean -1.4e-5, peak-to-peak -1.4e-5 (refined +8.8e-5)
+    (32.01, False, 3520, 1e-3, 1e-3),
+    # measured at 3520 steps (~9 s): mean -1.5e-5, refined peak-to-peak -2.2e-5; at 3600
+    # steps (~60 s): mean -1.4e-5, peak-to-peak +3.4e-5 (refined +5.7e-5)
+    (31.79, True, 3520, 1e-3, 1e-3),
 ])
 def test_ref2_flow_against_bonacini(a_mm, dual, steps, tol_mean, tol_ptp):
     p = load_design("ref2-spur")
@@ -84,5 +155,5 @@ def test_ref2_flow_against_bonacini(a_mm, dual, steps, tol_mean, tol_ptp):
     qa, pa = _analytic(p, a, dual)
     assert r.conservation_error < 1e-6
     assert f.mean == pytest.approx(qa, rel=tol_mean)
-    assert f.peak_to_peak == pytest.approx(pa, rel=tol_ptp)
+    assert f.peak_to_peak_refined == pytest.approx(pa, rel=tol_ptp)
     assert ripple_harmonic(f.q_out) == (2 if dual else 1) * p.teeth

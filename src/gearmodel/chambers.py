@@ -18,7 +18,10 @@ on ``y < 0``; tooth spaces travel through the mesh from the outlet to the inlet 
 ``phi = 0`` the space 0 of gear 1 is centred on the line of centres. Gear 2 is the point
 reflection of gear 1 about the pitch point, rotated by the interlocking phase of
 :func:`gearmodel.outline.mesh_phase`; in single flank (backlash above ``eps``) it is rotated back
-by half the angular backlash so that the drive flanks touch (gear 2 is driven and lags).
+by half the angular backlash so that the drive flanks touch (gear 2 is driven and lags). Where
+that rotation would make the drive flanks penetrate (E8's backlash assumes meshing involute
+coast flanks; Ref 1 at 33.36 mm runs with ``r_w < r_b,c``) gear 2 lags instead until the drive
+flanks touch, found numerically over one pitch (see ``ChamberGeometry._drive_contact_lag``).
 
 Chambers (Sections 3.2.1-3.2.4)
 -------------------------------
@@ -47,7 +50,11 @@ Variable areas (Section 3.2.3): every point of the fluid domain inside the adden
 belongs to the sector of a gear-1 or gear-2 space; where that DC is undeformed it covers the
 point. The variable areas are therefore the parts of the sectors of the pairs in the mesh
 window not covered by any DC; components with centroid ``y > 0`` form ``A_var,out``, the
-others ``A_var,in``. The annulus between the addendum and casing circles and the casing cusps
+others ``A_var,in``. Since an undeformed DC covers its own sector, only the sectors of the
+deformed DCs are overlaid (with the gears clipped to their bounding box). The variable and fixed
+areas repeat every pitch; when ``N`` divides the step count they are computed for the first
+``n/N`` steps only, and the pair phases (built from integer numerators) repeat exactly, so the
+DC pair is evaluated once per distinct phase. The annulus between the addendum and casing circles and the casing cusps
 are the fixed inlet/outlet areas (split at ``y = 0``). Rule 5 is checked at every step: the sum
 of all control-volume areas must equal the fluid area (casing discs minus the gears).
 
@@ -213,10 +220,53 @@ class ChamberGeometry:
         j = float(backlash(a, z, pair.profile_shift, pair.alpha_d, pair.alpha_c))
         eps_mu = eps / m if m is not None else eps
         single = (contact == "single") or (contact == "auto" and j > eps_mu)
-        phase = phase_mid - (0.5 * j / (0.5 * a) if single else 0.0)
         s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
-        return cls(z, a, ra, rr, rc, float(opening_angle), float(phase), j, m, ring, nt,
-                   coast, drive, s)
+        g = cls(z, a, ra, rr, rc, float(opening_angle), float(phase_mid), j, m, ring, nt,
+                coast, drive, s)
+        if single:
+            # gear 2 lags by half the angular backlash (E8) unless that makes the drive flanks
+            # penetrate; then it lags until the drive flanks touch (numerical edge)
+            lag = 0.5 * j / (0.5 * a)
+            edge, spread = g._drive_contact_lag()
+            if lag > edge:
+                lag = edge - spread
+            g.phase = float(phase_mid - lag)
+        return g
+
+    def _drive_contact_lag(self, n_psi=64, n_iter=42):
+        """Largest lag of gear 2 behind the mid phase with the gears free over one pitch.
+
+        Gear 2 is turned back from the middle of the free interval (``self.phase`` must be the
+        mesh-phase mid point) until the drive flanks touch, by bisection of the outline
+        overlap (shapely ``intersects``) at ``n_psi`` pair phases of one pitch. Returns the
+        smallest contact lag over the phases and their spread (a margin for the phases in
+        between, of the order of the outline discretisation, 3e-6 rad for Ref 1).
+
+        Notes
+        -----
+        E8's backlash assumes involute coast flanks in mesh; at Ref 1's 33.36 mm
+        (``r_w < r_b,c``: the coast flanks have no line of action) the free interval is set
+        by non-conjugate parts of the profiles, the half-backlash rotation overshoots by
+        1.5e-3 rad and the drive flanks penetrate (overlap 5e-3 module units squared, which
+        made the deformed chambers self-intersecting).
+        """
+        a, ra, z = self.center_distance, self.outer_radius, self.teeth
+        pitch = 2.0 * np.pi / z
+        psi = np.arange(n_psi) * pitch / n_psi
+        rect = (a - ra - 1e-6, -ra, ra + 1e-6, ra)
+        G1 = shapely.clip_by_rect(shapely.polygons(self.gear1(psi)), *rect)
+        lo = np.full(n_psi, 0.5 * pitch)     # overlapping lag (teeth on teeth)
+        hi = np.zeros(n_psi)                # free lag (mid of the free interval)
+        if np.any(shapely.intersects(G1, shapely.clip_by_rect(
+                shapely.polygons(self.gear2(psi)), *rect))):
+            return 0.0, 0.0                 # no free interval (dual flank or interference)
+        for _ in range(n_iter):
+            mid = 0.5 * (lo + hi)
+            G2 = shapely.clip_by_rect(shapely.polygons(self.gear2(psi - mid)), *rect)
+            hit = shapely.intersects(G1, G2)
+            lo = np.where(hit, mid, lo)
+            hi = np.where(hit, hi, mid)
+        return float(hi.min()), float(np.ptp(hi))
 
     # placement ------------------------------------------------------------------------
     def gear1(self, psi, coords=None):
@@ -235,16 +285,6 @@ class ChamberGeometry:
         c, s = np.cos(t)[..., None], np.sin(t)[..., None]
         x, y = pts[:, 0], pts[:, 1]
         return np.stack([c * x - s * y + self.center_distance, s * x + c * y], axis=-1)
-
-    def _leaves_discs(self, ring, n=16):
-        """Whether a closed ring (its edges sampled) leaves both addendum discs."""
-        t = np.linspace(0.0, 1.0, n)[:, None, None]
-        nxt = np.roll(ring, -1, axis=0)
-        pts = (ring[None] * (1.0 - t) + nxt[None] * t).reshape(-1, 2)
-        r1 = np.hypot(pts[:, 0], pts[:, 1])
-        r2 = np.hypot(pts[:, 0] - self.center_distance, pts[:, 1])
-        lim = self.outer_radius * (1.0 + 1e-9)
-        return bool(np.any((r1 > lim) & (r2 > lim)))
 
     def _idx(self, tooth, flank):
         lo, hi = self.coast if flank == "coast" else self.drive
@@ -350,21 +390,44 @@ class ChamberGeometry:
         # the mobile domain ends at the addendum circles (Figure 52): clip the chambers whose
         # segments leave both addendum discs (long segments near the transitions)
         ah = self.addendum_coords()
+        a_u = self.undeformed_area
+        # the outline chords stay inside the addendum discs: only the segments can leave them
+        off = {k: _segment_leaves_discs(segs[k]["p1"], segs[k]["p2"], self.center_distance,
+                                        self.outer_radius) for k in ("top", "mid", "bot")}
+        leaves = {False: off["top"] | off["mid"], True: off["mid"] | off["bot"]}
         for dc, rings in ((dc1, rings1), (dc2, rings2)):
             # near the transitions (large chambers) a segment may also cut a tooth corner
-            big = shapely.area(dc) > 0.5 * self.undeformed_area
-            out = (np.array([self._leaves_discs(r) for r in rings]) | big) & shapely.is_valid(dc)
+            big = shapely.area(dc) > 0.5 * a_u
+            out = (big | leaves[dc is dc2]) & shapely.is_valid(dc)
             ids = np.nonzero(out)[0]
             if ids.size:
+                # overlay only the parts of the outlines inside each chamber's bounding box
                 a1 = shapely.polygons(self.gear1(psi[ids], ah))
                 a2 = shapely.polygons(self.gear2(psi[ids], ah))
-                g12 = shapely.union(shapely.polygons(X1[ids]), shapely.polygons(X2[ids]))
-                dc[ids] = shapely.difference(shapely.intersection(dc[ids], shapely.union(a1, a2)),
-                                             g12)
+                g1 = shapely.polygons(X1[ids])
+                g2 = shapely.polygons(X2[ids])
+                bb = shapely.bounds(dc[ids])
+                bb[:, :2] -= 1e-3
+                bb[:, 2:] += 1e-3
+                clip = np.empty((4, ids.size), dtype=object)
+                for j, b in enumerate(bb):
+                    clip[:, j] = [shapely.clip_by_rect(q[j], *b) for q in (a1, a2, g1, g2)]
+                dc[ids] = shapely.difference(
+                    shapely.intersection(dc[ids], shapely.union(clip[0], clip[1])),
+                    shapely.union(clip[2], clip[3]))
         return dict(psi=psi, dc1=dc1, dc2=dc2, area1=shapely.area(dc1), area2=shapely.area(dc2),
                     valid1=shapely.is_valid(dc1), valid2=shapely.is_valid(dc2),
                     top=segs["top"]["length"], mid=segs["mid"]["length"],
                     bot=segs["bot"]["length"])
+
+
+def _segment_leaves_discs(p1, p2, a, ra, n=16):
+    """Per segment ``p1 -> p2`` (arrays (M, 2)): whether it leaves both addendum discs."""
+    t = np.linspace(0.0, 1.0, n)[:, None, None]
+    pts = p1[None] * (1.0 - t) + p2[None] * t                     # (n, M, 2)
+    lim = ra * (1.0 + 1e-9)
+    off = (np.hypot(pts[..., 0], pts[..., 1]) > lim) & (np.hypot(pts[..., 0] - a, pts[..., 1]) > lim)
+    return off.any(axis=0)
 
 
 def _polygons(rings):
@@ -484,10 +547,13 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         window = np.arccos(min(a / (2.0 * ra), 1.0)) + 1.5 * pitch
     lo, hi = g.dc2_mid_phase - window, window
     phi = 2.0 * np.pi * np.arange(n_steps) / n_steps
-    psi_all = _wrap(phi[:, None] + pitch * np.arange(z)[None, :])       # (n, N)
+    # pair phases from integer numerators (exact repeats: psi of pair k at step i + n/N is
+    # bit-identical to that of pair k + 1 at step i when N divides n)
+    num = (np.arange(n_steps)[:, None] * z + np.arange(z)[None, :] * n_steps) % (n_steps * z)
+    psi_all = _wrap(2.0 * np.pi * num / (n_steps * z))                  # (n, N)
     inwin = (psi_all >= lo) & (psi_all <= hi)
     psi_list, inv = np.unique(psi_all[inwin], return_inverse=True)
-    ev = g.evaluate_pair(psi_list)
+    ev = _evaluate(g, psi_list, n_jobs)
     ug = g.undeformed_coords()
     A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
     # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
@@ -534,21 +600,25 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     # variable areas and Rule 5 -----------------------------------------------------------
     pos = np.full((n, z), -1)
     pos[inwin] = inv
+    # the variable/fixed areas repeat every pitch: with N | n only the first n/N steps
+    n_var = n // z if n % z == 0 else n
     tasks = []
-    for i in range(n):
+    for i in range(n_var):
         ks = np.nonzero(inwin[i])[0]
         tasks.append((i, phi[i], [(psi_all[i, k], ev["dc1"][pos[i, k]] if d1[i, k] else None,
                                    ev["dc2"][pos[i, k]] if d2[i, k] else None) for k in ks]))
     ctx = dict(ug=ug, ah=g.addendum_coords(), g=g)
     if n_jobs and n_jobs > 1:
         from joblib import Parallel, delayed
-        chunks = np.array_split(np.arange(n), n_jobs)
+        chunks = np.array_split(np.arange(n_var), n_jobs)
         outs = Parallel(n_jobs=n_jobs)(delayed(_var_chunk)([tasks[i] for i in c], ctx)
                                        for c in chunks)
         res = [r for o in outs for r in o]
     else:
         res = _var_chunk(tasks, ctx)
     res = np.array(res)
+    if n_var < n:
+        res = np.tile(res, (n // n_var, 1))
     var_in, var_out, fixed_in, fixed_out, total = res.T
     cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
 
@@ -561,6 +631,23 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
                          fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
                          transitions, needs_shift)
+
+
+def _evaluate(g, psi, n_jobs):
+    """:meth:`ChamberGeometry.evaluate_pair` over ``psi``, split over ``n_jobs`` processes."""
+    if not n_jobs or n_jobs <= 1 or psi.size < 64:
+        return g.evaluate_pair(psi)
+    from joblib import Parallel, delayed
+    # interleaved chunks balance the costly large chambers near the transitions
+    idx = [np.arange(k, psi.size, n_jobs) for k in range(n_jobs)]
+    outs = Parallel(n_jobs=n_jobs)(delayed(g.evaluate_pair)(psi[i]) for i in idx)
+    ev = {}
+    for key, val in outs[0].items():
+        arr = np.empty(psi.size, dtype=val.dtype)
+        for i, o in zip(idx, outs):
+            arr[i] = o[key]
+        ev[key] = arr
+    return ev
 
 
 def _ring_parts(poly):
@@ -586,54 +673,67 @@ def _rotate_many(poly, thetas, center):
 
 
 def _var_chunk(tasks, ctx):
-    """Variable, fixed and total areas per step (Section 3.2.3, Rule 5)."""
+    """Variable, fixed and total areas per step (Section 3.2.3, Rule 5).
+
+    The sector of an undeformed DC is covered by that DC, so the variable areas lie in the
+    sectors (undeformed shapes) of the deformed DCs: ``rest = U(deformed sectors) - gears -
+    U(all DCs)``, with the gears clipped to the bounding box of those sectors. The fixed port
+    areas are the casing discs minus the addendum regions, split at ``y = 0``.
+    """
     g, ug, ah = ctx["g"], ctx["ug"], ctx["ah"]
-    a, rc = g.center_distance, g.casing_radius
+    a, rc, ra = g.center_distance, g.casing_radius, g.outer_radius
     cas = shapely.union(Point(0, 0).buffer(rc, quad_segs=1024),
                         Point(a, 0).buffer(rc, quad_segs=1024))
     up = box(-2 * rc, 0.0, a + 2 * rc, 2 * rc)
     cas_up = cas.intersection(up).area
     cas_area = cas.area
     big = 10.0 * (a + rc)
+    gear_area = float(shapely.area(Polygon(g.ring)))
+    add_area = float(shapely.area(Polygon(ah)))
+    lens_box = (a - ra - 1e-6, -ra, ra + 1e-6, ra)
     out = []
     for i, phi, items in tasks:
-        cover, dcs = [], []
-        for psi, p1, p2 in items:
-            uu1 = Polygon(g.gear1(psi, ug))
-            uu2 = Polygon(g.gear2(psi, ug))
-            cover += [uu1, uu2]
-            dcs.append(uu1 if p1 is None else p1)
-            dcs.append(uu2 if p2 is None else p2)
         G1, G2 = Polygon(g.gear1(phi)), Polygon(g.gear2(phi))
-        A1, A2 = Polygon(g.gear1(phi, ah)), Polygon(g.gear2(phi, ah))
-        region = shapely.union_all(cover, grid_size=_GRID)
-        xmin, ymin, xmax, ymax = region.bounds
-        gears = shapely.union(shapely.clip_by_rect(G1, xmin - 1, ymin - 1, xmax + 1, ymax + 1),
-                              shapely.clip_by_rect(G2, xmin - 1, ymin - 1, xmax + 1, ymax + 1),
-                              grid_size=_GRID)
-        fluid = shapely.difference(region, gears, grid_size=_GRID)
-        rest = shapely.difference(fluid, shapely.union_all(dcs, grid_size=_GRID),
-                                  grid_size=_GRID)
-        parts = shapely.get_parts(rest)
-        if len(parts):
-            ar = shapely.area(parts)
-            cy = shapely.get_coordinates(shapely.centroid(parts))[:, 1]
-            vout, vin = float(ar[cy > 0].sum()), float(ar[cy <= 0].sum())
-        else:
-            vout = vin = 0.0
+        sect, dcs = [], []
+        for psi, p1, p2 in items:
+            if p1 is None:
+                dcs.append(Polygon(g.gear1(psi, ug)))
+            else:
+                dcs.append(p1)
+                sect.append(Polygon(g.gear1(psi, ug)))
+            if p2 is None:
+                dcs.append(Polygon(g.gear2(psi, ug)))
+            else:
+                dcs.append(p2)
+                sect.append(Polygon(g.gear2(psi, ug)))
+        vout = vin = 0.0
+        if sect:
+            region = shapely.union_all(sect, grid_size=_GRID)
+            xmin, ymin, xmax, ymax = region.bounds
+            bx = (xmin - 1e-3, ymin - 1e-3, xmax + 1e-3, ymax + 1e-3)
+            dcs = np.array(dcs, dtype=object)
+            b = shapely.bounds(dcs)
+            near = (b[:, 0] <= bx[2]) & (b[:, 2] >= bx[0]) & (b[:, 1] <= bx[3]) & (b[:, 3] >= bx[1])
+            cover = shapely.union_all([shapely.clip_by_rect(G1, *bx), shapely.clip_by_rect(G2, *bx),
+                                       *dcs[near]], grid_size=_GRID)
+            rest = shapely.difference(region, cover, grid_size=_GRID)
+            parts = shapely.get_parts(rest)
+            if len(parts):
+                ar = shapely.area(parts)
+                cy = shapely.get_coordinates(shapely.centroid(parts))[:, 1]
+                vout, vin = float(ar[cy > 0].sum()), float(ar[cy <= 0].sum())
         # fixed port areas: casing discs minus the addendum regions (tip lands included)
-        lens_box = (a - g.outer_radius - 1e-6, -g.outer_radius, g.outer_radius + 1e-6,
-                    g.outer_radius)
+        A1, A2 = Polygon(g.gear1(phi, ah)), Polygon(g.gear2(phi, ah))
         lens = shapely.intersection(shapely.clip_by_rect(A1, *lens_box),
                                     shapely.clip_by_rect(A2, *lens_box))
         lens_up = shapely.clip_by_rect(lens, -big, 0.0, big, big).area
         a_up = (shapely.clip_by_rect(A1, -big, 0.0, big, big).area
                 + shapely.clip_by_rect(A2, -big, 0.0, big, big).area - lens_up)
-        a_all = A1.area + A2.area - lens.area
+        a_all = 2.0 * add_area - lens.area
         fixed_out = cas_up - a_up
         fixed_in = (cas_area - cas_up) - (a_all - a_up)
         gear_lens = shapely.intersection(shapely.clip_by_rect(G1, *lens_box),
                                          shapely.clip_by_rect(G2, *lens_box)).area
-        total = cas_area - (G1.area + G2.area - gear_lens)
+        total = cas_area - (2.0 * gear_area - gear_lens)
         out.append((vin, vout, fixed_in, fixed_out, total))
     return out

@@ -14,13 +14,46 @@ import numpy as np
 
 from .chambers import DUAL_FLANK_EPS
 
-__all__ = ["FlowResult", "kinematic_flow", "ripple_harmonic", "central_difference"]
+__all__ = ["FlowResult", "kinematic_flow", "ripple_harmonic", "central_difference",
+           "refined_extremum"]
 
 
 def central_difference(values, step):
     """Periodic central difference ``(f[i+1] - f[i-1]) / (2 h)`` along axis 0."""
     v = np.asarray(values, dtype=float)
     return (np.roll(v, -1, axis=0) - np.roll(v, 1, axis=0)) / (2.0 * step)
+
+
+def refined_extremum(q, sign=+1):
+    """Maximum (``sign = +1``) or minimum (``-1``) of a periodic sampled signal between samples.
+
+    Around the extreme sample ``i`` two quadratics are fitted, through samples ``i-4..i-2``
+    and ``i+2..i+4``; these are free of the central-difference smearing of a kink lying in
+    ``(i-1, i+1)``. If their slopes at ``i`` differ by more than ten times their curvature
+    the extremum is a kink, taken where the two quadratics meet (the root nearest ``i`` in
+    ``[-2, 2]``); otherwise it is smooth and taken at the vertex of the parabola through
+    ``i-1, i, i+1``. Falls back to the sample when neither applies.
+    """
+    v = sign * np.asarray(q, dtype=float)
+    i = int(np.argmax(v))
+    win = np.take(v, np.arange(i - 4, i + 5), mode="wrap")
+    left = np.polyfit([-4.0, -3.0, -2.0], win[0:3], 2)
+    right = np.polyfit([2.0, 3.0, 4.0], win[6:9], 2)
+    d_left, d_right = left[1], right[1]                  # slopes at 0
+    curv = max(abs(2.0 * left[0]), abs(2.0 * right[0]))
+    best = v[i]
+    if d_left - d_right > 10.0 * curv + 1e-12 * max(abs(v[i]), 1.0):
+        roots = np.roots(left - right)
+        roots = roots[np.isreal(roots)].real
+        roots = roots[np.abs(roots) <= 2.0]
+        if roots.size:
+            x = roots[np.argmin(np.abs(roots))]
+            best = max(best, float(np.polyval(left, x)))
+    else:
+        c = np.polyfit([-1.0, 0.0, 1.0], win[3:6], 2)
+        if c[0] < 0.0 and abs(c[1] / (2.0 * c[0])) <= 1.0:
+            best = max(best, float(np.polyval(c, -c[1] / (2.0 * c[0]))))
+    return sign * best
 
 
 @dataclass
@@ -50,6 +83,18 @@ class FlowResult:
     def peak_to_peak(self):
         """Outlet flow ``max - min``."""
         return float(np.ptp(self.q_out))
+
+    @property
+    def peak_to_peak_refined(self):
+        """Outlet flow ``max - min`` with the extrema located between the samples.
+
+        The single-flank flow (and the dual-flank one at the contact switches) has kinks
+        where the sealing contact changes teeth; the sampled extremum misses a kink lying
+        between two samples by up to one step times the slope (2 % of the peak-to-peak per
+        step for Ref 1 at 3600 steps; the error depends on where the grid falls, not on its
+        size). See :func:`refined_extremum`.
+        """
+        return refined_extremum(self.q_out, +1) - refined_extremum(self.q_out, -1)
 
     @property
     def balance_error(self):
