@@ -44,5 +44,13 @@ def test_geometry_command_writes_its_folder(tmp_path, capsys):
 def test_geometry_command_rejects_bad_input(tmp_path):
     with pytest.raises(InputError, match="steps"):
         run(_args(tmp_path / "a", steps=5))
-    with pytest.raises(InputError, match="helical"):
-        run(_args(tmp_path / "b", design="ref2-helical"))
+
+
+
+def test_geometry_command_helical(tmp_path, capsys):
+    out = tmp_path / "h"
+    assert run(_args(out, steps=220, design="ref2-helical")) == 0
+    s = json.loads((out / "summary.json").read_text())
+    # Table 3: 21.40 cc/rev (Eq 157); 220 steps resolve the mean to about 0.1 %
+    assert s["mean_flow_analytical"] == pytest.approx(21.40, abs=5e-3)
+    assert s["mean_flow_numerical"] == pytest.approx(s["mean_flow_analytical"], rel=2e-3)

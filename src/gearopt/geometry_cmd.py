@@ -34,18 +34,23 @@ def add_parser(subparsers):
 
 
 def _analytic(pair, a_mu, single):
+    """Mean and peak-to-peak of the analytical flow (Eqs 102, 126; Eq 157 offset for helical
+    gears) and the flow over one pitch, normalised by ``m^2 b omega``."""
     from gearmodel.involute import addendum_radius
-    from gearmodel.kinematic_flow import flow_over_pitch, flow_peak_to_peak, mean_flow
+    from gearmodel.kinematic_flow import (flow_over_pitch, flow_peak_to_peak,
+                                          helical_flow_offset, mean_flow)
     from gearmodel.meshing import dual_flank_pitch_radius
 
     ra = float(addendum_radius(pair.teeth, pair.profile_shift, pair.addendum))
     rw = a_mu / 2.0 if single else float(
         dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d, pair.alpha_c)[0])
     dual = not single
+    off = float(helical_flow_offset(pair.helix_angle, pair.width / pair.module, pair.alpha_d,
+                                    pair.alpha_c, dual)) if pair.helix_angle else 0.0
     ang, q = flow_over_pitch(ra, rw, pair.alpha_d, pair.alpha_c, pair.teeth, dual_flank=dual,
                              n=2000)
-    return (float(mean_flow(ra, rw, pair.alpha_d, pair.alpha_c, dual)),
-            float(flow_peak_to_peak(pair.alpha_d, pair.alpha_c, dual)), ang, q)
+    return (float(mean_flow(ra, rw, pair.alpha_d, pair.alpha_c, dual)) - off,
+            float(flow_peak_to_peak(pair.alpha_d, pair.alpha_c, dual)), ang, q - off)
 
 
 def geometry_summary(pair, result, flow, seconds):
@@ -96,15 +101,19 @@ def run(args):
     pair = load_design(args.design)
     if pair.module is None or pair.width is None:
         raise InputError("geometry: the design needs 'module_mm' and 'width_mm'")
-    if abs(pair.helix_angle) > 0:
-        raise InputError("geometry: helical gears are not yet supported by the chamber model "
-                         "(helix_angle_deg must be 0)")
     mm = pair.module * 1e3
     a = None if args.center_distance_mm is None else args.center_distance_mm / mm
     rc = None if args.casing_radius_mm is None else args.casing_radius_mm / mm
     t0 = time.perf_counter()
     result = chamber_areas(pair, n_steps=args.steps, center_distance=a, casing_radius=rc,
                            n_jobs=args.n_jobs)
+    if pair.helix_angle:
+        from gearmodel.helical import helix_rotation
+        from gearmodel.helical_chambers import helical_result
+
+        # Section 3.3.1: volumes from the transverse area curves over the helix (Eqs 71-75)
+        result = helical_result(result, float(helix_rotation(pair.width, pair.helix_angle,
+                                                             pair.teeth, pair.module)))
     flow = kinematic_flow(result)
     seconds = time.perf_counter() - t0
     summary = geometry_summary(pair, result, flow, seconds)
