@@ -17,7 +17,6 @@ import pytest
 
 from gearmodel.constraints import DESCRIPTIONS
 from gearmodel.evaluation import evaluate
-from gearopt import report
 from gearopt.mcdm import METHODS, select
 from gearopt.report import FIGURE_IDS, active_fractions, build_report, mcdm_sweep
 
