@@ -172,6 +172,9 @@ class ChamberGeometry:
     coast: tuple
     drive: tuple
     s_ring: np.ndarray = field(repr=False, default=None)
+    #: repair invalid (degenerate) deformed DCs before the variable-area overlay; set by
+    #: :meth:`from_outline` (a fully conjugate pair has zero-area DCs at the full engagement)
+    repair_invalid: bool = False
 
     # construction ---------------------------------------------------------------------
     @classmethod
@@ -231,6 +234,74 @@ class ChamberGeometry:
             if lag > edge:
                 lag = edge - spread
             g.phase = float(phase_mid - lag)
+        return g
+
+    @classmethod
+    def from_outline(cls, outline, teeth, center_distance, casing_radius=None,
+                     opening_angle=np.pi / 3, phase=None, module=None, contact="auto",
+                     eps=DUAL_FLANK_EPS):
+        """Geometry of two identical gears of a generic transverse profile given as a polygon.
+
+        Parameters
+        ----------
+        outline : ndarray, shape (N * n, 2)
+            Closed gear outline (first point not repeated) made of ``teeth`` copies of one
+            tooth of ``n`` points, clockwise, tooth 0 centred on +y and each tooth starting at
+            its left (coast-side) space centreline, as :func:`gearmodel.cchgp.gear_outline`
+            (or :func:`gearmodel.outline.tooth_outline` repeated). Any length unit; the
+            results are in that unit (module units if ``module`` is given in metres).
+        teeth : int
+        center_distance : float
+            Same unit as ``outline``.
+        casing_radius : float, optional
+            Default :func:`default_casing_radius` of the largest outline radius.
+        opening_angle : float
+            Port opening angle [rad] (see :meth:`from_pair`).
+        phase : float, optional
+            Interlocking rotation of gear 2 (see the module notes); default the middle of the
+            zero-overlap interval found numerically (:func:`_outline_mesh_phase`), i.e. the
+            dual-flank phase for a conjugate pair without backlash.
+        module : float, optional
+            [m]; only used to convert ``eps`` into outline units (taken as outline units
+            otherwise).
+        contact : {"auto", "dual", "single"}
+            ``single`` (or ``auto`` with a free interval wider than ``eps`` at the pitch
+            radius ``a/2``) lags gear 2 until the drive flanks touch; ignored when ``phase``
+            is given.
+
+        Notes
+        -----
+        The outer and root radii are the largest and smallest outline radii; the working
+        profiles follow the slope rule of :func:`working_profile_indices` (on the
+        involute/circular-arc CCHGP tooth: tip arc and involute, the root arc excluded). The
+        involute path :meth:`from_pair` is unchanged.
+        """
+        z = int(teeth)
+        pts = np.asarray(outline, dtype=float)
+        if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) % z:
+            raise ValueError("outline must be (teeth * n, 2) with n points per tooth")
+        nt = len(pts) // z
+        tooth = pts[:nt]
+        coast, drive = working_profile_indices(tooth)
+        rad = np.hypot(pts[:, 0], pts[:, 1])
+        ra, rr = float(rad.max()), float(rad.min())
+        a = float(center_distance)
+        rc = default_casing_radius(ra) if casing_radius is None else float(casing_radius)
+        beta0 = -(np.pi / 2.0 - np.pi / z)
+        ring = pts @ _rot(beta0).T
+        closed = np.vstack([ring, ring[:1]])
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
+        if phase is not None:
+            return cls(z, a, ra, rr, rc, float(opening_angle), float(phase), 0.0, module, ring,
+                       nt, coast, drive, s, repair_invalid=True)
+        phase_mid, width = _outline_mesh_phase(ring, z, a, ra)
+        j = width * 0.5 * a                       # free interval as an arc at radius a/2
+        g = cls(z, a, ra, rr, rc, float(opening_angle), float(phase_mid), j, module, ring, nt,
+                coast, drive, s, repair_invalid=True)
+        eps_u = eps / module if module is not None else eps
+        if contact == "single" or (contact == "auto" and j > eps_u):
+            edge, spread = g._drive_contact_lag()
+            g.phase = float(phase_mid - max(min(0.5 * width, edge - spread), 0.0))
         return g
 
     def _drive_contact_lag(self, n_psi=64, n_iter=42):
@@ -419,6 +490,80 @@ class ChamberGeometry:
                     valid1=shapely.is_valid(dc1), valid2=shapely.is_valid(dc2),
                     top=segs["top"]["length"], mid=segs["mid"]["length"],
                     bot=segs["bot"]["length"])
+
+
+def _outline_mesh_phase(ring, teeth, center_distance, outer_radius, n_scan=72, n_iter=50):
+    """Interlocking phase of gear 2 for a generic outline (as :func:`gearmodel.outline.mesh_phase`).
+
+    Gear 2 is ``ring`` rotated by ``pi + phase`` about its centre ``(a, 0)``. The overlap area
+    of the two outlines inside the lens box is scanned over one pitch; returns the middle of
+    the widest zero-overlap interval (edges refined by bisection) and its width [rad], or the
+    phase of the smallest overlap (golden section) and 0 when the gears always overlap
+    (a conjugate pair without backlash, discretised).
+    """
+    from shapely import affinity
+
+    z, a, ra = int(teeth), float(center_distance), float(outer_radius)
+    window = box(a - ra - 1e-9, -ra, ra + 1e-9, ra)
+    poly = Polygon(ring)
+    g1 = poly.intersection(window)
+    g2_base = Polygon(-np.asarray(ring))
+    tol = 1e-13 * poly.area / z
+
+    def area(ph):
+        g2 = affinity.translate(affinity.rotate(g2_base, ph, origin=(0.0, 0.0),
+                                                use_radians=True), a, 0.0)
+        return float(g1.intersection(g2).area)
+
+    pitch = 2.0 * np.pi / z
+    ph = np.arange(n_scan) * pitch / n_scan
+    ar = np.array([area(p) for p in ph])
+    zero = ar <= tol
+    if zero.all():
+        return 0.0, pitch
+    if not zero.any():
+        k = int(np.argmin(ar))
+        lo, hi = ph[k] - pitch / n_scan, ph[k] + pitch / n_scan
+        gr = (np.sqrt(5.0) - 1.0) / 2.0
+        c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
+        fc, fd = area(c), area(d)
+        for _ in range(n_iter):
+            if fc < fd:
+                hi, d, fd = d, c, fc
+                c = hi - gr * (hi - lo)
+                fc = area(c)
+            else:
+                lo, c, fc = c, d, fd
+                d = lo + gr * (hi - lo)
+                fd = area(d)
+        return float((0.5 * (lo + hi)) % pitch), 0.0
+    # widest cyclic run of zero-overlap samples, edges refined by bisection
+    k0 = int(np.argmin(zero))                     # an overlapping sample: start of the cycle
+    order = (k0 + np.arange(n_scan)) % n_scan
+    best, best_len, start = (0, 0), 0, None
+    for j, k in enumerate(order):
+        if zero[k]:
+            start = j if start is None else start
+            if j - start + 1 > best_len:
+                best, best_len = (start, j), j - start + 1
+        else:
+            start = None
+    j0, j1 = best
+    step = pitch / n_scan
+    lo_in, lo_out = ph[order[j0]] + 0.0, ph[order[j0]] - step
+    hi_in, hi_out = ph[order[j0]] + (j1 - j0) * step, ph[order[j0]] + (j1 - j0 + 1) * step
+    for _ in range(n_iter):
+        m = 0.5 * (lo_in + lo_out)
+        if area(m) <= tol:
+            lo_in = m
+        else:
+            lo_out = m
+        m = 0.5 * (hi_in + hi_out)
+        if area(m) <= tol:
+            hi_in = m
+        else:
+            hi_out = m
+    return float((0.5 * (lo_in + hi_in)) % pitch), float(hi_in - lo_in)
 
 
 def _segment_leaves_discs(p1, p2, a, ra, n=16):
@@ -707,6 +852,8 @@ def _var_chunk(tasks, ctx):
                 dcs.append(p2)
                 sect.append(Polygon(g.gear2(psi, ug)))
         vout = vin = 0.0
+        if g.repair_invalid:
+            dcs = [d if d.is_valid else shapely.make_valid(d) for d in dcs]
         if sect:
             region = shapely.union_all(sect, grid_size=_GRID)
             xmin, ymin, xmax, ymax = region.bounds

@@ -1,0 +1,330 @@
+"""Displacement chambers and numerical kinematic flow of continuous-contact helical gear pumps.
+
+Section 3.3.2 (Eqs 76-77, Figures 60-62) and Section 4.1 (Eqs 91-92) of [1] for the
+involute/circular-arc CCHGP of :mod:`gearmodel.cchgp` (Ref 3, Table 4), built on the
+transverse chamber model of :mod:`gearmodel.chambers`.
+
+Steps
+-----
+1. Transverse area curves (:func:`transverse_chambers`): the CCHGP gear outline
+   (:func:`gearmodel.cchgp.gear_outline`, untruncated tip ``R + r``, ERRATA E19) goes through
+   :meth:`gearmodel.chambers.ChamberGeometry.from_outline` at the dual-flank centre distance
+   ``2R`` with gear 2 turned by ``pi/N`` (a tooth of gear 2 centred in space 0 of gear 1 at
+   ``phi = 0``; the numerical overlap scan of ``from_outline`` finds the same phase), and the
+   rules of Sections 3.1-3.4 give per tooth space the DC area ``A(phi)``, the variable areas and
+   the fixed port areas (:func:`gearmodel.chambers.chamber_areas`). Because the profiles are
+   fully conjugate, the DC bounded by the contact on one flank and the gap segment on the other
+   shrinks to zero area at the full engagement (tip arc on root arc, Section 3.3.2): that is the
+   sealing phase of the space, found as the minimum of its area curve (:func:`sealing_phases`).
+2. Axial integration with sealing surfaces (:func:`helical_volumes`): the section at height
+   ``z`` (``0 <= z <= H``) is at the rotation ``phi_z = phi - Theta (z/H - 1/2)`` (Eq 73), so a
+   space whose sealing phase ``s`` lies in ``[phi - Theta/2, phi + Theta/2]`` has its sealing
+   surface at ``Z' = H (1/2 + (phi - s)/Theta)`` (Figure 62) and splits into the upper DC
+   ``V1 = int_{Z'}^H A dz`` (sections before the full engagement, decreasing: outlet) and the
+   lower DC ``V3 = int_0^{Z'} A dz`` (increasing: inlet), ``V2``/``V4`` likewise for the driven
+   gear (Eq 76). A space without sealing surface is one DC, booked as ``V1`` before its
+   sealing phase reaches the face and as ``V3`` after it has left (so that every volume is
+   continuous in ``phi``). The variable volumes are the axial integrals of the variable areas
+   (Eq 77).
+3. Flow (:func:`kinematic_flow`): Eqs 91-92 with every one of the ``4N`` DCs booked by the sign
+   of its own derivative (central differences, Section 4.2), the variable volumes on their own
+   side; ``Q_out = -sum(dV < 0) - dV_var,out``, ``Q_in = sum(dV > 0) + dV_var,in``.
+
+Units: module units (lengths over the transverse module ``m_t``), volumes per unit face width
+(the axial mean of the areas), flows ``Q / (m_t^2 H omega)`` as in :mod:`gearmodel.numerical_flow`;
+``FlowResult.displacement(m_t, H)`` gives the displacement per revolution.
+
+Notes
+-----
+- Eq 91 of [1] books "``V1_i < 0``" (Eq 92) to the outlet; the conditions are on the volume
+  derivatives and the outlet sum carries a minus sign (as Eqs 83-84); Eq 91 also swaps the
+  inlet/outlet labels of the sums relative to Eqs 83-84. Implemented as in Eqs 83-84.
+- The piston model is exact for the volume derivatives: the area vanishes on the sealing
+  surface, so a sealed upper (lower) DC changes only through its end face,
+  ``dV1/dphi = -A(phi - Theta/2)``, ``dV3/dphi = A(phi + Theta/2)`` (per unit width, over
+  ``Theta``): the upper DC always decreases and the lower DC always increases (Section 3.3.2).
+- The transverse DC exceeds the undeformed area before the undeformed shape is free of the
+  other gear (``ChamberResult.needs_shift``: the parallel shift of Section 3.2.4 is not
+  implemented); the area jumps at the Rule 2 transitions are balanced by the variable areas
+  (Rule 5 holds) and smoothed by the axial integration.
+
+References
+----------
+[1] The dissertation shipped as the project reference (``dissertation.txt``): Sections 3.3.2,
+    4.1 and 4.6, Table 4; ERRATA E19, E23.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import cchgp
+from .chambers import ChamberGeometry, ChamberResult, chamber_areas
+from .helical_chambers import axial_average
+from .numerical_flow import FlowResult, central_difference
+
+__all__ = ["TransverseChambers", "HelicalVolumes", "pair_geometry", "transverse_chambers",
+           "sealing_phases", "sealing_positions", "helical_volumes", "kinematic_flow",
+           "helix_rotation_for_contact_ratio"]
+
+
+def pair_geometry(teeth, pressure_angle, casing_radius=None, opening_angle=np.pi / 3,
+                  n_arc=41, n_involute=81, phase=None):
+    """:class:`ChamberGeometry` of the CCHGP pair in module units (``R = N/2``, ``a = N``).
+
+    Parameters
+    ----------
+    teeth : int
+    pressure_angle : float
+        Transverse pressure angle [rad].
+    casing_radius : float, optional
+        [module units]; default the tip radius ``R + r`` plus the default clearance.
+    opening_angle : float
+        Port opening angle [rad] (only used for the port flags).
+    n_arc, n_involute : int
+        Outline points per tip/root arc and per involute (:func:`gearmodel.cchgp.gear_outline`).
+        41/81 give the tooth-space area within 3e-5 of the exact one.
+    phase : float, optional
+        Rotation of gear 2; default ``pi/N`` (tooth of gear 2 centred in space 0 of gear 1).
+        ``"numerical"`` uses the overlap scan of :meth:`ChamberGeometry.from_outline`.
+    """
+    z = int(teeth)
+    R = 0.5 * z
+    outline = cchgp.gear_outline(R, z, pressure_angle, n_arc=n_arc, n_involute=n_involute)
+    ph = np.pi / z if phase is None else (None if phase == "numerical" else float(phase))
+    return ChamberGeometry.from_outline(outline, z, 2.0 * R, casing_radius=casing_radius,
+                                        opening_angle=opening_angle, phase=ph)
+
+
+def sealing_phases(area, phi):
+    """Rotation of gear 1 at which each tooth space has its minimum (zero) area.
+
+    Parameters
+    ----------
+    area : ndarray (n, N)
+        Area curves (``ChamberResult.area1`` or ``area2``) on the uniform grid ``phi``.
+
+    Returns
+    -------
+    phase : ndarray (N,)
+        In ``[-pi, pi)``: the minimum sample, moved to the crossing of the lines through the two
+        samples on either side (the area curve has a V-shaped zero: the contact switches
+        flank there) when that lies within one step.
+    minimum : ndarray (N,)
+        Area at the minimum sample (zero up to the outline discretisation).
+    """
+    a = np.asarray(area, dtype=float)
+    n = a.shape[0]
+    h = 2.0 * np.pi / n
+    out = np.empty(a.shape[1])
+    mins = np.empty(a.shape[1])
+    for k in range(a.shape[1]):
+        i = int(np.argmin(a[:, k]))
+        y = a[np.arange(i - 2, i + 3) % n, k]
+        sl, sr = y[1] - y[0], y[4] - y[3]               # slopes left (< 0) and right (> 0)
+        x = 0.0
+        if sl < 0.0 < sr:
+            # y1 + sl (x + 1) = y3 + sr (x - 1)
+            x = (y[3] - y[1] - sr - sl) / (sl - sr)
+            x = float(np.clip(x, -1.0, 1.0))
+        out[k] = (phi[i] + x * h + np.pi) % (2.0 * np.pi) - np.pi
+        mins[k] = a[i, k]
+    return out, mins
+
+
+@dataclass
+class TransverseChambers:
+    """Transverse (2-D) chamber data of the CCHGP pair (module units, radians).
+
+    Attributes
+    ----------
+    result : ChamberResult
+        Area curves of every tooth space, variable and fixed areas (Sections 3.2-3.4).
+    seal1, seal2 : ndarray (N,)
+        Sealing (zero-area) rotation of each space of gear 1 / gear 2 (:func:`sealing_phases`).
+    min1, min2 : ndarray (N,)
+        Area at the sealing phase.
+    """
+
+    result: ChamberResult
+    seal1: np.ndarray
+    seal2: np.ndarray
+    min1: np.ndarray
+    min2: np.ndarray
+
+    @property
+    def phi(self):
+        return self.result.phi
+
+    @property
+    def teeth(self):
+        return self.result.geometry.teeth
+
+
+def transverse_chambers(teeth, pressure_angle, n_steps=480, geometry=None, n_jobs=1, **kwargs):
+    """Transverse area curves of the CCHGP pair (Section 3.3.2) over one revolution.
+
+    ``n_steps`` should be a multiple of ``2N`` (the zero-area phases of both gears on the grid,
+    the variable areas computed over one pitch). ``kwargs`` go to :func:`pair_geometry`.
+    """
+    g = geometry or pair_geometry(teeth, pressure_angle, **kwargs)
+    r = chamber_areas(None, n_steps=n_steps, geometry=g, n_jobs=n_jobs)
+    s1, m1 = sealing_phases(r.area1, r.phi)
+    s2, m2 = sealing_phases(r.area2, r.phi)
+    return TransverseChambers(r, s1, s2, m1, m2)
+
+
+def helix_rotation_for_contact_ratio(cr_helix, teeth):
+    """Helix rotation ``Theta = CR_helix 2 pi / N`` [rad] (Eqs 39-40)."""
+    return 2.0 * np.pi * float(cr_helix) / int(teeth)
+
+
+def _antiderivatives(values, phi):
+    """Periodic antiderivatives (trapezoidal, exact for the linear interpolant) of columns."""
+    a = np.asarray(values, dtype=float)
+    n = len(phi)
+    h = 2.0 * np.pi / n
+    ext = np.vstack([a, a[:1]])
+    cum = np.vstack([np.zeros((1, a.shape[1])), np.cumsum(0.5 * (ext[1:] + ext[:-1]) * h, axis=0)])
+    grid = np.append(phi, phi[0] + 2.0 * np.pi)
+
+    def F(x, k):
+        x = np.asarray(x, dtype=float)
+        turns = np.floor((x - phi[0]) / (2.0 * np.pi))
+        return np.interp(x - turns * 2.0 * np.pi, grid, cum[:, k]) + turns * cum[-1, k]
+
+    return F
+
+
+def sealing_positions(phi, seal, rotation):
+    """Axial position ``Z'/H`` of the sealing surface of every space (Figure 62).
+
+    ``Z'/H = 1/2 + (phi - s)/Theta`` with ``s`` the sealing phase (nearest periodic image);
+    NaN where the sealing surface is outside the face (``Z' < 0`` or ``Z' > H``). Returns
+    ``(n, N)``.
+    """
+    phi = np.asarray(phi, dtype=float)[:, None]
+    s = np.asarray(seal, dtype=float)[None, :]
+    d = (phi - s + np.pi) % (2.0 * np.pi) - np.pi
+    z = 0.5 + d / float(rotation)
+    return np.where((z >= 0.0) & (z <= 1.0), z, np.nan)
+
+
+def _split_volumes(F, k, x, s, rotation):
+    """Upper and lower DC volumes (per unit width) of column ``k`` at rotations ``x`` with the
+    sealing-phase image ``s`` (arrays of equal shape)."""
+    lo, hi = x - 0.5 * rotation, x + 0.5 * rotation
+    sc = np.clip(s, lo, hi)
+    Fs = F(sc, k)
+    return (Fs - F(lo, k)) / rotation, (F(hi, k) - Fs) / rotation
+
+
+@dataclass
+class HelicalVolumes:
+    """Four-chamber volumes of the CCHGP (Eqs 76-77), per unit face width (module units^2).
+
+    Attributes
+    ----------
+    phi : ndarray (n,)
+        Rotation of gear 1 at the middle section.
+    rotation : float
+        Helix rotation ``Theta`` [rad].
+    v1, v3 : ndarray (n, N)
+        Upper and lower DC of every space of gear 1 (driver); ``v2``, ``v4`` of gear 2.
+    d1, d2, d3, d4 : ndarray (n, N)
+        Their derivatives ``dV/dphi`` (central differences with the sealing image of the
+        centre step).
+    z_d, z_s : ndarray (n, N)
+        Sealing-surface positions ``Z'/H`` (NaN: no sealing surface in the space).
+    var_in, var_out : ndarray (n,)
+        Variable volumes (Eq 77); ``fixed_in``, ``fixed_out`` the fixed ones (constant).
+    total : ndarray (n,)
+        Fluid volume (axial mean of the transverse fluid area).
+    """
+
+    phi: np.ndarray
+    rotation: float
+    v1: np.ndarray
+    v2: np.ndarray
+    v3: np.ndarray
+    v4: np.ndarray
+    d1: np.ndarray
+    d2: np.ndarray
+    d3: np.ndarray
+    d4: np.ndarray
+    z_d: np.ndarray
+    z_s: np.ndarray
+    var_in: np.ndarray
+    var_out: np.ndarray
+    fixed_in: np.ndarray
+    fixed_out: np.ndarray
+    total: np.ndarray
+
+    @property
+    def cv_sum(self):
+        """Sum of all control volumes (Eq 78 with the split DCs)."""
+        return (self.v1.sum(axis=1) + self.v2.sum(axis=1) + self.v3.sum(axis=1)
+                + self.v4.sum(axis=1) + self.var_in + self.var_out + self.fixed_in
+                + self.fixed_out)
+
+    @property
+    def conservation_error(self):
+        """Max ``|sum CV - total| / total`` (volume analogue of Rule 5)."""
+        return float(np.max(np.abs(self.cv_sum - self.total) / self.total))
+
+
+def helical_volumes(chambers, rotation):
+    """Volumes V1..V4 (Eq 76) and variable volumes (Eq 77) of the CCHGP with helix rotation
+    ``Theta`` (``0 < Theta < 2 pi``) from the transverse chambers (see the module notes)."""
+    th = float(rotation)
+    if not 0.0 < th < 2.0 * np.pi:
+        raise ValueError("helix rotation must be in (0, 2 pi)")
+    r = chambers.result
+    phi = r.phi
+    n = len(phi)
+    h = 2.0 * np.pi / n
+    out = {}
+    for area, seal, up, low in ((r.area1, chambers.seal1, "1", "3"),
+                                (r.area2, chambers.seal2, "2", "4")):
+        F = _antiderivatives(area, phi)
+        z = area.shape[1]
+        V_up, V_lo = np.empty((n, z)), np.empty((n, z))
+        D_up, D_lo = np.empty((n, z)), np.empty((n, z))
+        for k in range(z):
+            s = seal[k] + 2.0 * np.pi * np.round((phi - seal[k]) / (2.0 * np.pi))
+            V_up[:, k], V_lo[:, k] = _split_volumes(F, k, phi, s, th)
+            u_p, l_p = _split_volumes(F, k, phi + h, s, th)
+            u_m, l_m = _split_volumes(F, k, phi - h, s, th)
+            D_up[:, k] = (u_p - u_m) / (2.0 * h)
+            D_lo[:, k] = (l_p - l_m) / (2.0 * h)
+        out["v" + up], out["v" + low] = V_up, V_lo
+        out["d" + up], out["d" + low] = D_up, D_lo
+    z_d = sealing_positions(phi, chambers.seal1, th)
+    z_s = sealing_positions(phi, chambers.seal2, th)
+    var_in = axial_average(r.var_in, phi, th)
+    var_out = axial_average(r.var_out, phi, th)
+    total = axial_average(r.total, phi, th)
+    return HelicalVolumes(phi, th, out["v1"], out["v2"], out["v3"], out["v4"], out["d1"],
+                          out["d2"], out["d3"], out["d4"], z_d, z_s, var_in, var_out,
+                          axial_average(r.fixed_in, phi, th), axial_average(r.fixed_out, phi, th),
+                          total)
+
+
+def kinematic_flow(volumes):
+    """Numerical kinematic flow of the CCHGP with the four-chamber bookkeeping (Eqs 91-92).
+
+    Every DC (``V1..V4`` of every space) is booked by the sign of its own derivative:
+    ``Q_out = -sum(dV <= 0) - dV_var,out``, ``Q_in = sum(dV > 0) + dV_var,in`` (per unit width
+    and per radian: ``Q / (m_t^2 H omega)``). Returns a
+    :class:`gearmodel.numerical_flow.FlowResult` (``single`` all False).
+    """
+    v = volumes
+    h = 2.0 * np.pi / len(v.phi)
+    d = np.concatenate([v.d1, v.d2, v.d3, v.d4], axis=1)
+    dvin = central_difference(v.var_in, h)
+    dvout = central_difference(v.var_out, h)
+    q_in = np.maximum(d, 0.0).sum(axis=1) + dvin
+    q_out = -np.minimum(d, 0.0).sum(axis=1) - dvout
+    return FlowResult(v.phi, q_in, q_out, np.zeros(d.shape, dtype=bool))
