@@ -54,3 +54,12 @@ def test_geometry_command_helical(tmp_path, capsys):
     # Table 3: 21.40 cc/rev (Eq 157); 220 steps resolve the mean to about 0.1 %
     assert s["mean_flow_analytical"] == pytest.approx(21.40, abs=5e-3)
     assert s["mean_flow_numerical"] == pytest.approx(s["mean_flow_analytical"], rel=2e-3)
+
+
+def test_geometry_command_cchgp(tmp_path, capsys):
+    out = tmp_path / "r3"
+    assert run(_args(out, steps=480, design="ref3")) == 0
+    s = json.loads((out / "summary.json").read_text())
+    # Table 4: 18.875 cc/rev ideal displacement with the untruncated tip (E19); CR_helix = 1
+    assert s["mean_flow_numerical"] == pytest.approx(18.875, rel=1e-3)
+    assert s["non_uniformity_numerical"] < 5e-3

@@ -114,3 +114,14 @@ def test_parser_wiring(tmp_path):
     assert args.func(args) == 0
     with pytest.raises(SystemExit):
         p.parse_args(["profile", "gear1", "--generator", "bogus", "--out", "x.csv"])
+
+
+def test_other_families_write_their_outline(tmp_path):
+    # Ref 3 (Table 4): the outline reaches the untruncated tip R + r = 18.774 mm (E19)
+    out = tmp_path / "ref3.csv"
+    assert run(argparse.Namespace(design="ref3", out=str(out))) == 0
+    pts = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert np.hypot(pts[:, 0], pts[:, 1]).max() == pytest.approx(18.774, abs=5e-4)
+    assert np.allclose(pts[0], pts[-1])                       # closed
+    with pytest.raises(InputError, match="analytic"):
+        run(argparse.Namespace(design="ref3", out=str(tmp_path / "x.csv"), generator="cutting"))

@@ -98,6 +98,11 @@ def run(args):
                          "never overwritten)")
     if args.steps < MIN_STEPS:
         raise InputError(f"geometry: --steps {args.steps} is too small (allowed: >= {MIN_STEPS})")
+    from .design_io import read_design
+
+    data, where = read_design(args.design)
+    if data.get("family") == "cchgp":
+        return _run_cchgp(args, data, where, out)
     pair = load_design(args.design)
     if pair.module is None or pair.width is None:
         raise InputError("geometry: the design needs 'module_mm' and 'width_mm'")
@@ -140,6 +145,64 @@ def run(args):
     return 0
 
 
+def _run_cchgp(args, data, where, out):
+    """Ref 3-type pumps: transverse chambers, sealing surfaces and the four-chamber flow."""
+    from pydantic import ValidationError
+
+    from gearmodel import cchgp
+    from gearmodel.cchgp_chambers import helical_volumes, kinematic_flow, transverse_chambers
+    from gearmodel.ripple import ripple
+
+    from .design_io import format_validation_error
+    from .families import CchgpDesign
+
+    try:
+        d = CchgpDesign(**data)
+    except ValidationError as err:
+        raise InputError(format_validation_error(err, where, CchgpDesign)) from None
+    N, mt, H = d.teeth, d.transverse_module_mm, d.width_mm
+    alpha, beta = np.radians(d.transverse_pressure_angle_deg), np.radians(d.helix_angle_deg)
+    t0 = time.perf_counter()
+    tc = transverse_chambers(N, alpha, n_steps=args.steps, n_jobs=args.n_jobs)
+    rot = float(cchgp.helix_rotation(H, beta, N, mt))
+    vol = helical_volumes(tc, rot)
+    flow = kinematic_flow(vol)
+    seconds = time.perf_counter() - t0
+    cr = float(cchgp.helix_contact_ratio(H, beta, mt))
+    qa = float(cchgp.mean_flow(N, mt, alpha, H))              # mm^3/rad, untruncated tip (E19)
+    pa = float(cchgp.flow_fluctuation(cr, N, mt, alpha, H)) if cr <= 1.5 else float("nan")
+    to_cc = 2.0 * np.pi / 1e3
+    scale = mt * mt * H * to_cc                               # Q/(m_t^2 H omega) -> cc/rev
+    rp = ripple(flow.q_out)
+    summary = {
+        "design": d.name, "teeth": N, "center_distance_mm": 2.0 * mt * N / 2.0,
+        "contact_mode": "continuous-contact", "helix_contact_ratio": cr,
+        "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": qa * to_cc,
+        "peak_to_peak_numerical": flow.peak_to_peak * scale,
+        "peak_to_peak_analytical": pa * to_cc,
+        "non_uniformity_numerical": flow.peak_to_peak / flow.mean,
+        "non_uniformity_analytical": pa / qa,
+        "ripple_fundamental_per_rev": rp.fundamental,
+        "area_conservation_error": float(tc.result.conservation_error),
+        "steps": int(len(vol.phi)), "seconds": seconds,
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    inputs = {"design": str(args.design), "steps": args.steps, "helix_rotation": rot,
+              "transverse_module_mm": mt, "width_mm": H}
+    with atomic_path(out / "geometry.npz") as tmp:
+        with open(tmp, "wb") as f:
+            np.savez_compressed(f, phi=vol.phi, v1=vol.v1, v2=vol.v2, v3=vol.v3, v4=vol.v4,
+                                z_d=vol.z_d, z_s=vol.z_s, var_in=vol.var_in, var_out=vol.var_out,
+                                area1=tc.result.area1, area2=tc.result.area2,
+                                inputs=json.dumps(inputs))
+    lines = ["phi_deg,q_numerical"] + [f"{np.degrees(p):.6f},{q:.10g}"
+                                        for p, q in zip(vol.phi, flow.q_out)]
+    write_text(out / "flow.csv", "\n".join(lines) + "\n")
+    write_text(out / "summary.json", json.dumps(summary, indent=2))
+    print(json.dumps(summary, indent=2))
+    return 0
+
+
 def _page(pair, result, flow, summary):
     import plotly.graph_objects as go
     import plotly.io as pio
@@ -150,14 +213,20 @@ def _page(pair, result, flow, summary):
                         subplot_titles=("Chamber areas A_1, A_2 of one tooth space (Figure 56)",
                                         "Segment lengths of one pair (Figure 58)",
                                         "Inlet and outlet variable areas (Section 3.2.3)",
-                                        "Outlet kinematic flow, numerical (Figure 67)"))
+                                        "Outlet kinematic flow: numerical, with the analytical "
+                                        "and numerical means (Figure 67)"))
     fig.add_trace(go.Scatter(x=deg, y=result.area1[:, 0], name="A_1"), row=1, col=1)
     fig.add_trace(go.Scatter(x=deg, y=result.area2[:, 0], name="A_2"), row=1, col=1)
     for name in ("top", "mid", "bot"):
         fig.add_trace(go.Scatter(x=deg, y=getattr(result, name)[:, 0], name=name), row=2, col=1)
     fig.add_trace(go.Scatter(x=deg, y=result.var_in, name="V_var,in"), row=3, col=1)
     fig.add_trace(go.Scatter(x=deg, y=result.var_out, name="V_var,out"), row=3, col=1)
-    fig.add_trace(go.Scatter(x=deg, y=flow.q_out, name="Q_out / (m² b ω)"), row=4, col=1)
+    fig.add_trace(go.Scatter(x=deg, y=flow.q_out, name="Q_out / (m² b ω), numerical"), row=4, col=1)
+    scale = 2.0 * np.pi * pair.module ** 2 * pair.width * 1e6
+    for key, dash in (("mean_flow_analytical", "dash"), ("mean_flow_numerical", "dot")):
+        q = summary[key] / scale
+        fig.add_trace(go.Scatter(x=[deg[0], deg[-1]], y=[q, q], mode="lines",
+                                 name=key.replace("_", " "), line=dict(dash=dash)), row=4, col=1)
     fig.update_layout(height=1300, template="plotly_white",
                       title=f"{pair.name or 'design'}: {summary['contact_mode']}, "
                             f"{summary['steps']} steps")

@@ -79,6 +79,34 @@ def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
     return np.asarray(pts, dtype=float) * (pair.module * 1e3), closed
 
 
+def family_outline_mm(data, where):
+    """Closed gear outline in mm of a cosine-rack or CCHGP design file."""
+    from pydantic import ValidationError
+
+    from .design_io import format_validation_error
+    from .families import FAMILY_MODELS
+
+    model = FAMILY_MODELS[data["family"]]
+    try:
+        d = model(**data)
+    except ValidationError as err:
+        raise InputError(format_validation_error(err, where, model)) from None
+    if d.family == "cosine":
+        from gearmodel import cosine
+
+        if d.module_mm is None:
+            raise InputError("profile: the design has no 'module_mm'; an outline in mm needs it")
+        pts = np.asarray(cosine.gear_points(d.teeth, d.beta)) * d.module_mm
+    else:
+        from gearmodel import cchgp
+
+        R = d.transverse_module_mm * d.teeth / 2.0
+        pts = np.asarray(cchgp.gear_outline(R, d.teeth, np.radians(d.transverse_pressure_angle_deg)))
+    if not np.allclose(pts[0], pts[-1]):
+        pts = np.vstack([pts, pts[:1]])
+    return pts, True
+
+
 def _check_out(path, overwrite):
     path = Path(path)
     ext = path.suffix.lower()
@@ -140,8 +168,17 @@ def run(args):
     path, ext = _check_out(args.out, bool(getattr(args, "overwrite", False)))
     if int(steps) < MIN_STEPS:
         raise InputError(f"profile: --steps {int(steps)} is too small (allowed: >= {MIN_STEPS})")
-    pair = load_design(args.design)
-    pts, closed = outline_mm(pair, generator, steps, part)
+    from .design_io import read_design
+
+    data, _ = read_design(args.design)
+    if data.get("family") in ("cosine", "cchgp"):
+        if generator != "analytic" or part != "gear":
+            raise InputError(f"profile: family '{data['family']}': only --generator analytic "
+                             "--part gear is available")
+        pts, closed = family_outline_mm(data, args.design)
+    else:
+        pair = load_design(args.design)
+        pts, closed = outline_mm(pair, generator, steps, part)
     if ext == ".csv":
         write_csv(path, pts)
     else:
