@@ -140,7 +140,8 @@ def run(args):
         f"{np.degrees(p):.6f},{qn:.10g},{qb:.10g}" for p, qn, qb in zip(result.phi, flow.q_out, qa_rev)]
     write_text(out / "flow.csv", "\n".join(lines) + "\n")
     write_text(out / "summary.json", json.dumps(summary, indent=2))
-    write_text(out / "geometry.html", _page(pair, result, flow, summary))
+    write_text(out / "geometry.html", _page(pair, result, flow, summary,
+                                            _snapshots(result.geometry)))
     print(json.dumps(summary, indent=2))
     return 0
 
@@ -203,7 +204,27 @@ def _run_cchgp(args, data, where, out):
     return 0
 
 
-def _page(pair, result, flow, summary):
+def _snapshots(geometry, phases=(-0.5, 0.0, 0.5)):
+    """Gear outlines and the pair-0 chambers DC1/DC2 at pair phases given in pitches
+    (Figures 47, 55), as plain coordinate arrays for plotting."""
+    import shapely
+
+    pitch = 2.0 * np.pi / geometry.teeth
+    psi = np.asarray(phases, dtype=float) * pitch * 0.5
+    X1, X2 = geometry.gear1(psi), geometry.gear2(psi)
+    e = geometry.evaluate_pair(psi)
+    out = []
+    for i, ph in enumerate(psi):
+        chambers = []
+        for key in ("dc1", "dc2"):
+            poly = e[key][i]
+            if poly is not None and not poly.is_empty and hasattr(poly, "exterior"):
+                chambers.append((key.upper(), shapely.get_coordinates(poly.exterior)))
+        out.append((float(ph), X1[i], X2[i], chambers))
+    return out
+
+
+def _page(pair, result, flow, summary, snapshots=()):
     import plotly.graph_objects as go
     import plotly.io as pio
     from plotly.subplots import make_subplots
@@ -232,6 +253,29 @@ def _page(pair, result, flow, summary):
                             f"{summary['steps']} steps")
     fig.update_xaxes(title_text="gear 1 rotation [deg]", row=4, col=1)
     body = pio.to_html(fig, include_plotlyjs=True, full_html=False)
+    if snapshots:
+        snap = make_subplots(rows=1, cols=len(snapshots),
+                             subplot_titles=[f"pair phase {np.degrees(ph):.2f} deg"
+                                             for ph, *_ in snapshots])
+        colors = {"DC1": "#4c78a8", "DC2": "#f58518"}
+        for j, (ph, x1, x2, chambers) in enumerate(snapshots):
+            for x in (x1, x2):
+                snap.add_trace(go.Scatter(x=x[:, 0], y=x[:, 1], mode="lines", showlegend=False,
+                                          line=dict(color="black", width=0.8),
+                                          hoverinfo="skip"), row=1, col=j + 1)
+            for name, c in chambers:
+                snap.add_trace(go.Scatter(x=c[:, 0], y=c[:, 1], mode="lines", fill="toself",
+                                          name=name, showlegend=j == 0,
+                                          line=dict(color=colors[name], width=1)),
+                               row=1, col=j + 1)
+            a = result.geometry.center_distance
+            snap.update_xaxes(range=[0.25 * a, 0.75 * a], row=1, col=j + 1)
+            snap.update_yaxes(range=[-0.3 * a, 0.3 * a], scaleanchor=f"x{'' if j == 0 else j + 1}",
+                              row=1, col=j + 1)
+        snap.update_layout(height=520, template="plotly_white",
+                           title="Deformed chambers of one tooth-space pair in the mesh "
+                                 "(Figures 47, 55; module units)")
+        body += pio.to_html(snap, include_plotlyjs=False, full_html=False)
     rows = "".join(f"<tr><td>{k}</td><td>{v:.6g}</td></tr>" if isinstance(v, float)
                    else f"<tr><td>{k}</td><td>{v}</td></tr>" for k, v in summary.items())
     return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt geometry</title>"
