@@ -82,7 +82,8 @@ from shapely.geometry import Point, Polygon, box
 
 from .involute import addendum_radius, root_radius
 from .meshing import backlash, dual_flank_pitch_radius
-from .outline import mesh_phase, tooth_outline
+from .outline import interlock_phase, mesh_phase, tooth_outline
+from .planar import repeat_teeth, rotate, rotation_matrix
 
 __all__ = ["ChamberGeometry", "ChamberResult", "chamber_areas", "working_profile_indices",
            "DUAL_FLANK_EPS", "default_casing_radius"]
@@ -96,11 +97,6 @@ _TIP_CLEARANCE = 0.065 / 2.89      # Ref 2: casing 19.36 mm over r_a = 19.295 mm
 def default_casing_radius(outer_radius):
     """Casing radius used when none is given: ``r_a`` plus Ref 2's radial gap in module units."""
     return float(outer_radius) + _TIP_CLEARANCE
-
-
-def _rot(theta):
-    c, s = np.cos(theta), np.sin(theta)
-    return np.array([[c, -s], [s, c]])
 
 
 def working_profile_indices(tooth, tol=1e-9):
@@ -216,8 +212,7 @@ class ChamberGeometry:
         coast, drive = working_profile_indices(tooth)
         nt = len(tooth)
         beta0 = -(np.pi / 2.0 - np.pi / z)
-        parts = [tooth @ _rot(-2.0 * np.pi * k / z).T for k in range(z)]
-        ring = np.concatenate(parts) @ _rot(beta0).T
+        ring = rotate(repeat_teeth(tooth, z), beta0)
         closed = np.vstack([ring, ring[:1]])
         phase_mid, _ = mesh_phase(z, *args, a, poly1=closed)
         j = float(backlash(a, z, pair.profile_shift, pair.alpha_d, pair.alpha_c))
@@ -259,7 +254,7 @@ class ChamberGeometry:
             Port opening angle [rad] (see :meth:`from_pair`).
         phase : float, optional
             Interlocking rotation of gear 2 (see the module notes); default the middle of the
-            zero-overlap interval found numerically (:func:`_outline_mesh_phase`), i.e. the
+            zero-overlap interval found numerically (:func:`gearmodel.outline.interlock_phase`), i.e. the
             dual-flank phase for a conjugate pair without backlash.
         module : float, optional
             [m]; only used to convert ``eps`` into outline units (taken as outline units
@@ -288,13 +283,13 @@ class ChamberGeometry:
         a = float(center_distance)
         rc = default_casing_radius(ra) if casing_radius is None else float(casing_radius)
         beta0 = -(np.pi / 2.0 - np.pi / z)
-        ring = pts @ _rot(beta0).T
+        ring = rotate(pts, beta0)
         closed = np.vstack([ring, ring[:1]])
         s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(closed, axis=0).T))])
         if phase is not None:
             return cls(z, a, ra, rr, rc, float(opening_angle), float(phase), 0.0, module, ring,
                        nt, coast, drive, s, repair_invalid=True)
-        phase_mid, width = _outline_mesh_phase(ring, z, a, ra)
+        phase_mid, _, width = interlock_phase(ring, z, a, ra)
         j = width * 0.5 * a                       # free interval as an arc at radius a/2
         g = cls(z, a, ra, rr, rc, float(opening_angle), float(phase_mid), j, module, ring, nt,
                 coast, drive, s, repair_invalid=True)
@@ -399,9 +394,7 @@ class ChamberGeometry:
         t = np.linspace(t0, t1, n_arc)[1:-1]
         arc = self.outer_radius * np.column_stack([np.cos(t), np.sin(t)])
         unit = np.vstack([tip, arc])
-        z = self.teeth
-        parts = [unit @ _rot(-2.0 * np.pi * k / z).T for k in range(z)]
-        return np.concatenate(parts)
+        return repeat_teeth(unit, self.teeth)
 
     # pair-0 evaluation -----------------------------------------------------------------
     def evaluate_pair(self, psi):
@@ -490,80 +483,6 @@ class ChamberGeometry:
                     valid1=shapely.is_valid(dc1), valid2=shapely.is_valid(dc2),
                     top=segs["top"]["length"], mid=segs["mid"]["length"],
                     bot=segs["bot"]["length"])
-
-
-def _outline_mesh_phase(ring, teeth, center_distance, outer_radius, n_scan=72, n_iter=50):
-    """Interlocking phase of gear 2 for a generic outline (as :func:`gearmodel.outline.mesh_phase`).
-
-    Gear 2 is ``ring`` rotated by ``pi + phase`` about its centre ``(a, 0)``. The overlap area
-    of the two outlines inside the lens box is scanned over one pitch; returns the middle of
-    the widest zero-overlap interval (edges refined by bisection) and its width [rad], or the
-    phase of the smallest overlap (golden section) and 0 when the gears always overlap
-    (a conjugate pair without backlash, discretised).
-    """
-    from shapely import affinity
-
-    z, a, ra = int(teeth), float(center_distance), float(outer_radius)
-    window = box(a - ra - 1e-9, -ra, ra + 1e-9, ra)
-    poly = Polygon(ring)
-    g1 = poly.intersection(window)
-    g2_base = Polygon(-np.asarray(ring))
-    tol = 1e-13 * poly.area / z
-
-    def area(ph):
-        g2 = affinity.translate(affinity.rotate(g2_base, ph, origin=(0.0, 0.0),
-                                                use_radians=True), a, 0.0)
-        return float(g1.intersection(g2).area)
-
-    pitch = 2.0 * np.pi / z
-    ph = np.arange(n_scan) * pitch / n_scan
-    ar = np.array([area(p) for p in ph])
-    zero = ar <= tol
-    if zero.all():
-        return 0.0, pitch
-    if not zero.any():
-        k = int(np.argmin(ar))
-        lo, hi = ph[k] - pitch / n_scan, ph[k] + pitch / n_scan
-        gr = (np.sqrt(5.0) - 1.0) / 2.0
-        c, d = hi - gr * (hi - lo), lo + gr * (hi - lo)
-        fc, fd = area(c), area(d)
-        for _ in range(n_iter):
-            if fc < fd:
-                hi, d, fd = d, c, fc
-                c = hi - gr * (hi - lo)
-                fc = area(c)
-            else:
-                lo, c, fc = c, d, fd
-                d = lo + gr * (hi - lo)
-                fd = area(d)
-        return float((0.5 * (lo + hi)) % pitch), 0.0
-    # widest cyclic run of zero-overlap samples, edges refined by bisection
-    k0 = int(np.argmin(zero))                     # an overlapping sample: start of the cycle
-    order = (k0 + np.arange(n_scan)) % n_scan
-    best, best_len, start = (0, 0), 0, None
-    for j, k in enumerate(order):
-        if zero[k]:
-            start = j if start is None else start
-            if j - start + 1 > best_len:
-                best, best_len = (start, j), j - start + 1
-        else:
-            start = None
-    j0, j1 = best
-    step = pitch / n_scan
-    lo_in, lo_out = ph[order[j0]] + 0.0, ph[order[j0]] - step
-    hi_in, hi_out = ph[order[j0]] + (j1 - j0) * step, ph[order[j0]] + (j1 - j0 + 1) * step
-    for _ in range(n_iter):
-        m = 0.5 * (lo_in + lo_out)
-        if area(m) <= tol:
-            lo_in = m
-        else:
-            lo_out = m
-        m = 0.5 * (hi_in + hi_out)
-        if area(m) <= tol:
-            hi_in = m
-        else:
-            hi_out = m
-    return float((0.5 * (lo_in + hi_in)) % pitch), float(hi_in - lo_in)
 
 
 def _segment_leaves_discs(p1, p2, a, ra, n=16):
@@ -804,7 +723,7 @@ def _ring_parts(poly):
 
 
 def _rotated_poly(parts, theta, center):
-    R = _rot(theta)
+    R = rotation_matrix(theta)
     c = np.asarray(center)
     polys = []
     for ext, holes in parts:

@@ -77,22 +77,26 @@ class InvoluteEvaluation:
 
     def reasons(self, i):
         """Names of the violated constraints of design ``i`` (empty when feasible)."""
-        out = [n for n, g in zip(self.constraint_names, self.G[i]) if g > 0.0]
-        if not self.finite[i]:
-            out.append("non-finite geometry")
-        return out
+        return reason_lists(self.constraint_names, self.G[i:i + 1] > 0.0, ~self.finite[i:i + 1])[0]
 
-    def reason_strings(self):
-        """One ``;``-joined reason string per design ("" when feasible)."""
-        names = np.asarray(self.constraint_names)
-        viol = self.G > 0.0
-        out = []
-        for i in range(self.G.shape[0]):
-            r = list(names[viol[i]])
-            if not self.finite[i]:
-                r.append("non-finite geometry")
-            out.append(";".join(r))
-        return out
+
+def reason_lists(names, violated, nonfinite, extra=()):
+    """Reasons per design: the names of its violated constraints (in column order), then
+    "non-finite geometry" and any ``extra`` ``(label, mask)`` that applies.
+
+    Built once per distinct violation pattern, so a large batch costs little more than its
+    number of distinct patterns.
+    """
+    labels = list(names) + ["non-finite geometry"] + [lab for lab, _ in extra]
+    flags = np.column_stack([np.asarray(violated, dtype=bool), np.asarray(nonfinite, dtype=bool)]
+                            + [np.asarray(m, dtype=bool) for _, m in extra])
+    if flags.shape[0] == 0:
+        return []
+    # one integer code per pattern (bit k = label k): a 1-D unique is far cheaper than rows
+    codes = flags.astype(np.int64) @ (np.int64(1) << np.arange(flags.shape[1], dtype=np.int64))
+    patterns, inverse = np.unique(codes, return_inverse=True)
+    texts = [[lab for k, lab in enumerate(labels) if (int(c) >> k) & 1] for c in patterns]
+    return [list(texts[k]) for k in inverse.ravel()]
 
 
 def as_design_matrix(X):

@@ -298,14 +298,39 @@ def mesh_phase(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, center_distance
     min_overlap : float
         Overlap area at that phase [module units^2] (0 when the gears mesh freely).
     """
+    z = int(teeth)
+    if poly1 is None:
+        poly1 = gear_outline(z, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, n_involute, n_fillet)
+    phase, overlap, _ = interlock_phase(poly1, z, center_distance,
+                                        float(addendum_radius(z, x, ha)), n_scan)
+    return phase, overlap
+
+
+def interlock_phase(ring, teeth, center_distance, outer_radius, n_scan=72):
+    """Interlocking phase of two identical gears of any outline ``ring`` (closed or open).
+
+    Gear 2 is the point reflection of ``ring`` rotated counter-clockwise by the phase and
+    moved to ``(center_distance, 0)``. The overlap area inside the lens box is scanned over
+    one pitch; the free (zero-overlap) interval's edges are refined by bisection.
+
+    Returns
+    -------
+    phase : float
+        Middle of the free interval [rad] in ``[0, 2 pi / z)``; without one, the phase of
+        the smallest overlap (golden section); ``0`` when the gears never touch.
+    min_overlap : float
+        Overlap at ``phase`` [area units] (0 when the gears mesh freely).
+    free_width : float
+        Width of the free interval [rad]: ``2 pi / z`` when the gears never touch, 0 when
+        they always overlap.
+    """
     from shapely import affinity
     from shapely.geometry import Polygon, box
 
     z = int(teeth)
-    if poly1 is None:
-        poly1 = gear_outline(z, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, n_involute, n_fillet)
+    poly1 = np.asarray(ring, dtype=float)
     a = float(center_distance)
-    ra = float(addendum_radius(z, x, ha))
+    ra = float(outer_radius)
     # only the region where both addendum discs overlap matters
     window = box(a - ra - 1e-9, -ra, ra + 1e-9, ra)
     g1 = Polygon(poly1).intersection(window)
@@ -323,7 +348,7 @@ def mesh_phase(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, center_distance
     areas = np.array([area(p) for p in phases])
     zero = areas <= zero_tol
     if zero.all():                        # gears do not touch at all (far apart)
-        return 0.0, 0.0
+        return 0.0, 0.0, pitch
     if not zero.any():
         # no free interval found on the scan: golden section around the scan minimum, then
         # look for a zero-overlap interval inside the bracket
@@ -346,7 +371,7 @@ def mesh_phase(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, center_distance
         best = c if fc <= fd else d
         fbest = min(fc, fd)
         if fbest > zero_tol:
-            return float(np.mod(best, pitch)), fbest
+            return float(np.mod(best, pitch)), fbest, 0.0
         left_out, right_out, inside = best - pitch / n_scan, best + pitch / n_scan, best
     else:
         # zero-overlap run on the (periodic) scan: the longest one
@@ -372,7 +397,9 @@ def mesh_phase(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, center_distance
     lo = edge(left_out, inside)
     hi = edge(right_out, inside)
     phase = 0.5 * (lo + hi)
-    return float(np.mod(phase, pitch)), area(phase)
+    return float(np.mod(phase, pitch)), area(phase), float(hi - lo)
+
+
 
 
 def _run_length(mask, start):

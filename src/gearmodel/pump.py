@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .constraints import ConstraintSettings
-from .evaluation import VARIABLES, evaluate
+from .evaluation import VARIABLES, evaluate, reason_lists
 from .helical import helix_contact_ratio, helix_rotation
 from .kinematic_flow import flow_peak_to_peak, helical_flow_offset, mean_flow
 from .meshing import backlash, contact_ratio
@@ -111,7 +111,6 @@ def evaluate_pairs(teeth, X, module=None, width=None, center_distance=None, heli
             out[k][idx] = getattr(e, k)
         G[idx] = e.G
         finite[idx] = e.finite
-    reasons = [None] * n
 
     x, ha, hb, ad, ac, rd, rc = X.T
     ra, rw_dual = out["outer_radius"], out["pitch_radius_dual_flank"]
@@ -144,13 +143,8 @@ def evaluate_pairs(teeth, X, module=None, width=None, center_distance=None, heli
         if name in names:
             applies[:, names.index(name)] = ~single
     violated = (G > 0.0) & applies
-    for i in range(n):
-        r = [name for name, v in zip(names, violated[i]) if v]
-        if not finite[i]:
-            r.append("non-finite geometry")
-        if too_close[i]:
-            r.append("center distance below the dual-flank distance (interference)")
-        reasons[i] = r
+    reasons = reason_lists(names, violated, ~finite, extra=[
+        ("center distance below the dual-flank distance (interference)", too_close)])
     res = dict(
         teeth=teeth,
         **{f"{k}_mu": out[k] for k in keys if k not in ("of1", "of2", "contact_ratio",

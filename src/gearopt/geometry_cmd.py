@@ -53,29 +53,39 @@ def _analytic(pair, a_mu, single):
             float(flow_peak_to_peak(pair.alpha_d, pair.alpha_c, dual)), ang, q - off)
 
 
-def geometry_summary(pair, result, flow, seconds):
-    """The summary.json record of a chamber-model run (flows in cc/rev)."""
+def flow_summary(flow, mean_analytical, ptp_analytical, scale, steps, seconds, conservation):
+    """The flow part of summary.json: numerical against analytical, in cc/rev.
+
+    ``flow`` is normalised (a :class:`gearmodel.numerical_flow.FlowResult`), the analytical
+    mean and peak-to-peak use the same normalisation, ``scale`` converts to cc/rev.
+    """
     from gearmodel.ripple import ripple
 
+    rp = ripple(flow.q_out)
+    return {
+        "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": mean_analytical * scale,
+        "peak_to_peak_numerical": flow.peak_to_peak * scale,
+        "peak_to_peak_analytical": ptp_analytical * scale,
+        "non_uniformity_numerical": flow.peak_to_peak / flow.mean,
+        "non_uniformity_analytical": ptp_analytical / mean_analytical,
+        "ripple_fundamental_per_rev": rp.fundamental,
+        "ripple_rms_numerical": rp.rms * scale,
+        "area_conservation_error": float(conservation),
+        "steps": int(steps), "seconds": seconds,
+    }
+
+
+def geometry_summary(pair, result, flow, seconds):
+    """The summary.json record of a chamber-model run (flows in cc/rev)."""
     g = result.geometry
     single = bool(np.mean(flow.single) > 0.5)
     qa, pa, _, _ = _analytic(pair, g.center_distance, single)
     scale = 2.0 * np.pi * pair.module ** 2 * pair.width * 1e6      # Q/(m^2 b omega) -> cc/rev
-    rp = ripple(flow.q_out)
-    return {
-        "design": pair.name, "teeth": pair.teeth,
-        "center_distance_mm": g.center_distance * pair.module * 1e3,
-        "contact_mode": "single-flank" if single else "dual-flank",
-        "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": qa * scale,
-        "peak_to_peak_numerical": flow.peak_to_peak * scale,
-        "peak_to_peak_analytical": pa * scale,
-        "non_uniformity_numerical": flow.peak_to_peak / flow.mean,
-        "non_uniformity_analytical": pa / qa,
-        "ripple_fundamental_per_rev": rp.fundamental,
-        "ripple_rms_numerical": rp.rms * scale,
-        "area_conservation_error": float(result.conservation_error),
-        "steps": int(len(result.phi)), "seconds": seconds,
-    }
+    return {"design": pair.name, "teeth": pair.teeth,
+            "center_distance_mm": g.center_distance * pair.module * 1e3,
+            "contact_mode": "single-flank" if single else "dual-flank",
+            **flow_summary(flow, qa, pa, scale, len(result.phi), seconds,
+                           result.conservation_error)}
 
 
 def load_geometry(path):
@@ -152,7 +162,6 @@ def _run_cchgp(args, data, where, out):
 
     from gearmodel import cchgp
     from gearmodel.cchgp_chambers import helical_volumes, kinematic_flow, transverse_chambers
-    from gearmodel.ripple import ripple
 
     from .design_io import format_validation_error
     from .families import CchgpDesign
@@ -172,21 +181,11 @@ def _run_cchgp(args, data, where, out):
     cr = float(cchgp.helix_contact_ratio(H, beta, mt))
     qa = float(cchgp.mean_flow(N, mt, alpha, H))              # mm^3/rad, untruncated tip (E19)
     pa = float(cchgp.flow_fluctuation(cr, N, mt, alpha, H)) if cr <= 1.5 else float("nan")
-    to_cc = 2.0 * np.pi / 1e3
-    scale = mt * mt * H * to_cc                               # Q/(m_t^2 H omega) -> cc/rev
-    rp = ripple(flow.q_out)
-    summary = {
-        "design": d.name, "teeth": N, "center_distance_mm": 2.0 * mt * N / 2.0,
-        "contact_mode": "continuous-contact", "helix_contact_ratio": cr,
-        "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": qa * to_cc,
-        "peak_to_peak_numerical": flow.peak_to_peak * scale,
-        "peak_to_peak_analytical": pa * to_cc,
-        "non_uniformity_numerical": flow.peak_to_peak / flow.mean,
-        "non_uniformity_analytical": pa / qa,
-        "ripple_fundamental_per_rev": rp.fundamental,
-        "area_conservation_error": float(tc.result.conservation_error),
-        "steps": int(len(vol.phi)), "seconds": seconds,
-    }
+    norm = mt * mt * H                                        # mm^3/rad of Q/(m_t^2 H omega)
+    summary = {"design": d.name, "teeth": N, "center_distance_mm": mt * N,
+               "contact_mode": "continuous-contact", "helix_contact_ratio": cr,
+               **flow_summary(flow, qa / norm, pa / norm, norm * 2.0 * np.pi / 1e3,
+                              len(vol.phi), seconds, tc.result.conservation_error)}
     out.mkdir(parents=True, exist_ok=True)
     inputs = {"design": str(args.design), "steps": args.steps, "helix_rotation": rot,
               "transverse_module_mm": mt, "width_mm": H}
