@@ -25,7 +25,6 @@ thickness of Eq 67 (gearmodel.meshing), the radii of Table 13 (E3) and the print
 rotation of Ref 2 helical (28.976 deg over 30 mm, Table 3 / E18).
 """
 
-import time
 
 import numpy as np
 import pytest
@@ -64,10 +63,8 @@ def _cut(d, steps=STEPS):
 
 @pytest.fixture(scope="module")
 def gear1_cut():
-    t0 = time.perf_counter()
-    cut = _cut(GEAR1)
-    assert time.perf_counter() - t0 < 5.0    # measured ~0.1 s
-    return cut
+    # (tests never assert wall-clock times; the cutting time, ~0.1 s, is a benchmark figure)
+    return _cut(GEAR1)
 
 
 @pytest.fixture(scope="module")
