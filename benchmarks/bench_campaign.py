@@ -12,8 +12,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from gearopt.campaign import load_campaign
-from gearopt.runner import run_campaign
+from gearopt.campaign.runner import run_campaign
+from gearopt.inputs.campaign import load_campaign
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,19 +5,19 @@ python benchmarks/bench_chambers.py [--jobs 2] [--steps 500 1000 3600]
 Prints the seconds per design at each step count (the 1000-step Ref 2 spur dual-flank line is
 the speed target, <= 20 s on 2 cores) and the relative errors of the numerical mean flow and
 peak-to-peak (sampled and refined between samples, see
-:attr:`gearmodel.numerical_flow.FlowResult.peak_to_peak_refined`) against
-:func:`gearmodel.kinematic_flow.mean_flow` / :func:`~gearmodel.kinematic_flow.flow_peak_to_peak`
+:attr:`gearmodel.kinematics.numerical.FlowResult.peak_to_peak_refined`) against
+:func:`gearmodel.kinematics.analytic.mean_flow` / :func:`~gearmodel.kinematics.analytic.flow_peak_to_peak`
 (single flank at the operating pitch radius ``a/2``).
 """
 import argparse
 import time
 
-from gearmodel.chambers import chamber_areas
-from gearmodel.involute import addendum_radius
-from gearmodel.kinematic_flow import flow_peak_to_peak, mean_flow
-from gearmodel.meshing import dual_flank_pitch_radius
-from gearmodel.numerical_flow import kinematic_flow, ripple_harmonic
-from gearopt.design_io import load_design
+from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.kinematics.analytic import flow_peak_to_peak, mean_flow
+from gearmodel.kinematics.numerical import kinematic_flow, ripple_harmonic
+from gearmodel.meshing.contact import dual_flank_pitch_radius
+from gearmodel.profiles.involute import addendum_radius
+from gearmodel.data.design_files import load_design
 
 CASES = [("ref2-spur", 31.79, True), ("ref2-spur", 32.01, False), ("ref1", 33.36, False)]
 

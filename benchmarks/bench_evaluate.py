@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from gearmodel import evaluate
-from gearopt.problem import InvolutePumpProblem
-from gearopt.sobol import explicit_sobol
+from gearopt.problems.involute import InvolutePumpProblem
+from gearopt.search.sobol import explicit_sobol
 
 
 def best_of(fn, repeats):
@@ -79,7 +79,7 @@ def main():
                        check=True, env=env, capture_output=True)
         t_cli = time.perf_counter() - t
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "import gearopt.cli, gearopt.batch"], check=True)
+        subprocess.run([sys.executable, "-c", "import gearopt.cli, gearopt.inputs.batch"], check=True)
         t_start = time.perf_counter() - t
     print(f"batch CLI: {n} designs end to end in {t_cli:.2f} s = {n / t_cli:,.0f} designs/s "
           f"(goal >= 50,000; of which {t_start:.2f} s interpreter start and imports)")

@@ -21,8 +21,8 @@ import time
 def peak_mb(n_designs):
     code = textwrap.dedent(f"""
         import tempfile
-        from gearopt.campaign import Campaign
-        from gearopt.runner import run_campaign
+        from gearopt.inputs.campaign import Campaign
+        from gearopt.campaign.runner import run_campaign
         c = Campaign(name="mem", teeth=[14], sobol={{"n_designs": {n_designs}}},
                      nsga2={{"generations": 0}}, n_jobs=1)
         with tempfile.TemporaryDirectory() as d:

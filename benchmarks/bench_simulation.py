@@ -18,9 +18,9 @@ import numpy as np
 
 from gearmodel import fluid as fl
 from gearmodel import grooves as gr
-from gearmodel import simulation as sim
-from gearmodel.geometry_table import involute_table
-from gearopt.design_io import load_design
+from gearmodel.chambers.table import involute_table
+from gearmodel.simulation import solver as sim
+from gearmodel.data.design_files import load_design
 
 
 class DirectFluid:

@@ -1,15 +1,18 @@
-"""gearmodel: gear profiles, meshing, kinematic flow and the optimisation model of external
-gear pumps, after the dissertation shipped as the project reference ([1] in docstrings).
+"""gearmodel: gear profiles, meshing, kinematic flow, chambers and the lumped-parameter
+simulator of external gear pumps, after the dissertation shipped as the project reference
+([1] in docstrings).
 
-The modules follow the pipeline: :mod:`involute`, :mod:`rack`, :mod:`fillet`,
-:mod:`undercut` (profile) -> :mod:`meshing`, :mod:`helical` -> :mod:`kinematic_flow` ->
-:mod:`constraints`, :mod:`objectives` -> :mod:`evaluation` (populations of one tooth count)
-and :mod:`pump` (pairs with module, width and centre distance).
+The sub-packages follow the pipeline: :mod:`gearmodel.profiles` -> :mod:`gearmodel.meshing`
+-> :mod:`gearmodel.design` (constraints, objectives, populations of designs) ->
+:mod:`gearmodel.kinematics` -> :mod:`gearmodel.chambers` (Chapter 3, the geometry table) ->
+:mod:`gearmodel.fluid`, :mod:`gearmodel.hydraulics`, :mod:`gearmodel.grooves` ->
+:mod:`gearmodel.network` -> :mod:`gearmodel.simulation` (Chapter 5). Shipped parameter sets
+are in :mod:`gearmodel.data`; typed errors in :mod:`gearmodel.errors`.
 """
 
-from .constraints import ConstraintSettings
-from .evaluation import VARIABLES, InvoluteEvaluation, evaluate
-from .pump import GearPair, evaluate_pairs
+from gearmodel.design.constraints import ConstraintSettings
+from gearmodel.design.evaluation import VARIABLES, InvoluteEvaluation, evaluate
+from gearmodel.design.pair import GearPair, evaluate_pairs
 
 __all__ = ["ConstraintSettings", "VARIABLES", "InvoluteEvaluation", "evaluate", "GearPair",
            "evaluate_pairs"]

@@ -1,10 +1,12 @@
 """gearopt: optimisation campaigns over :mod:`gearmodel` designs (Section 8.1.3).
 
-Pipeline: :mod:`gearopt.problem` (pymoo problem per tooth count) -> :mod:`gearopt.sobol`
-(feasibility search) -> :mod:`gearopt.seeding` -> NSGA-II islands (:mod:`gearopt.optimize`)
--> :mod:`gearopt.mcdm` -> :mod:`gearopt.campaign` / :mod:`gearopt.runner` (YAML campaigns,
-run folders) -> :mod:`gearopt.report`. :mod:`gearopt.api` is the Python entry point; its
-names are re-exported here lazily so that the command line starts fast.
+Pipeline: :mod:`gearopt.inputs` (campaign, design and simulation files) ->
+:mod:`gearopt.problems` (one pymoo problem per tooth count) -> :mod:`gearopt.search`
+(Sobol feasibility search, island seeding, NSGA-II islands, MCDM, Pareto fronts) ->
+:mod:`gearopt.campaign` (the runner, run folders, resume, loky/Dask execution) ->
+:mod:`gearopt.reports`. :mod:`gearopt.services` holds the workflows shared by
+:mod:`gearopt.api` (the Python entry point; its names are re-exported here lazily so that
+the command line starts fast) and :mod:`gearopt.cli`.
 """
 
 __version__ = "0.1.0"

@@ -10,16 +10,20 @@
 
 from __future__ import annotations
 
-from .batch import evaluate_csv as evaluate_designs
-from .campaign import Campaign, load_campaign
-from .design_io import evaluate_any, evaluate_design, load_design, parameter_set_names
-from .runner import run_campaign
+from gearmodel.data.design_files import load_design, parameter_set_names
+from gearopt.campaign.runner import run_campaign
+from gearopt.inputs.batch import evaluate_csv as evaluate_designs
+from gearopt.inputs.campaign import Campaign, load_campaign
+from gearopt.inputs.design import evaluate_any, evaluate_design
 
 
 def build_report(run_dir):
-    """Rebuild ``run_dir/report.html`` from the files of a finished run."""
-    from .report import build_report as _build
+    """Rebuild ``run_dir/report.html`` from the files of a finished run (an older run without
+    ``curves.parquet`` gets it first)."""
+    from gearopt.reports.campaign import build_report as _build
+    from gearopt.services.curves import ensure_curves
 
+    ensure_curves(run_dir)
     return _build(run_dir)
 
 
@@ -75,7 +79,7 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     design : str, dict, GearPair or SimulationFile
         A shipped design name, a design YAML, a simulation YAML (top-level ``design:`` key),
         an inline design mapping, a :class:`gearmodel.GearPair` (with module and width) or a
-        validated :class:`gearopt.simulation_file.SimulationFile`.
+        validated :class:`gearopt.inputs.simulation.SimulationFile`.
     speed_rpm, delta_p_bar, circuit, inlet_bar, fluid, grooves
         Override the simulation file (defaults 2000 rpm, 200 bar, "VT", 1 bar abs,
         "iso-vg46-table11", Section 4.4 grooves for involute pumps / "none").
@@ -95,8 +99,8 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     -------
     SimulationRun
         ``result, table = simulate_design(...)``: the
-        :class:`gearmodel.simulation.SimulationResult` (``metrics`` holds the summary) and
-        the :class:`gearmodel.geometry_table.GeometryTable`; ``.inputs`` is the resolved
+        :class:`gearmodel.simulation.solver.SimulationResult` (``metrics`` holds the summary) and
+        the :class:`gearmodel.chambers.table.GeometryTable`; ``.inputs`` is the resolved
         simulation file.
 
     Raises
@@ -106,14 +110,14 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     """
     from pathlib import Path
 
-    from .simulate_cmd import apply_overrides, read_input, simulate_prepared
-    from .simulation_file import (
+    from gearopt.inputs.simulation import (
         SimulationFile,
         load_table,
         prepare,
         resolved_dict,
         validate,
     )
+    from gearopt.services.simulate import apply_overrides, read_input, simulate_prepared
 
     base = None
     if isinstance(design, SimulationFile):

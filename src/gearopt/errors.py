@@ -1,5 +1,8 @@
-"""User-facing input errors: one line that names the field and the allowed values."""
+"""User-facing errors of :mod:`gearopt`: the typed errors of :mod:`gearmodel.errors`.
 
+:class:`InputError` is one line that names the field and the allowed values.
+"""
 
-class InputError(ValueError):
-    """Bad user input (campaign, design or operating point); ``str()`` is one line."""
+from gearmodel.errors import GearModelError, GeometryError, InputError, SolverError
+
+__all__ = ["GearModelError", "GeometryError", "InputError", "SolverError"]

@@ -1,0 +1,228 @@
+"""Revolution driver of the chamber model (Sections 3.2-3.4): pair phases, deformed/undeformed
+switching, Rule 5 clipping and the parallel evaluation over the angle grid."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from gearmodel.chambers.openings import (
+    arc_openings,
+    nanmean2,
+    phase_index,
+)
+from gearmodel.chambers.placement import ChamberGeometry
+from gearmodel.chambers.ports import var_chunk
+from gearmodel.chambers.results import ChamberResult
+from gearmodel.numerics import wrap_angle
+
+__all__ = ["chamber_areas"]
+
+
+def _transition_mask(psi_sorted, crit, mid):
+    """Deformed flags along sorted phases: deformed from ``mid`` outwards until ``crit``."""
+    deformed = np.ones(psi_sorted.size, dtype=bool)
+    up = psi_sorted >= mid
+    down = ~up
+    hit_up = np.cumsum(crit & up) > 0
+    deformed[up & hit_up] = False
+    rev = np.cumsum((crit & down)[::-1])[::-1] > 0
+    deformed[down & rev] = False
+    return deformed
+
+
+def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
+                  opening_angle=np.pi / 3, n_involute=150, n_fillet=40, contact="auto",
+                  window=None, geometry=None, n_jobs=1):
+    """DC, variable and segment data over one revolution (Sections 3.2-3.4).
+
+    Parameters
+    ----------
+    pair : GearPair
+    n_steps : int
+        Angular steps per revolution of gear 1.
+    center_distance, casing_radius : float, optional
+        [module units]; see :meth:`ChamberGeometry.from_pair`.
+    opening_angle : float
+        Port opening angle [rad] (Ref 2: 60 deg).
+    n_involute, n_fillet : int
+        Outline resolution.
+    contact : {"auto", "dual", "single"}
+        Placement of gear 2 (see :meth:`ChamberGeometry.from_pair`).
+    window : float, optional
+        Half width [rad] of the pair-phase window in which chambers may be deformed; default
+        lens half angle ``arccos(a / 2 r_a)`` plus 1.5 pitches.
+    geometry : ChamberGeometry, optional
+        Reuse a built geometry.
+    n_jobs : int
+        Processes (joblib) for the per-step variable-area computation.
+
+    Returns
+    -------
+    ChamberResult
+    """
+    g = geometry or ChamberGeometry.from_pair(pair, center_distance, casing_radius, opening_angle,
+                                              n_involute, n_fillet, contact)
+    z, a, ra = g.teeth, g.center_distance, g.outer_radius
+    pitch = 2.0 * np.pi / z
+    if window is None:
+        window = np.arccos(min(a / (2.0 * ra), 1.0)) + 1.5 * pitch
+    lo, hi = g.dc2_mid_phase - window, window
+    phi = 2.0 * np.pi * np.arange(n_steps) / n_steps
+    # pair phases from integer numerators (exact repeats: psi of pair k at step i + n/N is
+    # bit-identical to that of pair k + 1 at step i when N divides n)
+    num = (np.arange(n_steps)[:, None] * z + np.arange(z)[None, :] * n_steps) % (n_steps * z)
+    psi_all = wrap_angle(2.0 * np.pi * num / (n_steps * z))                  # (n, N)
+    inwin = (psi_all >= lo) & (psi_all <= hi)
+    psi_list, inv = np.unique(psi_all[inwin], return_inverse=True)
+    ev = _evaluate(g, psi_list, n_jobs)
+    ug = g.undeformed_coords()
+    A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
+    # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
+    # and the undeformed shape free of the other gear
+    cand1 = (ev["area1"] > A_u1) | ~ev["valid1"]
+    cand2 = (ev["area2"] > A_u2) | ~ev["valid2"]
+    free1 = np.zeros(psi_list.size, dtype=bool)
+    free2 = np.zeros(psi_list.size, dtype=bool)
+    tol = 1e-10 * A_u1
+    for cand, free, own, other in ((cand1, free1, g.gear1, g.gear2),
+                                   (cand2, free2, g.gear2, g.gear1)):
+        ids = np.nonzero(cand)[0]
+        if ids.size:
+            us = shapely.polygons(own(psi_list[ids], ug))
+            gs = shapely.polygons(other(psi_list[ids]))
+            free[ids] = shapely.area(shapely.intersection(us, gs)) <= tol
+    crit1, crit2 = cand1 & free1, cand2 & free2
+    def1 = _transition_mask(psi_list, crit1, 0.0)
+    def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
+    # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
+    needs_shift = bool(np.any(def1 & cand1) or np.any(def2 & cand2))
+    if def1[0] or def1[-1] or def2[0] or def2[-1]:
+        raise RuntimeError("chamber window too narrow: a DC is still deformed at its edge")
+    _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug)
+    transitions = {
+        "dc1": (psi_list[~def1 & (psi_list < 0)].max(), psi_list[~def1 & (psi_list > 0)].min()),
+        "dc2": (psi_list[~def2 & (psi_list < g.dc2_mid_phase)].max(),
+                psi_list[~def2 & (psi_list > g.dc2_mid_phase)].min()),
+    }
+
+    n = n_steps
+    area1 = np.full((n, z), A_u1)
+    area2 = np.full((n, z), A_u2)
+    d1 = np.zeros((n, z), dtype=bool)
+    d2 = np.zeros((n, z), dtype=bool)
+    top = np.full((n, z), np.nan)
+    mid = np.full((n, z), np.nan)
+    bot = np.full((n, z), np.nan)
+    d1[inwin] = def1[inv]
+    d2[inwin] = def2[inv]
+    area1[inwin] = np.where(def1[inv], ev["area1"][inv], A_u1)
+    area2[inwin] = np.where(def2[inv], ev["area2"][inv], A_u2)
+    top[inwin], mid[inwin], bot[inwin] = ev["top"][inv], ev["mid"][inv], ev["bot"][inv]
+
+    # variable areas and Rule 5 -----------------------------------------------------------
+    pos = np.full((n, z), -1)
+    pos[inwin] = inv
+    # the variable/fixed areas repeat every pitch: with N | n only the first n/N steps
+    n_var = n // z if n % z == 0 else n
+    tasks = []
+    for i in range(n_var):
+        ks = np.nonzero(inwin[i])[0]
+        tasks.append((i, phi[i], [(psi_all[i, k], ev["dc1"][pos[i, k]] if d1[i, k] else None,
+                                   ev["dc2"][pos[i, k]] if d2[i, k] else None, int(k))
+                                  for k in ks]))
+    ctx = dict(ug=ug, ah=g.addendum_coords(), g=g)
+    if n_jobs and n_jobs > 1:
+        from joblib import Parallel, delayed
+        chunks = np.array_split(np.arange(n_var), n_jobs)
+        outs = Parallel(n_jobs=n_jobs)(delayed(var_chunk)([tasks[i] for i in c], ctx)
+                                       for c in chunks)
+        res = [r for o in outs for r in o]
+    else:
+        res = var_chunk(tasks, ctx)
+    scal = np.array([r[0] for r in res])
+    if n_var < n:
+        scal = np.tile(scal, (n // n_var, 1))
+    var_in, var_out, fixed_in, fixed_out, total = scal.T
+    # openings (Figure 57): per distinct phase from the first n_var steps, then everywhere
+    per_psi = np.full((psi_list.size, 8), np.nan)
+    for (i, _, items), (_, ops) in zip(tasks, res):
+        for (_, _, _, k), row in zip(items, ops):
+            per_psi[pos[i, k]] = row
+    op = np.full((n, z, 8), np.nan)
+    op[inwin] = per_psi[inv]
+    arc = arc_openings(g, psi_all[~inwin])
+    op[~inwin] = np.column_stack([arc[0], arc[1], arc[2], arc[3],
+                                  np.zeros((arc.shape[1], 4))])
+    hv1, lv1, hv2, lv2 = (op[..., j] for j in range(4))
+    fg = nanmean2(op[..., [4, 6]])
+    cl_pairs = np.stack([op[..., 5], np.roll(op[..., 7], 1, axis=1)], axis=-1)
+    cl = nanmean2(cl_pairs)
+    cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
+
+    # port flags from the space-centre angles (opening measured from the line of centres)
+    th1 = wrap_angle(-psi_all)                              # gear-1 space centre angle
+    th2 = wrap_angle(np.pi + g.phase + psi_all - np.pi)     # gear-2 space angle from the -x axis
+    oa = g.opening_angle
+    port1 = np.where((th1 > 0) & (th1 <= oa), 1, np.where((th1 < 0) & (th1 >= -oa), -1, 0))
+    port2 = np.where((th2 < 0) & (th2 >= -oa), 1, np.where((th2 > 0) & (th2 <= oa), -1, 0))
+    return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
+                         fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
+                         transitions, needs_shift, hv1, lv1, hv2, lv2, fg, cl,
+                         cache={"psi": psi_list, "dc1": ev["dc1"], "dc2": ev["dc2"]})
+
+
+def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
+    """End every deformed DC at the boundary of its undeformed neighbours (Rule 5).
+
+    A DC switches to its undeformed shape (Rule 2, Figure 48) once that shape is free of the
+    other gear, but the neighbouring DC across the shared segment may still be deformed and
+    reach into it (Ref 3: 9e-5 module units squared, Rule 5 off by 2.7e-6). The undeformed DC
+    is a fixed region, so the deformed neighbour is cut back to it. Neighbours of pair-0 DC1
+    at phase ``psi``: DC2 at ``psi`` (mid segment) and at ``psi - pitch`` (top); of DC2: DC1 at
+    ``psi`` and at ``psi + pitch`` (bot). Modifies ``ev`` in place.
+    """
+    pitch = 2.0 * np.pi / g.teeth
+
+    def flag(deformed, phases):
+        j, hit = phase_index(psi_list, phases)
+        return np.where(hit, deformed[j], False)
+
+    for key, own_def, others in (("1", def1, ((def2, g.gear2, 0.0), (def2, g.gear2, -pitch))),
+                                 ("2", def2, ((def1, g.gear1, 0.0), (def1, g.gear1, pitch)))):
+        ids = np.nonzero(own_def)[0]
+        for other_def, place, shift in others:
+            if not ids.size:
+                break
+            ph = psi_list[ids] + shift
+            und = ~flag(other_def, ph)
+            sel = ids[und]
+            if not sel.size:
+                continue
+            U = shapely.polygons(place(psi_list[sel] + shift, ug))
+            dc = ev["dc" + key][sel]
+            hit = shapely.intersects(dc, U) & shapely.is_valid(dc)
+            if np.any(hit):
+                cut = shapely.difference(dc[hit], U[hit])
+                cut_ids = sel[hit]
+                keep = shapely.area(cut) < ev["area" + key][cut_ids]
+                ev["dc" + key][cut_ids[keep]] = cut[keep]
+                ev["area" + key][cut_ids[keep]] = shapely.area(cut[keep])
+
+
+def _evaluate(g, psi, n_jobs):
+    """:meth:`ChamberGeometry.evaluate_pair` over ``psi``, split over ``n_jobs`` processes."""
+    if not n_jobs or n_jobs <= 1 or psi.size < 64:
+        return g.evaluate_pair(psi)
+    from joblib import Parallel, delayed
+    # interleaved chunks balance the costly large chambers near the transitions
+    idx = [np.arange(k, psi.size, n_jobs) for k in range(n_jobs)]
+    outs = Parallel(n_jobs=n_jobs)(delayed(g.evaluate_pair)(psi[i]) for i in idx)
+    ev = {}
+    for key, val in outs[0].items():
+        arr = np.empty(psi.size, dtype=val.dtype)
+        for i, o in zip(idx, outs):
+            arr[i] = o[key]
+        ev[key] = arr
+    return ev

@@ -1,0 +1,126 @@
+"""Shipped groove layouts (YAML files in :mod:`gearmodel.data`) and their loader."""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+
+from gearmodel.grooves.placement import section44_layout
+from gearmodel.grooves.shapes import GrooveLayout, figure212_layout, polygon_groove
+
+__all__ = ["get_groove_layout", "groove_layout_names", "layout_from_mapping"]
+
+
+# ----------------------------------------------------------------------------------------
+# shipped layouts
+# ----------------------------------------------------------------------------------------
+def _grooves_folder():
+    return resources.files("gearmodel") / "data" / "grooves"
+
+
+def groove_layout_names():
+    """Names of the shipped groove layouts (``gear1-section8.3``, ...)."""
+    folder = _grooves_folder()
+    if not folder.is_dir():
+        return []
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def _length(data, key, pair, default=None):
+    """Length ``key`` (module units) or ``key_mm`` (needs ``pair.module``)."""
+    if key in data and f"{key}_mm" in data:
+        raise ValueError(f"give one of '{key}' and '{key}_mm'")
+    if f"{key}_mm" in data:
+        if pair.module is None:
+            raise ValueError(f"'{key}_mm' needs a pair with a module")
+        return float(data[f"{key}_mm"]) / (pair.module * 1e3)
+    return float(data[key]) if key in data and data[key] is not None else default
+
+
+def layout_from_mapping(data, pair):
+    """Build a :class:`GrooveLayout` from a layout mapping (the YAML schema) for ``pair``.
+
+    Keys: ``name``, ``source``, ``design`` (free text), ``kind`` and per kind
+
+    * ``section4.4``: ``eta1`` (``eta``), ``eta2``, ``contact``, ``align``, ``width`` /
+      ``width_mm``, ``outer`` / ``outer_mm`` (:func:`section44_layout` at the pair's centre
+      distance);
+    * ``figure212``: ``delivery`` and optionally ``suction`` mappings with ``distance``,
+      ``offset``, ``width`` (module units or ``*_mm``) and ``tilt_deg``; ``symmetry``;
+      ``outer`` / ``outer_mm``;
+    * ``polygons``: ``delivery``, ``suction`` (both plates) or ``delivery_top``,
+      ``delivery_bottom``, ``suction_top``, ``suction_bottom``, optional ``backflow`` /
+      ``backflow_top`` / ``backflow_bottom``: vertex lists in ``units`` (``module`` or
+      ``mm``).
+
+    ``recorded`` (constructor output kept for reference) is not read.
+    """
+    kind = data.get("kind")
+    name, src = str(data.get("name", "")), str(data.get("source", ""))
+    if kind == "section4.4":
+        eta1 = float(data.get("eta1", data.get("eta", 0.0)))
+        eta2 = data.get("eta2")
+        return section44_layout(pair, eta1, None if eta2 is None else float(eta2), name=name,
+                                source=src, contact=data.get("contact", "auto"),
+                                align=data.get("align", "contacts"),
+                                width=_length(data, "width", pair),
+                                outer=_length(data, "outer", pair))
+    if kind == "figure212":
+        a = pair.center_distance_module_units()
+
+        def groove(d):
+            if d is None:
+                return None
+            return {"distance": _length(d, "distance", pair),
+                    "offset": _length(d, "offset", pair, 0.0),
+                    "width": _length(d, "width", pair, 2.0),
+                    "tilt": math.radians(float(d.get("tilt_deg", 0.0)))}
+
+        return figure212_layout(a, groove(data["delivery"]), groove(data.get("suction")),
+                                data.get("symmetry", "mirror"), _length(data, "outer", pair),
+                                name=name, source=src)
+    if kind == "polygons":
+        units = data.get("units", "module")
+        if units not in ("module", "mm"):
+            raise ValueError(f"units = {units!r}: allowed 'module' or 'mm'")
+        if units == "mm" and pair.module is None:
+            raise ValueError("units 'mm' need a pair with a module")
+        scale = 1.0 if units == "module" else 1.0 / (pair.module * 1e3)
+
+        def poly(key, fallback):
+            v = data.get(key, data.get(fallback))
+            return None if v is None else polygon_groove(v, scale)
+
+        return GrooveLayout(poly("delivery_top", "delivery"), poly("delivery_bottom", "delivery"),
+                            poly("suction_top", "suction"), poly("suction_bottom", "suction"),
+                            poly("backflow_top", "backflow"), poly("backflow_bottom", "backflow"),
+                            name=name, source=src, parameters={"kind": "polygons"})
+    raise ValueError(f"groove layout kind = {kind!r}: allowed 'section4.4', 'figure212', "
+                     "'polygons'")
+
+
+def get_groove_layout(name, pair):
+    """A shipped groove layout (``data/grooves/<name>.yaml``) built for ``pair``.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`groove_layout_names`.
+    pair : GearPair
+        The pair to place the grooves for, normally the layout's design (``design`` key,
+        e.g. ``gearmodel.data.design_files.load_design("gear1")``) at its centre distance; another pair
+        gets the same construction rule (e.g. the same ``eta``) at its own geometry.
+
+    Returns
+    -------
+    GrooveLayout
+    """
+    import yaml
+
+    names = groove_layout_names()
+    if name not in names:
+        raise ValueError(f"unknown groove layout {name!r} (shipped: {', '.join(names)})")
+    data = yaml.safe_load((_grooves_folder() / f"{name}.yaml").read_text(encoding="utf-8"))
+    layout = layout_from_mapping(data, pair)
+    layout.parameters["design"] = data.get("design")
+    return layout

@@ -1,0 +1,54 @@
+"""Laminar Couette-Poiseuille gap flow (Eq 180, corrected) for the radial and lateral leakages."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gearmodel.hydraulics.orifice import nonneg
+
+__all__ = ["gap_flow"]
+
+
+def gap_flow(p_up, p_down, height, length, width, wall_speed, dynamic_viscosity):
+    """Laminar Couette-Poiseuille flow through a thin gap (Eq 180, corrected).
+
+    Parameters
+    ----------
+    p_up, p_down : array_like
+        Pressures at the two ends of the gap [Pa]; the flow is positive from ``p_up`` to
+        ``p_down``.
+    height : array_like
+        Gap height ``h`` [m], >= 0 (negative values, i.e. contact, are treated as 0).
+    length : array_like
+        Gap length ``L`` along the flow [m], > 0.
+    width : array_like
+        Gap width ``b`` across the flow [m], >= 0.
+    wall_speed : array_like
+        Speed ``u`` of the moving wall (the other wall is at rest), positive in the direction
+        from ``p_up`` to ``p_down`` [m/s].
+    dynamic_viscosity : array_like
+        ``mu`` [Pa s], > 0.
+
+    Returns
+    -------
+    ndarray
+        ``Q`` [m^3/s].
+
+    Notes
+    -----
+    Eq 180 of [1] reads ``Q = [-h^3/(12 mu) dp/L + u/2] b``; the correct form is
+    ``Q = [-h^3/(12 mu) dp/L + u h/2] b``: ``h^3 dp/(mu L)`` is a flow per unit width [m^2/s]
+    while ``u/2`` is a speed [m/s], and the plane Couette flow between a wall at rest and a
+    wall moving at ``u`` has the linear profile ``u y/h`` whose flux per unit width is
+    ``u h/2``. In Eq 180 ``dp`` is the pressure rise along the flow direction, ``p(L) - p(0)``.
+    Here, with ``dp = p_up - p_down``:
+
+    ``Q = b [h^3 (p_up - p_down) / (12 mu L) + u h / 2]``.
+
+    ``Q`` is linear in the pressures (smooth everywhere); note ``Q(p1, p2, u) =
+    -Q(p2, p1, -u)``: with ``u != 0`` there is flow at ``dp = 0``. Table 8 gives ``h, b, L, u``
+    for the lateral (LL) and journal-bearing (DL, ``u = 0``) leakages.
+    """
+    h = nonneg(height)
+    dp = np.asarray(p_up, dtype=float) - np.asarray(p_down, dtype=float)
+    return width * h * (h * h * dp / (12.0 * dynamic_viscosity * length) + 0.5 * wall_speed)

@@ -1,0 +1,73 @@
+"""``gearopt run``: run a campaign and print the selected designs."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+
+def add_parser(subparsers):
+    """Add ``gearopt run`` to an argparse ``subparsers`` object."""
+    r = subparsers.add_parser("run", help="run an optimisation campaign (YAML)")
+    r.add_argument("campaign")
+    r.add_argument("--out", help="parent folder of the new run folder (default: the campaign's 'output')")
+    r.add_argument("--n-jobs", type=int, default=None, help="parallel tooth counts (default: the campaign's)")
+    r.add_argument("--resume", metavar="RUN_DIR",
+                   help="continue an interrupted run of the same campaign in RUN_DIR")
+    r.add_argument("--quiet", action="store_true")
+    r.set_defaults(func=cmd_run)
+    return r
+
+def cmd_run(args):
+    from gearopt.campaign.runner import run_campaign
+    from gearopt.inputs.campaign import load_campaign
+
+    campaign = load_campaign(args.campaign)
+    t0 = time.perf_counter()
+    run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet,
+                           resume=args.resume)
+    _summary(run_dir, time.perf_counter() - t0)
+    for w in json.loads((Path(run_dir) / "meta.json").read_text()).get("warnings", []):
+        print(f"gearopt: warning: {w}", file=sys.stderr)
+    return 0
+
+
+def _summary(run_dir, seconds):
+    import pandas as pd
+    from rich.console import Console
+    from rich.table import Table
+
+    sel = pd.read_csv(Path(run_dir) / "selected.csv", keep_default_na=False,
+                      na_values={"of1": [""], "of2": [""]})
+    if sel.empty:
+        print(f"no feasible design found; see {run_dir}/meta.json", file=sys.stderr)
+        print(run_dir)
+        return
+    table = Table(title=f"selected designs ({seconds:.1f} s) -> {run_dir}")
+    skip = {"mcdm_method", "extreme", "tip_width_min", "pitch_radius_dual_flank"}
+    cols = [c for c in sel.columns if c not in skip]
+    labels = {"of1": "OF1 [%]", "of2": "OF2", "alpha_d_deg": "a_d [deg]", "alpha_c_deg": "a_c [deg]",
+              "contact_ratio": "CR", "tip_width": "TW", "backlash_check": "BC",
+              "active_constraints": "active", "ha": "h_a", "hb": "h_b"}
+    for col in cols:
+        table.add_column(labels.get(col, col))
+    for _, r in sel.iterrows():
+        cells = []
+        for col in cols:
+            v = r[col]
+            if col == "of1":
+                cells.append(f"{100 * v:.4f}")
+            elif col == "active_constraints":
+                cells.append(str(v).replace(";", " ") or "-")
+            elif isinstance(v, float):
+                cells.append(f"{v:.4f}")
+            else:
+                cells.append(str(v))
+        table.add_row(*cells)
+    # a terminal wraps to its width; a pipe or a CI log gets every number in full (rich would
+    # otherwise cut the cells to an 80-column guess)
+    wide = None if sys.stderr.isatty() else 100_000
+    Console(stderr=True, width=wide).print(table)
+    print(run_dir)

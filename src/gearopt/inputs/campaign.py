@@ -1,0 +1,233 @@
+"""Campaign files: a pydantic schema that rejects unknown keys and names bad ones.
+
+Example (all keys but ``name`` and ``teeth`` have defaults)::
+
+    name: quickstart
+    family: involute-asymmetric        # or involute-symmetric (Table 16)
+    teeth: [12, 14, 16]                # or {from: 12, to: 19}
+    bounds:                            # Table 14 defaults; module units, degrees
+      x: [-1.0, 2.0]
+    constraints: {tip_width_min: 0.0, root_clearance_min: 0.0, eps: 1.0e-4, backlash_check: true}
+    sobol: {n_designs: 131072}
+    nsga2: {pop_size: 100, generations: 150, islands: 8}
+    mcdm: {method: linear, weights: [0.5, 0.5]}
+    seed: 1
+    n_jobs: 2
+    execution: {backend: loky}         # or dask with scheduler: local | tcp://HOST:PORT, workers
+    output: runs
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from gearmodel import ConstraintSettings
+from gearmodel.data.validation import (
+    check_keys,
+    read_yaml,
+    validate_model,
+)
+from gearopt.problems.space import TABLE14_BOUNDS, DesignSpace
+from gearopt.search.mcdm import METHODS
+
+__all__ = ["Campaign", "load_campaign", "METHODS"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+#: allowed range of each variable bound (module units, degrees)
+BOUND_LIMITS = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
+                "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5), "beta": (0.5, 5)}
+_TEETH_LIMITS = (3, 200)
+
+
+def _check_bound(value, info):
+    if value is None:
+        return value
+    lo, hi = value
+    amin, amax = BOUND_LIMITS[info.field_name]
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"bounds must be finite numbers within [{amin}, {amax}], got [{lo}, {hi}]")
+    if not lo < hi:
+        raise ValueError(f"lower bound {lo} must be below upper bound {hi}")
+    if lo < amin or hi > amax:
+        raise ValueError(f"bounds [{lo}, {hi}] must lie within [{amin}, {amax}]")
+    return value
+
+
+class Bounds(_Strict):
+    x: tuple[float, float] | None = None
+    ha: tuple[float, float] | None = None
+    hb: tuple[float, float] | None = None
+    alpha_d_deg: tuple[float, float] | None = None
+    alpha_c_deg: tuple[float, float] | None = None
+    rho_d: tuple[float, float] | None = None
+    rho_c: tuple[float, float] | None = None
+    #: cosine family: beta = A/m (default: Eq 57 to Eq 49 for each tooth count)
+    beta: tuple[float, float] | None = None
+
+    _bounds = field_validator(*BOUND_LIMITS)(_check_bound)
+
+    def resolved(self, family="involute-asymmetric"):
+        given = {k: tuple(v) for k, v in self.model_dump().items() if v is not None}
+        if family == "cosine":
+            return {k: v for k, v in given.items() if k == "beta"}
+        out = dict(TABLE14_BOUNDS)
+        out.update({k: v for k, v in given.items() if k != "beta"})
+        return out
+
+
+class Constraints(_Strict):
+    #: one value, or a list for a sweep (Figure 202): one problem per (value, tooth count)
+    tip_width_min: float | list[float] = 0.0
+    root_clearance_min: float = Field(default=0.0, ge=0.0, le=2.0)
+    eps: float = Field(default=1e-4, gt=0.0, le=1e-1)
+    backlash_check: bool = True
+    contact_ratio_min: float = Field(default=1.0, ge=0.5, le=3.0)
+
+    @field_validator("tip_width_min")
+    @classmethod
+    def _tw(cls, v):
+        vals = v if isinstance(v, list) else [v]
+        if not vals:
+            raise ValueError("needs at least one value")
+        if any(not 0.0 <= t <= 2.0 for t in vals):
+            raise ValueError(f"values must lie within [0, 2] (module units), got {vals}")
+        if len(set(vals)) != len(vals):
+            raise ValueError("values must not repeat")
+        return v
+
+    @property
+    def tip_widths(self):
+        return list(self.tip_width_min) if isinstance(self.tip_width_min, list) else [self.tip_width_min]
+
+    def settings(self, tip_width_min=None):
+        d = self.model_dump()
+        d["tip_width_min"] = self.tip_widths[0] if tip_width_min is None else tip_width_min
+        return ConstraintSettings(**d)
+
+
+class Sobol(_Strict):
+    n_designs: int = Field(default=1 << 17, ge=16, le=1 << 24)
+
+
+class Nsga2(_Strict):
+    pop_size: int = Field(default=100, ge=4, le=10000)
+    #: generations per island
+    generations: int = Field(default=150, ge=0, le=100000)
+    #: independent NSGA-II runs, one per k-means cluster of the feasible Sobol designs
+    islands: int = Field(default=8, ge=1, le=64)
+    crossover_eta: float = Field(default=10.0, gt=0.0, le=100.0)
+    crossover_prob: float = Field(default=0.9, ge=0.0, le=1.0)
+    mutation_eta: float = Field(default=10.0, gt=0.0, le=100.0)
+
+
+class Mcdm(_Strict):
+    method: Literal["linear", "pseudo-weights", "asf"] = "linear"
+    weights: tuple[float, float] = (0.5, 0.5)
+
+    @field_validator("weights")
+    @classmethod
+    def _weights(cls, w):
+        if not all(math.isfinite(x) for x in w) or min(w) < 0 or sum(w) <= 0:
+            raise ValueError(f"weights must be two finite numbers >= 0 with a positive sum, got {list(w)}")
+        return w
+
+
+class Execution(_Strict):
+    """How tasks run; does not change results (not part of the config hash)."""
+
+    backend: Literal["loky", "dask"] = "loky"
+    #: "local" starts a Dask LocalCluster; otherwise the address of a running scheduler
+    scheduler: str = Field(default="local", pattern=r"^(local|tcp://[^\s]+:\d+)$")
+    workers: int = Field(default=2, ge=1, le=1024)
+    #: pymoo state of every island is saved every this many generations
+    checkpoint_every: int = Field(default=25, ge=1, le=100000)
+
+
+class Campaign(_Strict):
+    """A campaign: one optimisation problem per tooth count."""
+
+    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
+    family: Literal["involute-asymmetric", "involute-symmetric", "cosine"] = "involute-asymmetric"
+    #: a list of tooth counts or a range ``{from: 12, to: 19}``
+    teeth: list[int]
+    bounds: Bounds = Bounds()
+    constraints: Constraints = Constraints()
+    sobol: Sobol = Sobol()
+    nsga2: Nsga2 = Nsga2()
+    mcdm: Mcdm = Mcdm()
+    seed: int = Field(default=1, ge=0, le=2**63 - 1)
+    n_jobs: int = Field(default=1, ge=-1, le=256)
+    execution: Execution = Execution()
+    output: str = "runs"
+    description: str = ""
+
+    @field_validator("teeth", mode="before")
+    @classmethod
+    def _tooth_range(cls, v):
+        lo, hi = _TEETH_LIMITS
+        if isinstance(v, dict):
+            extra = sorted(map(str, set(v) - {"from", "to"}))
+            if extra or not {"from", "to"} <= set(v):
+                raise ValueError("a range needs exactly the keys 'from' and 'to' "
+                                 f"(whole numbers within [{lo}, {hi}])")
+            a, b = v["from"], v["to"]
+            if not all(isinstance(t, int) and not isinstance(t, bool) for t in (a, b)):
+                raise ValueError(f"'from' and 'to' must be whole numbers within [{lo}, {hi}]")
+            if b < a:
+                raise ValueError(f"'to' ({b}) must be >= 'from' ({a})")
+            return list(range(a, b + 1))
+        return v
+
+    @field_validator("teeth")
+    @classmethod
+    def _teeth(cls, v):
+        lo, hi = _TEETH_LIMITS
+        if not v:
+            raise ValueError(f"needs at least one tooth count (whole numbers within [{lo}, {hi}])")
+        bad = [z for z in v if not lo <= z <= hi]
+        if bad:
+            raise ValueError(f"tooth counts must lie within [{lo}, {hi}], got {bad}")
+        if len(set(v)) != len(v):
+            raise ValueError("tooth counts must not repeat")
+        return v
+
+    @field_validator("n_jobs")
+    @classmethod
+    def _n_jobs(cls, v):
+        if v == 0:
+            raise ValueError("must be a positive number of processes, or -1 for all cores")
+        return v
+
+    @property
+    def tooth_counts(self):
+        return list(self.teeth)
+
+    @property
+    def cases(self):
+        """``(tip_width_min, teeth)`` per problem, in the order seeds are spawned."""
+        return [(tw, z) for tw in self.constraints.tip_widths for z in self.tooth_counts]
+
+    def space(self, teeth=None):
+        return DesignSpace.create(self.family, self.bounds.resolved(self.family),
+                                  teeth if teeth is not None else self.tooth_counts[0])
+
+    def resolved(self):
+        """Plain dict of the campaign with every default filled in (saved with a run)."""
+        d = self.model_dump(mode="json", by_alias=True)
+        d["bounds"] = {k: list(v) for k, v in self.bounds.resolved(self.family).items()}
+        return d
+
+
+def load_campaign(path):
+    """Read and validate a campaign file; errors are one-line :class:`InputError`."""
+    data = read_yaml(path, "campaign")
+    check_keys(data, str(Path(path)))
+    return validate_model(Campaign, data, str(Path(path)))

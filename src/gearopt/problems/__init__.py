@@ -1,0 +1,1 @@
+"""pymoo problems: the design space, the involute and cosine problems, the registry by family."""

@@ -1,0 +1,1 @@
+"""HTML reports (plotly, one self-contained file): campaign, geometry and simulation reports."""

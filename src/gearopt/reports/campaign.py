@@ -1,0 +1,277 @@
+"""Self-contained HTML report of a campaign run folder (plotly, opens offline).
+
+:func:`build_report` reads the files the campaign runner leaves in a run folder and writes
+``report.html`` beside them, atomically:
+
+* ``campaign.yaml``: the resolved campaign (``name``, ``teeth``, ...);
+* ``evaluations.parquet``: every evaluated design (``teeth``, ``stage``, ``generation``, the
+  design variables with angles in degrees, ``of1`` as a fraction, ``of2``, ``cv``, ``feasible``);
+* ``pareto.csv``: the per-tooth-count fronts (``front == "teeth"``) and the global front
+  (``front == "global"``);
+* ``selected.csv``: one selected design per tooth count;
+* ``convergence.csv``: hypervolume per generation (``teeth, tip_width_min, island,
+  generation, hv, front_size``; ``island == -1``: all islands pooled), normalised by each
+  problem's reference point.
+
+``pareto.csv`` may carry ``active_constraints`` (``;``-joined names) and, like
+``selected.csv``, ``tip_width_min``; with more than one TW value (a tip-width sweep) the fronts
+and curves are drawn per (TW, z).
+
+Sections: (a) Pareto fronts OF2 vs OF1 per tooth count and the global front (Figure 202 of
+the dissertation), (b) the feasible Sobol designs with the front, per tooth count (Figure 203),
+(c) the selected designs, (d) each selected pair meshing at its dual-flank centre distance
+(Figure 201), (e) its kinematic flow over one pitch (Eq 125, Figure 75), (f) the hypervolume
+convergence, (g) the front designs in parallel coordinates, (h) the share of front designs on
+which each constraint is active, (i) the MCDM pick as the OF1 weight sweeps 0..1 (see
+:func:`mcdm_sweep`). Lengths are in module
+units. Missing files or tooth counts without a feasible design are reported in the page; the
+report is still written.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+from pathlib import Path
+
+import pandas as pd
+
+from gearopt.campaign.atomic import write_text
+from gearopt.reports.campaign_data import (
+    campaign_teeth,
+    load_curves,
+    load_run,
+    valid_designs,
+)
+from gearopt.reports.campaign_designs import (
+    fig_flow,
+    fig_flow_cosine,
+    fig_pairs,
+    fig_pairs_cosine,
+)
+from gearopt.reports.campaign_fronts import (
+    campaign_mcdm,
+    fig_active,
+    fig_cloud,
+    fig_convergence,
+    fig_mcdm,
+    fig_parcoords,
+    fig_pareto,
+    fig_selected,
+    tip_widths,
+)
+from gearopt.reports.html import CSS, esc, render
+
+__all__ = ["build_report", "REPORT_NAME", "FIGURE_IDS"]
+
+REPORT_NAME = "report.html"
+#: div ids of the figures, in page order
+FIGURE_IDS = ("fig-pareto", "fig-cloud", "fig-selected", "fig-pairs", "fig-flow",
+              "fig-convergence", "fig-parcoords", "fig-active", "fig-mcdm")
+
+
+def _summary_table(ev, selected, teeth):
+    if ev.empty or "teeth" not in ev.columns:
+        return ""
+    rows = []
+    stage = ev["stage"].astype(str) if "stage" in ev.columns else pd.Series("", index=ev.index)
+    feas = ev["feasible"] if "feasible" in ev.columns else pd.Series(False, index=ev.index)
+    sel = set(int(z) for z in selected["teeth"]) if "teeth" in selected.columns else set()
+    for z in teeth:
+        m = ev["teeth"] == z
+        rows.append("<tr>" + "".join(f"<td>{esc(v)}</td>" for v in (
+            z, int((m & (stage == "sobol")).sum()), int((m & (stage == "sobol") & feas).sum()),
+            int((m & (stage == "nsga2")).sum()), int((m & feas).sum()),
+            "yes" if z in sel else "no")) + "</tr>")
+    head = ("<tr><th>z</th><th>Sobol designs</th><th>feasible Sobol</th><th>NSGA-II evaluations</th>"
+            "<th>feasible in total</th><th>selected design</th></tr>")
+    return f"<table class='summary'>{head}{''.join(rows)}</table>"
+
+
+_FAMILY_TEXT = {
+    "involute-asymmetric": "Asymmetric involute external gear pump designs of identical gears in "
+                           "dual-flank contact, optimised for flow non-uniformity (OF1) and pump "
+                           "size (OF2), after Section 8.1 of the reference dissertation.",
+    "involute-symmetric": "Symmetric involute external gear pump designs of identical gears in "
+                          "dual-flank contact, optimised for flow non-uniformity (OF1) and pump "
+                          "size (OF2), after Section 8.1 (Table 16) of the reference dissertation.",
+    "cosine": "Cosine-rack gear pairs (one variable beta = A/m per tooth count, between the "
+              "bounds of Eqs 57 and 49), optimised for flow non-uniformity (OF1, Eq 308) and "
+              "pump size (OF2), after Section 8.2 of the reference dissertation.",
+}
+
+
+def _page(run_dir):
+    campaign, ev, pareto, selected, conv, notes = load_run(run_dir)
+    family = str(campaign.get("family") or "involute-asymmetric")
+    name = str(campaign.get("name") or run_dir.name)
+    teeth = campaign_teeth(campaign)
+    for df in (ev, pareto, selected):
+        if "teeth" in df.columns:
+            teeth += [int(z) for z in df["teeth"].dropna().unique()]
+    teeth = sorted(set(teeth))
+    designs = valid_designs(selected)
+    curves = load_curves(run_dir, notes)
+    feasible_teeth = set()
+    if {"teeth", "feasible"}.issubset(ev.columns):
+        feasible_teeth = set(int(z) for z in ev.loc[ev["feasible"], "teeth"].unique())
+    chosen = set(int(v) for v in designs["teeth"]) if "teeth" in designs.columns else set()
+    missing = [z for z in teeth if z not in chosen]
+    missing_msgs = []
+    for z in missing:
+        why = ("no feasible design was found" if (ev.empty or z not in feasible_teeth)
+               else "no design was selected")
+        missing_msgs.append(f"z = {z}: {why}.")
+
+    sections = []  # (title, text, figure or None, div id, empty message)
+    sections.append((
+        "(a) Pareto fronts",
+        "Non-dominated designs of each tooth count in the objective plane, flow non-uniformity "
+        "OF1 = δ/Q_mean (Eq 303, in %) against pump volume per displacement OF2 (Eq 306), with "
+        "the global front over all tooth counts (dashed) and the designs chosen by the MCDM "
+        "(stars); compare Figure 202 of the dissertation.",
+        _safe(fig_pareto, notes, pareto, selected, teeth), FIGURE_IDS[0],
+        "No Pareto front is available."))
+    cloud = _safe(fig_cloud, notes, ev, pareto, teeth)
+    cloud_fig = cloud[0] if cloud else None
+    sections.append((
+        "(b) Feasible Sobol designs",
+        "The feasible designs of the Sobol start sample and the Pareto front of the same tooth "
+        "count (choose the tooth count in the menu at the top right); compare Figure 203.",
+        cloud_fig, FIGURE_IDS[1], "No feasible Sobol design is available."))
+    sections.append((
+        "(c) Selected designs",
+        "One design per tooth count, chosen on its Pareto front by the MCDM method named in the "
+        "table. Lengths are in module units (multiply by the module), pressure angles in "
+        "degrees, OF1 in %. CR is the profile contact ratio (Eq 19), BC the backlash check "
+        "(Eq 25); 'active constraints' are those at their bound.",
+        _safe(fig_selected, notes, designs), FIGURE_IDS[2], "No selected design is available."))
+    if campaign.get("family") == "cosine" and "beta" in selected.columns:
+        sections.append((
+            "(d) Gear pairs",
+            "Each selected cosine-rack gear (Eqs 42-47) meshing with its identical mate; the "
+            "tooth count and beta = A/m are given above each pair; lengths in module units.",
+            _safe(fig_pairs_cosine, notes, curves, notes), FIGURE_IDS[3],
+            "No selected design to draw."))
+        sections.append((
+            "(e) Kinematic flow",
+            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+            "Q/(m² b ω) = r_a² − r_p² − u² (Eq 307) with u the distance from the pitch point "
+            "to the nearest contact point on the meshing curve.",
+            _safe(fig_flow_cosine, notes, curves, notes), FIGURE_IDS[4],
+            "No selected design to evaluate."))
+    else:
+        sections.append((
+            "(d) Gear pairs",
+            "Each selected gear meshing with its identical mate at the dual-flank (zero-backlash) "
+            "centre distance a = 2 r'_p (Eqs 68-70), drawn from the generated profile: rack-cut "
+            "root fillets, involutes from the undercut radius r_uc to the tip; compare Figure 201. "
+            "Blue: gear 1 (driving), orange: gear 2; dashed: the dual-flank pitch circles; lengths "
+            "in module units. Zoom in on the mesh to see the contact on both flanks.",
+            _safe(fig_pairs, notes, curves, notes), FIGURE_IDS[3], "No selected design to draw."))
+        sections.append((
+            "(e) Kinematic flow",
+            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+            "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
+            "the coast and the drive flank in dual-flank operation; compare Figure 75.",
+            _safe(fig_flow, notes, curves, notes), FIGURE_IDS[4], "No selected design to evaluate."))
+
+    tws = tip_widths(pareto, selected)
+    sweep_note = (" In this tip-width sweep each (TW, z) problem has its own curve." if len(tws) > 1 else "")
+    sections.append((
+        "(f) Convergence",
+        "Hypervolume of the feasible non-dominated set per NSGA-II generation, with the "
+        "objectives divided by each problem's reference point so that all tooth counts share "
+        "one axis. Thick lines: all islands of a problem pooled; the single islands are thin "
+        "and hidden (click their legend entries)." + sweep_note,
+        _safe(fig_convergence, notes, conv, teeth, tws, notes), FIGURE_IDS[5],
+        "No convergence history is available (convergence.csv)."))
+    sections.append((
+        "(g) Front designs in parallel coordinates",
+        "Every design on the per-tooth-count Pareto fronts as one line through its tooth count, "
+        "design variables (module units, degrees) and objectives, coloured by tooth count; drag "
+        "along an axis to filter.",
+        _safe(fig_parcoords, notes, pareto, teeth, tws), FIGURE_IDS[6],
+        "No Pareto front is available."))
+    sections.append((
+        "(h) Binding constraints on the front",
+        "For each tooth count, the share of its front designs on which each constraint is at "
+        "its bound (Section 8.1.3 observes that the optima sit on the contact-ratio bound "
+        "Eq 299 and the tip-width bound Eq 298). Hover over a cell for the constraint.",
+        _safe(fig_active, notes, pareto, teeth, tws, notes), FIGURE_IDS[7],
+        "No binding-constraint information is available."))
+    method, weights = campaign_mcdm(campaign, notes)
+    sections.append((
+        "(i) MCDM pick against the weights",
+        f"The design the MCDM method '{method}' picks on each tooth count's front as the weight "
+        "of OF1 goes from 0 to 1 in 21 steps (weights (w, 1 − w); w = 1 picks the OF1 minimum, "
+        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. Choose "
+        "one tooth count in the menu to zoom in on its front.",
+        _safe(fig_mcdm, notes, pareto, teeth, tws, method, weights), FIGURE_IDS[8],
+        "No Pareto front is available."))
+
+    parts = []
+    first = True
+    for title, text, fig, div_id, empty in sections:
+        parts.append(f"<h2>{esc(title)}</h2>\n<p>{esc(text)}</p>")
+        if title.startswith("(b)") or title.startswith("(c)") or title.startswith("(d)"):
+            parts.extend(f"<p class='note'>{esc(m)}</p>" for m in missing_msgs)
+        if fig is None:
+            parts.append(f"<p class='note'>{esc(empty)}</p>")
+            continue
+        parts.append(f"<div class='figure'>{render(fig, div_id, first)}</div>")
+        first = False
+
+    stamp = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    summary = _summary_table(ev, selected, teeth)
+    note_html = "".join(f"<p class='note'>{esc(n)}</p>" for n in notes)
+    desc = campaign.get("description")
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>GearOpt report: {esc(name)}</title>
+<style>{CSS}</style>
+</head>
+<body>
+<h1>GearOpt report: {esc(name)}</h1>
+<p class="meta">Campaign <b>{esc(name)}</b>, run folder <code>{esc(run_dir.name)}</code>, report written {esc(stamp)}.
+Tooth counts: {esc(", ".join(str(z) for z in teeth) or "none")}.</p>
+{f"<p>{esc(desc)}</p>" if desc else ""}
+<p>{esc(_FAMILY_TEXT.get(family, _FAMILY_TEXT["involute-asymmetric"]))}</p>
+{summary}
+{note_html}
+{''.join(parts)}
+</body>
+</html>
+"""
+
+
+def _safe(fn, notes, *args):
+    try:
+        return fn(*args)
+    except Exception as exc:  # one broken section must not lose the rest of the report
+        notes.append(f"A section could not be built ({fn.__name__.lstrip('_')}: "
+                     f"{type(exc).__name__}: {exc}).")
+        return None
+
+
+def build_report(run_dir):
+    """Write ``run_dir/report.html`` and return its path.
+
+    Parameters
+    ----------
+    run_dir : str or os.PathLike
+        A campaign run folder (``campaign.yaml``, ``evaluations.parquet``, ``pareto.csv``,
+        ``selected.csv``; missing files are reported in the page).
+
+    Returns
+    -------
+    pathlib.Path
+        The report, one self-contained HTML page with plotly.js inline (opens offline). It is
+        written to a temporary file in ``run_dir`` and moved into place with ``os.replace``,
+        so readers never see a partial report.
+    """
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise FileNotFoundError(f"run folder {run_dir} does not exist")
+    return write_text(run_dir / REPORT_NAME, _page(run_dir))

@@ -1,0 +1,224 @@
+"""``report.html`` of a ``gearopt simulate`` folder: a self-contained plotly page.
+
+Built from the files of the folder (``timeseries.parquet``, ``summary.json``,
+``history.csv``), so :func:`rebuild_report` can redo it later:
+
+* chamber pressure of one tooth space of each gear over one revolution (Figures 135, 141;
+  for the CCHGP the upper and lower chambers of one space of each gear, Figure 147);
+* outlet flow with the kinematic flow overlaid (Figures 139-140, 148), L/min;
+* outlet (and RT delivery-line) pressure ripple about its mean, bar;
+* amplitude spectra of the flow and pressure ripple against the harmonic order per revolution;
+* a summary table and the convergence history (cycle-to-cycle change, mean outlet flow).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from gearmodel.units import BAR
+from gearmodel.units import LPM_PER_M3S as LPM
+
+#: rows of the summary table: key, label, format
+SUMMARY_ROWS = (
+    ("design", "design", "{}"), ("family", "family", "{}"), ("circuit", "circuit", "{}"),
+    ("fluid", "fluid", "{}"), ("grooves", "relief grooves", "{}"),
+    ("contact_mode", "contact mode", "{}"), ("teeth", "teeth", "{}"),
+    ("speed_rpm", "speed [rpm]", "{:.6g}"), ("delta_p_bar", "pressure rise [bar]", "{:.6g}"),
+    ("displacement_cc_rev", "displacement [cc/rev]", "{:.6g}"),
+    ("volumetric_efficiency", "volumetric efficiency", "{:.5f}"),
+    ("mean_outlet_flow_lpm", "mean outlet flow [L/min]", "{:.6g}"),
+    ("kinematic_mean_flow_lpm", "kinematic mean flow [L/min]", "{:.6g}"),
+    ("flow_ripple_p2p_lpm", "flow ripple peak-to-peak [L/min]", "{:.6g}"),
+    ("flow_ripple_rms_lpm", "flow ripple RMS [L/min]", "{:.6g}"),
+    ("pressure_ripple_p2p_bar", "pressure ripple peak-to-peak [bar]", "{:.6g}"),
+    ("mean_delivery_pressure_bar", "mean delivery pressure [bar abs]", "{:.6g}"),
+    ("ripple_fundamental_per_rev", "flow ripple fundamental [per rev]", "{}"),
+    ("pressure_ripple_fundamental_per_rev", "pressure ripple fundamental [per rev]", "{}"),
+    ("max_chamber_pressure_bar", "max chamber pressure [bar abs]", "{:.6g}"),
+    ("min_chamber_pressure_bar", "min chamber pressure [bar abs]", "{:.6g}"),
+    ("max_gas_volume_fraction", "max gas volume fraction", "{:.4g}"),
+    ("drained_leakage_lpm", "drained leakage [L/min]", "{:.4g}"),
+    ("mass_balance_error", "mass balance error", "{:.3g}"),
+    ("revolutions", "revolutions", "{}"), ("periodic", "periodic", "{}"),
+    ("seconds_per_revolution", "seconds per revolution", "{:.3g}"),
+    ("steps", "geometry steps per revolution", "{}"),
+    ("geometry_reused", "geometry table reused", "{}"),
+)
+
+
+def spectrum(x):
+    """Amplitudes of the harmonics ``1 .. n/2`` of one revolution of uniform samples.
+
+    ``x(phi) = mean + sum_k A_k cos(k phi + p_k)``: returns ``(orders, A)``.
+    """
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    if n < 2:
+        return np.zeros(0, dtype=int), np.zeros(0)
+    c = np.fft.rfft(x - x.mean())
+    amp = 2.0 * np.abs(c) / n
+    k = np.arange(c.size)
+    if n % 2 == 0:
+        amp[-1] *= 0.5              # the Nyquist term is not doubled
+    return k[1:], amp[1:]
+
+
+def _chambers(frame, family):
+    """``(label, column)`` of the chamber pressures to plot (pair 0)."""
+    if family == "cchgp":
+        cand = (("DC1 upper, gear 1 space 0", "p_V1_0_pa"), ("DC3 lower, gear 1 space 0", "p_V3_0_pa"),
+                ("DC2 upper, gear 2 space 0", "p_V2_0_pa"), ("DC4 lower, gear 2 space 0", "p_V4_0_pa"))
+    else:
+        cand = (("DC1, gear 1 space 0", "p_V1_0_pa"), ("DC2, gear 2 space 0", "p_V2_0_pa"))
+    return [(lab, col) for lab, col in cand if col in frame.columns]
+
+
+def _finite_or_none(values):
+    return [float(v) if v is not None and np.isfinite(v) and v > 0 else None for v in values]
+
+
+def build_report(frame, summary, history):
+    """The HTML page (one string) of a simulation.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        ``timeseries.parquet`` (SI columns of :meth:`SimulationResult.to_frame`).
+    summary : dict
+        ``summary.json``.
+    history : list of dict
+        Per revolution (``revolution``, ``pressure_change``, ``mean_outlet_flow`` [m^3/s]).
+    """
+    import plotly.graph_objects as go
+    import plotly.io as pio
+    from plotly.subplots import make_subplots
+
+    deg = np.degrees(frame["phi_rad"].to_numpy())
+    family = summary.get("family", "involute")
+    figs = []
+
+    # 1. chamber pressures of one tooth space
+    fig = go.Figure()
+    for lab, col in _chambers(frame, family):
+        fig.add_trace(go.Scatter(x=deg, y=frame[col] / BAR, name=lab, mode="lines"))
+    for col, lab in (("p_outlet_pa", "outlet volume"), ("p_inlet_pa", "inlet volume")):
+        fig.add_trace(go.Scatter(x=deg, y=frame[col] / BAR, name=lab, mode="lines",
+                                 line={"dash": "dot", "width": 1}))
+    fig.update_layout(title="Chamber pressure of one tooth space of each gear over one "
+                            "revolution" + (" (upper and lower DCs, Figure 147)"
+                                            if family == "cchgp" else " (Figures 135, 141)"),
+                      xaxis_title="shaft angle of gear 1 [deg]",
+                      yaxis_title="pressure [bar abs]")
+    figs.append(fig)
+
+    # 2. outlet flow and the kinematic flow
+    q = frame["outlet_flow_m3s"].to_numpy() * LPM
+    qk = frame["kinematic_flow_m3s"].to_numpy() * LPM
+    fig = go.Figure()
+    fig.add_trace(go.Scatter(x=deg, y=q, name="outlet flow (simulated)", mode="lines"))
+    fig.add_trace(go.Scatter(x=deg, y=qk, name="kinematic flow", mode="lines",
+                             line={"dash": "dash"}))
+    for val, lab in ((float(np.mean(q)), "mean outlet flow"), (float(np.mean(qk)), "kinematic mean")):
+        fig.add_trace(go.Scatter(x=[deg[0], deg[-1]], y=[val, val], name=lab, mode="lines",
+                                 line={"dash": "dot", "width": 1}))
+    fig.update_layout(title="Outlet flow with the kinematic flow (Figures 139-140, 148)",
+                      xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="flow [L/min]")
+    figs.append(fig)
+
+    # 3. pressure ripple
+    ports = [("p_outlet_pa", "pump outlet volume")]
+    if "p_line_pa" in frame.columns:
+        ports.append(("p_line_pa", "delivery line (RT)"))
+    fig = go.Figure()
+    for col, lab in ports:
+        p = frame[col].to_numpy() / BAR
+        fig.add_trace(go.Scatter(x=deg, y=p - p.mean(), mode="lines",
+                                 name=f"{lab} (mean {p.mean():.4g} bar abs)"))
+    fig.update_layout(title="Delivery pressure ripple about its mean",
+                      xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="ripple [bar]")
+    figs.append(fig)
+
+    # 4. spectra
+    teeth = int(summary.get("teeth") or 1)
+    kmax = 12 * teeth
+    fig = make_subplots(rows=2, cols=1, vertical_spacing=0.15,
+                        subplot_titles=("Outlet flow ripple", "Delivery pressure ripple"))
+    k, a = spectrum(q)
+    sel = k <= kmax
+    fig.add_trace(go.Bar(x=k[sel], y=a[sel], name="flow [L/min]"), row=1, col=1)
+    for col, lab in ports:
+        k, a = spectrum(frame[col].to_numpy() / BAR)
+        sel = k <= kmax
+        fig.add_trace(go.Bar(x=k[sel], y=a[sel], name=f"{lab} [bar]"), row=2, col=1)
+    fig.update_xaxes(title_text="harmonic order [per revolution]", row=2, col=1)
+    fig.update_yaxes(title_text="amplitude [L/min]", row=1, col=1)
+    fig.update_yaxes(title_text="amplitude [bar]", row=2, col=1)
+    fig.update_layout(title="Amplitude spectra of the ripple (harmonic order per revolution)",
+                      height=650, barmode="group")
+    figs.append(fig)
+
+    # 5. convergence history
+    revs = [h["revolution"] for h in history]
+    fig = make_subplots(rows=1, cols=2, subplot_titles=(
+        "cycle-to-cycle change of the chamber pressures (relative)", "mean outlet flow [L/min]"))
+    fig.add_trace(go.Scatter(x=revs, y=_finite_or_none([h["pressure_change"] for h in history]),
+                             mode="lines+markers", name="pressure change"), row=1, col=1)
+    tol = (summary.get("inputs") or {}).get("solver", {}).get("periodic_tol")
+    if tol and revs:
+        fig.add_trace(go.Scatter(x=[revs[0], revs[-1]], y=[tol, tol], mode="lines",
+                                 name="periodic_tol", line={"dash": "dot"}), row=1, col=1)
+    fig.add_trace(go.Scatter(x=revs, y=[h["mean_outlet_flow"] * LPM for h in history],
+                             mode="lines+markers", name="mean outlet flow"), row=1, col=2)
+    fig.update_yaxes(type="log", row=1, col=1)
+    fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=1)
+    fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=2)
+    fig.update_layout(title="Convergence to the periodic steady state", height=420)
+    figs.append(fig)
+
+    body = []
+    for i, f in enumerate(figs):
+        f.update_layout(template="plotly_white")
+        body.append(pio.to_html(f, include_plotlyjs=(i == 0), full_html=False))
+    rows = []
+    for key, label, fmt in SUMMARY_ROWS:
+        if key not in summary:
+            continue
+        v = summary[key]
+        try:
+            text = "-" if v is None else fmt.format(v)
+        except (TypeError, ValueError):
+            text = str(v)
+        rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
+    inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
+    title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
+                        f"{_num(summary.get('speed_rpm'))} rpm, "
+                        f"{_num(summary.get('delta_p_bar'))} bar")
+    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt simulation"
+            f"</title><style>body{{font-family:sans-serif;margin:1.5em}}td{{padding:2px 12px}}"
+            f"tr:nth-child(even){{background:#f3f3f3}}</style></head><body>"
+            f"<h1>Lumped-parameter simulation (Chapter 5)</h1><h2>{title}</h2>"
+            f"<table>{''.join(rows)}</table>{''.join(body)}"
+            f"<h3>Inputs (simulation.yaml)</h3><pre>{inputs}</pre></body></html>")
+
+
+def _num(v):
+    return "?" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f"{v:g}"
+
+
+def rebuild_report(folder):
+    """Rewrite ``folder/report.html`` from its ``timeseries.parquet``, ``summary.json`` and
+    ``history.csv``; returns the path."""
+    import pandas as pd
+
+    from gearopt.campaign.atomic import write_text
+
+    folder = Path(folder)
+    frame = pd.read_parquet(folder / "timeseries.parquet")
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    history = pd.read_csv(folder / "history.csv").to_dict("records")
+    return write_text(folder / "report.html", build_report(frame, summary, history))

@@ -1,0 +1,198 @@
+"""The simulation workflow shared by ``gearopt simulate`` and :func:`gearopt.api.simulate_design`:
+reading a design or simulation file, command-line overrides, building (or reusing) the geometry
+table, running the simulator and writing the run folder (every file atomically)."""
+
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gearmodel.units import BAR
+from gearmodel.units import LPM_PER_M3S as LPM
+from gearopt.campaign.atomic import atomic_path, write_text
+from gearopt.errors import InputError
+
+#: command-line option -> key path in the simulation file
+OVERRIDES = {
+    "speed_rpm": ("operating_point", "speed_rpm"),
+    "delta_p_bar": ("operating_point", "delta_p_bar"),
+    "inlet_bar": ("operating_point", "inlet_bar"),
+    "circuit": ("circuit",),
+    "center_distance_mm": ("geometry", "center_distance_mm"),
+    "casing_radius_mm": ("geometry", "casing_radius_mm"),
+    "steps": ("geometry", "steps"),
+    "grooves": ("grooves",),
+    "fluid": ("fluid",),
+    "max_revolutions": ("solver", "max_revolutions"),
+}
+
+
+# ----------------------------------------------------------------------------------------
+# input
+# ----------------------------------------------------------------------------------------
+def read_input(target):
+    """``(data, where, base_dir)``: the simulation mapping of a design name, design YAML or
+    simulation YAML (before validation)."""
+    from gearmodel.data.design_files import parameter_set_names
+    from gearmodel.data.validation import read_yaml
+    from gearopt.inputs.simulation import is_simulation_data
+
+    text = str(target)
+    if text in parameter_set_names():
+        return {"design": text}, text, None
+    path = Path(text)
+    if not path.exists() and not text.endswith((".yaml", ".yml")):
+        raise InputError(f"simulate: '{text}' is neither a file nor a shipped design "
+                         f"({', '.join(parameter_set_names())})")
+    data = read_yaml(path, "design or simulation")
+    if is_simulation_data(data):
+        return data, text, path.resolve().parent
+    return {"design": text}, text, None
+
+
+def apply_overrides(data, values):
+    """Copy of ``data`` with the command-line ``values`` (option name -> value) set."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for opt, value in values.items():
+        if value is None:
+            continue
+        *parents, leaf = OVERRIDES.get(opt, ("leakage", "enabled"))
+        node = out
+        for p in parents:
+            if not isinstance(node.get(p), dict):
+                node[p] = {}
+            node = node[p]
+        node[leaf] = value
+    # a revolution limit below the default minimum lowers the minimum too
+    mx = values.get("max_revolutions")
+    if mx is not None:
+        solver = out.setdefault("solver", {})
+        if isinstance(solver, dict) and "min_revolutions" not in solver and mx < 3:
+            solver["min_revolutions"] = max(int(mx), 1)
+    return out
+
+
+def check_out(out):
+    out = Path(out)
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise InputError(f"simulate: --out '{out}' exists and is not empty (earlier results are "
+                         "never overwritten)")
+    return out
+
+
+# ----------------------------------------------------------------------------------------
+# outputs
+# ----------------------------------------------------------------------------------------
+def frame_with_units(result):
+    """``result.to_frame()`` plus ``phi_deg``, flows in L/min and port pressures in bar."""
+    df = result.to_frame()
+    df.insert(1, "phi_deg", np.degrees(df["phi_rad"].to_numpy()))
+    for col in ("outlet_flow", "inlet_flow", "kinematic_flow"):
+        df[f"{col}_lpm"] = df[f"{col}_m3s"] * LPM
+    for key in ("inlet", "outlet", "line"):
+        if f"p_{key}_pa" in df.columns:
+            df[f"p_{key}_bar"] = df[f"p_{key}_pa"] / BAR
+    return df
+
+
+def history_frame(history):
+    import pandas as pd
+
+    df = pd.DataFrame(history)
+    df["mean_outlet_flow_lpm"] = df["mean_outlet_flow"] * LPM
+    if "restriction_area" in df.columns:
+        df["restriction_area_mm2"] = df["restriction_area"] * 1e6
+    return df
+
+
+def summary_record(prep, table, result, resolved, geometry_seconds, seconds, reused):
+    """The ``summary.json`` record: the design and inputs, every metric of the run."""
+    from gearmodel.data.validation import json_ready
+
+    head = {"design": prep.design_name, "family": prep.family, "circuit": prep.circuit,
+            "fluid": prep.fluid, "grooves": resolved["grooves"], "teeth": int(table.teeth),
+            "steps": int(table.n_steps), "displacement_cc_rev": table.displacement * 1e6,
+            "center_distance_mm": table.center_distance * 1e3,
+            "casing_radius_mm": table.casing_radius * 1e3,
+            "leakage": bool(prep.leakage.enabled)}
+    tail = {"geometry_reused": bool(reused),
+            "geometry_file": None if not reused else str(reused),
+            "geometry_seconds": geometry_seconds, "simulation_seconds": seconds}
+    rec = json_ready({**head, **result.metrics, **tail})
+    # the exact cycle means of the metrics come from the integrated port masses
+    masses = getattr(result, "mass_per_revolution", None) or {}
+    dens = getattr(result, "port_density", None) or {}
+    if masses:
+        rec["mass_per_revolution_kg"] = json_ready(masses)
+    if dens:
+        rec["port_density_kg_m3"] = json_ready(dens)
+    rec["inputs"] = resolved
+    return rec
+
+
+def write_folder(out, prep, table, result, summary, resolved):
+    """Write every file of a simulation folder (atomically)."""
+    import yaml
+
+    from gearopt.reports.simulation import build_report
+
+    frame = frame_with_units(result)
+    hist = history_frame(result.history)
+    page = build_report(frame, summary, hist.to_dict("records"))
+    check_out(out)                      # nothing appeared while the simulation ran
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_path(out / "geometry.npz") as tmp:
+        table.save(tmp)
+    with atomic_path(out / "timeseries.parquet") as tmp:
+        frame.to_parquet(tmp, index=False)
+    with atomic_path(out / "history.csv") as tmp:
+        hist.to_csv(tmp, index=False)
+    header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
+              "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
+              "#   gearopt simulate simulation.yaml --out NEW_DIR"
+              "   [--geometry geometry.npz]\n")
+    write_text(out / "simulation.yaml", header + yaml.safe_dump(resolved, sort_keys=False))
+    write_text(out / "summary.json", json.dumps(summary, indent=2))
+    write_text(out / "report.html", page)
+
+
+def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
+    """Build (or reuse) the table and run; returns ``(result, table, geometry_s, sim_s)``."""
+    from gearopt.inputs.simulation import build_table, execute
+
+    geometry_seconds = 0.0
+    if table is None:
+        t0 = time.perf_counter()
+        try:
+            table = build_table(prep, n_jobs=n_jobs)
+        except ValueError as exc:
+            raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
+        geometry_seconds = time.perf_counter() - t0
+    result, seconds = execute(prep, table, progress=progress)
+    return result, table, geometry_seconds, seconds
+
+
+def run_warnings(prep, result):
+    """Notes on a finished run: not periodic, or an RT line pressure off its target."""
+    notes = []
+    m = result.metrics
+    if not m.get("periodic", True):
+        h = result.history[-1]
+        notes.append(f"not periodic after {h['revolution']} revolutions (pressure change "
+                     f"{h['pressure_change']:.3g} > periodic_tol {prep.options.periodic_tol:g});"
+                     " raise --max-revolutions")
+    op = prep.operating_point
+    line = m.get("mean_delivery_pressure_bar")
+    if prep.circuit == "RT" and line is not None and np.isfinite(line):
+        target, rise = op.outlet_pressure / BAR, op.delta_p / BAR
+        if abs(line - target) > 0.05 * rise:
+            notes.append(f"RT circuit: the mean delivery-line pressure {line:.4g} bar abs misses "
+                         f"the target {target:.4g} bar abs by {100 * (line - target) / rise:+.0f} "
+                         "% of the pressure rise (the restriction is sized over "
+                         f"{prep.options.restriction_iterations} revolutions; raise "
+                         "solver.restriction_iterations)")
+    return notes

@@ -1,0 +1,82 @@
+"""Shared fixtures: the repository root, shipped design data and an in-process ``gearopt``."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from importlib import resources
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def repo_root():
+    """The repository folder (``campaigns/``, ``benchmarks/``, ``src/``)."""
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def design_data():
+    """``design_data(name)``: the mapping of a shipped design file (``gearopt designs``)."""
+
+    def load(name):
+        ref = resources.files("gearmodel") / "data" / "designs" / f"{name}.yaml"
+        return yaml.safe_load(ref.read_text(encoding="utf-8"))
+
+    return load
+
+
+@pytest.fixture
+def gearopt_cli():
+    """``gearopt_cli(*argv)``: ``(status, stdout, stderr)`` of ``gearopt`` run in-process."""
+    from gearopt.cli.main import main
+
+    def run(*argv):
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main([str(a) for a in argv])
+        return code, out.getvalue(), err.getvalue()
+
+    return run
+
+
+CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update",
+                  "--disable-sync", "--hide-scrollbars", "--enable-logging=stderr", "--v=0")
+
+
+@pytest.fixture(scope="session")
+def chromium(tmp_path_factory):
+    """``chromium(html, screenshot=None)``: ``(dom, console)`` of a page after its scripts ran.
+
+    ``dom`` is the serialized DOM (plotly has drawn its figures into it), ``console`` the
+    list of console messages. Debian's ``chromium`` (installed by ``.ci/run``); without it
+    the browser checks are skipped locally and fail in CI.
+    """
+    import os
+    import shutil
+    import subprocess
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    if exe is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is not installed (.ci/run installs Debian's package)")
+        pytest.skip("chromium is not installed (apt-get install chromium)")
+    profile = tmp_path_factory.mktemp("chromium-profile")
+
+    def run(html, screenshot=None, size=(1400, 2400)):
+        url = Path(html).resolve().as_uri()
+        args = [exe, *CHROMIUM_FLAGS, f"--user-data-dir={profile}", "--virtual-time-budget=20000"]
+        if screenshot is None:
+            args += ["--dump-dom", url]
+        else:
+            args += [f"--screenshot={screenshot}", f"--window-size={size[0]},{size[1]}", url]
+        p = subprocess.run(args, capture_output=True, text=True, timeout=180)
+        console = [line.split("] ", 1)[-1] for line in p.stderr.splitlines() if ":CONSOLE" in line]
+        return p.stdout, console
+
+    return run

@@ -1,0 +1,67 @@
+"""The lumped network of a pump (Tables 5-8) against the geometry it is built from: the
+connections of every tooth space, the backflow groove HS, the closed-form leakage gaps and
+the VT/RT circuit nodes."""
+
+import numpy as np
+import pytest
+
+from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.chambers.table import involute_table_from_chambers
+from gearmodel.network.builder import LeakageSettings, build_network
+from gearmodel.data.design_files import load_design
+
+
+@pytest.fixture(scope="module")
+def table():
+    p = load_design("ref2-spur")
+    return p, involute_table_from_chambers(p, chamber_areas(p, n_steps=110,
+                                                            casing_radius=19.36 / 2.89))
+
+
+def test_connections_of_every_space(table):
+    """Table 5: each gear-1 space has HV1, LV1, FG (to its paired gear-2 space) and CL (to the
+    gear-2 space of pair k - 1), with the opening areas of the table."""
+    p, t = table
+    net = build_network(t, "VT", LeakageSettings(enabled=False))
+    z = t.teeth
+    names = net.o_names
+    for k in (0, 5):
+        j = names.index(f"CL_{k}")
+        assert net.o_up[j] == net.dc_slices["V1"].start + k
+        assert net.o_dn[j] == net.dc_slices["V2"].start + (k - 1) % z
+        np.testing.assert_array_equal(net.o_area[:, j], t.openings["CL"][:, k])
+        j = names.index(f"FG_{k}")
+        np.testing.assert_allclose(net.o_area[:, j], t.extras["fg"][:, k] * p.module * p.width)
+    assert len(net.g_up) == 0 and net.restriction is None
+
+
+def test_backflow_groove_joins_neighbouring_spaces(table):
+    """Table 6, HS: a backflow opening between space k and k + 1 of one gear."""
+    _, t = table
+    hs = np.zeros((t.n_steps, t.teeth))
+    hs[10:20, 3] = 1e-6
+    net = build_network(t, "VT", LeakageSettings(enabled=False), grooves={"HS1": hs})
+    j = net.o_names.index("HS1_3")
+    v1 = net.dc_slices["V1"].start
+    assert (net.o_up[j], net.o_dn[j]) == (v1 + 4, v1 + 3)
+    np.testing.assert_array_equal(net.o_area[:, j], hs[:, 3])
+    assert not any(n.startswith("HS2") for n in net.o_names)
+
+
+def test_leakage_gaps_closed_form(table):
+    """Tables 6: the lateral-leakage conductance h^3 b / (12 L) with b = r_a - r_r per face and
+    L the tooth thickness on the pitch circle; the journal drain per face h^3 s / (12 (r_r -
+    r_shaft)); RL only while the tip is on the casing-sealed arc."""
+    _, t = table
+    s = LeakageSettings(lateral_gap=20e-6, shaft_radius=0.01)
+    net = build_network(t, "RT", s)
+    i = net.g_names.index(next(n for n in net.g_names if n.startswith("LL_top")))
+    ll = 20e-6 ** 3 * (t.outer_radius - t.root_radius) / (12 * t.tooth_thickness_pitch)
+    np.testing.assert_allclose(net.g_cond[:, i], ll, rtol=1e-12)
+    i = net.g_names.index(next(n for n in net.g_names if n.startswith("DL_top")))
+    dl = 20e-6 ** 3 * t.tooth_thickness_pitch / (12 * (t.root_radius - 0.01))
+    np.testing.assert_allclose(net.g_cond[:, i], dl, rtol=1e-12)
+    rl = [j for j, n in enumerate(net.g_names) if n.startswith("RL_V1")]
+    assert len(rl) == t.teeth
+    assert np.all((net.g_cond[:, rl] > 0) == (t.tip1 > 0))
+    assert net.restriction is not None and len(net.drains) == 4 * t.teeth

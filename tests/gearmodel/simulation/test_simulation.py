@@ -1,0 +1,248 @@
+"""Lumped-parameter simulator (Sections 5.1-5.6) against independent numbers: the kinematic
+flow of the geometry model in the stiff, pressure-free limit (Figure 189), mass conservation
+over a periodic cycle, the compressibility deficit of Eq 270, the ripple orders of dual and
+single flank (2N, N), the VT/RT contrast of Figure 181, the CCHGP chamber pressures of
+Figure 147 and the VL ripple of Figure 149, and the efficiency trends with pressure and speed.
+
+The simulations are slow (seconds per revolution): every physical case is computed once per
+module and shared by the tests that read it.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from gearmodel import fluid as fl
+from gearmodel import grooves as gr
+from gearmodel.chambers.table import cchgp_table, involute_table
+from gearmodel.network.builder import LeakageSettings
+from gearmodel.simulation.solver import OperatingPoint, SimulationOptions, simulate
+from gearmodel.data.design_files import load_design
+
+CASING_REF2 = 19.36e-3            # Ref 2 casing radius [m]
+NO_LEAK = LeakageSettings(enabled=False)
+
+
+def _ref2(center_distance, steps=440):
+    p = dataclasses.replace(load_design("ref2-spur"), center_distance=center_distance)
+    t = involute_table(p, n_steps=steps, casing_radius=CASING_REF2, n_jobs=2)
+    g = gr.lateral_openings(t, gr.section44_layout(p, eta=0.0)).as_dict(p.module)
+    return p, t, g
+
+
+@pytest.fixture(scope="module")
+def dual():
+    return _ref2(31.79e-3)
+
+
+@pytest.fixture(scope="module")
+def single():
+    return _ref2(32.01e-3)
+
+
+@pytest.fixture(scope="module")
+def kinematic_runs(dual, single):
+    """Delta p = 0, no leakage, a fluid 700 times stiffer than oil (K = 1e12 Pa)."""
+    stiff = fl.Fluid.stiff(bulk_modulus=1e12)
+    op = OperatingPoint.from_delta_p(2000.0, 0.0)
+    return {name: simulate(t, op, fluid=stiff, grooves=g, leakage=NO_LEAK)
+            for name, (_, t, g) in (("dual", dual), ("single", single))}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["dual", "single"])
+def test_stiff_pressure_free_flow_is_the_kinematic_flow(kinematic_runs, case):
+    """Must show 1 (the logic of Figure 189): with no pressure difference, no leakage and a
+    stiff fluid the outlet flow is the numerical kinematic flow of the chamber model: RMS
+    difference <= 1 % of its peak-to-peak, means within 0.1 %. The residual is the
+    compression of the trapped volumes at the groove switches (2.1 % at K = 1e11, 0.37 % at
+    1e12 for the dual-flank pair)."""
+    r = kinematic_runs[case]
+    assert r.metrics["periodic"]
+    d = r.outlet_flow - r.kinematic_flow
+    assert np.sqrt(np.mean((d - d.mean()) ** 2)) <= 0.01 * np.ptp(r.kinematic_flow)
+    assert abs(np.mean(d)) <= 1e-3 * np.mean(r.kinematic_flow)
+
+
+@pytest.mark.slow
+def test_ripple_order_dual_and_single_flank(kinematic_runs):
+    """Dual flank: fundamental 2N per revolution; single flank: N (Ref 2, N = 11)."""
+    assert kinematic_runs["dual"].metrics["ripple_fundamental_per_rev"] == 22
+    assert kinematic_runs["single"].metrics["ripple_fundamental_per_rev"] == 11
+
+
+#: the mass balance is limited by the integrator tolerance: 1e-3 of the throughput at the
+#: default rtol 1e-4, 2e-4 at 1e-5 (Ref 2, 5 bar inlet, no leakage)
+TIGHT = SimulationOptions(rtol=1e-5, atol=20.0)
+
+
+#: a gas-free liquid of constant bulk modulus, the setting of Eq 270
+LIQUID = fl.Fluid.stiff(bulk_modulus=1.5e9)
+
+
+@pytest.fixture(scope="module")
+def loaded(dual):
+    """Ref 2 dual flank at 2000 rpm: ISO VG 46 at 200 bar with leakage; the gas-free liquid at
+    100 and 200 bar without leakage."""
+    _, t, g = dual
+    out = {}
+    for key, dp, leak, f in (("200", 200.0, None, "iso-vg46-table11"),
+                             ("100-liquid", 100.0, NO_LEAK, LIQUID),
+                             ("200-liquid", 200.0, NO_LEAK, LIQUID)):
+        out[key] = simulate(t, OperatingPoint.from_delta_p(2000.0, dp), fluid=f, grooves=g,
+                            leakage=leak, options=TIGHT)
+    return out
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    """Ref 2 dual flank on a 220-step grid for the trend tests (default tolerances)."""
+    return _ref2(31.79e-3, steps=220)
+
+
+@pytest.mark.slow
+def test_mass_balance_over_a_periodic_cycle(loaded):
+    """Must show 2: mean inlet mass flow = mean outlet + drained mass flow within 0.1 %
+    (Eq 176 in its mass-conserving form; the tabulated fluid keeps K = rho dp/drho)."""
+    for r in loaded.values():
+        assert r.metrics["periodic"]
+        assert abs(r.metrics["mass_balance_error"]) <= 1e-3
+    assert loaded["200"].metrics["drained_leakage_lpm"] > 0.0
+
+
+@pytest.mark.slow
+def test_delivery_deficit_is_the_compression_flow(loaded, dual):
+    """Must show 3 (Eq 270): with the leakage off the delivery deficit grows with the pressure
+    as the flow that compresses the tooth spaces, Q = n V dp / K.
+
+    Measured (gas-free liquid, K = 1.5e9 Pa): deficit 0.784 % at 100 bar and 1.484 % at
+    200 bar of the kinematic flow; Eq 270 with V the displacement gives 0.667 % and 1.333 %.
+    The part that grows with dp, 0.700 % per 100 bar, is the compression of every whole tooth
+    space arriving at the outlet, 2 N V_ts = 1.060 V (Ref 2), within 1 %: Eq 270 with that
+    V (within 2 %), and 1.05 times Eq 270 with the displacement (within 6 %). The remaining
+    0.08 %, independent of dp, is the over-compression of the trapped volume at the groove
+    switch, which Eq 270 leaves out (checked below as an offset under 0.15 %).
+    """
+    _, t, _ = dual
+    n = 2000.0 / 60.0
+    kin = t.displacement * n
+    d = {dp: 1.0 - loaded[f"{dp}-liquid"].metrics["mean_outlet_flow_lpm"] / 60e3 / kin
+         for dp in (100, 200)}
+    K = LIQUID.bulk_modulus
+    v_ts = 2 * t.teeth * float(t.volumes["V1"].max())
+    slope = (d[200] - d[100]) * kin / 100e5                  # deficit flow per Pa
+    assert slope == pytest.approx(n * v_ts / K, rel=0.02)
+    assert slope == pytest.approx(n * t.displacement / K, rel=0.06)
+    for dp in (100, 200):
+        eq270 = n * t.displacement * dp * 1e5 / K / kin
+        assert 0.0 < d[dp] - v_ts / t.displacement * eq270 < 1.5e-3
+
+
+@pytest.mark.slow
+def test_efficiency_falls_with_pressure_and_rises_with_speed(coarse):
+    """Must show 6: at fixed gaps the volumetric efficiency is lower at 200 bar than at 100 bar
+    (2000 rpm), and lower at 1000 rpm than at 2000 rpm (200 bar): the same gaps leak about the
+    same flow over a smaller delivery."""
+    _, t, g = coarse
+    eta = {(n, dp): simulate(t, OperatingPoint.from_delta_p(n, dp), grooves=g)
+           .metrics["volumetric_efficiency"] for n, dp in ((2000.0, 100.0), (2000.0, 200.0),
+                                                           (1000.0, 200.0))}
+    assert eta[2000.0, 100.0] > eta[2000.0, 200.0] > eta[1000.0, 200.0]
+
+
+@pytest.mark.slow
+def test_restriction_termination_against_volume_termination(coarse):
+    """Must show 4 (Figure 181): in RT the line volume and restriction make the pressure ripple
+    larger and the flow ripple smaller than in VT, at the same mean pressure."""
+    _, t, g = coarse
+    op = OperatingPoint.from_delta_p(2000.0, 200.0)
+    vt = simulate(t, op, grooves=g)
+    rt = simulate(t, op, circuit="RT", grooves=g)
+    assert rt.metrics["mean_delivery_pressure_bar"] == pytest.approx(201.0, rel=0.01)
+    assert rt.metrics["pressure_ripple_p2p_bar"] > vt.metrics["pressure_ripple_p2p_bar"]
+    assert rt.metrics["flow_ripple_p2p_lpm"] < vt.metrics["flow_ripple_p2p_lpm"]
+
+
+@pytest.fixture(scope="module")
+def ref3(design_data):
+    d = design_data("ref3")
+    return cchgp_table(d["teeth"], np.radians(d["transverse_pressure_angle_deg"]),
+                       d["transverse_module_mm"] * 1e-3, d["width_mm"] * 1e-3,
+                       np.radians(d["helix_angle_deg"]), n_steps=160,
+                       casing_radius=d["casing_radius_mm"] * 1e-3,
+                       opening_angle=np.radians(d["casing_opening_start_deg"]), n_jobs=2)
+
+
+@pytest.mark.slow
+def test_cchgp_pressure_peak_upper_minimum_lower(ref3):
+    """Must show 5 (Figure 147): at 2000 rpm / 200 bar the chamber-pressure peak (above the
+    delivery pressure) occurs only in the upper DCs and the dip below the inlet pressure only
+    in the lower DCs."""
+    op = OperatingPoint.from_delta_p(2000.0, 200.0)
+    # the emptied chamber parts converge slowly; the pressure pattern is there after a few
+    # revolutions (6 on the 160-step grid)
+    r = simulate(ref3, op, options=SimulationOptions(max_revolutions=6))
+    up = np.concatenate([r.pressures["V1"], r.pressures["V2"]], axis=1)
+    lo = np.concatenate([r.pressures["V3"], r.pressures["V4"]], axis=1)
+    assert up.max() > lo.max()
+    assert lo.min() < up.min()
+    assert up.max() > op.outlet_pressure and lo.min() < op.inlet_pressure
+
+
+@pytest.mark.slow
+def test_cchgp_vl_ripple_at_zero_pressure(ref3):
+    """Must show 5 (Figure 149): at zero pressure difference a zero VL area gives the nearly
+    constant kinematic flow of CR_helix = 1 and a positive VL area (1 mm^2) a flow ripple."""
+    op = OperatingPoint.from_delta_p(2000.0, 0.0)
+    stiff = fl.Fluid.stiff(bulk_modulus=1e11)
+    closed = simulate(ref3, op, fluid=stiff, leakage=NO_LEAK, vl_area=0.0)
+    # measured 0.016 L/min p2p closed, 1.63 L/min open (of 37.76 L/min); the open case settles
+    # slowly (the sealed parts exchange fluid only through VL), its ripple is there by rev 6
+    open_ = simulate(ref3, op, fluid=stiff, leakage=NO_LEAK, vl_area=1e-6,
+                     options=SimulationOptions(max_revolutions=6))
+    mean = closed.metrics["mean_outlet_flow_lpm"]
+    assert closed.metrics["flow_ripple_p2p_lpm"] < 0.01 * mean
+    assert open_.metrics["flow_ripple_p2p_lpm"] > 5.0 * closed.metrics["flow_ripple_p2p_lpm"]
+
+
+def test_bad_operating_points_are_named():
+    """Must show 7: negative speed, RT without a pressure rise and a missing geometry table
+    are refused with the field and the allowed range."""
+    with pytest.raises(ValueError, match=r"operating_point\.speed_rpm = -5.*allowed > 0"):
+        OperatingPoint(-5.0, 2e7)
+    with pytest.raises(ValueError, match="delta_p_bar"):
+        OperatingPoint.from_delta_p(2000.0, -1.0)
+    with pytest.raises(ValueError, match="no geometry table"):
+        simulate(None, OperatingPoint.from_delta_p(2000.0, 10.0))
+    with pytest.raises(ValueError, match=r"options\.method = 'Euler'"):
+        SimulationOptions(method="Euler")
+
+
+@pytest.mark.slow
+def test_rt_needs_a_pressure_rise(coarse):
+    """Must show 7: the RT circuit with the outlet not above the inlet has no restriction."""
+    _, t, g = coarse
+    with pytest.raises(ValueError, match=r"outlet_pressure.*allowed: outlet > inlet"):
+        simulate(t, OperatingPoint.from_delta_p(2000.0, 0.0), circuit="RT", grooves=g)
+
+
+@pytest.mark.slow
+def test_dynamic_cavitation_matches_static_away_from_suction(coarse):
+    """Section 5.3 / Figure 97: with the dynamic gas and vapour model (Eqs 181-186) the chamber
+    pressures above the saturation range are nearly those of the static model, and so is the
+    delivery. Measured (Ref 2, 2000 rpm / 100 bar): volumetric efficiency 0.8946 against 0.8966,
+    chamber-pressure RMS difference 2.1 bar where the static pressure exceeds 20 bar; the
+    mass balance holds in both (9e-4 at the default tolerances)."""
+    _, t, g = coarse
+    op = OperatingPoint.from_delta_p(2000.0, 100.0)
+    res = {cav: simulate(t, op, grooves=g, options=SimulationOptions(cavitation=cav,
+                                                                     max_revolutions=8))
+           for cav in ("static", "dynamic")}
+    a, b = res["static"], res["dynamic"]
+    assert b.metrics["volumetric_efficiency"] == pytest.approx(
+        a.metrics["volumetric_efficiency"], rel=0.01)
+    hi = a.pressures["V1"] > 20e5
+    assert np.sqrt(np.mean((a.pressures["V1"][hi] - b.pressures["V1"][hi]) ** 2)) < 0.03 * op.delta_p
+    assert abs(b.metrics["mass_balance_error"]) < 2e-3
+    assert 0.0 < b.metrics["max_gas_volume_fraction"] <= 1.0

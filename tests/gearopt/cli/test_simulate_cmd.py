@@ -1,0 +1,288 @@
+"""``gearopt simulate``: one real run end to end, geometry reuse, refusals and input errors.
+
+The simulator is slow (seconds per revolution), so one cheap real case is run once per module
+(Ref 2 spur at 31.79 mm, 3000 rpm / 50 bar, 110 steps, 3 revolutions: about 10 s) and reused;
+the shipped simulation files are only loaded and resolved, not run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from gearopt.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[3]
+SIMULATIONS = ROOT / "campaigns" / "simulations"
+REF2 = yaml.safe_load((ROOT / "src" / "gearmodel" / "data" / "designs" / "ref2-spur.yaml").read_text())
+
+RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--speed-rpm", "3000",
+       "--delta-p-bar", "50", "--steps", "110", "--max-revolutions", "3", "--n-jobs", "1"]
+FILES = ("geometry.npz", "timeseries.parquet", "summary.json", "history.csv", "simulation.yaml",
+         "report.html")
+KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
+        "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
+        "ripple_fundamental_per_rev", "max_chamber_pressure_bar", "min_chamber_pressure_bar",
+        "max_gas_volume_fraction", "revolutions", "seconds_per_revolution")
+#: summary entries that may differ between identical runs
+TIMING = {"seconds_per_revolution", "geometry_seconds", "simulation_seconds", "geometry_reused",
+          "geometry_file"}
+
+
+def _cli(argv):
+    """``(status, stdout, stderr)`` of ``gearopt`` run in-process."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def run1(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim") / "ref2"
+    code, stdout, stderr = _cli(RUN + ["--out", str(out)])
+    assert code == 0, stderr
+    return out, stdout, stderr
+
+
+def _snapshot(folder):
+    return {p.name: (p.stat().st_size, p.stat().st_mtime_ns) for p in sorted(folder.iterdir())}
+
+
+def test_end_to_end_files_and_numbers(run1):
+    from gearmodel.chambers.table import GeometryTable
+
+    out, stdout, _ = run1
+    assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
+    s = json.loads((out / "summary.json").read_text())
+    assert json.loads(stdout) == s                       # the summary is printed
+    for k in KEYS:
+        assert k in s and isinstance(s[k], (int, float)) and math.isfinite(s[k]), k
+    assert (s["design"], s["circuit"], s["fluid"], s["grooves"]) == (
+        "ref2-spur", "VT", "iso-vg46-table11", "section4.4")
+    assert s["contact_mode"] == "dual-flank" and s["revolutions"] == 3 and s["steps"] == 110
+    assert s["speed_rpm"] == 3000 and s["delta_p_bar"] == pytest.approx(50.0)
+    assert 0.5 < s["volumetric_efficiency"] < 1.0
+    assert s["ripple_fundamental_per_rev"] == 22          # 2N: dual flank, 11 teeth
+    # the numbers come from the files of the run
+    df = pd.read_parquet(out / "timeseries.parquet")
+    for col in ("phi_rad", "phi_deg", "t_s", "outlet_flow_m3s", "inlet_flow_m3s",
+                "kinematic_flow_m3s", "outlet_flow_lpm", "kinematic_flow_lpm", "p_inlet_pa",
+                "p_outlet_pa", "p_outlet_bar", "p_V1_0_pa", "p_V2_10_pa", "leak_RL_m3s",
+                "leak_LL_m3s", "leak_DL_m3s", "mdot_outlet_kgs"):
+        assert col in df.columns, col
+    assert len(df) == 110 and np.all(np.diff(df["phi_rad"]) > 0)
+    # the mean is the exact cycle mean (integrated outlet mass at the mean port density);
+    # the 110 samples of the last revolution give it to a fraction of a percent
+    assert s["mean_outlet_flow_lpm"] == pytest.approx(df["outlet_flow_m3s"].mean() * 60e3,
+                                                      rel=1e-2)
+    if "mass_per_revolution_kg" in s:
+        q = s["mass_per_revolution_kg"]["outlet"] / (60.0 / 3000) / s["port_density_kg_m3"]["outlet"]
+        assert s["mean_outlet_flow_lpm"] == pytest.approx(q * 60e3, rel=1e-12)
+    else:
+        assert s["mean_outlet_flow_lpm"] == pytest.approx(df["outlet_flow_lpm"].mean(), rel=1e-12)
+    assert s["flow_ripple_p2p_lpm"] == pytest.approx(np.ptp(df["outlet_flow_lpm"]), rel=1e-9)
+    assert s["flow_ripple_rms_lpm"] == pytest.approx(np.std(df["outlet_flow_lpm"]), rel=1e-9)
+    assert s["volumetric_efficiency"] == pytest.approx(
+        s["mean_outlet_flow_lpm"] / s["kinematic_mean_flow_lpm"], rel=1e-12)
+    table = GeometryTable.load(out / "geometry.npz")
+    assert table.n_steps == 110 and table.teeth == 11
+    assert table.center_distance == pytest.approx(31.79e-3, rel=1e-12)
+    assert s["kinematic_mean_flow_lpm"] == pytest.approx(table.displacement * 3000 * 1e3,
+                                                         rel=1e-12)
+    assert s["displacement_cc_rev"] == pytest.approx(table.displacement * 1e6, rel=1e-12)
+    assert s["displacement_cc_rev"] == pytest.approx(22.27, rel=5e-3)      # Table 3
+    hist = pd.read_csv(out / "history.csv")
+    assert list(hist["revolution"]) == [1, 2, 3]
+    # per revolution: the sampled mean outlet flow (the last one is the Parquet revolution)
+    assert hist["mean_outlet_flow_lpm"].iloc[-1] == pytest.approx(df["outlet_flow_lpm"].mean(),
+                                                                   rel=1e-9)
+    page = (out / "report.html").read_text()
+    assert page.count("plotly-graph-div") >= 5 and "Figures 135, 141" in page
+    assert "harmonic order" in page and "Convergence" in page
+
+
+def test_resolved_simulation_yaml_reproduces_the_inputs(run1):
+    from gearmodel.chambers.table import GeometryTable
+    from gearopt.inputs.simulation import load_simulation, prepare, resolved_dict
+
+    out, _, _ = run1
+    s = json.loads((out / "summary.json").read_text())
+    spec, base = load_simulation(out / "simulation.yaml")
+    assert spec.design["name"] == "ref2-spur" and spec.geometry.steps == 110
+    assert spec.operating_point.speed_rpm == 3000 and spec.solver.max_revolutions == 3
+    prep = prepare(spec, "simulation.yaml", base)
+    assert resolved_dict(prep, GeometryTable.load(out / "geometry.npz")) == s["inputs"]
+
+
+def test_rerun_into_the_same_folder_is_refused(run1):
+    out = run1[0]
+    before = _snapshot(out)
+    code, stdout, stderr = _cli(RUN + ["--out", str(out)])
+    assert code == 2 and stdout == ""
+    assert stderr.count("\n") == 1 and "not empty" in stderr and "overwritten" in stderr
+    assert _snapshot(out) == before
+
+
+def test_geometry_reuse_skips_the_chamber_model(run1, tmp_path, monkeypatch):
+    import gearmodel.chambers.revolution
+    import gearmodel.chambers.table
+    import gearopt.inputs.simulation
+
+    def boom(*a, **k):
+        raise AssertionError("the chamber model ran although --geometry was given")
+
+    monkeypatch.setattr(gearmodel.chambers.table, "involute_table", boom)
+    monkeypatch.setattr(gearmodel.chambers.revolution, "chamber_areas", boom)
+    monkeypatch.setattr(gearopt.inputs.simulation, "build_table", boom)
+    out1 = run1[0]
+    argv = [a for a in RUN if a not in ("--steps", "110")]
+    code, stdout, stderr = _cli(argv + ["--geometry", str(out1 / "geometry.npz"),
+                                        "--out", str(tmp_path / "again")])
+    assert code == 0, stderr
+    a = json.loads((out1 / "summary.json").read_text())
+    b = json.loads(stdout)
+    assert b["geometry_reused"] is True and b["geometry_seconds"] == 0.0
+    assert {k: v for k, v in a.items() if k not in TIMING} == \
+        {k: v for k, v in b.items() if k not in TIMING}
+    assert (tmp_path / "again" / "geometry.npz").is_file()
+
+
+def test_api_simulate_design(run1):
+    from gearopt import api
+
+    out = run1[0]
+    result, table = api.simulate_design(
+        "ref2-spur", speed_rpm=3000, delta_p_bar=50, geometry=out / "geometry.npz",
+        solver={"max_revolutions": 1, "min_revolutions": 1})
+    assert table.n_steps == 110 and result.metrics["revolutions"] == 1
+    assert result.metrics["kinematic_mean_flow_lpm"] == pytest.approx(
+        table.displacement * 3000 * 1e3, rel=1e-12)
+    assert result.pressures["V1"].shape == (110, 11)
+
+
+def _sim_yaml(tmp_path, **changes):
+    d = yaml.safe_load((SIMULATIONS / "ref2-spur-vt.yaml").read_text())
+    for path, value in changes.items():
+        *parents, leaf = path.split("__")
+        node = d
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = value
+    f = tmp_path / "sim.yaml"
+    f.write_text(yaml.safe_dump(d, sort_keys=False))
+    return str(f)
+
+
+# id -> (argv after "simulate" (a callable of tmp_path for files), substrings of the error)
+BAD = {
+    "negative-speed": (["ref2-spur", "--speed-rpm", "-100"],
+                       ["--speed-rpm", "operating_point.speed_rpm", "greater than 0",
+                        "allowed: 0.0 .. 100000.0"]),
+    "rt-without-pressure-rise": (["ref2-spur", "--circuit", "RT", "--delta-p-bar", "0"],
+                                 ["operating_point.delta_p_bar", "RT", "above the inlet",
+                                  "allowed: delta_p_bar > 0"]),
+    "unknown-fluid": (["ref2-spur", "--fluid", "water"],
+                      ["--fluid water", "fluid", "allowed: iso-vg46-table11, iso-vg46-50c, stiff"]),
+    "unknown-grooves": (["ref2-spur", "--grooves", "spiral"],
+                        ["grooves", "'spiral'", "allowed: none, section4.4", "gear1-section8.3"]),
+    "grooves-on-cchgp": (["ref3", "--grooves", "section4.4"], ["grooves", "allowed: none"]),
+    "missing-geometry": (["ref2-spur", "--geometry", "nowhere/geometry.npz"],
+                         ["--geometry", "nowhere/geometry.npz", "not found"]),
+    "steps-not-multiple": (["ref2-spur", "--steps", "100"],
+                           ["geometry.steps", "multiple of 2N = 22", "allowed"]),
+    "steps-too-few": (["ref2-spur", "--steps", "20"], ["geometry.steps", "allowed: 60 .. 100000"]),
+    "unknown-design": (["ref9"], ["ref9", "neither a file nor a shipped design", "ref2-spur"]),
+    "yaml-unknown-key": (lambda t: [_sim_yaml(t, colour="red")],
+                         ["sim.yaml", "colour", "unknown key", "allowed keys", "operating_point"]),
+    "yaml-unknown-nested-key": (lambda t: [_sim_yaml(t, leakage__gap_um=20)],
+                                ["leakage.gap_um", "unknown key", "lateral_gap_um"]),
+    "yaml-out-of-range": (lambda t: [_sim_yaml(t, leakage__lateral_gap_um=5000)],
+                          ["sim.yaml", "leakage.lateral_gap_um", "allowed: 0.0 .. 1000.0"]),
+    "yaml-speed-out-of-range": (lambda t: [_sim_yaml(t, operating_point__speed_rpm=0)],
+                                ["operating_point.speed_rpm", "allowed: 0.0 .. 100000.0"]),
+    "yaml-bad-circuit": (lambda t: [_sim_yaml(t, circuit="open")],
+                         ["circuit", "allowed: VT, RT"]),
+    "yaml-inline-design-bad-key": (lambda t: [_sim_yaml(t, design={**REF2, "colour": 1})],
+                                   ["sim.yaml: design: colour", "unknown key", "module_mm"]),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_input_is_one_line_naming_the_field(case, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv, needles = BAD[case]
+    argv = argv(tmp_path) if callable(argv) else argv
+    code, stdout, stderr = _cli(["simulate", *argv, "--out", "out"])
+    assert code == 2 and stdout == ""
+    assert stderr.startswith("gearopt: error: ") and stderr.count("\n") == 1, stderr
+    for n in needles:
+        assert n in stderr, (n, stderr)
+    assert not (tmp_path / "out").exists()
+
+
+def test_unreadable_geometry_file(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "broken.npz").write_bytes(b"not a zip file")
+    code, _, stderr = _cli(["simulate", "ref2-spur", "--geometry", "broken.npz", "--out", "o"])
+    assert code == 2 and stderr.count("\n") == 1 and "not a GearOpt geometry table" in stderr
+
+
+SHIPPED = {
+    "ref2-spur-vt": ("ref2-spur", "VT", "ref2-spur-section4.4", 31.79),
+    "ref2-spur-rt": ("ref2-spur", "RT", "ref2-spur-section4.4", 31.79),
+    "ref2-helical-vt": ("ref2-helical", "VT", "section4.4", 31.79),
+    "ref2-helical-rt": ("ref2-helical", "RT", "section4.4", 31.79),
+    "ref3": ("ref3", "VT", "none", None),
+    "gear1-grooves": ("gear1", "VT", "gear1-section8.3", 35.0),
+    "gear2-grooves": ("gear2", "VT", "gear2-section8.3", 35.0),
+}
+
+
+def test_shipped_simulation_files_validate():
+    from gearopt.inputs.simulation import groove_layout, load_simulation, prepare
+
+    assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted(SHIPPED)
+    for name, (design, circuit, grooves, cd) in SHIPPED.items():
+        spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
+        prep = prepare(spec, name, base)
+        assert prep.design_name == design and prep.circuit == circuit
+        assert prep.grooves == grooves and prep.fluid == "iso-vg46-table11"
+        assert prep.operating_point.speed_rpm == 2000
+        assert prep.operating_point.delta_p == pytest.approx(200e5)
+        assert prep.leakage.enabled and prep.leakage.lateral_gap == 20e-6
+        assert prep.steps % (2 * prep.teeth) == 0
+        if cd is not None:
+            assert prep.center_distance == pytest.approx(cd * 1e-3, rel=1e-12)
+        if design.startswith("ref2"):
+            assert prep.casing_radius == pytest.approx(19.36e-3, rel=1e-12)
+        if design == "ref3":
+            assert prep.family == "cchgp" and prep.opening_angle == pytest.approx(np.radians(70))
+        else:
+            assert groove_layout(prep) is not None and not prep.warnings
+
+
+def test_run_warnings_flag_an_rt_line_pressure_off_target():
+    from types import SimpleNamespace
+
+    from gearmodel.simulation.solver import OperatingPoint, SimulationOptions
+    from gearopt.services.simulate import run_warnings
+
+    prep = SimpleNamespace(circuit="RT", operating_point=OperatingPoint.from_delta_p(2000, 200),
+                           options=SimulationOptions())
+    res = SimpleNamespace(metrics={"periodic": True, "mean_delivery_pressure_bar": 319.8},
+                          history=[{"revolution": 10, "pressure_change": 1e-3}])
+    (note,) = run_warnings(prep, res)
+    assert "RT circuit" in note and "319.8" in note and "restriction_iterations" in note
+    res.metrics["mean_delivery_pressure_bar"] = 203.0
+    assert run_warnings(prep, res) == []
+    res.metrics["periodic"] = False
+    assert "not periodic after 10 revolutions" in run_warnings(prep, res)[0]
