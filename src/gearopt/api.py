@@ -110,13 +110,8 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     """
     from pathlib import Path
 
-    from gearopt.inputs.simulation import (
-        SimulationFile,
-        load_table,
-        prepare,
-        resolved_dict,
-        validate,
-    )
+    from gearopt.inputs.simulation import SimulationFile, validate
+    from gearopt.inputs.simulation_si import load_table, prepare, resolved_dict
     from gearopt.services.simulate import apply_overrides, read_input, simulate_prepared
 
     base = None

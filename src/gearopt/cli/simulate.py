@@ -99,7 +99,7 @@ def validate_with_flags(data, where, values):
 
 def prepare_from_args(args):
     """``(Prepared, table or None)`` from the parsed command line."""
-    from gearopt.inputs.simulation import load_table, prepare
+    from gearopt.inputs.simulation_si import load_table, prepare
 
     data, where, base = read_input(args.design)
     values = {k: getattr(args, k, None) for k in OVERRIDES}
@@ -163,7 +163,7 @@ class _Progress:
 
 def run(args):
     """Run ``gearopt simulate``; returns the exit status (0)."""
-    from gearopt.inputs.simulation import resolved_dict
+    from gearopt.inputs.simulation_si import resolved_dict
 
     out = check_out(args.out)
     n_jobs = getattr(args, "n_jobs", 1) or 1

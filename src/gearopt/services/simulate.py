@@ -6,15 +6,17 @@ table, running the simulator and writing the run folder (every file atomically).
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 
 import numpy as np
 
-from gearmodel.units import BAR
+from gearmodel.units import BAR, MM
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.campaign.atomic import atomic_path, write_text
 from gearopt.errors import InputError
+from gearopt.inputs.simulation_si import first_line, to_si
 
 #: command-line option -> key path in the simulation file
 OVERRIDES = {
@@ -162,7 +164,6 @@ def write_folder(out, prep, table, result, summary, resolved):
 
 def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     """Build (or reuse) the table and run; returns ``(result, table, geometry_s, sim_s)``."""
-    from gearopt.inputs.simulation import build_table, execute
 
     geometry_seconds = 0.0
     if table is None:
@@ -196,3 +197,86 @@ def run_warnings(prep, result):
                          f"{prep.options.restriction_iterations} revolutions; raise "
                          "solver.restriction_iterations)")
     return notes
+
+
+
+# ----------------------------------------------------------------------------------------
+# running
+# ----------------------------------------------------------------------------------------
+def build_table(prep, n_jobs=1):
+    """The :class:`GeometryTable` of a prepared simulation (the chamber model, Chapter 3)."""
+    from gearmodel.chambers import table as gt
+
+    if prep.family == "cchgp":
+        d = prep.cchgp
+        table = gt.cchgp_table(d.teeth, math.radians(d.transverse_pressure_angle_deg),
+                               to_si(d.transverse_module_mm, MM), to_si(d.width_mm, MM),
+                               math.radians(d.helix_angle_deg), n_steps=prep.steps,
+                               casing_radius=prep.casing_radius,
+                               opening_angle=prep.opening_angle, n_jobs=n_jobs)
+    else:
+        table = gt.involute_table(prep.pair, n_steps=prep.steps,
+                                  center_distance=prep.center_distance,
+                                  casing_radius=prep.casing_radius,
+                                  opening_angle=prep.opening_angle, n_jobs=n_jobs)
+    table.inputs.update({"design": prep.design_name, "steps": prep.steps})
+    return table
+
+
+def groove_layout(prep):
+    """The :class:`gearmodel.grooves.shapes.GrooveLayout` of ``prep.grooves`` (None for ``none``)."""
+    from gearmodel import grooves as gv
+
+    name = prep.grooves
+    if prep.family == "cchgp" or name in (None, "none"):
+        return None
+    try:
+        if name == "section4.4":
+            if prep.pair.helix_angle:
+                # helical faces need different plates (Figure 102): see the layout docstring
+                from gearmodel.meshing.helical import helix_rotation
+
+                rot = float(helix_rotation(prep.pair.width, prep.pair.helix_angle,
+                                           prep.pair.teeth, prep.pair.module))
+                return gv.helical_section44_layout(prep.pair, rot, eta=0.0, name="section4.4")
+            return gv.section44_layout(prep.pair, eta=0.0, name="section4.4")
+        layout = gv.get_groove_layout(name, prep.pair)
+    except ValueError as exc:
+        raise InputError(f"{prep.where}: grooves: '{name}': {first_line(exc)}") from None
+    made_for = layout.parameters.get("design")
+    if made_for and made_for != prep.pair.name:
+        note = (f"groove layout '{name}' was made for '{made_for}'; it is rebuilt by the same "
+                f"rule for '{prep.design_name}'")
+        if note not in prep.warnings:
+            prep.warnings.append(note)
+    return layout
+
+
+def groove_openings(prep, table):
+    """Relief-groove openings ``HG1, LG1, HG2, LG2`` [m^2] on the table's grid, or None."""
+    from gearmodel.grooves.openings import lateral_openings
+
+    layout = groove_layout(prep)
+    if layout is None:
+        return None
+    return lateral_openings(table, layout).as_dict(table.module)
+
+
+def execute(prep, table, progress=None):
+    """Run the simulator; returns ``(SimulationResult, seconds)``.
+
+    The simulator's own input checks (:class:`gearmodel.errors.InputError`, naming the field)
+    are prefixed with the input's name; any other exception (a
+    :class:`gearmodel.errors.SolverError` of a failed integration) propagates unchanged.
+    """
+    from gearmodel.simulation.solver import simulate
+
+    grooves = groove_openings(prep, table)
+    t0 = time.perf_counter()
+    try:
+        res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
+                       leakage=prep.leakage, ports=prep.ports, grooves=grooves,
+                       options=prep.options, vl_area=prep.vl_area, progress=progress)
+    except InputError as exc:
+        raise InputError(f"{prep.where}: {first_line(exc)}") from None
+    return res, time.perf_counter() - t0

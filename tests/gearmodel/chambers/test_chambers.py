@@ -8,6 +8,7 @@ import shapely
 
 from gearmodel.chambers.placement import ChamberGeometry, working_profile_indices
 from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.data.design_files import load_design
 from gearmodel.kinematics.analytic import flow_peak_to_peak, mean_flow
 from gearmodel.kinematics.numerical import (
     kinematic_flow,
@@ -18,7 +19,6 @@ from gearmodel.meshing.contact import dual_flank_pitch_radius
 from gearmodel.profiles.involute import addendum_radius
 from gearmodel.profiles.outline import tooth_outline
 from gearmodel.profiles.undercut import undercut_radius
-from gearmodel.data.design_files import load_design
 
 
 def _analytic(p, a_mu, dual):

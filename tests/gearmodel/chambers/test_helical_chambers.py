@@ -8,10 +8,10 @@ import pytest
 
 from gearmodel.chambers.helical import axial_average, helical_result
 from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.data.design_files import load_design
 from gearmodel.design.pair import evaluate_pairs
 from gearmodel.kinematics.numerical import kinematic_flow
 from gearmodel.meshing.helical import helix_rotation
-from gearmodel.data.design_files import load_design
 
 
 def test_axial_average_of_a_sine_is_exact():

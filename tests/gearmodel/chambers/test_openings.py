@@ -16,8 +16,8 @@ from gearmodel.chambers.table import (
     tip_sealing,
     tooth_dimensions,
 )
-from gearmodel.meshing.contact import tooth_thickness_angle
 from gearmodel.data.design_files import load_design
+from gearmodel.meshing.contact import tooth_thickness_angle
 
 RC_REF2 = 19.36 / 2.89          # Ref 2 casing radius [module units]
 

@@ -33,6 +33,7 @@ from shapely.geometry import Polygon, box
 from gearmodel import GearPair, evaluate
 from gearmodel.chambers.helical import axial_average
 from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.data.design_files import load_design
 from gearmodel.grooves.layouts import (
     get_groove_layout,
     groove_layout_names,
@@ -55,7 +56,6 @@ from gearmodel.kinematics.porting import (
     secondary_contact_ratio,
 )
 from gearmodel.meshing.contact import contact_ratio
-from gearmodel.data.design_files import load_design
 
 THR = 1e-6
 TOL_PHASE = 1e-3

@@ -7,8 +7,8 @@ import pytest
 
 from gearmodel.chambers.revolution import chamber_areas
 from gearmodel.chambers.table import involute_table_from_chambers
-from gearmodel.network.builder import LeakageSettings, build_network
 from gearmodel.data.design_files import load_design
+from gearmodel.network.builder import LeakageSettings, build_network
 
 
 @pytest.fixture(scope="module")

@@ -30,6 +30,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
+from gearmodel.data.design_files import load_design
 from gearmodel.meshing.contact import tooth_thickness_angle
 from gearmodel.profiles.cutting import (
     cut_gear,
@@ -44,7 +45,6 @@ from gearmodel.profiles.cutting import (
 from gearmodel.profiles.involute import addendum_radius, base_radius, root_radius
 from gearmodel.profiles.outline import gear_outline, tooth_outline
 from gearmodel.profiles.undercut import undercut_radius
-from gearmodel.data.design_files import load_design
 
 DEG = np.pi / 180.0
 M1 = 2.5                                     # Gear 1 module [mm]

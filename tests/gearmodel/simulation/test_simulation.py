@@ -16,9 +16,9 @@ import pytest
 from gearmodel import fluid as fl
 from gearmodel import grooves as gr
 from gearmodel.chambers.table import cchgp_table, involute_table
+from gearmodel.data.design_files import load_design
 from gearmodel.network.builder import LeakageSettings
 from gearmodel.simulation.solver import OperatingPoint, SimulationOptions, simulate
-from gearmodel.data.design_files import load_design
 
 CASING_REF2 = 19.36e-3            # Ref 2 casing radius [m]
 NO_LEAK = LeakageSettings(enabled=False)

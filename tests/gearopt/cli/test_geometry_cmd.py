@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from gearopt.errors import InputError
 from gearopt.cli.geometry import run
+from gearopt.errors import InputError
 from gearopt.services.geometry import load_geometry
 
 KEYS = ("contact_mode", "mean_flow_numerical", "mean_flow_analytical", "peak_to_peak_numerical",

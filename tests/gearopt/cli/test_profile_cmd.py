@@ -12,8 +12,8 @@ import pandas as pd
 import pytest
 from shapely.geometry import Polygon
 
-from gearopt.errors import InputError
 from gearopt.cli.profile import add_parser, run
+from gearopt.errors import InputError
 
 R_A_MM, R_R_MM = 20.5, 14.35
 

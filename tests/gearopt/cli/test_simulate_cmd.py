@@ -112,7 +112,8 @@ def test_end_to_end_files_and_numbers(run1):
 
 def test_resolved_simulation_yaml_reproduces_the_inputs(run1):
     from gearmodel.chambers.table import GeometryTable
-    from gearopt.inputs.simulation import load_simulation, prepare, resolved_dict
+    from gearopt.inputs.simulation import load_simulation
+    from gearopt.inputs.simulation_si import prepare, resolved_dict
 
     out, _, _ = run1
     s = json.loads((out / "summary.json").read_text())
@@ -135,14 +136,14 @@ def test_rerun_into_the_same_folder_is_refused(run1):
 def test_geometry_reuse_skips_the_chamber_model(run1, tmp_path, monkeypatch):
     import gearmodel.chambers.revolution
     import gearmodel.chambers.table
-    import gearopt.inputs.simulation
+    import gearopt.services.simulate
 
     def boom(*a, **k):
         raise AssertionError("the chamber model ran although --geometry was given")
 
     monkeypatch.setattr(gearmodel.chambers.table, "involute_table", boom)
     monkeypatch.setattr(gearmodel.chambers.revolution, "chamber_areas", boom)
-    monkeypatch.setattr(gearopt.inputs.simulation, "build_table", boom)
+    monkeypatch.setattr(gearopt.services.simulate, "build_table", boom)
     out1 = run1[0]
     argv = [a for a in RUN if a not in ("--steps", "110")]
     code, stdout, stderr = _cli(argv + ["--geometry", str(out1 / "geometry.npz"),
@@ -248,7 +249,9 @@ SHIPPED = {
 
 
 def test_shipped_simulation_files_validate():
-    from gearopt.inputs.simulation import groove_layout, load_simulation, prepare
+    from gearopt.inputs.simulation import load_simulation
+    from gearopt.inputs.simulation_si import prepare
+    from gearopt.services.simulate import groove_layout
 
     assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted(SHIPPED)
     for name, (design, circuit, grooves, cd) in SHIPPED.items():

@@ -1,0 +1,316 @@
+"""Resolution of a validated simulation file into SI objects (:class:`Prepared`): the design
+(a :class:`gearmodel.GearPair` or a CCHGP design), the operating point, leakage, ports, solver
+options and geometry, checked against what the gears can run at before any work; a saved
+geometry table adopted with its inputs; and the way back (:func:`resolved_dict`, the fully
+resolved file written to a run's ``simulation.yaml``)."""
+
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import zipfile
+from pathlib import Path
+
+from gearmodel.data.design_files import read_design
+from gearmodel.data.validation import (
+    check_keys,
+    validate_model,
+)
+from gearmodel.design.pair import check_operating_geometry
+from gearmodel.units import BAR, MM, UM
+from gearopt.errors import InputError
+from gearopt.inputs.simulation import MIN_STEPS, GeometrySpec, SimulationFile
+
+
+# ----------------------------------------------------------------------------------------
+# resolution into SI objects
+# ----------------------------------------------------------------------------------------
+@dataclasses.dataclass
+class Prepared:
+    """A validated simulation resolved against its design, ready to run (SI units).
+
+    ``spec`` is the :class:`SimulationFile` with every default filled in and the design
+    inline (what ``simulation.yaml`` holds); ``pair`` the involute :class:`gearmodel.GearPair`
+    (at the operating centre distance) or ``cchgp`` the :class:`gearmodel.data.families.CchgpDesign`.
+    """
+
+    spec: SimulationFile
+    where: str
+    family: str                      # "involute" | "cchgp"
+    design_name: str
+    teeth: int
+    pair: object = None
+    cchgp: object = None
+    steps: int = 0
+    center_distance: float | None = None     # [m]
+    casing_radius: float | None = None       # [m]
+    opening_angle: float = math.pi / 3       # [rad]
+    geometry_file: Path | None = None
+    operating_point: object = None
+    options: object = None
+    leakage: object = None
+    ports: object = None
+    vl_area: object = None
+    #: notes for the user (e.g. a shipped groove layout rebuilt for another design)
+    warnings: list = dataclasses.field(default_factory=list)
+
+    @property
+    def grooves(self):
+        return self.spec.grooves
+
+    @property
+    def circuit(self):
+        return self.spec.circuit
+
+    @property
+    def fluid(self):
+        return self.spec.fluid
+
+
+def _design_mapping(design, base_dir, where):
+    """``(mapping, where)`` of the ``design`` value: a name, a path or an inline mapping."""
+    if isinstance(design, dict):
+        data = dict(design)
+        check_keys(data, f"{where}: design")
+        return data, f"{where}: design"
+    from gearmodel.data.design_files import parameter_set_names
+
+    text = str(design)
+    if text not in parameter_set_names() and base_dir is not None and not Path(text).is_absolute():
+        cand = Path(base_dir) / text
+        if cand.exists():
+            text = str(cand)
+    return read_design(text)
+
+
+def _involute_pair(data, where):
+    from gearmodel.data.design_files import DesignFile
+
+    if data.get("family") in ("cosine",):
+        raise InputError(f"{where}: family 'cosine' has no chamber model for the simulator "
+                         "(allowed families: involute-asymmetric, involute-symmetric, cchgp)")
+    return validate_model(DesignFile, data, where).to_pair(where)
+
+
+def _cchgp_design(data, where):
+    from gearmodel.data.families import CchgpDesign
+
+    return validate_model(CchgpDesign, data, where)
+
+
+def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
+    """Resolve ``spec`` against its design: SI objects and the fully resolved spec.
+
+    ``geometry_table`` (a :class:`gearmodel.chambers.table.GeometryTable`) or
+    ``spec.geometry.file`` give a saved table; its steps, centre distance, casing radius and
+    opening angle are then used (explicit different values are an error).
+    """
+    from gearmodel.chambers.table import default_steps
+    from gearmodel.network.builder import LeakageSettings, PortSettings
+    from gearmodel.simulation.solver import OperatingPoint, SimulationOptions
+
+    data, dwhere = _design_mapping(spec.design, base_dir, where)
+    cchgp = data.get("family") == "cchgp"
+    g = spec.geometry
+    prep = Prepared(spec=spec, where=where, family="cchgp" if cchgp else "involute",
+                    design_name="", teeth=0)
+    if cchgp:
+        d = _cchgp_design(data, dwhere)
+        prep.cchgp, prep.teeth, prep.design_name = d, d.teeth, d.name or str(spec.design)
+        if g.center_distance_mm is not None:
+            raise InputError(f"{where}: geometry.center_distance_mm: not available for family "
+                             "cchgp (the pitch centre distance m_t N is used; open the axial "
+                             "leakage with leakage.axial_leakage_area_mm2)")
+        if spec.grooves not in (None, "none"):
+            raise InputError(f"{where}: grooves: '{spec.grooves}': the cchgp family takes no "
+                             "relief grooves (allowed: none)")
+        grooves = "none"
+        module_mm = d.transverse_module_mm
+        cd = to_si(d.transverse_module_mm * d.teeth, MM)
+        rc = (g.casing_radius_mm if g.casing_radius_mm is not None else d.casing_radius_mm)
+        oa = (g.opening_angle_deg if g.opening_angle_deg is not None
+              else d.casing_opening_start_deg if d.casing_opening_start_deg is not None else 60.0)
+        gap_default = (d.axial_gap_each_side_mm * 1e3 if d.axial_gap_each_side_mm is not None
+                       else 20.0)
+        ra_mm = d.addendum_radius_mm
+        if ra_mm is None:
+            from gearmodel.profiles import cchgp as cchgp_profile
+
+            ra_mm = float(cchgp_profile.tip_radius(module_mm * d.teeth / 2.0, d.teeth,
+                                                   math.radians(d.transverse_pressure_angle_deg)))
+        if rc is not None and not rc > ra_mm:
+            raise InputError(f"{where}: geometry.casing_radius_mm = {rc:g}: allowed above the "
+                             f"tip radius {ra_mm:g} mm")
+    else:
+        pair = _involute_pair(data, dwhere)
+        if pair.module is None or pair.width is None:
+            raise InputError(f"{dwhere}: the simulator needs 'module_mm' and 'width_mm'")
+        module_mm = pair.module * 1e3
+        if g.center_distance_mm is not None:
+            pair = dataclasses.replace(pair, center_distance=to_si(g.center_distance_mm, MM))
+        prep.pair, prep.teeth = pair, pair.teeth
+        prep.design_name = pair.name or str(spec.design)
+        grooves = spec.grooves or "section4.4"
+        cd = pair.center_distance
+        rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
+                                      else 60.0)
+        gap_default = 20.0
+        # refuse a centre distance or casing the gears cannot run in before any work
+        check_operating_geometry(pair, pair.center_distance, to_si(rc, MM), where=f"{where}: geometry")
+    z = prep.teeth
+    steps = g.steps
+    if steps is not None and steps % (2 * z):
+        raise InputError(f"{where}: geometry.steps = {steps}: must be a multiple of 2N = {2 * z} "
+                         f"(allowed: {MIN_STEPS} .. 100000 in multiples of {2 * z}, e.g. "
+                         f"{default_steps(z)})")
+    prep.steps = default_steps(z) if steps is None else int(steps)
+    prep.center_distance = cd
+    prep.casing_radius = to_si(rc, MM)
+    prep.opening_angle = math.radians(oa)
+    # a saved table fixes the geometry
+    gfile = g.file
+    if geometry_table is None and gfile is not None:
+        p = Path(gfile)
+        if base_dir is not None and not p.is_absolute():
+            p = Path(base_dir) / p
+        prep.geometry_file = p
+        geometry_table = load_table(p, "geometry.file")
+    if geometry_table is not None:
+        _adopt_table(prep, geometry_table, g, module_mm)
+    # leakage, ports, solver, operating point
+    lk = spec.leakage
+    gap_um = lk.lateral_gap_um if lk.lateral_gap_um is not None else gap_default
+    try:
+        prep.operating_point = OperatingPoint.from_delta_p(
+            spec.operating_point.speed_rpm, spec.operating_point.delta_p_bar,
+            spec.operating_point.inlet_bar)
+        prep.leakage = LeakageSettings(
+            enabled=lk.enabled, radial_clearance=to_si(lk.radial_clearance_um, UM),
+            lateral_gap=to_si(gap_um, UM), shaft_radius=to_si(lk.shaft_radius_mm, MM),
+            eccentricity1=tuple(to_si(x, UM) for x in lk.eccentricity1_um),
+            eccentricity2=tuple(to_si(x, UM) for x in lk.eccentricity2_um),
+            journal_drain=lk.journal_drain, couette=lk.couette)
+        pt = spec.ports
+        cc = mm2 = 1e-6
+        prep.ports = PortSettings(
+            inlet_volume=to_si(pt.inlet_volume_cm3, cc), outlet_volume=to_si(pt.outlet_volume_cm3, cc),
+            inlet_area=to_si(pt.inlet_area_mm2, mm2), outlet_area=to_si(pt.outlet_area_mm2, mm2),
+            line_volume=to_si(pt.line_volume_cm3, cc))
+        s = spec.solver
+        prep.options = SimulationOptions(
+            cq_max=s.cq_max, lambda_crit=s.lambda_crit, choking=s.choking, method=s.method,
+            rtol=s.rtol, atol=to_si(s.atol_bar, BAR), max_revolutions=s.max_revolutions,
+            min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
+            samples_per_revolution=s.samples_per_revolution,
+            restriction_iterations=s.restriction_iterations)
+    except ValueError as exc:
+        raise InputError(f"{where}: {first_line(exc)}") from None
+    if lk.axial_leakage_area_mm2 is not None:
+        if not cchgp:
+            raise InputError(f"{where}: leakage.axial_leakage_area_mm2: only for family cchgp "
+                             "(allowed: null for involute pumps)")
+        v = lk.axial_leakage_area_mm2
+        vals = v if isinstance(v, list) else [v]
+        prep.vl_area = (tuple(to_si(a, 1e-6) for a in vals) if len(vals) > 1
+                        else to_si(vals[0], 1e-6))
+    # the fully resolved spec (what simulation.yaml holds)
+    geo = {"steps": prep.steps,
+           "center_distance_mm": None if cchgp else _round(prep.center_distance / MM),
+           "casing_radius_mm": None if prep.casing_radius is None else _round(prep.casing_radius / MM),
+           "opening_angle_deg": _round(math.degrees(prep.opening_angle)), "file": None}
+    inline = {k: v for k, v in data.items()}
+    prep.spec = spec.model_copy(update={
+        "design": inline, "grooves": grooves,
+        "name": spec.name or prep.design_name,
+        "geometry": GeometrySpec(**geo),
+        "leakage": lk.model_copy(update={"lateral_gap_um": gap_um})})
+    return prep
+
+
+def to_si(value, factor):
+    """``value * factor`` rounded to 15 significant digits: edge units to SI without the
+    representation noise of the product (``20 um`` is ``2e-05 m``, not ``1.9999999999999998e-05``)."""
+    return None if value is None else float(f"{value * factor:.15g}")
+
+
+def _round(x, digits=12):
+    return float(f"{x:.{digits}g}")
+
+
+def first_line(exc):
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+
+
+def load_table(path, what="--geometry"):
+    """A saved :class:`GeometryTable`; a missing or unreadable file is an :class:`InputError`."""
+    from gearmodel.chambers.table import GeometryTable
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{what} {p}: geometry file not found (a geometry.npz written by "
+                         "gearopt simulate or gearopt geometry)")
+    if not zipfile.is_zipfile(p):
+        raise InputError(f"{what} {p}: not a GearOpt geometry table (not an NPZ file; expected "
+                         "a geometry.npz written by gearopt simulate or gearopt geometry)")
+    try:
+        return GeometryTable.load(p)
+    except (OSError, EOFError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as exc:
+        raise InputError(f"{what} {p}: not a readable GearOpt geometry table "
+                         f"({type(exc).__name__}: {first_line(exc)})") from None
+
+
+def _close(a, b, rel=1e-6):
+    return abs(a - b) <= rel * max(abs(a), abs(b), 1e-30)
+
+
+def _adopt_table(prep, table, g, module_mm):
+    """Check a saved table against the design and take its geometry inputs."""
+    where = f"{prep.where}: geometry table"
+    if table.family != prep.family:
+        raise InputError(f"{where}: family '{table.family}' does not match the design "
+                         f"({prep.family})")
+    if table.teeth != prep.teeth:
+        raise InputError(f"{where}: {table.teeth} teeth, the design has {prep.teeth}")
+    width = prep.pair.width if prep.pair is not None else to_si(prep.cchgp.width_mm, MM)
+    helix = (prep.pair.helix_angle if prep.pair is not None
+             else math.radians(prep.cchgp.helix_angle_deg))
+    if not _close(table.module, module_mm * MM) or not _close(table.width, width):
+        raise InputError(f"{where}: module {table.module / MM:g} mm and width "
+                         f"{table.width / MM:g} mm do not match the design "
+                         f"({module_mm:g} mm, {width / MM:g} mm)")
+    t_helix = float(table.inputs.get("helix_angle_rad", helix))
+    if abs(t_helix - helix) > 1e-9:
+        raise InputError(f"{where}: helix angle {math.degrees(t_helix):g} deg does not match "
+                         f"the design ({math.degrees(helix):g} deg)")
+    checks = (("steps", g.steps, table.n_steps, 1),
+              ("center_distance_mm", g.center_distance_mm, table.center_distance / MM, 1e-6),
+              ("casing_radius_mm", g.casing_radius_mm, table.casing_radius / MM, 1e-6),
+              ("opening_angle_deg", g.opening_angle_deg, math.degrees(table.opening_angle), 1e-6))
+    for key, given, have, _ in checks:
+        if given is not None and not _close(float(given), float(have)):
+            raise InputError(f"{where}: geometry.{key} = {given:g} differs from the saved "
+                             f"table's {have:g} (leave it out to use the table)")
+    prep.steps = table.n_steps
+    prep.casing_radius = table.casing_radius
+    prep.opening_angle = table.opening_angle
+    if prep.pair is not None:
+        prep.center_distance = table.center_distance
+        prep.pair = dataclasses.replace(prep.pair, center_distance=table.center_distance)
+
+
+def resolved_dict(prep, table=None):
+    """The fully resolved simulation (plain data) as written to ``simulation.yaml``.
+
+    With the ``table`` used, the geometry values are the table's (the defaults the chamber
+    model picked filled in), so the file reproduces the run without the table.
+    """
+    d = prep.spec.model_dump(mode="json")
+    if table is not None:
+        d["geometry"].update({
+            "steps": int(table.n_steps),
+            "center_distance_mm": (None if prep.family == "cchgp"
+                                   else _round(table.center_distance / MM)),
+            "casing_radius_mm": _round(table.casing_radius / MM),
+            "opening_angle_deg": _round(math.degrees(table.opening_angle)), "file": None})
+    return d
