@@ -59,7 +59,7 @@ def arc_openings(g, psi):
 #: longest boundary edge [module units] of the opening classification (edges are split)
 _EDGE = 0.01
 #: outward offset [module units] of the edge midpoints that probe the neighbouring volume
-_PROBE = 1e-6
+PROBE = 1e-6
 
 
 def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
@@ -94,7 +94,7 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
     length = np.hypot(d[:, 0], d[:, 1])
     keep = length > 0.0
     p0, d, length, owner = p0[keep], d[keep], length[keep], owner[keep]
-    q = p0 + 0.5 * d + _PROBE * np.column_stack([d[:, 1], -d[:, 0]]) / length[:, None]
+    q = p0 + 0.5 * d + PROBE * np.column_stack([d[:, 1], -d[:, 0]]) / length[:, None]
     # neighbour code: -1 wall, -2 outlet, -3 inlet, -4 sealed, j >= 0 DC index
     code = np.full(len(q), -9, dtype=int)
     solid = shapely.contains_xy(G1, q[:, 0], q[:, 1]) | shapely.contains_xy(G2, q[:, 0], q[:, 1])

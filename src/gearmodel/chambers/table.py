@@ -29,6 +29,9 @@ from gearmodel.numerics import wrap_angle
 __all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps", "involute_table", "involute_table_from_chambers", "tip_sealing", "tooth_dimensions"]
 
 _FORMAT = 1
+#: the dict-valued fields saved as ``group__key`` arrays (a file without one loads it empty)
+_GROUPS = ("volumes", "rates", "openings", "flags", "vl", "fractions", "relabel", "hydraulic",
+           "extras", "forces")
 
 
 def default_steps(teeth, minimum=720):
@@ -168,6 +171,13 @@ class GeometryTable:
         The transverse (mid-section) model in module units, for plots and checks: ``area1``,
         ``area2``, ``top``, ``mid``, ``bot``, ``total``, ``cv_sum`` and the Figure 57 lengths
         ``hvd``, ``lvd``, ``hvs``, ``lvs``, ``fg``, ``cl``.
+    forces : dict of ndarray
+        Involute pumps: the radial-surface force groups of Eqs 211-214
+        (:func:`gearmodel.chambers.forces.radial_groups`), ``A`` [m^2] and ``IM`` [m^3] of
+        shape (n, 2, 2N + 2, 3): step, gear (driver, driven), control area
+        (:func:`gearmodel.chambers.interfaces.control_labels`: ``V1_k``, ``V2_k``, ``in``,
+        ``out``) and x, y, z; ``F = sum_c p_c A_c`` and ``M = sum_c p_c IM_c`` about each gear's
+        centre at mid-face. Empty for tables without them (CCHGP, older files).
     outlines : dict
         Pair-0 DC outlines at the pair phases ``phi`` (module units, pump frame) as ragged
         ``xy``/``offsets`` arrays per gear (``dc1``, ``dc2``; transverse mid-section).
@@ -207,6 +217,7 @@ class GeometryTable:
     relabel: dict = field(default_factory=dict)
     hydraulic: dict = field(default_factory=dict)
     extras: dict = field(default_factory=dict)
+    forces: dict = field(default_factory=dict)
     outlines: dict = field(default_factory=dict)
     inputs: dict = field(default_factory=dict)
 
@@ -248,8 +259,7 @@ class GeometryTable:
         arrays = {"phi": self.phi, "var_in": self.var_in, "var_out": self.var_out,
                   "dvar_in": self.dvar_in, "dvar_out": self.dvar_out, "tip1": self.tip1,
                   "tip2": self.tip2, "kinematic_flow": self.kinematic_flow}
-        for group in ("volumes", "rates", "openings", "flags", "vl", "fractions",
-                      "relabel", "hydraulic", "extras"):
+        for group in _GROUPS:
             for k, v in getattr(self, group).items():
                 arrays[f"{group}__{k}"] = v
         for k, v in self.outlines.items():
@@ -275,8 +285,7 @@ class GeometryTable:
             if meta.get("format") != _FORMAT:
                 raise ValueError(f"{path}: geometry table format {meta.get('format')} "
                                  f"(this version reads {_FORMAT})")
-            groups = {g: {} for g in ("volumes", "rates", "openings", "flags", "vl",
-                                      "fractions", "relabel", "hydraulic", "extras")}
+            groups = {g: {} for g in _GROUPS}
             outlines = {}
             plain = {}
             for k in z.files:
@@ -493,6 +502,9 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
     if outlines:
         out = {"dc1": _ragged(transverse.dc_polygons(1, result.phi)),
                "dc2": _ragged(transverse.dc_polygons(2, result.phi))}
+    from gearmodel.chambers.forces import radial_groups_for_pair
+
+    groups = radial_groups_for_pair(pair, transverse)
     g = transverse.geometry
     inputs = {"design": pair.name, "n_steps": n, "gear2_phase_rad": g.phase,
               "center_distance_m": c["center_distance"],
@@ -512,6 +524,7 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
                                                        ("HV2", "hv2"), ("LV2", "lv2"),
                                                        ("FG", "fg"), ("CL", "cl"))},
                          extras=_extras(transverse),
+                         forces={"A": groups.area, "IM": groups.moment},
                          outlines=out, inputs=inputs, **c)
 
 
