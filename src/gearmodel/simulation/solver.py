@@ -37,8 +37,12 @@ from gearmodel.network.builder import LeakageSettings, PortSettings, build_netwo
 from gearmodel.numerics import wrap_angle
 from gearmodel.units import BAR
 
-__all__ = ["OperatingPoint", "SimulationOptions", "SimulationResult", "simulate"]
+__all__ = ["OperatingPoint", "SimulationOptions", "SimulationResult", "deficit_budget",
+           "port_pressure_drop", "simulate"]
 
+
+#: largest mass stored over a revolution, relative to the inlet mass, of a periodic state
+MASS_TOL = 1e-3
 
 
 @dataclass(frozen=True)
@@ -239,6 +243,12 @@ class _Model:
         self.Bo, self.Bg = self.Bo[:S], self.Bg[:S]
         self.area_scale = np.ones(len(net.o_up))
         self._sound = None
+        # DC <-> port orifices (HV/HG to the outlet volume, LV/LG to the inlet volume; flow
+        # positive from the DC) for the deficit budget of :func:`deficit_budget`
+        first_dc = 3
+        dc_up = np.asarray(net.o_up) >= first_dc
+        self.to_out = (dc_up & (np.asarray(net.o_dn) == 1)).astype(float)
+        self.to_in = (dc_up & (np.asarray(net.o_dn) == 0)).astype(float)
 
     def flows(self, t, y):
         """Connection volume flows (at the mean density) and their mass flows, shape (C, m)."""
@@ -287,10 +297,15 @@ class _Model:
         f1 = self(t, y[:, None] + np.diag(h))
         return (f1 - f0[:, None]) / h[None, :]
 
-    #: extra states after the pressures: the mass through the inlet port, the outlet port and
-    #: the journal drains since the start of the revolution (exact cycle means; the sampled
-    #: flows miss the sharp pressurisation and filling spikes)
-    N_MASS = 3
+    #: extra states after the pressures: the mass [kg] since the start of the revolution
+    #: through the inlet port, the outlet port and the journal drains (exact cycle means),
+    #: then the directional DC-port masses of the deficit budget: backflow from the outlet
+    #: volume into the DCs, carry-over from the DCs to the inlet volume, suction from the
+    #: inlet volume into the DCs, and the Rule 2 relabel mass the DCs take from the inlet /
+    #: the outlet volume (:data:`MASS_NAMES`)
+    N_MASS = 8
+    MASS_NAMES = ("inlet", "outlet", "drain", "backflow", "carry_over", "suction",
+                  "relabel_in", "relabel_out")
 
     def _dynamic_state(self, p, fv, fg):
         """Eq 184 density and bulk modulus of the nodes, and d rho / d f_v, d rho / d f_g."""
@@ -319,14 +334,17 @@ class _Model:
         # Rule 2 switches: the volume a DC gains (R > 0) or gives up comes from / goes to the
         # variable volume of its port with the donor's density (no flow, a relabelling)
         R, Rport = self._relabel
+        rel_in = rel_out = np.zeros(p.shape[1])
         if np.any(R):
             Rt, Pt = R.T, Rport.T                              # (S, m)
             cols = np.arange(Rt.shape[1])[None, :]
             rho_port = rho[Pt, cols]
             m_rel = self.op.omega * Rt * np.where(Rt > 0.0, rho_port, rho)
             mdot = mdot + m_rel
-            for port in (0, 1):
-                mdot[port] -= np.sum(np.where(Pt == port, m_rel, 0.0), axis=0)
+            rel_in = np.sum(np.where(Pt == 0, m_rel, 0.0), axis=0)
+            rel_out = np.sum(np.where(Pt == 1, m_rel, 0.0), axis=0)
+            mdot[0] -= rel_in
+            mdot[1] -= rel_out
         n = self.net
         if self.dynamic:
             # species balance d(M f)/dt = sum(upwind f mdot) + M r (Eqs 181-183), M = rho V
@@ -347,8 +365,12 @@ class _Model:
         else:
             dp = K / V.T * (mdot / rho - self.op.omega * dV.T)
         drain = m_g[n.drains].sum(axis=0) if len(n.drains) else np.zeros(dp.shape[1])
+        back = self.to_out @ np.maximum(-m_o, 0.0)
+        carry = self.to_in @ np.maximum(m_o, 0.0)
+        suction = self.to_in @ np.maximum(-m_o, 0.0)
         parts = [dp] + ([dfv, dfg] if self.dynamic else []) + [
-            m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None]]
+            m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
+            carry[None], suction[None], rel_in[None], rel_out[None]]
         out = np.vstack(parts)
         return out if y.ndim == 2 else out[:, 0]
 
@@ -371,6 +393,38 @@ def _initial_pressures(table, net, op):
         frac = np.where(th > 0.0, 1.0, np.where(th >= -oa, 0.0, np.clip(s, 0.0, 1.0)))
         p[sl] = op.inlet_pressure + frac * op.delta_p
     return p
+
+
+def port_pressure_drop(net, table, op, options, props):
+    """Pressure drop [Pa] of the kinematic flow through the smaller port orifice (Eq 177).
+
+    ``rho/2 (Q / (c_q A))^2`` with ``Q`` the mean kinematic flow, ``A`` the port area and
+    ``c_q = cq_max``: the pressure difference that carries the delivery out of the pump at a
+    vanishing pressure rise. At 0 bar every port and groove flow is driven by pressure
+    differences of this order (Ref 2 spur, 1000 rpm: about 1 kPa).
+    """
+    q = table.displacement * op.speed_rpm / 60.0
+    a = min(float(np.min(net.o_area[:, net.outlet_port])),
+            float(np.min(net.o_area[:, net.inlet_port])))
+    rho = float(props.density(op.inlet_pressure))
+    return 0.5 * rho * (q / (options.cq_max * a)) ** 2
+
+
+def _tolerances(net, table, op, options, props, n_fractions):
+    """Absolute tolerances of the states: pressures [Pa], mass fractions, port masses [kg].
+
+    The pressure tolerance is ``options.atol`` but at most 1 % of the port pressure drop of
+    :func:`port_pressure_drop`: with a scalar 200 Pa the outlet-volume pressure that drives
+    a 1 kPa port flow at 0 bar carried a 20 % error, and the outlet flow was noise (single
+    samples of 0.39 against 22.55 L/min, Ref 2 spur 1000 rpm). The integrated port masses
+    get ``1e-7`` of the kinematic mass per revolution (a pressure tolerance in kg left them
+    uncontrolled), the mass fractions 1e-9.
+    """
+    S = net.n_states
+    p_tol = min(float(options.atol), 0.01 * port_pressure_drop(net, table, op, options, props))
+    m_rev = table.displacement * float(props.density(op.inlet_pressure))
+    return np.concatenate([np.full(S, p_tol), np.full(n_fractions, 1e-9),
+                           np.full(_Model.N_MASS, 1e-7 * m_rev)])
 
 
 def _fundamental(x):
@@ -421,6 +475,9 @@ def summary_metrics(res, table, op, seconds, revolutions, circuit):
         "revolutions": int(revolutions),
         "seconds_per_revolution": float(seconds / max(revolutions, 1)),
         "contact_mode": table.contact_mode,
+        **({"deficit_budget": deficit_budget(
+            res.mass_per_revolution, table.displacement, res.port_density["inlet"],
+            res.port_density["outlet"])} if "suction" in res.mass_per_revolution else {}),
     }
 
 
@@ -485,6 +542,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         rho = float(props.density(op.outlet_pressure))
         q = table.displacement * op.speed_rpm / 60.0
         model.area_scale[net.restriction] = q / (opt.cq_max * np.sqrt(2.0 * dp / rho)) / 1e-6
+    atol = _tolerances(net, table, op, opt, props, model.n_fractions)
     history = []
     prev = None
     vmax = float(np.max(net.volume[:, 3:])) if net.n_states > 3 else 1.0
@@ -496,7 +554,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         end = start + T
         sol = solve_ivp(model, (start, end), y0, method=opt.method,
                         t_eval=np.clip(start + ts, start, end),
-                        rtol=opt.rtol, atol=opt.atol, vectorized=True,
+                        rtol=opt.rtol, atol=atol, vectorized=True,
                         **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
         if not sol.success:
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
@@ -505,6 +563,8 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         samples = sol.y[:S, :-1]
         fractions = sol.y[S:nk, :-1]
         masses = sol.y[nk:, -1] - y0[nk:]
+        storage = _node_masses(model, net, props, end, sol.y[:S, -1]) - _node_masses(
+            model, net, props, start, y0[:S])
         y0 = np.concatenate([sol.y[:nk, -1], np.zeros(_Model.N_MASS)])
         V_s, _, P, _, m_o, _, _ = model.flows(start + ts[:-1], samples)
         q_out = m_o[net.outlet_port] / props.density(P[1])
@@ -523,7 +583,12 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             swing = np.maximum(np.ptp(samples, axis=1), op.delta_p + BAR)
             change = float(np.max(rms / swing))
         qm = float(np.mean(q_out))
-        entry = {"revolution": rev, "pressure_change": change, "mean_outlet_flow": qm}
+        # mass stored in the pump over the revolution: (m_in - m_out - m_drain) / m_in, zero
+        # at a periodic state (the static fluid model conserves mass exactly)
+        imbalance = (abs(masses[0] - masses[1] - masses[2]) / abs(masses[0])
+                     if masses[0] else 0.0)
+        entry = {"revolution": rev, "pressure_change": change, "mean_outlet_flow": qm,
+                 "mass_imbalance": float(imbalance)}
         if net.restriction is not None:
             entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
         history.append(entry)
@@ -542,18 +607,82 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                 model.area_scale[net.restriction] *= np.sqrt(max(ratio, 1e-3))
                 resized = True
         if (rev >= opt.min_revolutions and change < opt.periodic_tol and dq < opt.periodic_tol
-                and not resized):
+                and imbalance < MASS_TOL and not resized):
             break
         prev = samples
     seconds = time.perf_counter() - t0
     res = _result(model, net, table, op, props, circuit, T, ts[:-1], samples, fractions)
-    res.mass_per_revolution = dict(zip(("inlet", "outlet", "drain"), masses.tolist()))
+    res.mass_per_revolution = dict(zip(_Model.MASS_NAMES, masses.tolist()))
+    res.mass_per_revolution["storage_inlet"] = float(storage[0])
+    res.mass_per_revolution["storage_total"] = float(np.sum(storage))
     res.port_density = {"inlet": float(np.mean(props.density(res.pressures["inlet"]))),
                         "outlet": float(np.mean(props.density(res.pressures["outlet"])))}
     res.history = history
     res.metrics = summary_metrics(res, table, op, seconds, rev, circuit)
-    res.metrics["periodic"] = bool(history[-1]["pressure_change"] < opt.periodic_tol)
+    last = history[-1]
+    res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
+                                   and last["mass_imbalance"] < MASS_TOL)
     return res
+
+
+def _node_masses(model, net, props, t, p):
+    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` (static fluid model)."""
+    V = net.at(np.atleast_1d(model.op.omega * t))[0][0]
+    return np.asarray(props.density(np.asarray(p, dtype=float))) * V
+
+
+def deficit_budget(mass, kinematic_volume, rho_in, rho_out):
+    """Per-revolution budget of the delivered-flow deficit by mechanism.
+
+    With the masses of one revolution (``SimulationResult.mass_per_revolution``) the outlet
+    mass is exactly ``m_out = L_f - L_b + R_in - m_drain - dM`` (``L_f`` suction from the
+    inlet volume into the DCs, ``L_b`` carry-over from the DCs back to it, ``R_in`` the Rule 2
+    relabel mass from the inlet volume, ``dM`` the mass stored in the pump over the
+    revolution minus that of the inlet volume), so the deficit against the kinematic volume
+    ``V_k`` at the outlet density splits as
+
+    ``V_k - m_out / rho_out = V_k (1 - rho_in / rho_out)``   (compression; Eq 270 to first
+    order, ``n V dp / K``)
+    ``+ (rho_in V_k - L_f - R_in) / rho_out``   (filling loss: the expanding spaces take less
+    than ``V_k`` of inlet-density fluid, by gas release / vapour and by the leakage that
+    refills them)
+    ``+ L_b / rho_out``   (carry-over: trapped high-pressure fluid expanding into the suction)
+    ``+ m_drain / rho_out``   (drained leakage)
+    ``+ dM / rho_out``   (not periodic: mass stored over the revolution).
+
+    Parameters
+    ----------
+    mass : dict
+        [kg] per revolution: ``outlet``, ``drain``, ``carry_over``, ``suction``,
+        ``relabel_in``, ``storage_total``, ``storage_inlet``; ``backflow`` is reported too.
+    kinematic_volume : float
+        Kinematic (geometric) displacement per revolution [m^3].
+    rho_in, rho_out : float
+        Mean inlet / outlet port densities [kg/m^3].
+
+    Returns
+    -------
+    dict
+        Fractions of the kinematic volume: ``compression``, ``filling``, ``carry_over``,
+        ``leakage``, ``unsteady``, their ``sum``, the simulated ``deficit``
+        (``1 - eta_v``) and the measured ``backflow`` from the outlet into the DCs (the
+        pulse that pressurises the arriving spaces; the compression plus the pressurisation
+        of the dead volume carried over).
+    """
+    vk = float(kinematic_volume)
+    d = 1.0 / (rho_out * vk)
+    storage = mass.get("storage_total", 0.0) - mass.get("storage_inlet", 0.0)
+    out = {
+        "compression": 1.0 - rho_in / rho_out,
+        "filling": (rho_in * vk - mass["suction"] - mass["relabel_in"]) * d,
+        "carry_over": mass["carry_over"] * d,
+        "leakage": mass["drain"] * d,
+        "unsteady": storage * d,
+    }
+    out["sum"] = float(sum(out.values()))
+    out["deficit"] = 1.0 - mass["outlet"] * d
+    out["backflow"] = mass["backflow"] * d
+    return {k: float(v) for k, v in out.items()}
 
 
 def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None):

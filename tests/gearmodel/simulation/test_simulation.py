@@ -246,3 +246,102 @@ def test_dynamic_cavitation_matches_static_away_from_suction(coarse):
     assert np.sqrt(np.mean((a.pressures["V1"][hi] - b.pressures["V1"][hi]) ** 2)) < 0.03 * op.delta_p
     assert abs(b.metrics["mass_balance_error"]) < 2e-3
     assert 0.0 < b.metrics["max_gas_volume_fraction"] <= 1.0
+
+
+def test_deficit_budget_of_an_ideal_pump_adds_up():
+    """The budget of an ideal pump by hand (no gas, no leakage): every space fills with
+    ``V_max - V_min`` of inlet-density fluid, is pressurised to the outlet density and delivers
+    down to ``V_min``, whose fluid expands back into the suction. Then the outlet mass is
+    ``rho_i V_max - rho_o V_min`` and the deficit ``V_max (rho_o - rho_i) / (rho_o V_k)``: the
+    compression of the displacement (Eq 270) plus that of the dead volume, carried over."""
+    from gearmodel.simulation import deficit_budget
+
+    rho_i, rho_o, vmax, vmin = 850.0, 862.0, 1.2e-5, 0.2e-5
+    vk = vmax - vmin
+    mass = {"outlet": rho_i * vmax - rho_o * vmin, "drain": 0.0, "suction": rho_i * vk,
+            "carry_over": vmin * (rho_o - rho_i), "relabel_in": 0.0,
+            "backflow": vmax * (rho_o - rho_i), "storage_total": 0.0, "storage_inlet": 0.0}
+    b = deficit_budget(mass, vk, rho_i, rho_o)
+    assert b["deficit"] == pytest.approx(vmax * (rho_o - rho_i) / (rho_o * vk), rel=1e-12)
+    assert b["sum"] == pytest.approx(b["deficit"], rel=1e-12)
+    assert b["compression"] == pytest.approx(1.0 - rho_i / rho_o, rel=1e-12)
+    assert b["carry_over"] == pytest.approx(vmin * (rho_o - rho_i) / (rho_o * vk), rel=1e-12)
+    assert b["filling"] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_port_pressure_drop_carries_the_kinematic_flow():
+    """The port pressure drop of the tolerance rule is the one at which Eq 177 (fully
+    turbulent, c_q = cq_max) passes the mean kinematic flow."""
+    from types import SimpleNamespace
+
+    from gearmodel.connections import orifice_flow
+    from gearmodel.simulation import port_pressure_drop
+
+    area = np.full((4, 2), 3.0e-4)
+    net = SimpleNamespace(o_area=area, outlet_port=1, inlet_port=0)
+    table = SimpleNamespace(displacement=2.0e-5)
+    props = SimpleNamespace(density=lambda p: 850.0 + 0.0 * np.asarray(p))
+    op = OperatingPoint.from_delta_p(1500.0, 0.0)
+    opt = SimulationOptions()
+    dp = port_pressure_drop(net, table, op, opt, props)
+    q = orifice_flow(1e5 + dp, 1e5, 3.0e-4, 850.0, 1.0, 1e-9)     # Re -> infinity
+    assert float(q) == pytest.approx(2.0e-5 * 1500.0 / 60.0, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def issue14_pair():
+    """Issue 14: Ref 2 spur dual flank (default casing), Section 4.4 maximum-delivery grooves,
+    Table 11 fluid, no leakage, 1000 rpm / 0 bar at N and 2N steps."""
+    p = load_design("ref2-spur")
+    out = {}
+    for n in (440, 880):
+        t = involute_table(p, n_steps=n, n_jobs=2)
+        g = gr.lateral_openings(t, gr.section44_layout(p, eta=0.0)).as_dict(p.module)
+        out[n] = simulate(t, OperatingPoint.from_delta_p(1000.0, 0.0), grooves=g,
+                          leakage=NO_LEAK)
+    return out
+
+
+@pytest.mark.slow
+def test_summary_metrics_converge_with_the_step_count(issue14_pair):
+    """Issue 14, must show 1: the summary metrics at N and 2N steps within 5 % (eta_v within
+    0.2 %), periodic within 10 revolutions with the mass balance within 0.1 %. Before the
+    tolerance fix (a 200 Pa pressure tolerance against the 1 kPa port pressure drop of 0 bar)
+    the 726/1452-step pair gave flow ripple 31.5 / 54.7 L/min and eta_v 0.9891 / 0.9776."""
+    a, b = (issue14_pair[n].metrics for n in (440, 880))
+    assert b["volumetric_efficiency"] == pytest.approx(a["volumetric_efficiency"], rel=2e-3)
+    for k in ("flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
+              "max_chamber_pressure_bar", "min_chamber_pressure_bar"):
+        assert b[k] == pytest.approx(a[k], rel=0.05), k
+    for m in (a, b):
+        assert m["periodic"] and m["revolutions"] <= 10
+        assert abs(m["mass_balance_error"]) <= 1e-3
+        budget = m["deficit_budget"]
+        assert budget["sum"] == pytest.approx(budget["deficit"], abs=1e-3)
+
+
+@pytest.fixture(scope="module")
+def shipped_like():
+    """Ref 2 helical RT and Ref 2 spur single flank (32.01 mm) VT at 2000 rpm / 200 bar with
+    leakage, 440 steps."""
+    out = {}
+    p = load_design("ref2-helical")
+    t = involute_table(p, n_steps=440, casing_radius=CASING_REF2, n_jobs=2)
+    from gearmodel.helical import helix_rotation
+    rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))
+    g = gr.lateral_openings(t, gr.helical_section44_layout(p, rot, eta=0.0)).as_dict(p.module)
+    op = OperatingPoint.from_delta_p(2000.0, 200.0)
+    out["helical-rt"] = simulate(t, op, circuit="RT", grooves=g)
+    _, t, g = _ref2(32.01e-3)
+    out["single"] = simulate(t, op, grooves=g)
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["helical-rt", "single"])
+def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, case):
+    """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
+    within 0.1 % (was 5.8 % for Ref 2 helical RT after 27 revolutions, 1.3 % single flank)."""
+    m = shipped_like[case].metrics
+    assert m["periodic"] and m["revolutions"] <= 10
+    assert abs(m["mass_balance_error"]) <= 1e-3
