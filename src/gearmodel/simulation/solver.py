@@ -41,7 +41,8 @@ __all__ = ["OperatingPoint", "SimulationOptions", "SimulationResult", "deficit_b
            "port_pressure_drop", "simulate"]
 
 
-#: largest mass stored over a revolution, relative to the inlet mass, of a periodic state
+#: largest mass stored in the pump over a revolution, relative to the inlet mass, of a
+#: periodic state
 MASS_TOL = 1e-3
 
 
@@ -101,9 +102,16 @@ class SimulationOptions:
     method : str
         ``solve_ivp`` method ("BDF", "LSODA", "Radau").
     rtol : float
-        Relative tolerance; ``atol`` [Pa] the absolute one on the pressures. At 1e-4 / 200 Pa
-        Ref 2 at 2000 rpm / 200 bar gives the volumetric efficiency within 1e-4 and the flow
-        ripple within 1 % of 1e-5 / 20 Pa at 55 % of the cost.
+        Relative tolerance; ``atol`` [Pa] the absolute one on the pressures, lowered to 1 % of
+        the port pressure drop of the kinematic flow where that is smaller (see
+        :func:`port_pressure_drop`: at a low pressure rise every port and groove flow is
+        driven by that drop, about 1 kPa for Ref 2 at 1000 rpm, and a 200 Pa tolerance left
+        the outlet flow as noise). The port-mass integrals get their own tolerance. BDF on
+        the pressures does not conserve ``rho(p) V`` exactly; the error per step is
+        ``V rho dp_err / K``, largest where the Table 11 fluid releases gas (``K`` = 3.7 MPa
+        at 1 bar against 1.37 GPa at 2 bar): Ref 2 spur 2000 rpm / 200 bar, 440 steps, mass
+        balance -1.03e-3 at rtol 1e-4 and -1.22e-3 at 5e-5 with 2e-5 of it stored (the
+        pressure tolerance, not ``rtol``, limits it).
     max_revolutions, min_revolutions : int
         Bounds on the revolutions run to periodic steady state.
     periodic_tol : float
@@ -112,7 +120,8 @@ class SimulationOptions:
         pressure rise plus 1 bar; chambers only while they hold fluid), and of the mean outlet
         flow (relative).
     samples_per_revolution : int, optional
-        Output samples per revolution; default the geometry grid.
+        Output samples per revolution; default :func:`output_samples` (a multiple of the
+        geometry grid with samples at most 0.1 deg apart).
     cavitation : {"static", "dynamic"}
         ``static``: pressure-dependent fluid properties with gas release and vapour in
         equilibrium (Section 5.3, Eq 188). ``dynamic``: the vapour and free-gas mass fractions
@@ -245,8 +254,8 @@ class _Model:
         self._sound = None
         # DC <-> port orifices (HV/HG to the outlet volume, LV/LG to the inlet volume; flow
         # positive from the DC) for the deficit budget of :func:`deficit_budget`
-        first_dc = 3
-        dc_up = np.asarray(net.o_up) >= first_dc
+        up = np.asarray(net.o_up)
+        dc_up = (up >= 3) & (up < S)          # a DC (not a port volume, not a boundary node)
         self.to_out = (dc_up & (np.asarray(net.o_dn) == 1)).astype(float)
         self.to_in = (dc_up & (np.asarray(net.o_dn) == 0)).astype(float)
 
@@ -395,6 +404,20 @@ def _initial_pressures(table, net, op):
     return p
 
 
+def output_samples(n_steps, spacing_deg=0.1):
+    """Default output samples per revolution: the smallest multiple of the geometry grid
+    ``n_steps`` with samples at most ``spacing_deg`` apart.
+
+    The summary metrics (peak-to-peak and RMS ripple, chamber pressure extremes) are taken
+    on these samples of the continuous solution, so they do not change with the sampling
+    when the geometry grid is refined: a pressurisation pulse narrower than a grid step
+    (Ref 2 spur 2000 rpm / 200 bar: sampled on the grid, its flow ripple read 7.56 L/min at
+    440 steps and 11.88 at 880) is sampled alike at ``N`` and ``2N`` steps.
+    """
+    n = int(n_steps)
+    return n * int(np.ceil(360.0 / spacing_deg / n))
+
+
 def port_pressure_drop(net, table, op, options, props):
     """Pressure drop [Pa] of the kinematic flow through the smaller port orifice (Eq 177).
 
@@ -529,7 +552,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
     model = _Model(net, props, op, opt, boundary, raw=f)
     T = 2.0 * np.pi / op.omega
-    ns = opt.samples_per_revolution or table.n_steps
+    ns = opt.samples_per_revolution or output_samples(table.n_steps)
     ts = T * np.arange(ns + 1) / ns
     p_init = _initial_pressures(table, net, op)
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
@@ -583,12 +606,14 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             swing = np.maximum(np.ptp(samples, axis=1), op.delta_p + BAR)
             change = float(np.max(rms / swing))
         qm = float(np.mean(q_out))
-        # mass stored in the pump over the revolution: (m_in - m_out - m_drain) / m_in, zero
-        # at a periodic state (the static fluid model conserves mass exactly)
-        imbalance = (abs(masses[0] - masses[1] - masses[2]) / abs(masses[0])
-                     if masses[0] else 0.0)
+        # (m_in - m_out - m_drain) / m_in: the mass stored in the pump over the revolution
+        # (zero at a periodic state) plus the integration error of the mass conservation;
+        # the periodicity test takes the stored mass itself (sum of rho V of the nodes)
+        m_in = abs(masses[0]) if masses[0] else 1.0
+        imbalance = abs(masses[0] - masses[1] - masses[2]) / m_in
+        stored = abs(float(np.sum(storage))) / m_in if not model.dynamic else imbalance
         entry = {"revolution": rev, "pressure_change": change, "mean_outlet_flow": qm,
-                 "mass_imbalance": float(imbalance)}
+                 "mass_imbalance": float(imbalance), "mass_stored": float(stored)}
         if net.restriction is not None:
             entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
         history.append(entry)
@@ -600,14 +625,16 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         if net.restriction is not None and rev <= opt.restriction_iterations:
             # the line relaxes within a fraction of a revolution after a change of the
             # restriction: size it from the mean of the last half revolution, where
-            # p_line - p_tank ~ (Q / A)^2 at the delivered flow Q
+            # p_line - p_tank ~ (Q / A)^2 at the delivered flow Q. Re-sized while the line
+            # pressure is off by more than periodic_tol of the pressure drop (0.2 periodic_tol
+            # re-sized Ref 2 helical RT in every one of its 20 restriction iterations)
             p_line = float(np.mean(P[2, P.shape[1] // 2:]))
             ratio = (p_line - tank) / (op.outlet_pressure - tank)
-            if abs(ratio - 1.0) > 0.2 * opt.periodic_tol:
+            if abs(ratio - 1.0) > opt.periodic_tol:
                 model.area_scale[net.restriction] *= np.sqrt(max(ratio, 1e-3))
                 resized = True
         if (rev >= opt.min_revolutions and change < opt.periodic_tol and dq < opt.periodic_tol
-                and imbalance < MASS_TOL and not resized):
+                and stored < MASS_TOL and not resized):
             break
         prev = samples
     seconds = time.perf_counter() - t0
@@ -621,7 +648,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.metrics = summary_metrics(res, table, op, seconds, rev, circuit)
     last = history[-1]
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
-                                   and last["mass_imbalance"] < MASS_TOL)
+                                   and last["mass_stored"] < MASS_TOL)
     return res
 
 

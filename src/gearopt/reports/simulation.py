@@ -50,6 +50,18 @@ SUMMARY_ROWS = (
     ("geometry_reused", "geometry table reused", "{}"),
 )
 
+#: rows of the delivered-flow deficit budget (fractions of the kinematic flow)
+BUDGET_ROWS = (
+    ("deficit", "deficit 1 - eta_v (simulated)"),
+    ("compression", "deficit: compression to the outlet density (Eq 270)"),
+    ("filling", "deficit: filling loss (gas, vapour, leakage into the filling spaces)"),
+    ("carry_over", "deficit: carry-over of trapped fluid to the suction"),
+    ("leakage", "deficit: drained leakage"),
+    ("unsteady", "deficit: mass stored over the revolution (not periodic)"),
+    ("sum", "deficit: sum of the parts"),
+    ("backflow", "backflow from the outlet into the tooth spaces"),
+)
+
 
 def spectrum(x):
     """Amplitudes of the harmonics ``1 .. n/2`` of one revolution of uniform samples.
@@ -194,6 +206,13 @@ def build_report(frame, summary, history):
         except (TypeError, ValueError):
             text = str(v)
         rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
+    budget = summary.get("deficit_budget")
+    if isinstance(budget, dict):
+        # the per-revolution deficit budget (simulation.deficit_budget), % of kinematic flow
+        for key, label in BUDGET_ROWS:
+            if key in budget and budget[key] is not None:
+                rows.append(f"<tr><td>{html.escape(label)}</td>"
+                            f"<td>{100.0 * budget[key]:.4g} %</td></tr>")
     inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
     title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
                         f"{_num(summary.get('speed_rpm'))} rpm, "

@@ -79,9 +79,11 @@ def test_end_to_end_files_and_numbers(run1):
                 "p_outlet_pa", "p_outlet_bar", "p_V1_0_pa", "p_V2_10_pa", "leak_RL_m3s",
                 "leak_LL_m3s", "leak_DL_m3s", "mdot_outlet_kgs"):
         assert col in df.columns, col
-    assert len(df) == 110 and np.all(np.diff(df["phi_rad"]) > 0)
+    # samples at most 0.1 deg apart on a multiple of the 110-step grid (issue 14: the ripple
+    # metrics of grid samples missed pulses narrower than a step)
+    assert len(df) == 110 * 33 and np.all(np.diff(df["phi_rad"]) > 0)
     # the mean is the exact cycle mean (integrated outlet mass at the mean port density);
-    # the 110 samples of the last revolution give it to a fraction of a percent
+    # the 3630 samples of the last revolution give it to a fraction of a percent
     assert s["mean_outlet_flow_lpm"] == pytest.approx(df["outlet_flow_m3s"].mean() * 60e3,
                                                       rel=1e-2)
     if "mass_per_revolution_kg" in s:
@@ -167,7 +169,7 @@ def test_api_simulate_design(run1):
     assert table.n_steps == 110 and result.metrics["revolutions"] == 1
     assert result.metrics["kinematic_mean_flow_lpm"] == pytest.approx(
         table.displacement * 3000 * 1e3, rel=1e-12)
-    assert result.pressures["V1"].shape == (110, 11)
+    assert result.pressures["V1"].shape == (110 * 33, 11)     # output_samples(110)
 
 
 def _sim_yaml(tmp_path, **changes):
