@@ -322,7 +322,7 @@ def test_summary_metrics_converge_with_the_step_count(issue14_pair):
 
 @pytest.fixture(scope="module")
 def shipped_like():
-    """Ref 2 helical RT and Ref 2 spur single flank (32.01 mm) VT at 2000 rpm / 200 bar with
+    """Ref 2 helical VT and Ref 2 spur single flank (32.01 mm) VT at 2000 rpm / 200 bar with
     leakage, 440 steps."""
     out = {}
     p = load_design("ref2-helical")
@@ -331,17 +331,18 @@ def shipped_like():
     rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))
     g = gr.lateral_openings(t, gr.helical_section44_layout(p, rot, eta=0.0)).as_dict(p.module)
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
-    out["helical-rt"] = simulate(t, op, circuit="RT", grooves=g)
+    out["helical-vt"] = simulate(t, op, grooves=g)
     _, t, g = _ref2(32.01e-3)
     out["single"] = simulate(t, op, grooves=g)
     return out
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["helical-rt", "single"])
+@pytest.mark.parametrize("case", ["helical-vt", "single"])
 def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, case):
     """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
-    within 0.1 % (was 5.8 % for Ref 2 helical RT after 27 revolutions, 1.3 % single flank)."""
+    within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank; measured helical VT
+    3 revolutions, -4.1e-4)."""
     m = shipped_like[case].metrics
     assert m["periodic"] and m["revolutions"] <= 10
     assert abs(m["mass_balance_error"]) <= 1e-3
