@@ -13,11 +13,11 @@ import argparse
 import time
 
 from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.data.design_files import load_design
 from gearmodel.kinematics.analytic import flow_peak_to_peak, mean_flow
 from gearmodel.kinematics.numerical import kinematic_flow, ripple_harmonic
 from gearmodel.meshing.contact import dual_flank_pitch_radius
 from gearmodel.profiles.involute import addendum_radius
-from gearmodel.data.design_files import load_design
 
 CASES = [("ref2-spur", 31.79, True), ("ref2-spur", 32.01, False), ("ref1", 33.36, False)]
 

@@ -19,8 +19,9 @@ import numpy as np
 from gearmodel import fluid as fl
 from gearmodel import grooves as gr
 from gearmodel.chambers.table import involute_table
-from gearmodel.simulation import solver as sim
 from gearmodel.data.design_files import load_design
+from gearmodel.simulation import solver as sim
+from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 
 
 class DirectFluid:
@@ -40,8 +41,8 @@ class DirectFluid:
 
 
 def run(table, grooves, revolutions, label):
-    op = sim.OperatingPoint.from_delta_p(2000.0, 200.0)
-    opts = sim.SimulationOptions(max_revolutions=revolutions, min_revolutions=revolutions)
+    op = OperatingPoint.from_delta_p(2000.0, 200.0)
+    opts = SimulationOptions(max_revolutions=revolutions, min_revolutions=revolutions)
     t = time.perf_counter()
     r = sim.simulate(table, op, circuit="RT", grooves=grooves, options=opts)
     s = (time.perf_counter() - t) / revolutions

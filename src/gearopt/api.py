@@ -99,7 +99,7 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     -------
     SimulationRun
         ``result, table = simulate_design(...)``: the
-        :class:`gearmodel.simulation.solver.SimulationResult` (``metrics`` holds the summary) and
+        :class:`gearmodel.simulation.results.SimulationResult` (``metrics`` holds the summary) and
         the :class:`gearmodel.chambers.table.GeometryTable`; ``.inputs`` is the resolved
         simulation file.
 

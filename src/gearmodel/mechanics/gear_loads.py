@@ -70,7 +70,7 @@ class GearLoads:
 def pressure_vector(pressures, teeth):
     """Control-area pressures ``(m, 2N + 2)`` in the order of the force groups
     (:func:`gearmodel.chambers.interfaces.control_labels`: ``V1_k``, ``V2_k``, ``in``, ``out``)
-    from a :class:`gearmodel.simulation.solver.SimulationResult`'s ``pressures``."""
+    from a :class:`gearmodel.simulation.results.SimulationResult`'s ``pressures``."""
     v1, v2 = np.asarray(pressures["V1"]), np.asarray(pressures["V2"])
     if v1.shape[1] != teeth or v2.shape[1] != teeth:
         raise ValueError("pressures: V1 and V2 need one column per tooth space")

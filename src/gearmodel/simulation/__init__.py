@@ -5,12 +5,13 @@ from gearmodel._exports import lazy_exports
 
 #: public names of the sub-modules, imported on first use (no import cycles)
 _EXPORTS = {
-    "BAR": "solver",
-    "OperatingPoint": "solver",
-    "SimulationOptions": "solver",
-    "SimulationResult": "solver",
+    "OperatingPoint": "options",
+    "SimulationOptions": "options",
+    "SimulationResult": "results",
+    "deficit_budget": "results",
+    "port_pressure_drop": "model",
     "simulate": "solver",
-    "summary_metrics": "solver",
+    "summary_metrics": "results",
 }
 
 __all__ = sorted(_EXPORTS)

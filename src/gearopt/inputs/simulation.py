@@ -164,7 +164,7 @@ class PortSpec(_Strict):
 
 
 class SolverSpec(_Strict):
-    """:class:`gearmodel.simulation.solver.SimulationOptions` (``atol`` in bar)."""
+    """:class:`gearmodel.simulation.options.SimulationOptions` (``atol`` in bar)."""
 
     method: Literal["BDF", "LSODA", "Radau"] = "BDF"
     rtol: float = Field(default=1e-4, ge=1e-10, le=0.1)

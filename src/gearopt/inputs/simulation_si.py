@@ -108,7 +108,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
     """
     from gearmodel.chambers.table import default_steps
     from gearmodel.network.builder import LeakageSettings, PortSettings
-    from gearmodel.simulation.solver import OperatingPoint, SimulationOptions
+    from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 
     data, dwhere = _design_mapping(spec.design, base_dir, where)
     cchgp = data.get("family") == "cchgp"

@@ -17,8 +17,8 @@ from gearmodel.chambers.forces import (
     radial_groups_for_pair,
     transverse_groups,
 )
-from gearmodel.chambers.interfaces import control_labels, edge_labels, outline_edges
 from gearmodel.chambers.helical import axial_average
+from gearmodel.chambers.interfaces import control_labels, edge_labels, outline_edges
 from gearmodel.chambers.revolution import chamber_areas
 from gearmodel.chambers.table import tooth_dimensions
 from gearmodel.data.design_files import load_design

@@ -18,7 +18,8 @@ from gearmodel import grooves as gr
 from gearmodel.chambers.table import cchgp_table, involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.network.builder import LeakageSettings
-from gearmodel.simulation.solver import OperatingPoint, SimulationOptions, simulate
+from gearmodel.simulation.options import OperatingPoint, SimulationOptions
+from gearmodel.simulation.solver import simulate
 
 CASING_REF2 = 19.36e-3            # Ref 2 casing radius [m]
 NO_LEAK = LeakageSettings(enabled=False)
@@ -274,7 +275,7 @@ def test_port_pressure_drop_carries_the_kinematic_flow():
     turbulent, c_q = cq_max) passes the mean kinematic flow."""
     from types import SimpleNamespace
 
-    from gearmodel.connections import orifice_flow
+    from gearmodel.hydraulics.orifice import orifice_flow
     from gearmodel.simulation import port_pressure_drop
 
     area = np.full((4, 2), 3.0e-4)
@@ -327,7 +328,7 @@ def shipped_like():
     out = {}
     p = load_design("ref2-helical")
     t = involute_table(p, n_steps=440, casing_radius=CASING_REF2, n_jobs=2)
-    from gearmodel.helical import helix_rotation
+    from gearmodel.meshing.helical import helix_rotation
     rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))
     g = gr.lateral_openings(t, gr.helical_section44_layout(p, rot, eta=0.0)).as_dict(p.module)
     op = OperatingPoint.from_delta_p(2000.0, 200.0)

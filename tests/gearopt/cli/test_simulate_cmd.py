@@ -278,7 +278,7 @@ def test_shipped_simulation_files_validate():
 def test_run_warnings_flag_an_rt_line_pressure_off_target():
     from types import SimpleNamespace
 
-    from gearmodel.simulation.solver import OperatingPoint, SimulationOptions
+    from gearmodel.simulation.options import OperatingPoint, SimulationOptions
     from gearopt.services.simulate import run_warnings
 
     prep = SimpleNamespace(circuit="RT", operating_point=OperatingPoint.from_delta_p(2000, 200),

@@ -1,0 +1,241 @@
+"""The right-hand side of the lumped model (Eq 176 in mass-conserving form): the network's
+connections evaluated for every node and Jacobian column at once, the initial pressures, the
+output sampling and the per-state absolute tolerances."""
+
+
+from __future__ import annotations
+
+import numpy as np
+
+from gearmodel import fluid as fl
+from gearmodel import hydraulics as con
+from gearmodel.numerics import wrap_angle
+from gearmodel.units import BAR
+
+
+class _Model:
+    """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
+    :class:`gearmodel.fluid.table.TabulatedFluid`."""
+
+    def __init__(self, net, fluid, op, options, boundary, raw=None):
+        self.net, self.fluid, self.op, self.opt = net, fluid, op, options
+        self.boundary = np.asarray(boundary, dtype=float)
+        S = net.n_states
+        self.S = S
+        self.dynamic = options.cavitation == "dynamic"
+        self.raw = raw
+        if self.dynamic:
+            fv, fg = fl.equilibrium_fractions(raw, self.boundary)
+            self.boundary_fractions = (np.asarray(fv, dtype=float), np.asarray(fg, dtype=float))
+        self.n_fractions = 2 * S if self.dynamic else 0
+        self.Bo = np.zeros((S + 2, len(net.o_up)))
+        self.Bo[net.o_up, np.arange(len(net.o_up))] -= 1.0
+        self.Bo[net.o_dn, np.arange(len(net.o_dn))] += 1.0
+        self.Bg = np.zeros((S + 2, len(net.g_up)))
+        self.Bg[net.g_up, np.arange(len(net.g_up))] -= 1.0
+        self.Bg[net.g_dn, np.arange(len(net.g_dn))] += 1.0
+        self.Bo, self.Bg = self.Bo[:S], self.Bg[:S]
+        self.area_scale = np.ones(len(net.o_up))
+        self._sound = None
+        # DC <-> port orifices (HV/HG to the outlet volume, LV/LG to the inlet volume; flow
+        # positive from the DC) for the deficit budget of :func:`deficit_budget`
+        up = np.asarray(net.o_up)
+        dc_up = (up >= 3) & (up < S)          # a DC (not a port volume, not a boundary node)
+        self.to_out = (dc_up & (np.asarray(net.o_dn) == 1)).astype(float)
+        self.to_in = (dc_up & (np.asarray(net.o_dn) == 0)).astype(float)
+
+    def flows(self, t, y):
+        """Connection volume flows (at the mean density) and their mass flows, shape (C, m)."""
+        y = np.asarray(y, dtype=float)
+        cols = y.shape[1]
+        phi = self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,))
+        V, dV, A, Dh, G, Cou, R, Rport = self.net.at(phi)
+        P = np.vstack([y, np.repeat(self.boundary[:, None], cols, axis=1)])
+        f, o = self.fluid, self.opt
+        n = self.net
+        # one table lookup for the node states and one for the connection mean pressures
+        rho_n, K_n, _ = f.state(P)
+        pu, pd = P[n.o_up], P[n.o_dn]
+        gu, gd = P[n.g_up], P[n.g_dn]
+        rho_c, _, nu_c = f.state(0.5 * (np.vstack([pu, gu]) + np.vstack([pd, gd])))
+        no = len(n.o_up)
+        rho_m, nu = rho_c[:no], nu_c[:no]
+        area = A.T * self.area_scale[:, None]
+        if o.choking:
+            c = np.sqrt(K_n / rho_n) if self._sound is None else np.vstack(
+                [self._sound, np.sqrt(K_n[self.S:] / rho_n[self.S:])])
+            q_o = con.choked_orifice_flow(pu, pd, area, rho_m, Dh.T, nu, c[n.o_up], c[n.o_dn],
+                                          cq_max=o.cq_max, lambda_crit=o.lambda_crit)
+        else:
+            q_o = con.orifice_flow(pu, pd, area, rho_m, Dh.T, nu, cq_max=o.cq_max,
+                                   lambda_crit=o.lambda_crit)
+        rho_g = rho_c[no:]
+        q_g = G.T * (gu - gd) / (rho_g * nu_c[no:]) + Cou.T * self.op.omega
+        self._node_state = (rho_n, K_n)
+        self._relabel = (R, Rport)
+        return V, dV, P, q_o, rho_m * q_o, q_g, rho_g * q_g
+
+    def jacobian(self, t, y):
+        """Forward-difference Jacobian in one vectorized call.
+
+        The step is ``1e-6 max(|p|, 1 bar)`` for every pressure. scipy's adaptive
+        ``num_jac`` grows its step without bound for columns that are exactly zero (a chamber
+        sealed by the casing with the leakage off has no connection) until it overflows, so
+        the solver gets this fixed-step estimate instead.
+        """
+        y = np.asarray(y, dtype=float)
+        f0 = self(t, y)
+        h = 1e-6 * np.maximum(np.abs(y), BAR)
+        h[self.S:self.S + self.n_fractions] = 1e-7          # vapour / gas mass fractions
+        h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
+        f1 = self(t, y[:, None] + np.diag(h))
+        return (f1 - f0[:, None]) / h[None, :]
+
+    #: extra states after the pressures: the mass [kg] since the start of the revolution
+    #: through the inlet port, the outlet port and the journal drains (exact cycle means),
+    #: then the directional DC-port masses of the deficit budget: backflow from the outlet
+    #: volume into the DCs, carry-over from the DCs to the inlet volume, suction from the
+    #: inlet volume into the DCs, and the Rule 2 relabel mass the DCs take from the inlet /
+    #: the outlet volume (:data:`MASS_NAMES`)
+    N_MASS = 8
+    MASS_NAMES = ("inlet", "outlet", "drain", "backflow", "carry_over", "suction",
+                  "relabel_in", "relabel_out")
+
+    def _dynamic_state(self, p, fv, fg):
+        """Eq 184 density and bulk modulus of the nodes, and d rho / d f_v, d rho / d f_g."""
+        raw = self.raw
+        rho = fl.mixture_density_dynamic(raw, p, fv, fg)
+        K = fl.mixture_bulk_modulus_dynamic(raw, p, fv, fg)
+        eps = 1e-7
+        drv = (fl.mixture_density_dynamic(raw, p, fv + eps, fg) - rho) / eps
+        drg = (fl.mixture_density_dynamic(raw, p, fv, fg + eps) - rho) / eps
+        return rho, K, drv, drg
+
+    def __call__(self, t, y):
+        y2 = y if y.ndim == 2 else y[:, None]
+        S = self.S
+        p = y2[:S]
+        if self.dynamic:
+            fv, fg = y2[S:2 * S], y2[2 * S:3 * S]
+            rho_d, K_d, drv, drg = self._dynamic_state(p, fv, fg)
+            self._sound = np.sqrt(K_d / rho_d)
+        V, dV, P, _, m_o, _, m_g = self.flows(t, p)
+        self._sound = None
+        mdot = self.Bo @ m_o + self.Bg @ m_g
+        rho, K = (x[: self.S] for x in self._node_state)
+        if self.dynamic:
+            rho, K = rho_d, K_d
+        # Rule 2 switches: the volume a DC gains (R > 0) or gives up comes from / goes to the
+        # variable volume of its port with the donor's density (no flow, a relabelling)
+        R, Rport = self._relabel
+        rel_in = rel_out = np.zeros(p.shape[1])
+        if np.any(R):
+            Rt, Pt = R.T, Rport.T                              # (S, m)
+            cols = np.arange(Rt.shape[1])[None, :]
+            rho_port = rho[Pt, cols]
+            m_rel = self.op.omega * Rt * np.where(Rt > 0.0, rho_port, rho)
+            mdot = mdot + m_rel
+            rel_in = np.sum(np.where(Pt == 0, m_rel, 0.0), axis=0)
+            rel_out = np.sum(np.where(Pt == 1, m_rel, 0.0), axis=0)
+            mdot[0] -= rel_in
+            mdot[1] -= rel_out
+        n = self.net
+        if self.dynamic:
+            # species balance d(M f)/dt = sum(upwind f mdot) + M r (Eqs 181-183), M = rho V
+            cols = p.shape[1]
+            bv, bg = (np.repeat(b[:, None], cols, axis=1) for b in self.boundary_fractions)
+            FV, FG = np.vstack([fv, bv]), np.vstack([fg, bg])
+            flux = []
+            for F in (FV, FG):
+                up_o = np.where(m_o > 0.0, F[n.o_up], F[n.o_dn])
+                up_g = np.where(m_g > 0.0, F[n.g_up], F[n.g_dn]) if len(n.g_up) else 0.0
+                flux.append(self.Bo @ (m_o * up_o) + (self.Bg @ (m_g * up_g) if len(n.g_up)
+                                                      else 0.0))
+            M = rho * V.T
+            rv, rg = fl.cavitation_rates(self.raw, p, fv, fg)
+            dfv = (flux[0] - fv * mdot) / M + rv
+            dfg = (flux[1] - fg * mdot) / M + rg
+            dp = K / rho * ((mdot - rho * self.op.omega * dV.T) / V.T - drv * dfv - drg * dfg)
+        else:
+            dp = K / V.T * (mdot / rho - self.op.omega * dV.T)
+        drain = m_g[n.drains].sum(axis=0) if len(n.drains) else np.zeros(dp.shape[1])
+        back = self.to_out @ np.maximum(-m_o, 0.0)
+        carry = self.to_in @ np.maximum(m_o, 0.0)
+        suction = self.to_in @ np.maximum(-m_o, 0.0)
+        parts = [dp] + ([dfv, dfg] if self.dynamic else []) + [
+            m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
+            carry[None], suction[None], rel_in[None], rel_out[None]]
+        out = np.vstack(parts)
+        return out if y.ndim == 2 else out[:, 0]
+
+
+def _initial_pressures(table, net, op):
+    """Inlet pressure on the inlet side, outlet pressure on the outlet side and a linear rise
+    along the casing-sealed arc (from the inlet opening to the outlet opening)."""
+    S = net.n_states
+    p = np.full(S, op.inlet_pressure)
+    p[1] = p[2] = op.outlet_pressure
+    z = table.teeth
+    psi = 2.0 * np.pi * np.arange(z) / z
+    oa = table.opening_angle
+    theta1 = -psi
+    theta2 = -(psi + table.inputs.get("gear2_phase_rad", 0.0))
+    for name, sl in net.dc_slices.items():
+        th = (theta1 if name in ("V1", "V3") else theta2)
+        th = wrap_angle(th)
+        s = np.mod(-oa - th, 2.0 * np.pi) / (2.0 * np.pi - 2.0 * oa)
+        frac = np.where(th > 0.0, 1.0, np.where(th >= -oa, 0.0, np.clip(s, 0.0, 1.0)))
+        p[sl] = op.inlet_pressure + frac * op.delta_p
+    return p
+
+
+def output_samples(n_steps, spacing_deg=0.1):
+    """Default output samples per revolution: the smallest multiple of the geometry grid
+    ``n_steps`` with samples at most ``spacing_deg`` apart.
+
+    The summary metrics (peak-to-peak and RMS ripple, chamber pressure extremes) are taken
+    on these samples of the continuous solution, so they do not change with the sampling
+    when the geometry grid is refined: a pressurisation pulse narrower than a grid step
+    (Ref 2 spur 2000 rpm / 200 bar: sampled on the grid, its flow ripple read 7.56 L/min at
+    440 steps and 11.88 at 880) is sampled alike at ``N`` and ``2N`` steps.
+    """
+    n = int(n_steps)
+    return n * int(np.ceil(360.0 / spacing_deg / n))
+
+
+def port_pressure_drop(net, table, op, options, props):
+    """Pressure drop [Pa] of the kinematic flow through the smaller port orifice (Eq 177).
+
+    ``rho/2 (Q / (c_q A))^2`` with ``Q`` the mean kinematic flow, ``A`` the port area and
+    ``c_q = cq_max``: the pressure difference that carries the delivery out of the pump at a
+    vanishing pressure rise. At 0 bar every port and groove flow is driven by pressure
+    differences of this order (Ref 2 spur, 1000 rpm: about 1 kPa).
+    """
+    q = table.displacement * op.speed_rpm / 60.0
+    a = min(float(np.min(net.o_area[:, net.outlet_port])),
+            float(np.min(net.o_area[:, net.inlet_port])))
+    rho = float(props.density(op.inlet_pressure))
+    return 0.5 * rho * (q / (options.cq_max * a)) ** 2
+
+
+def _tolerances(net, table, op, options, props, n_fractions):
+    """Absolute tolerances of the states: pressures [Pa], mass fractions, port masses [kg].
+
+    The pressure tolerance is ``options.atol`` but at most 1 % of the port pressure drop of
+    :func:`port_pressure_drop`: with a scalar 200 Pa the outlet-volume pressure that drives
+    a 1 kPa port flow at 0 bar carried a 20 % error, and the outlet flow was noise (single
+    samples of 0.39 against 22.55 L/min, Ref 2 spur 1000 rpm). The integrated port masses
+    get ``1e-7`` of the kinematic mass per revolution (a pressure tolerance in kg left them
+    uncontrolled), the mass fractions 1e-9.
+    """
+    S = net.n_states
+    p_tol = min(float(options.atol), 0.01 * port_pressure_drop(net, table, op, options, props))
+    m_rev = table.displacement * float(props.density(op.inlet_pressure))
+    return np.concatenate([np.full(S, p_tol), np.full(n_fractions, 1e-9),
+                           np.full(_Model.N_MASS, 1e-7 * m_rev)])
+
+
+def _node_masses(model, net, props, t, p):
+    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` (static fluid model)."""
+    V = net.at(np.atleast_1d(model.op.omega * t))[0][0]
+    return np.asarray(props.density(np.asarray(p, dtype=float))) * V

@@ -1,0 +1,129 @@
+"""Inputs of a simulation run: the operating point (speed and port pressures) and the solver
+options (method, tolerances, revolution limits, periodicity test, orifice constants)."""
+
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearmodel.errors import InputError
+from gearmodel.units import BAR
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Shaft speed and port pressures.
+
+    Attributes
+    ----------
+    speed_rpm : float
+        Shaft speed of gear 1 [rpm], > 0.
+    outlet_pressure : float
+        Absolute delivery pressure [Pa]: the source pressure of the VT circuit, the target
+        mean delivery-line pressure of the RT circuit.
+    inlet_pressure : float
+        Absolute inlet (tank) pressure [Pa].
+    """
+
+    speed_rpm: float
+    outlet_pressure: float
+    inlet_pressure: float = 1.0 * BAR
+
+    def __post_init__(self):
+        for name, lo in (("speed_rpm", 0.0), ("outlet_pressure", 0.0), ("inlet_pressure", 0.0)):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > lo):
+                unit = "rpm" if name == "speed_rpm" else "Pa (absolute)"
+                raise InputError(f"operating_point.{name} = {v}: allowed > {lo:g} {unit}")
+
+    @classmethod
+    def from_delta_p(cls, speed_rpm, delta_p_bar, inlet_bar=1.0):
+        """Operating point from the pressure rise [bar] over an inlet pressure [bar abs]."""
+        if not np.isfinite(delta_p_bar) or delta_p_bar < 0.0:
+            raise InputError(f"operating_point.delta_p_bar = {delta_p_bar}: allowed >= 0 bar")
+        return cls(float(speed_rpm), (inlet_bar + delta_p_bar) * BAR, inlet_bar * BAR)
+
+    @property
+    def omega(self):
+        """Shaft speed [rad/s]."""
+        return self.speed_rpm * 2.0 * np.pi / 60.0
+
+    @property
+    def delta_p(self):
+        return self.outlet_pressure - self.inlet_pressure
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """Solver and sub-model options.
+
+    Attributes
+    ----------
+    cq_max, lambda_crit : float
+        Discharge-coefficient law of Eq 178 (0.7 and 1000 in [1]).
+    choking : bool
+        Sonic limit of the orifices (Eqs 187-190).
+    method : str
+        ``solve_ivp`` method ("BDF", "LSODA", "Radau").
+    rtol : float
+        Relative tolerance; ``atol`` [Pa] the absolute one on the pressures, lowered to 1 % of
+        the port pressure drop of the kinematic flow where that is smaller (see
+        :func:`port_pressure_drop`: at a low pressure rise every port and groove flow is
+        driven by that drop, about 1 kPa for Ref 2 at 1000 rpm, and a 200 Pa tolerance left
+        the outlet flow as noise). The port-mass integrals get their own tolerance. BDF on
+        the pressures does not conserve ``rho(p) V`` exactly; the error per step is
+        ``V rho dp_err / K``, largest where the Table 11 fluid releases gas (``K`` = 3.7 MPa
+        at 1 bar against 1.37 GPa at 2 bar): Ref 2 spur 2000 rpm / 200 bar, 440 steps, mass
+        balance -1.03e-3 at rtol 1e-4 and -1.22e-3 at 5e-5 with 2e-5 of it stored (the
+        pressure tolerance, not ``rtol``, limits it).
+    max_revolutions, min_revolutions : int
+        Bounds on the revolutions run to periodic steady state.
+    periodic_tol : float
+        Largest cycle-to-cycle change that counts as periodic: of the RMS over the revolution
+        of every node's pressure change relative to its swing over the cycle (at least the
+        pressure rise plus 1 bar; chambers only while they hold fluid), and of the mean outlet
+        flow (relative).
+    samples_per_revolution : int, optional
+        Output samples per revolution; default :func:`output_samples` (a multiple of the
+        geometry grid with samples at most 0.1 deg apart).
+    cavitation : {"static", "dynamic"}
+        ``static``: pressure-dependent fluid properties with gas release and vapour in
+        equilibrium (Section 5.3, Eq 188). ``dynamic``: the vapour and free-gas mass fractions
+        of every node are states that relax by Eqs 181-183 (constants of Eq 186) and are
+        carried between nodes with the flow (upwind); density and bulk modulus by Eq 184.
+    restriction_iterations : int
+        RT circuit: revolutions over which the restriction area may be re-sized to bring the
+        mean delivery-line pressure to the target (then held fixed); the run is not periodic
+        while it is still being re-sized.
+    """
+
+    cq_max: float = 0.7
+    lambda_crit: float = 1000.0
+    choking: bool = True
+    method: str = "BDF"
+    rtol: float = 1e-4
+    atol: float = 200.0
+    max_revolutions: int = 40
+    min_revolutions: int = 3
+    periodic_tol: float = 2e-3
+    samples_per_revolution: int | None = None
+    restriction_iterations: int = 20
+    cavitation: str = "static"
+
+    def __post_init__(self):
+        if self.cavitation not in ("static", "dynamic"):
+            raise InputError(f"options.cavitation = {self.cavitation!r}: allowed 'static' or "
+                             "'dynamic'")
+        if self.method not in ("BDF", "LSODA", "Radau"):
+            raise InputError(f"options.method = {self.method!r}: allowed BDF, LSODA, Radau")
+        if not 0.0 < self.cq_max <= 1.0:
+            raise InputError(f"options.cq_max = {self.cq_max}: allowed (0, 1]")
+        if not self.lambda_crit > 0.0:
+            raise InputError(f"options.lambda_crit = {self.lambda_crit}: allowed > 0")
+        if not 1 <= self.min_revolutions <= self.max_revolutions:
+            raise InputError("options.min_revolutions/max_revolutions: allowed "
+                             "1 <= min_revolutions <= max_revolutions")
+        if not 0.0 < self.periodic_tol < 1.0:
+            raise InputError(f"options.periodic_tol = {self.periodic_tol}: allowed (0, 1)")
