@@ -6,7 +6,7 @@ import numpy as np
 
 from gearmodel.hydraulics.orifice import nonneg
 
-__all__ = ["gap_flow"]
+__all__ = ["conductance_flow", "couette_flow", "gap_conductance", "gap_flow"]
 
 
 def gap_flow(p_up, p_down, height, length, width, wall_speed, dynamic_viscosity):
@@ -49,6 +49,32 @@ def gap_flow(p_up, p_down, height, length, width, wall_speed, dynamic_viscosity)
     -Q(p2, p1, -u)``: with ``u != 0`` there is flow at ``dp = 0``. Table 8 gives ``h, b, L, u``
     for the lateral (LL) and journal-bearing (DL, ``u = 0``) leakages.
     """
+    return conductance_flow(p_up, p_down, gap_conductance(height, length, width),
+                            couette_flow(height, width, wall_speed), dynamic_viscosity)
+
+
+def gap_conductance(height, length, width):
+    """Poiseuille conductance ``h^3 b / (12 L)`` [m^4] of a gap: the flow is
+    ``conductance * dp / mu`` (Eq 180 without the wall motion).
+
+    Parameters
+    ----------
+    height, length, width : array_like
+        ``h`` [m] (negative: contact, taken as 0), ``L`` [m] > 0, ``b`` [m] >= 0.
+    """
     h = nonneg(height)
+    return h ** 3 * np.asarray(width, dtype=float) / (12.0 * np.asarray(length, dtype=float))
+
+
+def couette_flow(height, width, wall_speed):
+    """Couette flow ``u h b / 2`` [m^3/s] of a gap whose one wall moves at ``u`` (Eq 180,
+    corrected: see :func:`gap_flow`)."""
+    return 0.5 * np.asarray(wall_speed, dtype=float) * nonneg(height) * np.asarray(width, dtype=float)
+
+
+def conductance_flow(p_up, p_down, conductance, couette, dynamic_viscosity):
+    """Gap flow from its conductance [m^4] and Couette flow [m^3/s]:
+    ``Q = conductance (p_up - p_down) / mu + couette`` (Eq 180), the form the simulator
+    evaluates with the conductances of the network precomputed per step."""
     dp = np.asarray(p_up, dtype=float) - np.asarray(p_down, dtype=float)
-    return width * h * (h * h * dp / (12.0 * dynamic_viscosity * length) + 0.5 * wall_speed)
+    return conductance * dp / dynamic_viscosity + couette

@@ -5,10 +5,13 @@ from gearmodel._exports import lazy_exports
 
 #: public names of the sub-modules, imported on first use (no import cycles)
 _EXPORTS = {
-    "LeakageSettings": "builder",
-    "Network": "builder",
-    "PortSettings": "builder",
+    "LeakageSettings": "settings",
+    "Network": "network",
+    "PortSettings": "settings",
     "build_network": "builder",
+    "cchgp_openings": "openings",
+    "groove_connections": "openings",
+    "involute_openings": "openings",
 }
 
 __all__ = sorted(_EXPORTS)

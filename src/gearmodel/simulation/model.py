@@ -70,7 +70,7 @@ class _Model:
             q_o = con.orifice_flow(pu, pd, area, rho_m, Dh.T, nu, cq_max=o.cq_max,
                                    lambda_crit=o.lambda_crit)
         rho_g = rho_c[no:]
-        q_g = G.T * (gu - gd) / (rho_g * nu_c[no:]) + Cou.T * self.op.omega
+        q_g = con.conductance_flow(gu, gd, G.T, Cou.T * self.op.omega, rho_g * nu_c[no:])
         self._node_state = (rho_n, K_n)
         self._relabel = (R, Rport)
         return V, dV, P, q_o, rho_m * q_o, q_g, rho_g * q_g

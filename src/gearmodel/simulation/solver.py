@@ -31,7 +31,8 @@ from scipy.integrate import solve_ivp
 from gearmodel import fluid as fl
 from gearmodel.errors import InputError, SolverError
 from gearmodel.fluid.table import TabulatedFluid
-from gearmodel.network.builder import LeakageSettings, PortSettings, build_network
+from gearmodel.network.builder import build_network
+from gearmodel.network.settings import LeakageSettings, PortSettings
 from gearmodel.simulation.model import (
     _initial_pressures,
     _Model,

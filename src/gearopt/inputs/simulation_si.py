@@ -107,7 +107,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
     opening angle are then used (explicit different values are an error).
     """
     from gearmodel.chambers.table import default_steps
-    from gearmodel.network.builder import LeakageSettings, PortSettings
+    from gearmodel.network.settings import LeakageSettings, PortSettings
     from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 
     data, dwhere = _design_mapping(spec.design, base_dir, where)

@@ -8,7 +8,8 @@ import pytest
 from gearmodel.chambers.revolution import chamber_areas
 from gearmodel.chambers.table import involute_table_from_chambers
 from gearmodel.data.design_files import load_design
-from gearmodel.network.builder import LeakageSettings, build_network
+from gearmodel.network.builder import build_network
+from gearmodel.network.settings import LeakageSettings
 
 
 @pytest.fixture(scope="module")

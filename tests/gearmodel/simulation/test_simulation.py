@@ -17,7 +17,7 @@ from gearmodel import fluid as fl
 from gearmodel import grooves as gr
 from gearmodel.chambers.table import cchgp_table, involute_table
 from gearmodel.data.design_files import load_design
-from gearmodel.network.builder import LeakageSettings
+from gearmodel.network.settings import LeakageSettings
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.simulation.solver import simulate
 
