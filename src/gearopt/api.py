@@ -135,7 +135,7 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     if geometry is not None:
         table = geometry if hasattr(geometry, "phi") else load_table(geometry, "geometry")
     prep = prepare(spec, where, base, geometry_table=table)
-    result, table, _, _ = simulate_prepared(prep, table, n_jobs, progress=progress)
+    result, table, _, _, _ = simulate_prepared(prep, table, n_jobs, progress=progress)
     return SimulationRun(result, table, resolved_dict(prep, table))
 
 

@@ -175,10 +175,10 @@ def run(args):
     with _Progress(prep.options.max_revolutions) as bar:
         if table is None:
             bar.note(f"chamber model: {prep.design_name}, {prep.steps} steps per revolution")
-        result, table, gsec, ssec = simulate_prepared(prep, table, n_jobs, progress=bar)
+        result, table, gsec, ssec, loads = simulate_prepared(prep, table, n_jobs, progress=bar)
     resolved = resolved_dict(prep, table)
     summary = summary_record(prep, table, result, resolved, gsec, ssec, reused)
-    write_folder(out, prep, table, result, summary, resolved)
+    write_folder(out, prep, table, result, summary, resolved, loads)
     for note in prep.warnings + run_warnings(prep, result):
         print(f"gearopt: warning: {note}", file=sys.stderr)
     print(json.dumps(summary, indent=2))

@@ -37,8 +37,10 @@ SUMMARY_ROWS = (
     ("flow_ripple_rms_lpm", "flow ripple RMS [L/min]", "{:.6g}"),
     ("pressure_ripple_p2p_bar", "pressure ripple peak-to-peak [bar]", "{:.6g}"),
     ("mean_delivery_pressure_bar", "mean delivery pressure [bar abs]", "{:.6g}"),
-    ("ripple_fundamental_per_rev", "flow ripple fundamental [per rev]", "{}"),
-    ("pressure_ripple_fundamental_per_rev", "pressure ripple fundamental [per rev]", "{}"),
+    ("ripple_fundamental_order", "flow ripple fundamental (repeats per rev)", "{}"),
+    ("ripple_dominant_order", "flow ripple largest harmonic [per rev]", "{}"),
+    ("pressure_ripple_fundamental_order", "pressure ripple fundamental (repeats per rev)", "{}"),
+    ("pressure_ripple_fundamental_per_rev", "pressure ripple largest harmonic [per rev]", "{}"),
     ("max_chamber_pressure_bar", "max chamber pressure [bar abs]", "{:.6g}"),
     ("min_chamber_pressure_bar", "min chamber pressure [bar abs]", "{:.6g}"),
     ("max_gas_volume_fraction", "max gas volume fraction", "{:.4g}"),
@@ -48,6 +50,19 @@ SUMMARY_ROWS = (
     ("seconds_per_revolution", "seconds per revolution", "{:.3g}"),
     ("steps", "geometry steps per revolution", "{}"),
     ("geometry_reused", "geometry table reused", "{}"),
+)
+
+#: rows of the mechanics block (loads on the gears at their nominal centres)
+MECHANICS_ROWS = (
+    ("shaft_torque_Nm", "shaft torque [N m]"),
+    ("ideal_torque_Nm", "ideal torque Delta p V / 2 pi [N m] (Eq 260)"),
+    ("axial_force_driver_N", "axial force, driver [N]"),
+    ("axial_pressure_force_driver_N", "axial force, driver: pressure [N]"),
+    ("axial_contact_force_driver_N", "axial force, driver: contact [N]"),
+    ("axial_force_driven_N", "axial force, driven [N]"),
+    ("eq262_axial_force_N", "axial force of Eq 262 [N]"),
+    ("radial_force_driver_N", "radial force, driver (x, y) [N]"),
+    ("radial_force_driven_N", "radial force, driven (x, y) [N]"),
 )
 
 #: rows of the delivered-flow deficit budget (fractions of the kinematic flow)
@@ -64,20 +79,15 @@ BUDGET_ROWS = (
 
 
 def spectrum(x):
-    """Amplitudes of the harmonics ``1 .. n/2`` of one revolution of uniform samples.
+    """Amplitudes of the harmonics ``1 .. n/2`` of one revolution of uniform samples
+    (:func:`gearmodel.kinematics.ripple.ripple`): returns ``(orders, A)``."""
+    from gearmodel.kinematics.ripple import ripple
 
-    ``x(phi) = mean + sum_k A_k cos(k phi + p_k)``: returns ``(orders, A)``.
-    """
     x = np.asarray(x, dtype=float)
-    n = x.size
-    if n < 2:
+    if x.size < 2:
         return np.zeros(0, dtype=int), np.zeros(0)
-    c = np.fft.rfft(x - x.mean())
-    amp = 2.0 * np.abs(c) / n
-    k = np.arange(c.size)
-    if n % 2 == 0:
-        amp[-1] *= 0.5              # the Nyquist term is not doubled
-    return k[1:], amp[1:]
+    h = ripple(x).harmonics
+    return np.arange(1, h.size), h[1:]
 
 
 def _chambers(frame, family):
@@ -213,6 +223,16 @@ def build_report(frame, summary, history):
             if key in budget and budget[key] is not None:
                 rows.append(f"<tr><td>{html.escape(label)}</td>"
                             f"<td>{100.0 * budget[key]:.4g} %</td></tr>")
+    mech = summary.get("mechanics")
+    if isinstance(mech, dict):
+        for key, label in MECHANICS_ROWS:
+            v = mech.get(key)
+            if v is not None:
+                text = (", ".join(f"{x:.5g}" for x in v) if isinstance(v, list) else f"{v:.5g}")
+                rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
+        for name, f in (mech.get("bearing_load_max_N") or {}).items():
+            rows.append(f"<tr><td>{html.escape(f'peak bearing load {name} (x, y) [N]')}</td>"
+                        f"<td>{f[0]:.5g}, {f[1]:.5g}</td></tr>")
     inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
     title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
                         f"{_num(summary.get('speed_rpm'))} rpm, "

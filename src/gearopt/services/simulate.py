@@ -136,8 +136,8 @@ def summary_record(prep, table, result, resolved, geometry_seconds, seconds, reu
     return rec
 
 
-def write_folder(out, prep, table, result, summary, resolved):
-    """Write every file of a simulation folder (atomically)."""
+def write_folder(out, prep, table, result, summary, resolved, loads=None):
+    """Write every file of a simulation folder (atomically); ``forces.parquet`` with ``loads``."""
     import yaml
 
     from gearopt.reports.simulation import build_report
@@ -153,6 +153,9 @@ def write_folder(out, prep, table, result, summary, resolved):
         frame.to_parquet(tmp, index=False)
     with atomic_path(out / "history.csv") as tmp:
         hist.to_csv(tmp, index=False)
+    if loads is not None:
+        with atomic_path(out / "forces.parquet") as tmp:
+            forces_frame(loads).to_parquet(tmp, index=False)
     header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
               "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
               "#   gearopt simulate simulation.yaml --out NEW_DIR"
@@ -163,7 +166,12 @@ def write_folder(out, prep, table, result, summary, resolved):
 
 
 def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
-    """Build (or reuse) the table and run; returns ``(result, table, geometry_s, sim_s)``."""
+    """Build (or reuse) the table and run.
+
+    Returns ``(result, table, geometry_s, sim_s, loads)``: ``loads`` are the
+    :class:`gearmodel.mechanics.gear_loads.GearLoads` of the run (involute pumps whose table
+    has force groups, else ``None``); their summary is ``result.metrics["mechanics"]``.
+    """
 
     geometry_seconds = 0.0
     if table is None:
@@ -174,7 +182,40 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
             raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
         geometry_seconds = time.perf_counter() - t0
     result, seconds = execute(prep, table, progress=progress)
-    return result, table, geometry_seconds, seconds
+    loads = run_loads(prep, table, result)
+    if loads is not None:
+        from gearmodel.mechanics.gear_loads import mechanics_summary
+
+        result.metrics["mechanics"] = mechanics_summary(loads, table, prep.operating_point.delta_p)
+    return result, table, geometry_seconds, seconds, loads
+
+
+def run_loads(prep, table, result):
+    """Loads on the gears (fixed centres) of an involute run, or ``None`` (CCHGP, a table
+    without force groups)."""
+    if prep.family != "involute" or not table.forces:
+        return None
+    from gearmodel.mechanics.gear_loads import gear_loads
+
+    return gear_loads(table, result.phi, result.pressures, prep.pair)
+
+
+def forces_frame(loads):
+    """Per sample: both gears' force and moment components (pressure and contact parts) and
+    the four bearing loads, as ``forces.parquet`` holds them (N, N m)."""
+    import pandas as pd
+
+    cols = {"phi_deg": np.degrees(loads.phi), "shaft_torque_Nm": loads.shaft_torque}
+    for g, gear in enumerate(("driver", "driven")):
+        for part, F, M in (("pressure", loads.pressure_force, loads.pressure_moment),
+                           ("contact", loads.contact_force, loads.contact_moment)):
+            for a, axis in enumerate("xyz"):
+                cols[f"{gear}_F{axis}_{part}_N"] = F[:, g, a]
+                cols[f"{gear}_M{axis}_{part}_Nm"] = M[:, g, a]
+    for name, f in loads.bearing_loads.items():
+        cols[f"bearing_{name}_Fx_N"] = f[:, 0]
+        cols[f"bearing_{name}_Fy_N"] = f[:, 1]
+    return pd.DataFrame(cols)
 
 
 def run_warnings(prep, result):

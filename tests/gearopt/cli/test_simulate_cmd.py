@@ -27,7 +27,7 @@ REF2 = yaml.safe_load((ROOT / "src" / "gearmodel" / "data" / "designs" / "ref2-s
 RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--speed-rpm", "3000",
        "--delta-p-bar", "50", "--steps", "110", "--max-revolutions", "3", "--n-jobs", "1"]
 FILES = ("geometry.npz", "timeseries.parquet", "summary.json", "history.csv", "simulation.yaml",
-         "report.html")
+         "report.html", "forces.parquet")     # forces.parquet: loads on the gears (issue 10)
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
         "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
         "ripple_fundamental_per_rev", "max_chamber_pressure_bar", "min_chamber_pressure_bar",
@@ -291,3 +291,21 @@ def test_run_warnings_flag_an_rt_line_pressure_off_target():
     assert run_warnings(prep, res) == []
     res.metrics["periodic"] = False
     assert "not periodic after 10 revolutions" in run_warnings(prep, res)[0]
+
+
+def test_mechanics_block_and_forces_file(run1):
+    """Issue 10 (fixed gears): the summary's mechanics block and forces.parquet agree, the
+    torque is of the size of Delta p V / 2 pi, spur gears carry no axial load."""
+    out, stdout, _ = run1
+    s = json.loads((out / "summary.json").read_text())
+    m = s["mechanics"]
+    for key in ("axial_force_driver_N", "axial_force_driven_N", "axial_pressure_force_driver_N",
+                "axial_contact_force_driver_N", "eq262_axial_force_N", "shaft_torque_Nm",
+                "ideal_torque_Nm", "bearing_load_max_N"):
+        assert key in m
+    assert set(m["bearing_load_max_N"]) == {"driver_top", "driver_bottom", "driven_top",
+                                            "driven_bottom"}
+    assert m["axial_force_driver_N"] == 0.0 and m["eq262_axial_force_N"] == 0.0   # spur
+    f = pd.read_parquet(out / "forces.parquet")
+    assert f["shaft_torque_Nm"].mean() == pytest.approx(m["shaft_torque_Nm"], rel=1e-12)
+    assert 0.8 < m["shaft_torque_Nm"] / m["ideal_torque_Nm"] < 1.3
