@@ -32,8 +32,10 @@ class Ripple:
         return fundamental_order(self.harmonics)
 
 
-#: harmonics below this fraction of the largest one are round-off for :func:`fundamental_order`
-SIGNIFICANT = 1e-3
+#: harmonics below this fraction of the largest one do not count for :func:`fundamental_order`:
+#: a simulated outlet flow (adaptive steps, 0.1 deg output samples) carries harmonics off the
+#: multiples of 2N at up to 1e-3 of its largest one (Ref 2 spur VT, 200 bar)
+SIGNIFICANT = 1e-2
 
 
 def dominant_harmonic(harmonics):

@@ -32,7 +32,9 @@ def test_round_off_harmonics_do_not_break_the_fundamental():
     q = 1.0 + 0.2 * np.sin(22 * th) + 1e-9 * rng.standard_normal(th.size)
     assert ripple(q).fundamental == 22
     # a real once-per-revolution component (above the threshold) is a fundamental of 1
-    assert ripple(q + 1e-3 * np.sin(th)).fundamental == 1
+    assert ripple(q + 1e-2 * np.sin(th)).fundamental == 1
+    # numerical noise off the multiples of 22 at 0.1 % of the largest harmonic is not
+    assert ripple(q + 2e-4 * np.sin(7 * th)).fundamental == 22
 
 
 @pytest.mark.parametrize("orders, expect", [((12, 24, 36), 12), ((10, 15), 5), ((7,), 7)])
@@ -40,5 +42,5 @@ def test_fundamental_order_is_the_gcd_of_the_significant_orders(orders, expect):
     h = np.zeros(50)
     for k in orders:
         h[k] = 1.0
-    h[1] = 1e-6
+    h[1] = 1e-3
     assert fundamental_order(h) == expect
