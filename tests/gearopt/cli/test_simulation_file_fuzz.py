@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import copy
 import os
+import tempfile
+from pathlib import Path
 
 import pytest
 import yaml
@@ -17,7 +19,8 @@ BASE = {
     "name": "fuzz", "design": "ref2-spur",
     "operating_point": {"speed_rpm": 2000, "delta_p_bar": 100, "inlet_bar": 1.0},
     "circuit": "VT", "fluid": "iso-vg46-table11", "grooves": "section4.4",
-    "geometry": {"center_distance_mm": 31.79, "casing_radius_mm": 19.36},
+    # 110 steps (5 per half pitch) keep a chamber-model run to seconds; mutations still build it
+    "geometry": {"center_distance_mm": 31.79, "casing_radius_mm": 19.36, "steps": 110},
     "leakage": {"lateral_gap_um": 20, "eccentricity1_um": [0.0, 0.0]},
     "ports": {"outlet_volume_cm3": 50.0},
     "solver": {"max_revolutions": 1, "min_revolutions": 1},
@@ -69,8 +72,7 @@ def test_mutated_simulation_file_runs_or_names_the_key(mutations, reuse, table_f
                 node[key] = {}
             node = node[key]
         node[path[-1]] = value
-    folder = tmp_path / f"case{abs(hash(repr(mutations))) % 10**9}"
-    folder.mkdir()
+    folder = Path(tempfile.mkdtemp(dir=tmp_path))     # hypothesis replays examples: a new one
     f = folder / "sim.yaml"
     try:
         f.write_text(yaml.safe_dump(data))
