@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gearmodel.kinematics.ripple import ripple
-from gearmodel.units import BAR
+from gearmodel.units import BAR, LPM_PER_M3S
 
 
 @dataclass
@@ -79,7 +79,7 @@ class SimulationResult:
 
 def summary_metrics(res, table, op, seconds, revolutions, circuit):
     """Summary of a periodic revolution (the ``summary.json`` keys of ``gearopt simulate``)."""
-    lpm = 60e3
+    lpm = LPM_PER_M3S
     q = res.outlet_flow
     kin_mean = table.displacement * op.speed_rpm / 60.0
     dcs = np.concatenate([v.reshape(len(res.phi), -1) for k, v in res.pressures.items()
