@@ -94,6 +94,48 @@ class TabulatedFluid:
               + (3 * t2 - 2 * t) * d1) / h
         return L, dL
 
+    def pressure(self, rho, newton_steps=3):
+        """Pressure [Pa] of a density [kg/m^3]: the inverse of :meth:`density`.
+
+        The mass-form simulator keeps the node masses as states and needs ``p(m / V)``. On
+        the cell of ``L = ln rho`` (``L`` increases strictly along the table) the estimate
+        is the cubic Hermite interpolant of ``p(L)`` with the slopes ``dp/dL = K``, and
+        Newton steps on the forward interpolant ``L(p)`` (monotone on every cell) take it
+        to round-off: three steps make the round trip ``density(pressure(rho))`` exact to
+        ``1e-13`` relative for the shipped fluids (two leave ``1e-9`` at the gas-release
+        knee near 1 bar; checked in the tests). Beyond the table the pressure follows the
+        end bulk modulus: ``p_end + K_end (L - L_end)`` above it and ``p_0 exp(K_0 (L -
+        L_0) / p_0)`` below it (a gas-like law that keeps the pressure positive as a node
+        empties).
+        """
+        L = np.log(np.maximum(np.asarray(rho, dtype=float), 1e-300))
+        Ls = self.L
+        i = np.searchsorted(Ls, L, side="right") - 1
+        i = np.minimum(np.maximum(i, 0), len(Ls) - 2)
+        p0, p1 = self.p[i], self.p[i + 1]
+        h = p1 - p0
+        L0, L1 = Ls[i], Ls[i + 1]
+        dL = L1 - L0
+        d0, d1 = self.dL[i] * h, self.dL[i + 1] * h
+        # inverse Hermite estimate: p(L) with slopes K = 1/L'
+        u = np.minimum(np.maximum((L - L0) / dL, 0.0), 1.0)
+        u2, u3 = u * u, u * u * u
+        t = (-2 * u3 + 3 * u2) + ((u3 - 2 * u2 + u) * dL / d0 + (u3 - u2) * dL / d1)
+        t = np.minimum(np.maximum(t, 0.0), 1.0)
+        for _ in range(newton_steps):
+            t2, t3 = t * t, t * t * t
+            g = ((2 * t3 - 3 * t2 + 1) * L0 + (t3 - 2 * t2 + t) * d0 + (-2 * t3 + 3 * t2) * L1
+                 + (t3 - t2) * d1 - L)
+            dg = ((6 * t2 - 6 * t) * (L0 - L1) + (3 * t2 - 4 * t + 1) * d0 + (3 * t2 - 2 * t) * d1)
+            t = np.minimum(np.maximum(t - g / np.where(dg > 0.0, dg, 1.0), 0.0), 1.0)
+        p = p0 + t * h
+        lo, hi = L < Ls[0], L > Ls[-1]
+        if lo.any() or hi.any():
+            pe, K0, Ke = self.p[-1], 1.0 / self.dL[0], 1.0 / self.dL[-1]
+            below = self.p[0] * np.exp(np.minimum(K0 * (L - Ls[0]) / self.p[0], 0.0))
+            p = np.where(lo, below, np.where(hi, pe + Ke * (L - Ls[-1]), p))
+        return p
+
     def state(self, p):
         """``(rho, K, nu)`` from one cell lookup (the right-hand side's call)."""
         cell = self._cell(p)

@@ -51,13 +51,21 @@ class Network:
     def n_nodes(self):
         return self.n_states + 2
 
+    @property
+    def o_slope(self):
+        """Monotone (Fritsch-Carlson) node slopes of the orifice areas per step, (n, Co)."""
+        if getattr(self, "_o_slope", None) is None or self._o_slope.shape != self.o_area.shape:
+            self._o_slope = monotone_slopes(self.o_area)
+        return self._o_slope
+
     def at(self, phi):
         """The angle tables at shaft angles ``phi`` (array (m,)).
 
         Volumes are cubic Hermite interpolants of the grid values with the grid rates as
         slopes, and the rate returned is the derivative of that interpolant, so that
         ``dV/dt = omega dV/dphi`` holds exactly along the solution (the pressure equation then
-        conserves mass). Everything else is interpolated linearly.
+        conserves mass). Orifice areas are monotone cubic Hermite interpolants
+        (:func:`monotone_slopes`); everything else is interpolated linearly.
         """
         n = len(self.phi)
         h = 2.0 * np.pi / n
@@ -81,9 +89,35 @@ class Network:
         empty = vol < self.volume_floor
         vol = np.where(empty, self.volume_floor, vol)
         rate = np.where(empty, 0.0, rate)
-        return (vol, rate, lerp(self.o_area), lerp(self.o_dh),
+        a0, a1 = self.o_area[i0], self.o_area[i1]
+        s0, s1 = self.o_slope[i0], self.o_slope[i1]
+        area = ((2 * w3 - 3 * w2 + 1) * a0 + (w3 - 2 * w2 + w) * s0 + (-2 * w3 + 3 * w2) * a1
+                + (w3 - w2) * s1)
+        return (vol, rate, area, lerp(self.o_dh),
                 lerp(self.g_cond), lerp(self.g_couette), lerp(self.relabel),
                 self.relabel_port[np.where(w[:, 0] < 0.5, i0, i1)])
+
+
+def monotone_slopes(f):
+    """Node slopes (per grid step) of the periodic monotone cubic Hermite interpolant of the
+    columns of ``f`` (n, C) on a uniform grid (Fritsch-Carlson, the PCHIP rule).
+
+    The orifice areas are interpolated with it instead of linearly: an opening that starts
+    like ``(phi - phi_0)^2`` (a space's corner entering a groove) was over-opened by the
+    chord, 4.8 times the area a quarter step after the onset on the 726-step grid of Ref 2
+    spur (0.0186 against 0.0039 mm^2 of the 2904-step curve), which started the outlet
+    backflow early and made the flow dip 1.1 L/min shallower than at 1452 steps. The slope
+    is zero at a node where the chords change sign or one of them is zero, so the
+    interpolant stays between the node values (no negative area, and a closed orifice stays
+    closed across a cell whose ends are zero) and follows monotone runs.
+    """
+    f = np.asarray(f, dtype=float)
+    d_prev = f - np.roll(f, 1, axis=0)            # chord into the node
+    d_next = np.roll(f, -1, axis=0) - f           # chord out of it
+    same = d_prev * d_next > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        hm = 2.0 * d_prev * d_next / (d_prev + d_next)
+    return np.where(same, hm, 0.0)
 
 
 class _Builder:

@@ -24,10 +24,23 @@ class _Model:
         self.S = S
         self.dynamic = options.cavitation == "dynamic"
         self.raw = raw
+        # the excess node masses are the states (mass form, see :meth:`pressures`) unless the
+        # dynamic cavitation model needs the pressures
+        self.mass_form = options.states == "mass" and not self.dynamic
+        # reference densities of the excess-mass states (mass form): the port volumes at
+        # their port pressures, the chambers at the inlet pressure
+        self.rho_ref = np.full(S, float(fluid.density(op.inlet_pressure)))
+        self.rho_ref[1:3] = float(fluid.density(op.outlet_pressure))
+        # Jacobian steps of the excess masses: 1e-7 of a node's mean mass moves its
+        # pressure by 1e-7 K, 140 Pa in the liquid and below 1 Pa where gas is released
+        self.mass_step = 1e-7 * self.rho_ref * np.mean(net.volume, axis=0)[:S]
         if self.dynamic:
             fv, fg = fl.equilibrium_fractions(raw, self.boundary)
             self.boundary_fractions = (np.asarray(fv, dtype=float), np.asarray(fg, dtype=float))
         self.n_fractions = 2 * S if self.dynamic else 0
+        # RT circuit while the restriction is sized: the delivery line is held at its
+        # target pressure (a boundary for the pump, see gearmodel.simulation.solver)
+        self.hold_line = False
         self.Bo = np.zeros((S + 2, len(net.o_up)))
         self.Bo[net.o_up, np.arange(len(net.o_up))] -= 1.0
         self.Bo[net.o_dn, np.arange(len(net.o_dn))] += 1.0
@@ -44,12 +57,43 @@ class _Model:
         self.to_out = (dc_up & (np.asarray(net.o_dn) == 1)).astype(float)
         self.to_in = (dc_up & (np.asarray(net.o_dn) == 0)).astype(float)
 
-    def flows(self, t, y):
-        """Connection volume flows (at the mean density) and their mass flows, shape (C, m)."""
+    def geometry(self, t, cols):
+        """The network's angle tables at times ``t`` (scalar or (cols,))."""
+        return self.net.at(self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,)))
+
+    def pressures(self, t, y, geometry=None):
+        """Node pressures [Pa] (S, m) of states ``y`` (S or more rows) at times ``t``.
+
+        Pressure form: the states themselves. Mass form: the states are the excess masses
+        ``z = m - rho_ref V(t)`` of the nodes and ``p = p(z / V + rho_ref)``. Their equation
+        ``dz/dt = sum(mdot) - rho_ref dV/dt`` conserves the mass in the pump up to the
+        integration error of the known ``rho_ref V(t)`` (the flows cancel exactly between
+        nodes: the integrator keeps linear invariants), and ``z`` is as smooth as the
+        pressure. With the masses ``m`` themselves as states the error estimate carried the
+        cubic-spline volume's derivatives and a revolution took twice the steps (Ref 2 spur
+        VT, 440 steps: 1871 against 911 per quarter revolution; ``z``: 1029-1448).
+        """
+        y = np.asarray(y, dtype=float)
+        y = y if y.ndim == 2 else y[:, None]
+        if not self.mass_form:
+            return y[: self.S]
+        geo = self.geometry(t, y.shape[1]) if geometry is None else geometry
+        return self.fluid.pressure(y[: self.S] / geo[0].T + self.rho_ref[:, None])
+
+    def states_from_pressures(self, t, p):
+        """Initial states of node pressures ``p`` (S,) at time ``t``."""
+        p = np.asarray(p, dtype=float)
+        if not self.mass_form:
+            return p
+        return (np.asarray(self.fluid.density(p)) - self.rho_ref) * self.geometry(t, 1)[0][0]
+
+    def flows(self, t, y, geometry=None):
+        """Connection volume flows (at the mean density) and their mass flows, shape (C, m),
+        for node pressures ``y`` (S, m)."""
         y = np.asarray(y, dtype=float)
         cols = y.shape[1]
-        phi = self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,))
-        V, dV, A, Dh, G, Cou, R, Rport = self.net.at(phi)
+        geo = self.geometry(t, cols) if geometry is None else geometry
+        V, dV, A, Dh, G, Cou, R, Rport = geo
         P = np.vstack([y, np.repeat(self.boundary[:, None], cols, axis=1)])
         f, o = self.fluid, self.opt
         n = self.net
@@ -78,7 +122,8 @@ class _Model:
     def jacobian(self, t, y):
         """Forward-difference Jacobian in one vectorized call.
 
-        The step is ``1e-6 max(|p|, 1 bar)`` for every pressure. scipy's adaptive
+        The step is ``1e-6 max(|p|, 1 bar)`` for every pressure (1e-7 of the mean node mass for
+        the excess masses of the mass form). scipy's adaptive
         ``num_jac`` grows its step without bound for columns that are exactly zero (a chamber
         sealed by the casing with the leakage off has no connection) until it overflows, so
         the solver gets this fixed-step estimate instead.
@@ -86,6 +131,8 @@ class _Model:
         y = np.asarray(y, dtype=float)
         f0 = self(t, y)
         h = 1e-6 * np.maximum(np.abs(y), BAR)
+        if self.mass_form:
+            h[: self.S] = self.mass_step
         h[self.S:self.S + self.n_fractions] = 1e-7          # vapour / gas mass fractions
         h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
         f1 = self(t, y[:, None] + np.diag(h))
@@ -114,12 +161,13 @@ class _Model:
     def __call__(self, t, y):
         y2 = y if y.ndim == 2 else y[:, None]
         S = self.S
-        p = y2[:S]
+        geo = self.geometry(t, y2.shape[1])
+        p = self.pressures(t, y2, geo)
         if self.dynamic:
             fv, fg = y2[S:2 * S], y2[2 * S:3 * S]
             rho_d, K_d, drv, drg = self._dynamic_state(p, fv, fg)
             self._sound = np.sqrt(K_d / rho_d)
-        V, dV, P, _, m_o, _, m_g = self.flows(t, p)
+        V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo)
         self._sound = None
         mdot = self.Bo @ m_o + self.Bg @ m_g
         rho, K = (x[: self.S] for x in self._node_state)
@@ -156,12 +204,16 @@ class _Model:
             dfv = (flux[0] - fv * mdot) / M + rv
             dfg = (flux[1] - fg * mdot) / M + rg
             dp = K / rho * ((mdot - rho * self.op.omega * dV.T) / V.T - drv * dfv - drg * dfg)
+        elif self.mass_form:
+            dp = mdot - self.rho_ref[:, None] * self.op.omega * dV.T     # dz/dt
         else:
             dp = K / V.T * (mdot / rho - self.op.omega * dV.T)
         drain = m_g[n.drains].sum(axis=0) if len(n.drains) else np.zeros(dp.shape[1])
         back = self.to_out @ np.maximum(-m_o, 0.0)
         carry = self.to_in @ np.maximum(m_o, 0.0)
         suction = self.to_in @ np.maximum(-m_o, 0.0)
+        if self.hold_line:
+            dp[2] = 0.0
         parts = [dp] + ([dfv, dfg] if self.dynamic else []) + [
             m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
             carry[None], suction[None], rel_in[None], rel_out[None]]
@@ -218,8 +270,9 @@ def port_pressure_drop(net, table, op, options, props):
     return 0.5 * rho * (q / (options.cq_max * a)) ** 2
 
 
-def _tolerances(net, table, op, options, props, n_fractions):
-    """Absolute tolerances of the states: pressures [Pa], mass fractions, port masses [kg].
+def _tolerances(net, table, op, options, props, n_fractions, mass_form=False):
+    """Absolute tolerances of the states: pressures [Pa] or node masses [kg], mass fractions,
+    port masses [kg].
 
     The pressure tolerance is ``options.atol`` but at most 1 % of the port pressure drop of
     :func:`port_pressure_drop`: with a scalar 200 Pa the outlet-volume pressure that drives
@@ -227,15 +280,51 @@ def _tolerances(net, table, op, options, props, n_fractions):
     samples of 0.39 against 22.55 L/min, Ref 2 spur 1000 rpm). The integrated port masses
     get ``1e-7`` of the kinematic mass per revolution (a pressure tolerance in kg left them
     uncontrolled), the mass fractions 1e-9.
+
+    In the mass form the tolerance of a node's excess mass is the mass that moves the node's
+    pressure by the pressure form's tolerance ``p_tol + rtol p_ref`` in the liquid:
+    ``rho V_mean / K (p_tol + rtol p_ref)`` at ``p_ref``, the port's own pressure for the
+    port volumes and the geometric mean of the port pressures for the chambers (which swing
+    between them). Where gas is released ``K`` is smaller and the same mass tolerance is a
+    tighter pressure tolerance. The relative tolerance of the integrator is then negligible
+    (:func:`integrator_rtol`): a relative tolerance on ``rho V`` would be one on the
+    density, ``rtol K`` in pressure (140 bar at ``rtol = 1e-4``).
     """
     S = net.n_states
     p_tol = min(float(options.atol), 0.01 * port_pressure_drop(net, table, op, options, props))
     m_rev = table.displacement * float(props.density(op.inlet_pressure))
-    return np.concatenate([np.full(S, p_tol), np.full(n_fractions, 1e-9),
-                           np.full(_Model.N_MASS, 1e-7 * m_rev)])
+    tail = np.concatenate([np.full(n_fractions, 1e-9), np.full(_Model.N_MASS, 1e-7 * m_rev)])
+    if not mass_form:
+        return np.concatenate([np.full(S, p_tol), tail])
+    p_ref = np.full(S, np.sqrt(op.inlet_pressure * op.outlet_pressure))
+    p_ref[0], p_ref[1:3] = op.inlet_pressure, op.outlet_pressure
+    p_liquid = np.maximum(p_ref, 10.0 * max(float(getattr(props.fluid, "gas_saturation_pressure",
+                                                          1e5)), 1e5))
+    rho, K = props.density_and_bulk_modulus(p_liquid)
+    v_mean = np.mean(net.volume, axis=0)[:S]
+    return np.concatenate([rho * v_mean / K * (p_tol + options.rtol * p_ref), tail])
 
 
-def _node_masses(model, net, props, t, p):
-    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` (static fluid model)."""
-    V = net.at(np.atleast_1d(model.op.omega * t))[0][0]
-    return np.asarray(props.density(np.asarray(p, dtype=float))) * V
+def integrator_rtol(model, options):
+    """Relative tolerance handed to the integrator.
+
+    ``options.rtol`` in the pressure form. In the mass form the tolerances are absolute
+    (:func:`_tolerances`) and the relative one only sets the Newton tolerance of scipy's
+    BDF, ``max(10 eps / rtol, min(0.03, rtol^0.5))``: it gets ``10 eps / min(0.03,
+    options.rtol^0.5)`` (2.2e-13 at ``rtol = 1e-4``), the Newton tolerance of the pressure
+    form. At ``1e-12`` the Newton tolerance was 4.5 times tighter and a revolution took 2.1
+    times the right-hand-side calls (Ref 2 spur VT, 440 steps).
+    """
+    if not model.mass_form:
+        return options.rtol
+    return 10.0 * np.finfo(float).eps / min(0.03, float(options.rtol) ** 0.5)
+
+
+def _node_masses(model, t, y):
+    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` from the states ``y`` (S,):
+    the states themselves in the mass form (static fluid model)."""
+    y = np.asarray(y, dtype=float)
+    if model.mass_form:
+        return y + model.rho_ref * model.geometry(t, 1)[0][0]
+    V = model.geometry(t, 1)[0][0]
+    return np.asarray(model.fluid.density(y)) * V

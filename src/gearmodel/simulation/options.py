@@ -93,10 +93,21 @@ class SimulationOptions:
         equilibrium (Section 5.3, Eq 188). ``dynamic``: the vapour and free-gas mass fractions
         of every node are states that relax by Eqs 181-183 (constants of Eq 186) and are
         carried between nodes with the flow (upwind); density and bulk modulus by Eq 184.
+    states : {"mass", "pressure"}
+        ``mass`` (default): the excess node masses ``m - rho_ref V(t)`` are the integrated
+        states and the pressures follow from ``p(m / V)``
+        (:meth:`gearmodel.fluid.table.TabulatedFluid.pressure`); the flows cancel exactly
+        between nodes, so the mass in the pump is conserved to the integration error of the
+        known ``rho_ref V(t)`` (Ref 2 spur VT 2000 rpm / 200 bar: 4e-8 of the inlet mass per
+        revolution against 1.0e-3 in the pressure form) at 7 % more time. ``pressure``:
+        Eq 176 integrated in the pressures, which conserves mass only to the integration
+        tolerance (see ``rtol``). The dynamic cavitation model always integrates pressures.
     restriction_iterations : int
-        RT circuit: revolutions over which the restriction area may be re-sized to bring the
-        mean delivery-line pressure to the target (then held fixed); the run is not periodic
-        while it is still being re-sized.
+        RT circuit: the most revolutions over which the restriction area is sized for the
+        mean delivery-line pressure target: the line is held at the target and the area
+        scaled to the mean flow it takes, until the chambers repeat and the area has settled
+        to ``periodic_tol / 4``; then the line is released and the area held. The run is
+        periodic only with the line released. 0: the kinematic sizing, not corrected.
     """
 
     cq_max: float = 0.7
@@ -111,11 +122,14 @@ class SimulationOptions:
     samples_per_revolution: int | None = None
     restriction_iterations: int = 20
     cavitation: str = "static"
+    states: str = "mass"
 
     def __post_init__(self):
         if self.cavitation not in ("static", "dynamic"):
             raise InputError(f"options.cavitation = {self.cavitation!r}: allowed 'static' or "
                              "'dynamic'")
+        if self.states not in ("mass", "pressure"):
+            raise InputError(f"options.states = {self.states!r}: allowed 'mass' or 'pressure'")
         if self.method not in ("BDF", "LSODA", "Radau"):
             raise InputError(f"options.method = {self.method!r}: allowed BDF, LSODA, Radau")
         if not 0.0 < self.cq_max <= 1.0:

@@ -11,9 +11,22 @@ node of volume ``V`` and pressure ``p`` obeys ``d(rho V)/dt = sum(mdot)``, i.e.
 
     dp/dt = K(p) / V [ sum(mdot) / rho(p) - dV/dt ],
 
-which is Eq 176 with each inflow ``Q_i = mdot_i / rho(p)`` expressed at the node's density. With
-the static fluid model (``K = rho dp/drho``) the mass in the pump is exactly conserved, so over
-a periodic cycle the mean inlet mass flow equals the mean outlet plus drained mass flows.
+which is Eq 176 with each inflow ``Q_i = mdot_i / rho(p)`` expressed at the node's density. By
+default (``SimulationOptions.states = "mass"``) the integrated states are not the pressures but
+the excess node masses ``z = rho V - rho_ref V(t)`` with ``dz/dt = sum(mdot) - rho_ref dV/dt``,
+and ``p = p(z / V + rho_ref)`` from the tabulated fluid's inverse: the flows cancel exactly
+between nodes, so the mass in the pump is conserved to the integration error of the known
+``rho_ref V(t)`` (1e-7 of the inlet mass per revolution, against 1e-3 when the pressures are
+integrated: the Table 11 fluid's bulk modulus drops to 3.7 MPa at 1 bar, where a pressure
+tolerance is a large mass tolerance). Over a periodic cycle the mean inlet mass flow then equals
+the mean outlet plus drained mass flows.
+
+RT circuit: the restriction is sized with the delivery line held at its target pressure (the
+area scaled to the mean flow the line takes, revolution by revolution, exact because an orifice
+flow at a given pressure difference is proportional to its area), then the line is released on
+the periodic orbit of its linearised compliance-restriction equation. Sizing it by iterating on
+the free line's pressure excited the line's slow mode (its capacitance charging through the
+restriction, 1.6 revolutions for Ref 2 at 2000 rpm) and took 15-24 revolutions.
 
 Solver: a stiff BDF (or LSODA/Radau) integrator of :func:`scipy.integrate.solve_ivp` on a
 right-hand side vectorized over the connections and over the columns of the finite-difference
@@ -38,6 +51,7 @@ from gearmodel.simulation.model import (
     _Model,
     _node_masses,
     _tolerances,
+    integrator_rtol,
     output_samples,
 )
 from gearmodel.simulation.options import SimulationOptions
@@ -105,15 +119,20 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     p_init = _initial_pressures(table, net, op)
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
              if model.dynamic else np.zeros(0))
-    y0 = np.concatenate([p_init, frac0, np.zeros(_Model.N_MASS)])
+    y0 = np.concatenate([model.states_from_pressures(0.0, p_init), frac0,
+                         np.zeros(_Model.N_MASS)])
     nk = net.n_states + model.n_fractions           # states carried over between revolutions
+    sizing = net.restriction is not None and opt.restriction_iterations > 0
     if net.restriction is not None:
-        # size the restriction for the kinematic flow at the target pressure drop (Eq 177)
+        # size the restriction for the kinematic flow at the target pressure drop (Eq 177),
+        # then for the delivered flow with the line held at the target (below)
         dp = op.outlet_pressure - tank
         rho = float(props.density(op.outlet_pressure))
         q = table.displacement * op.speed_rpm / 60.0
         model.area_scale[net.restriction] = q / (opt.cq_max * np.sqrt(2.0 * dp / rho)) / 1e-6
-    atol = _tolerances(net, table, op, opt, props, model.n_fractions)
+        model.hold_line = sizing
+    atol = _tolerances(net, table, op, opt, props, model.n_fractions, model.mass_form)
+    rtol = integrator_rtol(model, opt)
     history = []
     prev = None
     vmax = float(np.max(net.volume[:, 3:])) if net.n_states > 3 else 1.0
@@ -125,19 +144,18 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         end = start + T
         sol = solve_ivp(model, (start, end), y0, method=opt.method,
                         t_eval=np.clip(start + ts, start, end),
-                        rtol=opt.rtol, atol=atol, vectorized=True,
+                        rtol=rtol, atol=atol, vectorized=True,
                         **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
         if not sol.success:
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
                                f"{sol.message}")
         S = net.n_states
-        samples = sol.y[:S, :-1]
+        samples = model.pressures(start + ts[:-1], sol.y[:S, :-1])
         fractions = sol.y[S:nk, :-1]
         masses = sol.y[nk:, -1] - y0[nk:]
-        storage = _node_masses(model, net, props, end, sol.y[:S, -1]) - _node_masses(
-            model, net, props, start, y0[:S])
+        storage = _node_masses(model, end, sol.y[:S, -1]) - _node_masses(model, start, y0[:S])
         y0 = np.concatenate([sol.y[:nk, -1], np.zeros(_Model.N_MASS)])
-        V_s, _, P, _, m_o, _, _ = model.flows(start + ts[:-1], samples)
+        V_s, _, P, _, m_o, _, m_g = model.flows(start + ts[:-1], samples)
         q_out = m_o[net.outlet_port] / props.density(P[1])
         # cycle-to-cycle change: the RMS over the revolution of each node's pressure change
         # (a sharp pressurisation spike that moves by one solver step would dominate a
@@ -164,23 +182,36 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                  "mass_imbalance": float(imbalance), "mass_stored": float(stored)}
         if net.restriction is not None:
             entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
+            entry["line_pressure_mean"] = float(np.mean(P[2]))
+            entry["line_pressure_p2p"] = float(np.ptp(P[2]))
         history.append(entry)
         if progress is not None:
             progress(entry)
         dq = (abs(qm - history[-2]["mean_outlet_flow"]) / max(abs(qm), 1e-30)
               if len(history) > 1 else np.inf)
-        resized = False
-        if net.restriction is not None and rev <= opt.restriction_iterations:
-            # the line relaxes within a fraction of a revolution after a change of the
-            # restriction: size it from the mean of the last half revolution, where
-            # p_line - p_tank ~ (Q / A)^2 at the delivered flow Q. Re-sized while the line
-            # pressure is off by more than periodic_tol of the pressure drop (0.2 periodic_tol
-            # re-sized Ref 2 helical RT in every one of its 20 restriction iterations)
-            p_line = float(np.mean(P[2, P.shape[1] // 2:]))
-            ratio = (p_line - tank) / (op.outlet_pressure - tank)
-            if abs(ratio - 1.0) > opt.periodic_tol:
-                model.area_scale[net.restriction] *= np.sqrt(max(ratio, 1e-3))
-                resized = True
+        resized = sizing
+        if sizing:
+            # the line is held at the target pressure, so the restriction that carries the
+            # mean inflow of the line at that pressure scales with the flow (the orifice flow
+            # at a given pressure difference is proportional to its area): re-sized after
+            # every revolution, then the line is released once the chambers repeat and the
+            # area has settled (or after restriction_iterations revolutions). Released, the
+            # mean line pressure stays at the target up to the ripple's second-order effect
+            # on the mean orifice flow; the slow mode of the line capacitance charging
+            # through the restriction (1.6 revolutions for Ref 2 at 2000 rpm) is not excited
+            net_in = (model.Bo[2] @ m_o + model.Bg[2] @ m_g)
+            out = m_o[net.restriction]
+            q_in, q_r = float(np.mean(net_in + out)), float(np.mean(out))
+            factor = float(np.clip(q_in / q_r, 0.1, 10.0)) if q_in > 0.0 and q_r > 0.0 else 1.0
+            model.area_scale[net.restriction] *= factor
+            entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
+            if ((abs(factor - 1.0) < 0.25 * opt.periodic_tol and change < opt.periodic_tol)
+                    or rev >= opt.restriction_iterations):
+                sizing = model.hold_line = False
+                p_end = model.pressures(end, y0[:S])[:, 0]
+                p_end[2] = op.outlet_pressure + _line_ripple_start(
+                    net_in + out, q_r, net.volume[0, 2], props, op, tank)
+                y0[2] = model.states_from_pressures(end, p_end)[2]
         if (rev >= opt.min_revolutions and change < opt.periodic_tol and dq < opt.periodic_tol
                 and stored < MASS_TOL and not resized):
             break
@@ -198,6 +229,31 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
                                    and last["mass_stored"] < MASS_TOL)
     return res
+
+
+def _line_ripple_start(m_in, m_r, volume, props, op, tank):
+    """Line pressure deviation [Pa] at the start of the revolution on the periodic orbit of
+    the linearised delivery line, for releasing it after the restriction sizing.
+
+    ``(V rho / K) dp/dt = mdot_in(t) - m_r (1 + p / (2 dp))``: the line's compliance fed by
+    the inflow samples ``m_in`` of the held revolution (uniform in time) and drained by the
+    restriction, linearised about its mean mass flow ``m_r`` at the pressure rise ``dp``. Its
+    periodic solution is ``P_k = M_k / (i w_k C + m_r / (2 dp))`` harmonic by harmonic.
+    Released from the constant target instead, the line carries a transient of the ripple's
+    size that decays with ``C 2 dp / m_r`` (1.6 revolutions for Ref 2 at 2000 rpm), and the
+    delivery pressure ripple read 0.476 bar one revolution after the release against 0.435
+    three revolutions later.
+    """
+    m_in = np.asarray(m_in, dtype=float)
+    n = len(m_in)
+    rho, K = props.density_and_bulk_modulus(op.outlet_pressure)
+    C = volume * float(rho) / float(K)
+    dp = op.outlet_pressure - tank
+    spec = np.fft.rfft(m_in - np.mean(m_in))
+    w = op.omega * np.arange(len(spec))
+    P = spec / (1j * w * C + m_r / (2.0 * dp))
+    P[0] = 0.0
+    return float(np.fft.irfft(P, n)[0])
 
 
 def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None):

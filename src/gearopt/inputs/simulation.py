@@ -50,6 +50,7 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
       cq_max: 0.7
       lambda_crit: 1000
       choking: true
+      states: mass                     # mass (conserves mass exactly) | pressure
 
 :func:`load_simulation` reads and validates one (unknown keys and values out of range are
 one-line :class:`InputError` messages naming the key and the allowed range);
@@ -177,6 +178,7 @@ class SolverSpec(_Strict):
     cq_max: float = Field(default=0.7, gt=0.0, le=1.0)
     lambda_crit: float = Field(default=1000.0, gt=0.0, le=1e7)
     choking: bool = True
+    states: Literal["mass", "pressure"] = "mass"
 
     @model_validator(mode="after")
     def _revolutions(self):

@@ -203,7 +203,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
             rtol=s.rtol, atol=to_si(s.atol_bar, BAR), max_revolutions=s.max_revolutions,
             min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
             samples_per_revolution=s.samples_per_revolution,
-            restriction_iterations=s.restriction_iterations)
+            restriction_iterations=s.restriction_iterations, states=s.states)
     except ValueError as exc:
         raise InputError(f"{where}: {first_line(exc)}") from None
     if lk.axial_leakage_area_mm2 is not None:

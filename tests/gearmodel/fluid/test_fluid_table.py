@@ -48,3 +48,21 @@ def test_stiff_liquid_closed_form():
     # round-off of the cubic's derivative on the narrow low-pressure cells: 1.5e-9
     np.testing.assert_allclose(t.bulk_modulus(p), 1.5e9, rtol=1e-8)
     assert np.all(np.isfinite(t.density(np.array([-1e6, 0.0, 1e12]))))
+
+
+@pytest.mark.parametrize("name", sorted(fl.FLUIDS))
+def test_pressure_inverts_the_density(name):
+    """The mass-form simulator's p(rho): the round trip density(pressure(rho)) is exact to
+    round-off (1e-13 relative) over the whole table, through the Table 11 fluid's gas-release
+    knee near 1 bar, and beyond the table it follows the end bulk modulus."""
+    t = TabulatedFluid(fl.get_fluid(name), p_max=2e9)
+    p = np.concatenate([np.geomspace(301.0, 1.9e9, 50001), np.linspace(0.5e5, 3e5, 20001)])
+    rho = t.density(p)
+    np.testing.assert_allclose(t.density(t.pressure(rho)), rho, rtol=1e-13)
+    # above the table: p_end + K_end ln(rho / rho_end) (a constant bulk modulus)
+    rho_end, K_end = t.density_and_bulk_modulus(t.p[-1])
+    assert t.pressure(rho_end * 1.001) == pytest.approx(t.p[-1] + K_end * np.log(1.001),
+                                                        rel=1e-12)
+    # below it: positive and increasing with the density
+    low = t.pressure(np.geomspace(1e-6, 0.99, 50) * t.density(t.p[0]))
+    assert np.all(low >= 0.0) and np.all(np.diff(low) >= 0.0)

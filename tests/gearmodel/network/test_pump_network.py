@@ -66,3 +66,36 @@ def test_leakage_gaps_closed_form(table):
     assert len(rl) == t.teeth
     assert np.all((net.g_cond[:, rl] > 0) == (t.tip1 > 0))
     assert net.restriction is not None and len(net.drains) == 4 * t.teeth
+
+
+def test_monotone_area_interpolation_closed_forms():
+    """The orifice areas' monotone cubic (PCHIP) slopes: exact for linear runs, zero where a
+    closed orifice touches zero (no negative area, a closed cell stays closed), and on a
+    quadratic onset (a corner entering a groove, A = (phi - phi_0)^2) a quarter step after
+    the onset within 60 % of the true area where the chord is 4x too large (the closed form
+    on the 726-step grid of Ref 2 spur: 0.0186 chord against 0.0039 mm^2)."""
+    from gearmodel.network.network import monotone_slopes
+
+    n = 64
+    x = np.arange(n, dtype=float)
+    onset = np.where(x > 20, (x - 20) ** 2, 0.0)
+    onset[40:] = onset[39]                          # then constant
+    f = np.column_stack([np.minimum(x, 30.0), onset, np.zeros(n)])
+    s = monotone_slopes(f)
+    np.testing.assert_allclose(s[1:29, 0], 1.0)     # linear run: the chord
+    assert s[20, 1] == 0.0 and s[0, 2] == 0.0 and np.all(s[:, 2] == 0.0)
+
+    def hermite(i, w, col):
+        a0, a1, d0, d1 = f[i, col], f[(i + 1) % n, col], s[i, col], s[(i + 1) % n, col]
+        return ((2 * w**3 - 3 * w**2 + 1) * a0 + (w**3 - 2 * w**2 + w) * d0
+                + (-2 * w**3 + 3 * w**2) * a1 + (w**3 - w**2) * d1)
+
+    w = np.linspace(0.0, 1.0, 11)
+    assert np.all(hermite(10, w, 1) == 0.0)         # closed cell
+    chord, cubic, true = 0.25 * f[21, 1], hermite(20, 0.25, 1), 0.25 ** 2
+    assert chord == pytest.approx(4.0 * true)
+    assert abs(cubic - true) < 0.6 * true
+    for i in range(n):                             # stays between the node values
+        v = hermite(i, w, 1)
+        lo, hi = sorted((f[i, 1], f[(i + 1) % n, 1]))
+        assert np.all(v >= lo - 1e-12) and np.all(v <= hi + 1e-12)

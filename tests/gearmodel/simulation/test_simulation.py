@@ -325,8 +325,9 @@ def test_summary_metrics_converge_with_the_step_count(issue14_pair):
 
 @pytest.fixture(scope="module")
 def shipped_like():
-    """Ref 2 helical VT and Ref 2 spur single flank (32.01 mm) VT at 2000 rpm / 200 bar with
-    leakage, 440 steps."""
+    """Ref 2 helical VT, Ref 2 spur single flank (32.01 mm) VT and Ref 2 spur dual flank RT at
+    2000 rpm / 200 bar with leakage, 440 steps; the single-flank case also in the pressure
+    form of the equations."""
     out = {}
     p = load_design("ref2-helical")
     t = involute_table(p, n_steps=440, casing_radius=CASING_REF2, n_jobs=2)
@@ -337,21 +338,38 @@ def shipped_like():
     out["helical-vt"] = simulate(t, op, grooves=g)
     _, t, g = _ref2(32.01e-3)
     out["single"] = simulate(t, op, grooves=g)
+    out["single-pressure-form"] = simulate(t, op, grooves=g,
+                                           options=SimulationOptions(states="pressure"))
+    _, t, g = _ref2(31.79e-3)
+    out["dual-rt"] = simulate(t, op, circuit="RT", grooves=g)
     return out
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", [
-    "helical-vt",
-    pytest.param("single", marks=pytest.mark.xfail(
-        strict=True, reason="issue 14 open: single flank at 32.01 mm ends at -0.1002 % (the "
-        "pressure-form integrator's mass error on the suction side; integrating node masses "
-        "would conserve mass exactly)")),
-])
+@pytest.mark.parametrize("case", ["helical-vt", "single", "dual-rt"])
 def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, case):
     """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
-    within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank; measured helical VT
-    3 revolutions, -4.1e-4)."""
+    within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank, 5.8 % helical RT in 27
+    revolutions). The excess node masses as states conserve the mass in the pump to the
+    integration error of rho_ref V(t): measured 1e-7 to 1e-6, so the bound here is 1e-5 (the
+    pressure form gave -1.0e-3 for the single-flank case). The RT circuit sizes its
+    restriction with the line held at the target, then releases it on the linearised
+    line's periodic orbit: 4 revolutions, mean line pressure on target within 0.01 %."""
     m = shipped_like[case].metrics
     assert m["periodic"] and m["revolutions"] <= 10
-    assert abs(m["mass_balance_error"]) <= 1e-3
+    assert abs(m["mass_balance_error"]) <= 1e-5
+    if case == "dual-rt":
+        assert m["revolutions"] <= 6
+        assert m["mean_delivery_pressure_bar"] == pytest.approx(201.0, rel=2e-4)
+
+
+@pytest.mark.slow
+def test_mass_and_pressure_forms_agree(shipped_like):
+    """The two forms of the same equations (excess node masses or pressures as states) give
+    the same periodic state: every summary metric within the integration tolerance (0.5 %),
+    and the pressure form's mass error is the only real difference (1e-3 against 1e-7)."""
+    a, b = shipped_like["single"].metrics, shipped_like["single-pressure-form"].metrics
+    for k in ("volumetric_efficiency", "flow_ripple_rms_lpm", "max_chamber_pressure_bar",
+              "min_chamber_pressure_bar", "mean_outlet_flow_lpm"):
+        assert a[k] == pytest.approx(b[k], rel=5e-3), k
+    assert abs(b["mass_balance_error"]) > 10.0 * abs(a["mass_balance_error"])
