@@ -8,7 +8,9 @@ ISO VG 46 (Table 11), leakage on, maximum-delivery relief grooves (Section 4.4).
 run). The geometry table is built first and not timed.
 
 ``--baseline`` also runs the same simulation with the fluid model evaluated directly at every
-right-hand side (no property table) and prints the ratio: the baseline in the same process.
+right-hand side (no property table, pressures as states) and prints the ratio: the baseline in
+the same process. ``--forms`` runs it with the pressures as the states as well and prints the
+cost of the default mass form (excess node masses as states, issue 14) against it.
 """
 import argparse
 import dataclasses
@@ -40,9 +42,10 @@ class DirectFluid:
         return fl.gas_volume_fraction(self.f, p)
 
 
-def run(table, grooves, revolutions, label):
+def run(table, grooves, revolutions, label, states="mass"):
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
-    opts = SimulationOptions(max_revolutions=revolutions, min_revolutions=revolutions)
+    opts = SimulationOptions(max_revolutions=revolutions, min_revolutions=revolutions,
+                             states=states)
     t = time.perf_counter()
     r = sim.simulate(table, op, circuit="RT", grooves=grooves, options=opts)
     s = (time.perf_counter() - t) / revolutions
@@ -50,7 +53,8 @@ def run(table, grooves, revolutions, label):
     print(f"{label:>10}: {s:7.2f} s/rev  eta_v {m['volumetric_efficiency']:.4f}  "
           f"flow ripple {m['flow_ripple_p2p_lpm']:.2f} L/min p2p  "
           f"pressure ripple {m['pressure_ripple_p2p_bar']:.2f} bar p2p  "
-          f"delivery {m['mean_delivery_pressure_bar']:.1f} bar")
+          f"delivery {m['mean_delivery_pressure_bar']:.1f} bar  "
+          f"mass balance {m['mass_balance_error']:.1e}")
     return s
 
 
@@ -59,6 +63,7 @@ def main():
     ap.add_argument("--steps", type=int, default=440)
     ap.add_argument("--revolutions", type=int, default=12)
     ap.add_argument("--baseline", action="store_true")
+    ap.add_argument("--forms", action="store_true")
     args = ap.parse_args()
     p = dataclasses.replace(load_design("ref2-helical"), center_distance=31.79e-3)
     t = time.perf_counter()
@@ -70,14 +75,18 @@ def main():
     fast = run(table, g, args.revolutions, "tabulated")
     print(f"goal <= 10 s/rev: {'met' if fast <= 10.0 else 'NOT met'} "
           f"({fast / 10.0:.2f} of the budget)")
+    press = None
+    if args.forms or args.baseline:
+        press = run(table, g, args.revolutions, "pressure", states="pressure")
+        print(f"cost of the mass form: {fast / press:.2f}x the pressure form")
     if args.baseline:
         orig = sim.TabulatedFluid
         sim.TabulatedFluid = DirectFluid
         try:
-            slow = run(table, g, args.revolutions, "direct")
+            slow = run(table, g, args.revolutions, "direct", states="pressure")
         finally:
             sim.TabulatedFluid = orig
-        print(f"speed-up of the property table: {slow / fast:.2f}x")
+        print(f"speed-up of the property table: {slow / press:.2f}x")
     return np.isfinite(fast)
 
 
