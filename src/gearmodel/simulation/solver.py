@@ -123,6 +123,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                          np.zeros(_Model.N_MASS)])
     nk = net.n_states + model.n_fractions           # states carried over between revolutions
     sizing = net.restriction is not None and opt.restriction_iterations > 0
+    released = 0               # the revolution at whose end the line was released
     if net.restriction is not None:
         # size the restriction for the kinematic flow at the target pressure drop (Eq 177),
         # then for the delivered flow with the line held at the target (below)
@@ -189,7 +190,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             progress(entry)
         dq = (abs(qm - history[-2]["mean_outlet_flow"]) / max(abs(qm), 1e-30)
               if len(history) > 1 else np.inf)
-        resized = sizing
+        # the revolution after the release starts with the line's step to its orbit (a flow
+        # pulse between the outlet volume and the line): not a periodic revolution either
+        resized = sizing or (released and rev == released + 1)
         if sizing:
             # the line is held at the target pressure, so the restriction that carries the
             # mean inflow of the line at that pressure scales with the flow (the orifice flow
@@ -208,6 +211,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             if ((abs(factor - 1.0) < 0.25 * opt.periodic_tol and change < opt.periodic_tol)
                     or rev >= opt.restriction_iterations):
                 sizing = model.hold_line = False
+                released = rev
                 p_end = model.pressures(end, y0[:S])[:, 0]
                 p_end[2] = op.outlet_pressure + _line_ripple_start(
                     net_in + out, q_r, net.volume[0, 2], props, op, tank)

@@ -354,7 +354,7 @@ def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, 
     integration error of rho_ref V(t): measured 1e-7 to 1e-6, so the bound here is 1e-5 (the
     pressure form gave -1.0e-3 for the single-flank case). The RT circuit sizes its
     restriction with the line held at the target, then releases it on the linearised
-    line's periodic orbit: 4 revolutions, mean line pressure on target within 0.01 %."""
+    line's periodic orbit: 5 revolutions, mean line pressure on target within 0.01 %."""
     m = shipped_like[case].metrics
     assert m["periodic"] and m["revolutions"] <= 10
     assert abs(m["mass_balance_error"]) <= 1e-5
