@@ -13,6 +13,14 @@ from gearmodel.numerics import wrap_angle
 from gearmodel.units import BAR
 
 
+#: largest bulk modulus [Pa] (at the outlet pressure) of a fluid integrated in the mass form.
+#: The excess-mass tolerance is ``rho V dp_tol / K``: for a fluid 700 times stiffer than oil
+#: (``K = 1e12``, the kinematic limit of the tests) the integrator must follow ``rho_ref V(t)``
+#: to 1e-10 and stalled (5e-9 s in 20000 steps), while the pressure form's mass error
+#: ``rho V dp_err / K`` is itself negligible there. 1e10 is five times any mineral oil.
+MASS_FORM_MAX_K = 1e10
+
+
 class _Model:
     """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
     :class:`gearmodel.fluid.table.TabulatedFluid`."""
@@ -26,7 +34,8 @@ class _Model:
         self.raw = raw
         # the excess node masses are the states (mass form, see :meth:`pressures`) unless the
         # dynamic cavitation model needs the pressures
-        self.mass_form = options.states == "mass" and not self.dynamic
+        self.mass_form = (options.states == "mass" and not self.dynamic
+                          and float(fluid.bulk_modulus(op.outlet_pressure)) < MASS_FORM_MAX_K)
         # reference densities of the excess-mass states (mass form): the port volumes at
         # their port pressures, the chambers at the inlet pressure
         self.rho_ref = np.full(S, float(fluid.density(op.inlet_pressure)))

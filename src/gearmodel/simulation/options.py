@@ -101,7 +101,9 @@ class SimulationOptions:
         known ``rho_ref V(t)`` (Ref 2 spur VT 2000 rpm / 200 bar: 4e-8 of the inlet mass per
         revolution against 1.0e-3 in the pressure form) at 7 % more time. ``pressure``:
         Eq 176 integrated in the pressures, which conserves mass only to the integration
-        tolerance (see ``rtol``). The dynamic cavitation model always integrates pressures.
+        tolerance (see ``rtol``). The dynamic cavitation model, and a fluid stiffer than
+        :data:`gearmodel.simulation.model.MASS_FORM_MAX_K` (1e10 Pa, where the pressure
+        form's mass error vanishes and the mass form stalls), always integrate pressures.
     restriction_iterations : int
         RT circuit: the most revolutions over which the restriction area is sized for the
         mean delivery-line pressure target: the line is held at the target and the area
