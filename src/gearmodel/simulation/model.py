@@ -21,6 +21,23 @@ from gearmodel.units import BAR
 MASS_FORM_MAX_K = 1e10
 
 
+#: smallest ratio of a chamber's least to its mean volume integrated in the mass form. The
+#: excess-mass tolerance follows the mean volume, so a chamber that empties to the network's
+#: dead volume (a CCHGP part whose sealing surface has left the face: 2.3e-4 of its mean for
+#: Ref 3) makes the dead volume's pressure ``K dz / (rho V)`` noise and the integrator stalled
+#: (1.3e-7 of a quarter revolution in 5000 steps). Involute spaces keep at least 6.5 % (Ref 2
+#: spur; helical 11 %, Gear 1 7.4 %, Gear 2 11 %).
+MASS_FORM_MIN_VOLUME = 1e-2
+
+
+def _volume_ratio(net):
+    """Least over the chambers of (least volume / mean volume) on the grid."""
+    V = net.volume[:, 3:net.n_states]
+    if V.size == 0:
+        return 1.0
+    return float(np.min(V.min(axis=0) / np.maximum(V.mean(axis=0), 1e-300)))
+
+
 class _Model:
     """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
     :class:`gearmodel.fluid.table.TabulatedFluid`."""
@@ -35,7 +52,8 @@ class _Model:
         # the excess node masses are the states (mass form, see :meth:`pressures`) unless the
         # dynamic cavitation model needs the pressures
         self.mass_form = (options.states == "mass" and not self.dynamic
-                          and float(fluid.bulk_modulus(op.outlet_pressure)) < MASS_FORM_MAX_K)
+                          and float(fluid.bulk_modulus(op.outlet_pressure)) < MASS_FORM_MAX_K
+                          and _volume_ratio(net) >= MASS_FORM_MIN_VOLUME)
         # reference densities of the excess-mass states (mass form): the port volumes at
         # their port pressures, the chambers at the inlet pressure
         self.rho_ref = np.full(S, float(fluid.density(op.inlet_pressure)))

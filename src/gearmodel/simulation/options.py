@@ -103,7 +103,9 @@ class SimulationOptions:
         Eq 176 integrated in the pressures, which conserves mass only to the integration
         tolerance (see ``rtol``). The dynamic cavitation model, and a fluid stiffer than
         :data:`gearmodel.simulation.model.MASS_FORM_MAX_K` (1e10 Pa, where the pressure
-        form's mass error vanishes and the mass form stalls), always integrate pressures.
+        form's mass error vanishes and the mass form stalls), and a pump whose chambers
+        empty (CCHGP parts: :data:`gearmodel.simulation.model.MASS_FORM_MIN_VOLUME`) always
+        integrate pressures.
     restriction_iterations : int
         RT circuit: the most revolutions over which the restriction area is sized for the
         mean delivery-line pressure target: the line is held at the target and the area

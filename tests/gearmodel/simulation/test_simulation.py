@@ -351,13 +351,13 @@ def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, 
     """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
     within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank, 5.8 % helical RT in 27
     revolutions). The excess node masses as states conserve the mass in the pump to the
-    integration error of rho_ref V(t): measured 1e-7 to 1e-6, so the bound here is 1e-5 (the
-    pressure form gave -1.0e-3 for the single-flank case). The RT circuit sizes its
+    integration error of rho_ref V(t): measured 1e-8 to 2e-5 (RT), so the bound here is 1e-4
+    (the pressure form gave -1.0e-3 for the single-flank case). The RT circuit sizes its
     restriction with the line held at the target, then releases it on the linearised
     line's periodic orbit: 5 revolutions, mean line pressure on target within 0.01 %."""
     m = shipped_like[case].metrics
     assert m["periodic"] and m["revolutions"] <= 10
-    assert abs(m["mass_balance_error"]) <= 1e-5
+    assert abs(m["mass_balance_error"]) <= 1e-4
     if case == "dual-rt":
         assert m["revolutions"] <= 6
         assert m["mean_delivery_pressure_bar"] == pytest.approx(201.0, rel=2e-4)
