@@ -207,7 +207,6 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             q_in, q_r = float(np.mean(net_in + out)), float(np.mean(out))
             factor = float(np.clip(q_in / q_r, 0.1, 10.0)) if q_in > 0.0 and q_r > 0.0 else 1.0
             model.area_scale[net.restriction] *= factor
-            entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
             if ((abs(factor - 1.0) < 0.25 * opt.periodic_tol and change < opt.periodic_tol)
                     or rev >= opt.restriction_iterations):
                 sizing = model.hold_line = False

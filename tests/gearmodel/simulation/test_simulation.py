@@ -373,3 +373,24 @@ def test_mass_and_pressure_forms_agree(shipped_like):
               "min_chamber_pressure_bar", "mean_outlet_flow_lpm"):
         assert a[k] == pytest.approx(b[k], rel=5e-3), k
     assert abs(b["mass_balance_error"]) > 10.0 * abs(a["mass_balance_error"])
+
+
+def test_line_release_on_the_linearised_orbit_closed_form():
+    """The RT line's release state (solver._line_ripple_start) against the closed form of
+    C dp/dt = m_in(t) - m_r (1 + p / (2 dp)) for a sinusoidal inflow m_in = m_r + a sin(k w t):
+    the periodic solution is p(t) = Im(a e^{i k w t} / (i k w C + m_r / (2 dp))), so at t = 0
+    p = Im(a / (i k w C + g)) = -a k w C / ((k w C)^2 + g^2)."""
+    from gearmodel.simulation.solver import _line_ripple_start
+
+    class Props:
+        def density_and_bulk_modulus(self, p):
+            return 850.0, 1.5e9
+
+    op = OperatingPoint.from_delta_p(2000.0, 200.0)
+    V, m_r, a, k, n = 1e-3, 0.45, 0.02, 22, 3960
+    t = np.arange(n) / n * 2.0 * np.pi / op.omega
+    m_in = m_r + a * np.sin(k * op.omega * t)
+    C, g = V * 850.0 / 1.5e9, m_r / (2.0 * op.delta_p)
+    expected = -a * k * op.omega * C / ((k * op.omega * C) ** 2 + g ** 2)
+    got = _line_ripple_start(m_in, m_r, V, Props(), op, op.inlet_pressure)
+    assert got == pytest.approx(expected, rel=1e-9)
