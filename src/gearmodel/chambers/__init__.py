@@ -19,6 +19,7 @@ _EXPORTS = {
     "chamber_areas": "revolution",
     "default_casing_radius": "placement",
     "default_steps": "table",
+    "simulation_steps": "table",
     "helical_hydraulic_diameters": "table",
     "helical_result": "helical",
     "helical_volumes": "cchgp",

@@ -60,6 +60,12 @@ def arc_openings(g, psi):
 _EDGE = 0.01
 #: outward offset [module units] of the edge midpoints that probe the neighbouring volume
 PROBE = 1e-6
+#: bisection steps that locate a change of neighbour inside a boundary edge: 0.01 / 2^24,
+#: 6e-10 module units
+_BISECT = 24
+#: distance [module units] either side of a vertex at which a change of neighbour is taken
+#: to be at the vertex itself (shared segments end at common vertices)
+_AT_VERTEX = 1e-9
 
 
 def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
@@ -68,7 +74,12 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
     Every boundary edge of each DC (split to at most ``_EDGE``) is assigned to the control
     volume just outside its midpoint: a gear (wall), another DC, a variable area, or the
     annulus outside the addendum discs, which is open to the port whose opening sector
-    contains it and sealed by the casing elsewhere.
+    contains it and sealed by the casing elsewhere. Where the neighbour changes between two
+    consecutive edges, the change is located on the boundary (at the shared vertex, or by
+    bisection of the probe along the two half edges), so the lengths are continuous in the
+    phase. Assigning whole edges made them staircases of ``_EDGE`` steps (Ref 2 spur: 0.86
+    mm^2 of outlet opening per step, which the 726-, 1452- and 2904-step grids sampled
+    differently; the flow ripple's peak-to-peak read 10.8, 11.9 and 12.8 L/min).
 
     Parameters
     ----------
@@ -89,37 +100,87 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
     xy, cidx = shapely.get_coordinates(rings, return_index=True)
     same = cidx[:-1] == cidx[1:]
     p0, p1 = xy[:-1][same], xy[1:][same]
-    owner = pidx[ridx[cidx[:-1][same]]]
+    ring = cidx[:-1][same]
+    owner = pidx[ridx[ring]]
     d = p1 - p0
     length = np.hypot(d[:, 0], d[:, 1])
     keep = length > 0.0
-    p0, d, length, owner = p0[keep], d[keep], length[keep], owner[keep]
-    q = p0 + 0.5 * d + PROBE * np.column_stack([d[:, 1], -d[:, 0]]) / length[:, None]
-    # neighbour code: -1 wall, -2 outlet, -3 inlet, -4 sealed, j >= 0 DC index
-    code = np.full(len(q), -9, dtype=int)
-    solid = shapely.contains_xy(G1, q[:, 0], q[:, 1]) | shapely.contains_xy(G2, q[:, 0], q[:, 1])
-    code[solid] = -1
-    free = np.nonzero(~solid)[0]
-    if free.size:
-        geoms = list(var_out) + list(var_in) + list(arr)      # later wins: a DC over a sliver
-        kind = np.concatenate([np.full(len(var_out), -2), np.full(len(var_in), -3),
-                               np.arange(n_dc)]).astype(int)
-        qx, qy, qo = q[free, 0], q[free, 1], owner[free]
-        bounds = shapely.bounds(np.array(geoms, dtype=object))
-        for geom, kd, b in zip(geoms, kind, bounds):
-            cand = np.nonzero((qx >= b[0]) & (qx <= b[2]) & (qy >= b[1]) & (qy <= b[3])
-                              & (qo != kd))[0]
-            if cand.size:
-                inside = shapely.contains_xy(geom, qx[cand], qy[cand])
-                code[free[cand[inside]]] = kd
-        rest = free[code[free] == -9]
-        if rest.size:
-            x, y = q[rest, 0], q[rest, 1]
-            a = g.center_distance
-            near1 = np.hypot(x, y) <= np.hypot(x - a, y)
-            th = np.where(near1, np.arctan2(y, x), np.arctan2(y, a - x))
-            inside = np.abs(th) <= g.opening_angle
-            code[rest] = np.where(inside, np.where(y > 0, -2, -3), -4)
+    p0, d, length, owner, ring = p0[keep], d[keep], length[keep], owner[keep], ring[keep]
+    u = d / length[:, None]                       # unit tangents
+    nrm = np.column_stack([u[:, 1], -u[:, 0]])     # outward normals
+    geoms = list(var_out) + list(var_in) + list(arr)      # later wins: a DC over a sliver
+    kind = np.concatenate([np.full(len(var_out), -2), np.full(len(var_in), -3),
+                           np.arange(n_dc)]).astype(int)
+    bounds = shapely.bounds(np.array(geoms, dtype=object)) if geoms else np.zeros((0, 4))
+
+    def classify(q, qo):
+        # neighbour code: -1 wall, -2 outlet, -3 inlet, -4 sealed, j >= 0 DC index
+        code = np.full(len(q), -9, dtype=int)
+        solid = (shapely.contains_xy(G1, q[:, 0], q[:, 1])
+                 | shapely.contains_xy(G2, q[:, 0], q[:, 1]))
+        code[solid] = -1
+        free = np.nonzero(~solid)[0]
+        if free.size:
+            qx, qy, qf = q[free, 0], q[free, 1], qo[free]
+            for geom, kd, b in zip(geoms, kind, bounds):
+                cand = np.nonzero((qx >= b[0]) & (qx <= b[2]) & (qy >= b[1]) & (qy <= b[3])
+                                  & (qf != kd))[0]
+                if cand.size:
+                    inside = shapely.contains_xy(geom, qx[cand], qy[cand])
+                    code[free[cand[inside]]] = kd
+            rest = free[code[free] == -9]
+            if rest.size:
+                x, y = q[rest, 0], q[rest, 1]
+                a = g.center_distance
+                near1 = np.hypot(x, y) <= np.hypot(x - a, y)
+                th = np.where(near1, np.arctan2(y, x), np.arctan2(y, a - x))
+                inside = np.abs(th) <= g.opening_angle
+                code[rest] = np.where(inside, np.where(y > 0, -2, -3), -4)
+        return code
+
+    code = classify(p0 + 0.5 * d + PROBE * nrm, owner)
+    # the next edge along each ring (rings are closed: the last edge meets the first)
+    idx = np.arange(len(code))
+    nxt = idx + 1
+    last = np.ones(len(code), dtype=bool)
+    last[:-1] = ring[1:] != ring[:-1]
+    first = np.ones(len(code), dtype=bool)
+    first[1:] = ring[1:] != ring[:-1]
+    if len(code):
+        nxt[last] = idx[first]
+    ca = np.nonzero(code != code[nxt])[0] if len(code) else idx
+    cb = nxt[ca]
+    extra_owner, extra_code, extra_len = [], [], []
+    if ca.size:
+        J = p0[cb]                                   # the shared vertex
+        qa = J - _AT_VERTEX * u[ca] + PROBE * nrm[ca]
+        qb = J + _AT_VERTEX * u[cb] + PROBE * nrm[cb]
+        both = np.concatenate([qa, qb])
+        c2 = classify(both, np.concatenate([owner[ca], owner[ca]]))
+        inner = ~((c2[:ca.size] == code[ca]) & (c2[ca.size:] == code[cb]))
+        a_, b_ = ca[inner], cb[inner]
+        if a_.size:
+            ha, hb = 0.5 * length[a_], 0.5 * length[b_]
+            lo, hi = np.zeros(a_.size), ha + hb
+            ma = p0[a_] + 0.5 * d[a_]
+            Jb = p0[b_]
+            for _ in range(_BISECT):
+                s_ = 0.5 * (lo + hi)
+                on_a = s_ < ha
+                q = np.where(on_a[:, None], ma + s_[:, None] * u[a_] + PROBE * nrm[a_],
+                             Jb + (s_ - ha)[:, None] * u[b_] + PROBE * nrm[b_])
+                c = classify(q, owner[a_])
+                left = c == code[a_]
+                lo = np.where(left, s_, lo)
+                hi = np.where(left, hi, s_)
+            shift = 0.5 * (lo + hi) - ha        # the change lies this far past the vertex
+            extra_owner += [owner[a_], owner[a_]]
+            extra_code += [code[a_], code[b_]]
+            extra_len += [shift, -shift]
+    if extra_owner:
+        owner = np.concatenate([owner] + extra_owner)
+        code = np.concatenate([code] + extra_code)
+        length = np.concatenate([length] + extra_len)
     out = {}
     index = {lab: j for j, lab in enumerate(labels)}
     z = g.teeth

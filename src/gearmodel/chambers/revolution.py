@@ -17,7 +17,7 @@ from gearmodel.chambers.ports import var_chunk
 from gearmodel.chambers.results import ChamberResult
 from gearmodel.numerics import wrap_angle
 
-__all__ = ["chamber_areas"]
+__all__ = ["chamber_areas", "rule2_switch_phases"]
 
 
 def _transition_mask(psi_sorted, crit, mid):
@@ -81,19 +81,7 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
     # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
     # and the undeformed shape free of the other gear
-    cand1 = (ev["area1"] > A_u1) | ~ev["valid1"]
-    cand2 = (ev["area2"] > A_u2) | ~ev["valid2"]
-    free1 = np.zeros(psi_list.size, dtype=bool)
-    free2 = np.zeros(psi_list.size, dtype=bool)
-    tol = 1e-10 * A_u1
-    for cand, free, own, other in ((cand1, free1, g.gear1, g.gear2),
-                                   (cand2, free2, g.gear2, g.gear1)):
-        ids = np.nonzero(cand)[0]
-        if ids.size:
-            us = shapely.polygons(own(psi_list[ids], ug))
-            gs = shapely.polygons(other(psi_list[ids]))
-            free[ids] = shapely.area(shapely.intersection(us, gs)) <= tol
-    crit1, crit2 = cand1 & free1, cand2 & free2
+    (crit1, cand1), (crit2, cand2) = _rule2_criterion(g, psi_list, ev, ug, A_u1, both=True)
     def1 = _transition_mask(psi_list, crit1, 0.0)
     def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
     # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
@@ -105,6 +93,8 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         "dc1": (psi_list[~def1 & (psi_list < 0)].max(), psi_list[~def1 & (psi_list > 0)].min()),
         "dc2": (psi_list[~def2 & (psi_list < g.dc2_mid_phase)].max(),
                 psi_list[~def2 & (psi_list > g.dc2_mid_phase)].min()),
+        "dc1_switch": rule2_switch_phases(g, psi_list, def1, 1, ug, A_u1),
+        "dc2_switch": rule2_switch_phases(g, psi_list, def2, 2, ug, A_u2),
     }
 
     n = n_steps
@@ -171,6 +161,50 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
                          fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
                          transitions, needs_shift, hv1, lv1, hv2, lv2, fg, cl,
                          cache={"psi": psi_list, "dc1": ev["dc1"], "dc2": ev["dc2"]})
+
+
+def _rule2_criterion(g, psi, ev, ug, A_u, both=False):
+    """Rule 2 / Figure 48 criterion of the DC1 and DC2 of pair 0 at phases ``psi``: the
+    deformed shape larger than the undeformed one (or not a valid polygon) and the undeformed
+    shape free of the other gear. ``ev``: :meth:`ChamberGeometry.evaluate_pair` at ``psi``.
+    ``both``: ``(criterion, first condition)`` per DC."""
+    out = []
+    tol = 1e-10 * A_u
+    for key, own, other in (("1", g.gear1, g.gear2), ("2", g.gear2, g.gear1)):
+        cand = (ev["area" + key] > A_u) | ~ev["valid" + key]
+        free = np.zeros(psi.size, dtype=bool)
+        ids = np.nonzero(cand)[0]
+        if ids.size:
+            us = shapely.polygons(own(psi[ids], ug))
+            gs = shapely.polygons(other(psi[ids]))
+            free[ids] = shapely.area(shapely.intersection(us, gs)) <= tol
+        out.append((cand & free, cand) if both else cand & free)
+    return out
+
+
+#: bisection steps of :func:`rule2_switch_phases`: a 0.5 deg grid cell to 5e-10 deg
+_SWITCH_BISECT = 30
+
+
+def rule2_switch_phases(g, psi_list, deformed, which, ug, A_u):
+    """Pair phases [rad] at which DC ``which`` (1 or 2) switches from deformed to undeformed
+    (Rule 2), on either side of its deformed interval: ``(low, high)``.
+
+    The grid only says that the switch lies between the last deformed and the first
+    undeformed phase; the criterion of :func:`_rule2_criterion` is bisected between them.
+    The DC's outline, and with it its openings (HV, LV, FG, CL and the relief grooves),
+    jump at the switch, and where the jump falls inside a grid cell decides how long the
+    switching DC stays connected through which opening (Ref 2 spur at 2000 rpm / 200 bar:
+    38 mm^2 of outlet opening at 23.9 deg).
+    """
+    idx = np.nonzero(deformed)[0]
+    a = psi_list[[idx.min(), idx.max()]]             # deformed: criterion false
+    b = psi_list[[idx.min() - 1, idx.max() + 1]]     # first undeformed: criterion true
+    for _ in range(_SWITCH_BISECT):
+        m = 0.5 * (a + b)
+        crit = _rule2_criterion(g, m, g.evaluate_pair(m), ug, A_u)[which - 1]
+        a, b = np.where(crit, a, m), np.where(crit, m, b)
+    return float(0.5 * (a[0] + b[0])), float(0.5 * (a[1] + b[1]))
 
 
 def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):

@@ -26,7 +26,7 @@ import numpy as np
 from gearmodel.kinematics.numerical import central_difference
 from gearmodel.numerics import wrap_angle
 
-__all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps", "involute_table", "involute_table_from_chambers", "tip_sealing", "tooth_dimensions"]
+__all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps", "involute_table", "involute_table_from_chambers", "simulation_steps", "tip_sealing", "tooth_dimensions"]
 
 _FORMAT = 1
 #: the dict-valued fields saved as ``group__key`` arrays (a file without one loads it empty)
@@ -38,6 +38,19 @@ def default_steps(teeth, minimum=720):
     """Smallest multiple of ``2N`` not below ``minimum`` (one-pitch reuse, both gears' phases)."""
     step = 2 * int(teeth)
     return int(step * np.ceil(minimum / step))
+
+
+def simulation_steps(teeth, family="involute"):
+    """Default angular steps of a simulation's geometry table: :func:`default_steps` with at
+    least 1440 steps for an involute pump, 720 for a CCHGP.
+
+    The lumped simulator's ripple metrics need the finer grid, which costs the chamber model
+    twice the time but the integrator almost nothing (its steps follow the flow, not the
+    table). Ref 2 spur, 2000 rpm / 200 bar, VT, flow ripple peak-to-peak: 10.96 / 11.71 /
+    11.94 L/min at 726 / 1452 / 2904 steps (6.8 % from 726 to 1452, 1.9 % from 1452 to 2904);
+    the simulation took 170 s at 726 and 182 s at 1452 steps.
+    """
+    return default_steps(teeth, minimum=1440 if family != "cchgp" else 720)
 
 
 def tip_sealing(centre_angle, half_width, opening_angle):
@@ -370,7 +383,37 @@ def _relabel(transverse, rot, vol):
         out[name] = rate * vol
         rel = wrap_angle(psi - mid)
         out[name + "_side"] = np.where(rel < 0.0, 1, -1).astype(np.int8)
+        if not rot:
+            out[name + "_switch"] = switch_fractions(
+                psi, deformed, transverse.transitions["dc" + name[1] + "_switch"], h)
     return out
+
+
+def switch_fractions(psi, deformed, switch_phases, h):
+    """Where in each grid cell a spur DC switches shape (Rule 2), as a fraction of the cell.
+
+    Parameters
+    ----------
+    psi : ndarray (n, N)
+        Pair phase of every DC at every step [rad].
+    deformed : ndarray (n, N) of bool
+    switch_phases : (float, float)
+        The pair phases of the switches (:func:`gearmodel.chambers.revolution.rule2_switch_phases`).
+    h : float
+        Grid step [rad].
+
+    Returns
+    -------
+    ndarray (n, N)
+        ``(psi_s - psi_i) / h`` in ``[0, 1]`` for the cell from step ``i`` to ``i + 1`` in
+        which the flag changes, NaN for every other cell.
+    """
+    d = np.asarray(deformed, dtype=bool)
+    cell = d != np.roll(d, -1, axis=0)
+    w = np.stack([wrap_angle(float(s) - psi) / h for s in switch_phases])      # (2, n, N)
+    inside = (w >= -1e-9) & (w <= 1.0 + 1e-9)
+    frac = np.where(inside[0], w[0], np.where(inside[1], w[1], np.nan))
+    return np.where(cell, np.clip(frac, 0.0, 1.0), np.nan)
 
 
 def _periodic_interp(x, grid, values):

@@ -32,7 +32,7 @@ import numpy as np
 
 from gearmodel.errors import InputError
 from gearmodel.network.leakage import _leakages
-from gearmodel.network.network import Network, _Builder
+from gearmodel.network.network import Network, _Builder, switch_cells
 from gearmodel.network.openings import (
     cchgp_openings,
     groove_connections,
@@ -90,12 +90,15 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
     volume[:, LINE] = pr["line_volume"]
     relabel = np.zeros((n, S))
     relabel_port = np.zeros((n, S), dtype=np.int8)
+    node_switch = np.full((n, S), np.nan)
     for name in clusters:
         volume[:, dc[name]] = table.volumes[name] + dead
         rate[:, dc[name]] = table.rates[name]
         if name in table.relabel:
             relabel[:, dc[name]] = table.relabel[name]
             relabel_port[:, dc[name]] = np.where(table.relabel[name + "_side"] > 0, OUT, IN)
+        if name + "_switch" in table.relabel:
+            node_switch[:, dc[name]] = table.relabel[name + "_switch"]
     b = _Builder(n)
     # ports and circuit
     port_dh = float(np.sqrt(4.0 * pr["inlet_area"] / np.pi))
@@ -123,11 +126,16 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
     o_names = [c[0] for c in b.o]
     g_names = [c[0] for c in b.g]
     stack = (lambda rows, j: np.column_stack([r[j] for r in rows]) if rows else np.zeros((n, 0)))
+    o_up = np.array([c[1] for c in b.o], dtype=int)
+    o_dn = np.array([c[2] for c in b.o], dtype=int)
+    o_area = stack(b.o, 3)
+    o_switch = (switch_cells(o_area, node_switch, o_up, o_dn)
+                if np.any(~np.isnan(node_switch)) else None)
     return Network(
         n_states=S, dc_slices={c: slice(int(dc[c][0]), int(dc[c][-1]) + 1) for c in clusters},
         phi=table.phi, volume=volume, rate=rate,
-        o_up=np.array([c[1] for c in b.o], dtype=int), o_dn=np.array([c[2] for c in b.o], dtype=int),
-        o_area=stack(b.o, 3), o_dh=stack(b.o, 4), o_names=o_names,
+        o_up=o_up, o_dn=o_dn, o_area=o_area, o_dh=stack(b.o, 4), o_names=o_names,
+        o_switch=o_switch,
         g_up=np.array([c[1] for c in b.g], dtype=int), g_dn=np.array([c[2] for c in b.g], dtype=int),
         g_cond=stack(b.g, 3), g_couette=stack(b.g, 4), g_names=g_names,
         restriction=restriction, outlet_port=outlet_port, inlet_port=inlet_port,

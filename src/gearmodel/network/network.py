@@ -45,6 +45,10 @@ class Network:
     relabel: np.ndarray = None    # (n, S) Rule 2 switch part of ``rate`` [m^3/rad]
     relabel_port: np.ndarray = None  # (n, S) node (inlet 0 / outlet 1) the switch trades with
     volume_floor: float = 0.0     # lower bound of the interpolated volumes [m^3]
+    #: (n, Co) fraction of the cell at which an orifice of a spur DC jumps with the DC's
+    #: Rule 2 switch (:func:`switch_cells`), NaN elsewhere
+    o_switch: np.ndarray = None
+
     groups: dict = field(default_factory=dict)
 
     @property
@@ -57,6 +61,15 @@ class Network:
         if getattr(self, "_o_slope", None) is None or self._o_slope.shape != self.o_area.shape:
             self._o_slope = monotone_slopes(self.o_area)
         return self._o_slope
+
+    @property
+    def o_ramps(self):
+        """Onset and closing cells of the orifice areas, (n, Co) each: the fraction of the
+        cell at which an opening that is closed at one end of the cell starts or ends
+        (:func:`opening_ramps`), NaN elsewhere."""
+        if getattr(self, "_o_ramps", None) is None or self._o_ramps[0].shape != self.o_area.shape:
+            self._o_ramps = opening_ramps(self.o_area)
+        return self._o_ramps
 
     def at(self, phi):
         """The angle tables at shaft angles ``phi`` (array (m,)).
@@ -93,9 +106,96 @@ class Network:
         s0, s1 = self.o_slope[i0], self.o_slope[i1]
         area = ((2 * w3 - 3 * w2 + 1) * a0 + (w3 - 2 * w2 + w) * s0 + (-2 * w3 + 3 * w2) * a1
                 + (w3 - w2) * s1)
-        return (vol, rate, area, lerp(self.o_dh),
+        on, off = self.o_ramps
+        x_on, x_off = on[i0], off[i0]
+        ramp_on = ~np.isnan(x_on)
+        ramp_off = ~np.isnan(x_off)
+        if np.any(ramp_on) or np.any(ramp_off):
+            with np.errstate(invalid="ignore", divide="ignore"):
+                up = a1 * np.clip((w - x_on) / (1.0 - x_on), 0.0, 1.0)
+                down = a0 * np.clip((x_off - w) / x_off, 0.0, 1.0)
+            area = np.where(ramp_on, up, np.where(ramp_off, down, area))
+        dh = lerp(self.o_dh)
+        if self.o_switch is not None:
+            # a jump at the Rule 2 switch: each side continues its own neighbouring cell
+            ws = self.o_switch[i0]
+            jump = ~np.isnan(ws)
+            if np.any(jump):
+                am, a2 = self.o_area[(i0 - 1) % n], self.o_area[(i1 + 1) % n]
+                left = np.maximum(a0 + (a0 - am) * w, 0.0)
+                right = np.maximum(a1 - (a2 - a1) * (1.0 - w), 0.0)
+                before = w < ws
+                area = np.where(jump, np.where(before, left, right), area)
+                dh = np.where(jump, np.where(before, self.o_dh[i0], self.o_dh[i1]), dh)
+        return (vol, rate, area, dh,
                 lerp(self.g_cond), lerp(self.g_couette), lerp(self.relabel),
                 self.relabel_port[np.where(w[:, 0] < 0.5, i0, i1)])
+
+
+def switch_cells(area, node_switch, up, dn):
+    """The cells in which an orifice jumps with a DC's Rule 2 switch, (n, Co).
+
+    Parameters
+    ----------
+    area : ndarray (n, Co)
+        Orifice areas on the grid.
+    node_switch : ndarray (n, S)
+        Per state node, the fraction of the cell at which it switches shape
+        (:func:`gearmodel.chambers.table.switch_fractions`), NaN elsewhere.
+    up, dn : ndarray (Co,)
+        End nodes of the orifices (boundary nodes ``>= S`` never switch).
+
+    Returns
+    -------
+    ndarray (n, Co)
+        The switch fraction of an end node of the orifice (or, where neither end switches,
+        of any DC switching in the cell) where the area's change over the cell exceeds twice
+        that over each neighbouring cell (a jump, not the smooth change that a cubic
+        interpolant follows), NaN elsewhere.
+    """
+    a = np.asarray(area, dtype=float)
+    S = node_switch.shape[1]
+    pad = np.concatenate([node_switch, np.full((len(a), 2), np.nan)], axis=1)
+    su, sd = pad[:, np.minimum(up, S + 1)], pad[:, np.minimum(dn, S + 1)]
+    ws = np.where(np.isnan(su), sd, su)
+    # an orifice also jumps when a neighbour of its DC switches (the DC2 of a pair when its
+    # DC1 does: they share the var_out boundary): any switch in the cell
+    with np.errstate(all="ignore"):
+        anyw = np.nanmin(np.where(np.isnan(node_switch), np.inf, node_switch), axis=1)
+    anyw = np.where(np.isfinite(anyw), anyw, np.nan)[:, None]
+    ws = np.where(np.isnan(ws), anyw, ws)
+    step = np.abs(np.roll(a, -1, axis=0) - a)
+    before = np.abs(a - np.roll(a, 1, axis=0))
+    after = np.abs(np.roll(a, -2, axis=0) - np.roll(a, -1, axis=0))
+    jump = step > 2.0 * np.maximum(before, after)
+    return np.where(jump, ws, np.nan)
+
+
+def opening_ramps(f):
+    """Where each orifice of ``f`` (n, C; periodic uniform grid) opens or closes inside a
+    cell, as a fraction of the cell: ``(on, off)``, each (n, C), NaN for other cells.
+
+    A cell whose start node is closed (0) and end node open starts opening at
+    ``x0 = 1 - f1 / (f2 - f1)`` (the two open nodes' line extrapolated to zero, clamped to
+    ``[0, 1)``; 0 where the area does not grow from ``f1`` to ``f2``), and the area in it is
+    the ramp ``f1 (x - x0) / (1 - x0)``; a cell that closes mirrors it with the two open
+    nodes before it. The interpolant of the open cells (:func:`monotone_slopes`) has zero
+    slope at the closed node and opens across the whole cell, so an opening that starts
+    with a kink between the nodes was spread over the cell: Ref 2 spur's outlet opening of
+    the meshing space starts 0.25 of a 726-step cell before the next node, linearly at
+    10 mm^2/deg (exact to 1e-3 from the 2904-step table), and the backflow through it
+    depends on where the kink lies. An opening that starts quadratically is taken to
+    start later, with the chord slope of the open nodes.
+    """
+    f = np.asarray(f, dtype=float)
+    f1, f2 = np.roll(f, -1, axis=0), np.roll(f, -2, axis=0)
+    fm = np.roll(f, 1, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x0 = np.where(f2 > f1, 1.0 - f1 / (f2 - f1), 0.0)
+        x1 = np.where(fm > f, f / (fm - f), 1.0)
+    on = np.where((f == 0.0) & (f1 > 0.0), np.clip(x0, 0.0, 1.0 - 1e-9), np.nan)
+    off = np.where((f > 0.0) & (f1 == 0.0), np.clip(x1, 1e-9, 1.0), np.nan)
+    return on, off
 
 
 def monotone_slopes(f):

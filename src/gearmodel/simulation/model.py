@@ -38,6 +38,11 @@ def _volume_ratio(net):
     return float(np.min(V.min(axis=0) / np.maximum(V.mean(axis=0), 1e-300)))
 
 
+class EvaluationBudgetExceeded(RuntimeError):
+    """The ODE took more right-hand-side evaluations than its budget (raised through
+    ``solve_ivp`` at the simulated time ``args[0]`` [s])."""
+
+
 class _Model:
     """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
     :class:`gearmodel.fluid.table.TabulatedFluid`."""
@@ -185,7 +190,14 @@ class _Model:
         drg = (fl.mixture_density_dynamic(raw, p, fv, fg + eps) - rho) / eps
         return rho, K, drv, drg
 
+    #: right-hand-side evaluations left in this revolution (:attr:`SimulationOptions.max_evaluations`;
+    #: the solver resets it every revolution)
+    evaluations_left = np.inf
+
     def __call__(self, t, y):
+        self.evaluations_left -= 1
+        if self.evaluations_left < 0:
+            raise EvaluationBudgetExceeded(t)
         y2 = y if y.ndim == 2 else y[:, None]
         S = self.S
         geo = self.geometry(t, y2.shape[1])

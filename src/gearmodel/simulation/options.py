@@ -112,6 +112,13 @@ class SimulationOptions:
         scaled to the mean flow it takes, until the chambers repeat and the area has settled
         to ``periodic_tol / 4``; then the line is released and the area held. The run is
         periodic only with the line released. 0: the kinematic sizing, not corrected.
+    max_evaluations : int
+        Most right-hand-side evaluations of the ODE in one revolution (the Jacobian's columns
+        are one vectorized evaluation). A revolution that needs more ends the run with a
+        :class:`gearmodel.errors.SolverError` (a failed simulation, which a caller can treat
+        as an infeasible design) instead of running on. The cost is bounded by a count, not
+        a clock, so the same inputs fail or pass on every machine. Ref 2 spur, 2000 rpm, 110 steps: about 2e4
+        evaluations per revolution (0.8 ms each); the default 1e6 is about 15 minutes.
     """
 
     cq_max: float = 0.7
@@ -127,6 +134,7 @@ class SimulationOptions:
     restriction_iterations: int = 20
     cavitation: str = "static"
     states: str = "mass"
+    max_evaluations: int = 1_000_000
 
     def __post_init__(self):
         if self.cavitation not in ("static", "dynamic"):
@@ -143,5 +151,9 @@ class SimulationOptions:
         if not 1 <= self.min_revolutions <= self.max_revolutions:
             raise InputError("options.min_revolutions/max_revolutions: allowed "
                              "1 <= min_revolutions <= max_revolutions")
+        if not (isinstance(self.max_evaluations, (int, np.integer))
+                and self.max_evaluations >= 100):
+            raise InputError(f"options.max_evaluations = {self.max_evaluations}: allowed an "
+                             "integer >= 100")
         if not 0.0 < self.periodic_tol < 1.0:
             raise InputError(f"options.periodic_tol = {self.periodic_tol}: allowed (0, 1)")

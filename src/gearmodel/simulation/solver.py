@@ -47,6 +47,7 @@ from gearmodel.fluid.table import TabulatedFluid
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings, PortSettings
 from gearmodel.simulation.model import (
+    EvaluationBudgetExceeded,
     _initial_pressures,
     _Model,
     _node_masses,
@@ -143,10 +144,18 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     for rev in range(1, opt.max_revolutions + 1):
         start = (rev - 1) * T
         end = start + T
-        sol = solve_ivp(model, (start, end), y0, method=opt.method,
-                        t_eval=np.clip(start + ts, start, end),
-                        rtol=rtol, atol=atol, vectorized=True,
-                        **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
+        model.evaluations_left = opt.max_evaluations
+        try:
+            sol = solve_ivp(model, (start, end), y0, method=opt.method,
+                            t_eval=np.clip(start + ts, start, end),
+                            rtol=rtol, atol=atol, vectorized=True,
+                            **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
+        except EvaluationBudgetExceeded as exc:
+            deg = np.degrees((exc.args[0] - start) * op.omega)
+            raise SolverError(f"simulate: revolution {rev} took more than solver.max_evaluations "
+                              f"= {opt.max_evaluations} ODE evaluations (stopped at {deg:.3g} "
+                              "deg of the revolution); raise it, or coarsen the tolerances"
+                              ) from None
         if not sol.success:
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
                                f"{sol.message}")

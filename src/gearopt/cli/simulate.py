@@ -58,7 +58,8 @@ def add_parser(subparsers):
                    help="operating centre distance [mm] (involute; default the design's)")
     p.add_argument("--casing-radius-mm", type=float, metavar="R", help="casing radius [mm]")
     p.add_argument("--steps", type=int, metavar="N",
-                   help="angular steps per revolution, a multiple of 2N (default: default_steps)")
+                   help="angular steps per revolution, a multiple of 2N (default: at least 1440 for "
+                        "involute pumps, 720 for CCHGP)")
     p.add_argument("--grooves", metavar="NAME|none",
                    help="relief grooves: section4.4 (involute default), none, or a shipped "
                         "layout")

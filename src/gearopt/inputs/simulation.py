@@ -17,7 +17,7 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
     grooves: section4.4                # involute default: Section 4.4 at eta = 0 (maximum
                                        # delivery); none | a shipped layout (CCHGP: none only)
     geometry:
-      steps: 726                       # per revolution, a multiple of 2N; default default_steps(N)
+      steps: 1452                      # per revolution, a multiple of 2N; default simulation_steps(N)
       center_distance_mm: 31.79        # involute only; default the design's
       casing_radius_mm: 19.36          # default: the design's (CCHGP) or r_a + Ref 2's gap
       opening_angle_deg: 60            # port opening; default 60 (CCHGP: casing_opening_start_deg)
@@ -51,6 +51,7 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
       lambda_crit: 1000
       choking: true
       states: mass                     # mass (conserves mass exactly) | pressure
+      max_evaluations: 1000000         # ODE evaluations per revolution before the run fails
 
 :func:`load_simulation` reads and validates one (unknown keys and values out of range are
 one-line :class:`InputError` messages naming the key and the allowed range);
@@ -179,6 +180,7 @@ class SolverSpec(_Strict):
     lambda_crit: float = Field(default=1000.0, gt=0.0, le=1e7)
     choking: bool = True
     states: Literal["mass", "pressure"] = "mass"
+    max_evaluations: int = Field(default=1_000_000, ge=100, le=10**9)
 
     @model_validator(mode="after")
     def _revolutions(self):

@@ -106,7 +106,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
     ``spec.geometry.file`` give a saved table; its steps, centre distance, casing radius and
     opening angle are then used (explicit different values are an error).
     """
-    from gearmodel.chambers.table import default_steps
+    from gearmodel.chambers.table import simulation_steps
     from gearmodel.network.settings import LeakageSettings, PortSettings
     from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 
@@ -163,8 +163,8 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
     if steps is not None and steps % (2 * z):
         raise InputError(f"{where}: geometry.steps = {steps}: must be a multiple of 2N = {2 * z} "
                          f"(allowed: {MIN_STEPS} .. 100000 in multiples of {2 * z}, e.g. "
-                         f"{default_steps(z)})")
-    prep.steps = default_steps(z) if steps is None else int(steps)
+                         f"{simulation_steps(z, data.get('family', 'involute'))})")
+    prep.steps = simulation_steps(z, data.get("family", "involute")) if steps is None else int(steps)
     prep.center_distance = cd
     prep.casing_radius = to_si(rc, MM)
     prep.opening_angle = math.radians(oa)
@@ -203,7 +203,8 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
             rtol=s.rtol, atol=to_si(s.atol_bar, BAR), max_revolutions=s.max_revolutions,
             min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
             samples_per_revolution=s.samples_per_revolution,
-            restriction_iterations=s.restriction_iterations, states=s.states)
+            restriction_iterations=s.restriction_iterations, states=s.states,
+            max_evaluations=s.max_evaluations)
     except ValueError as exc:
         raise InputError(f"{where}: {first_line(exc)}") from None
     if lk.axial_leakage_area_mm2 is not None:

@@ -213,3 +213,55 @@ def test_upper_fraction_is_the_face_above_the_sealing_surface(ref3):
     np.testing.assert_allclose(up[inside], 1.0 - z[inside], atol=1e-12)
     out = up[~inside]
     assert np.all((np.abs(out) < 1e-12) | (np.abs(out - 1.0) < 1e-12))     # round-off
+
+
+def test_a_change_of_neighbour_inside_an_edge_is_located_on_it():
+    """Closed form: a unit-square DC whose bottom edge borders the outlet's variable volume
+    from x = 0 to 0.3037 (inside a 0.01 segment). The old whole-segment assignment gave 0.30
+    or 0.31 (a staircase in the phase); the located change gives the length to the bisection
+    precision (0.01 / 2^24). The wall of a gear over the rest of the bottom edge is a shared
+    vertex-free change too."""
+    from types import SimpleNamespace
+
+    from shapely.geometry import Polygon, box
+
+    from gearmodel.chambers.openings import classify_openings
+
+    g = SimpleNamespace(center_distance=10.0, opening_angle=0.0, teeth=12)
+    dc = box(0.0, 0.0, 1.0, 1.0)
+    var_out = [box(-1.0, -1.0, 0.3037, 0.0)]
+    G1 = Polygon([(0.71234, -0.5), (2.0, -0.5), (2.0, 0.0), (0.71234, 0.0)])
+    G2 = Polygon()
+    out = classify_openings(g, G1, G2, [dc], [(0, 1)], var_out, [])
+    assert out[(0, 1)][0] == pytest.approx(0.3037, abs=1e-8)
+    assert out[(0, 1)][1] == 0.0
+
+
+def test_rule2_switch_phase_does_not_depend_on_the_grid(ref2):
+    """The bisected Rule 2 switch phases lie between the last deformed and the first
+    undeformed grid phase, and a grid of another size gives the same phases to the bisection
+    precision (a 0.5 deg cell / 2^30)."""
+    p, r = ref2
+    other = chamber_areas(p, n_steps=290, casing_radius=RC_REF2,
+                          center_distance=r.geometry.center_distance)
+    for key in ("dc1", "dc2"):
+        lo, hi = r.transitions[key + "_switch"]
+        u_lo, u_hi = r.transitions[key]                  # first undeformed grid phases
+        h = 2 * np.pi / len(r.phi)
+        assert u_lo < lo < u_lo + h and u_hi - h < hi < u_hi
+        np.testing.assert_allclose(other.transitions[key + "_switch"], (lo, hi), atol=1e-9)
+
+
+def test_switch_fractions_closed_form():
+    """The cell and the fraction of it at which a DC's flag changes, from the switch phases."""
+    from gearmodel.chambers.table import switch_fractions
+
+    n = 100
+    h = 2 * np.pi / n
+    psi = (h * np.arange(n) - np.pi)[:, None]
+    lo, hi = psi[40, 0] + 0.3 * h, psi[70, 0] + 0.8 * h     # inside cells 40 and 70
+    deformed = (psi > lo) & (psi < hi)
+    w = switch_fractions(psi, deformed, (lo, hi), h)[:, 0]
+    cells = np.nonzero(~np.isnan(w))[0]
+    assert cells.tolist() == [40, 70]
+    np.testing.assert_allclose(w[cells], [0.3, 0.8], atol=1e-9)

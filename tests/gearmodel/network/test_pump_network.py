@@ -99,3 +99,38 @@ def test_monotone_area_interpolation_closed_forms():
         v = hermite(i, w, 1)
         lo, hi = sorted((f[i, 1], f[(i + 1) % n, 1]))
         assert np.all(v >= lo - 1e-12) and np.all(v <= hi + 1e-12)
+
+
+def test_opening_ramps_reproduce_a_kinked_onset_and_closing():
+    """Closed form: an orifice that opens linearly from a phase inside a grid cell and
+    closes linearly inside another is located to the cell fraction by the two open nodes'
+    line, so the ramp inside those cells is the exact area."""
+    from gearmodel.network.network import opening_ramps
+
+    n = 60
+    x = np.arange(n, dtype=float)
+    x0, x1 = 10.37, 31.62                      # onset and closing, in cells
+    f = np.clip(np.minimum(2.0 * (x - x0), 1.5 * (x1 - x)), 0.0, None)[:, None]
+    on, off = opening_ramps(f)
+    assert np.nonzero(~np.isnan(on[:, 0]))[0].tolist() == [10]
+    assert np.nonzero(~np.isnan(off[:, 0]))[0].tolist() == [31]
+    assert on[10, 0] == pytest.approx(0.37, abs=1e-12)
+    assert off[31, 0] == pytest.approx(0.62, abs=1e-12)
+
+
+def test_switch_cells_mark_jumps_only():
+    """An orifice that jumps inside a cell where an end node switches takes the switch's
+    fraction; one that changes smoothly there, and boundary nodes, do not."""
+    from gearmodel.network.network import switch_cells
+
+    n = 40
+    x = np.arange(n, dtype=float)
+    jump = 1.0 + 0.01 * x + np.where(x > 12, 5.0, 0.0)     # jumps between nodes 12 and 13
+    smooth = 1.0 + 0.01 * x
+    area = np.column_stack([jump, smooth])
+    node_switch = np.full((n, 4), np.nan)
+    node_switch[12, 3] = 0.4                                 # node 3 switches in cell 12
+    ws = switch_cells(area, node_switch, np.array([3, 3]), np.array([5, 1]))
+    assert np.nonzero(~np.isnan(ws[:, 0]))[0].tolist() == [12]
+    assert ws[12, 0] == pytest.approx(0.4)
+    assert np.all(np.isnan(ws[:, 1]))

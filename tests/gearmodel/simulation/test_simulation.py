@@ -53,6 +53,7 @@ def kinematic_runs(dual, single):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["dual", "single"])
+@pytest.mark.xdist_group("simulation-kinematic")
 def test_stiff_pressure_free_flow_is_the_kinematic_flow(kinematic_runs, case):
     """Must show 1 (the logic of Figure 189): with no pressure difference, no leakage and a
     stiff fluid the outlet flow is the numerical kinematic flow of the chamber model: RMS
@@ -67,6 +68,7 @@ def test_stiff_pressure_free_flow_is_the_kinematic_flow(kinematic_runs, case):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("simulation-kinematic")
 def test_ripple_order_dual_and_single_flank(kinematic_runs):
     """Dual flank: fundamental 2N per revolution; single flank: N (Ref 2, N = 11)."""
     assert kinematic_runs["dual"].metrics["ripple_fundamental_per_rev"] == 22
@@ -103,6 +105,7 @@ def coarse():
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("simulation-loaded")
 def test_mass_balance_over_a_periodic_cycle(loaded):
     """Must show 2: mean inlet mass flow = mean outlet + drained mass flow within 0.1 %
     (Eq 176 in its mass-conserving form; the tabulated fluid keeps K = rho dp/drho)."""
@@ -113,6 +116,7 @@ def test_mass_balance_over_a_periodic_cycle(loaded):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("simulation-loaded")
 def test_delivery_deficit_is_the_compression_flow(loaded, dual):
     """Must show 3 (Eq 270): with the leakage off the delivery deficit grows with the pressure
     as the flow that compresses the tooth spaces, Q = n V dp / K.
@@ -347,6 +351,7 @@ def shipped_like():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["helical-vt", "single", "dual-rt"])
+@pytest.mark.xdist_group("simulation-shipped")
 def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, case):
     """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
     within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank, 5.8 % helical RT in 27
@@ -364,6 +369,7 @@ def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, 
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("simulation-shipped")
 def test_mass_and_pressure_forms_agree(shipped_like):
     """The two forms of the same equations (excess node masses or pressures as states) give
     the same periodic state: every summary metric within the integration tolerance (0.5 %),
@@ -394,3 +400,17 @@ def test_line_release_on_the_linearised_orbit_closed_form():
     expected = -a * k * op.omega * C / ((k * op.omega * C) ** 2 + g ** 2)
     got = _line_ripple_start(m_in, m_r, V, Props(), op, op.inlet_pressure)
     assert got == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_revolution_over_its_evaluation_budget_fails_with_the_key():
+    """A revolution that needs more ODE evaluations than ``max_evaluations`` ends the run with
+    a one-line SolverError naming the key rather than running on; the budget is a count, so the same inputs fail on every machine."""
+    from gearmodel.errors import SolverError
+
+    t = involute_table(load_design("ref2-spur"), n_steps=48, n_jobs=1)
+    with pytest.raises(SolverError, match=r"revolution 1 took more than "
+                                          r"solver\.max_evaluations = 300 ODE evaluations"):
+        simulate(t, OperatingPoint.from_delta_p(2000.0, 50.0),
+                 options=SimulationOptions(max_evaluations=300))
+    with pytest.raises(ValueError, match=r"options\.max_evaluations = 5: allowed an integer >= 100"):
+        SimulationOptions(max_evaluations=5)

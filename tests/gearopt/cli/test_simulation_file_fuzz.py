@@ -23,7 +23,9 @@ BASE = {
     "geometry": {"center_distance_mm": 31.79, "casing_radius_mm": 19.36, "steps": 110},
     "leakage": {"lateral_gap_um": 20, "eccentricity1_um": [0.0, 0.0]},
     "ports": {"outlet_volume_cm3": 50.0},
-    "solver": {"max_revolutions": 1, "min_revolutions": 1},
+    # the evaluation budget (5x the base case's 2e4) bounds an expensive mutation to about
+    # a minute: past it the run ends with one `gearopt: failed:` line, which is an answer
+    "solver": {"max_revolutions": 1, "min_revolutions": 1, "max_evaluations": 100000},
 }
 #: key paths that are mutated; the cost knobs (revolutions, steps, tolerances) are not: their
 #: ranges are validated, and a valid but expensive value is a long run, not a failure
@@ -56,7 +58,10 @@ def table_file(tmp_path_factory):
     return path
 
 
+# CI runs the same 200 examples every time (derandomized: a failure there reproduces here with
+# CI=1); a local run draws 40 new ones
 @settings(max_examples=200 if os.environ.get("CI") else 40, deadline=None,
+          derandomize=bool(os.environ.get("CI")),
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(mutations=st.lists(st.tuples(st.sampled_from(PATHS), VALUES), min_size=1, max_size=3),
        reuse=st.booleans())
