@@ -65,8 +65,8 @@ class Network:
     @property
     def o_ramps(self):
         """Onset and closing cells of the orifice areas, (n, Co) each: the fraction of the
-        cell at which an opening that is closed at one end of the cell starts or ends
-        (:func:`opening_ramps`), NaN elsewhere."""
+        cell at which an opening that is closed at one end of the cell starts or ends, and
+        the power of its law (:func:`opening_ramps`), NaN elsewhere."""
         if getattr(self, "_o_ramps", None) is None or self._o_ramps[0].shape != self.o_area.shape:
             self._o_ramps = opening_ramps(self.o_area)
         return self._o_ramps
@@ -106,14 +106,14 @@ class Network:
         s0, s1 = self.o_slope[i0], self.o_slope[i1]
         area = ((2 * w3 - 3 * w2 + 1) * a0 + (w3 - 2 * w2 + w) * s0 + (-2 * w3 + 3 * w2) * a1
                 + (w3 - w2) * s1)
-        on, off = self.o_ramps
+        on, off, p_on, p_off = self.o_ramps
         x_on, x_off = on[i0], off[i0]
         ramp_on = ~np.isnan(x_on)
         ramp_off = ~np.isnan(x_off)
         if np.any(ramp_on) or np.any(ramp_off):
             with np.errstate(invalid="ignore", divide="ignore"):
-                up = a1 * np.clip((w - x_on) / (1.0 - x_on), 0.0, 1.0)
-                down = a0 * np.clip((x_off - w) / x_off, 0.0, 1.0)
+                up = a1 * np.clip((w - x_on) / (1.0 - x_on), 0.0, 1.0) ** p_on[i0]
+                down = a0 * np.clip((x_off - w) / x_off, 0.0, 1.0) ** p_off[i0]
             area = np.where(ramp_on, up, np.where(ramp_off, down, area))
         dh = lerp(self.o_dh)
         if self.o_switch is not None:
@@ -171,31 +171,61 @@ def switch_cells(area, node_switch, up, dn):
     return np.where(jump, ws, np.nan)
 
 
-def opening_ramps(f):
-    """Where each orifice of ``f`` (n, C; periodic uniform grid) opens or closes inside a
-    cell, as a fraction of the cell: ``(on, off)``, each (n, C), NaN for other cells.
+def _power_onset(f1, f2, f3):
+    """Fit ``f = c (x - x0)^a`` to three consecutive open node values ``f1 < f2 < f3`` (one
+    cell apart) of an opening that is closed one cell before ``f1``: ``(u, a)`` with ``u``
+    the distance [cells] of the ``f1`` node from the onset, in ``(0, 1]``, and ``a`` the
+    power. NaN where the values do not grow or the fit leaves ``a`` in ``[0.5, 3]``.
 
-    A cell whose start node is closed (0) and end node open starts opening at
-    ``x0 = 1 - f1 / (f2 - f1)`` (the two open nodes' line extrapolated to zero, clamped to
-    ``[0, 1)``; 0 where the area does not grow from ``f1`` to ``f2``), and the area in it is
-    the ramp ``f1 (x - x0) / (1 - x0)``; a cell that closes mirrors it with the two open
-    nodes before it. The interpolant of the open cells (:func:`monotone_slopes`) has zero
-    slope at the closed node and opens across the whole cell, so an opening that starts
-    with a kink between the nodes was spread over the cell: Ref 2 spur's outlet opening of
-    the meshing space starts 0.25 of a 726-step cell before the next node, linearly at
-    10 mm^2/deg (exact to 1e-3 from the 2904-step table), and the backflow through it
-    depends on where the kink lies. An opening that starts quadratically is taken to
-    start later, with the chord slope of the open nodes.
+    ``ln(f2/f1) = a ln((u+1)/u)`` and ``ln(f3/f2) = a ln((u+2)/(u+1))``; ``u`` is bisected
+    on ``ln(f3/f2) ln((u+1)/u) - ln(f2/f1) ln((u+2)/(u+1))`` (positive as ``u -> 0``; an
+    onset at the closed node itself, ``u = 1``, where it is not negative at 1).
+    """
+    ok = (f1 > 0.0) & (f2 > f1) & (f3 > f2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        L1, L2 = np.log(f2 / f1), np.log(f3 / f2)
+
+        def g(u):
+            return L2 * np.log((u + 1.0) / u) - L1 * np.log((u + 2.0) / (u + 1.0))
+
+        lo, hi = np.full(np.shape(f1), 1e-6), np.ones(np.shape(f1))
+        at_node = g(hi) >= 0.0
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            pos = g(mid) > 0.0
+            lo, hi = np.where(pos, mid, lo), np.where(pos, hi, mid)
+        u = np.where(at_node, 1.0, 0.5 * (lo + hi))
+        a = L1 / np.log((u + 1.0) / u)
+    good = ok & np.isfinite(a) & (a >= 0.5) & (a <= 3.0)
+    return np.where(good, u, np.nan), np.where(good, a, np.nan)
+
+
+def opening_ramps(f):
+    """Where and how each orifice of ``f`` (n, C; periodic uniform grid) opens or closes
+    inside a cell: ``(on, off, p_on, p_off)``, each (n, C), NaN for other cells.
+
+    A cell whose start node is closed (0) and whose next three nodes grow opens at the
+    fraction ``x0`` of the cell with the power law ``f1 ((x - x0) / (1 - x0))^a`` fitted to
+    those three nodes (:func:`_power_onset`); a cell that closes mirrors it with the three
+    open nodes before it. The monotone cubic of the open cells (:func:`monotone_slopes`) has
+    zero slope at the closed node and opens across the whole cell, which suits an opening
+    that starts like ``(phi - phi0)^2`` at the node (a space's corner entering a groove) but
+    not one that starts with a kink between the nodes: Ref 2 spur's outlet opening of the
+    meshing space starts linearly (10 mm^2/deg) 0.25 of a 726-step cell before the next
+    node, and the backflow through it depends on where the kink lies. Cells whose nodes do
+    not fit a power between 0.5 and 3 keep the cubic.
     """
     f = np.asarray(f, dtype=float)
-    f1, f2 = np.roll(f, -1, axis=0), np.roll(f, -2, axis=0)
-    fm = np.roll(f, 1, axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x0 = np.where(f2 > f1, 1.0 - f1 / (f2 - f1), 0.0)
-        x1 = np.where(fm > f, f / (fm - f), 1.0)
-    on = np.where((f == 0.0) & (f1 > 0.0), np.clip(x0, 0.0, 1.0 - 1e-9), np.nan)
-    off = np.where((f > 0.0) & (f1 == 0.0), np.clip(x1, 1e-9, 1.0), np.nan)
-    return on, off
+    def r(k):                                     # the values at node i + k
+        return np.roll(f, -k, axis=0)
+
+    u_on, a_on = _power_onset(r(1), r(2), r(3))
+    u_off, a_off = _power_onset(f, r(-1), r(-2))
+    start = (f == 0.0) & (r(1) > 0.0)
+    end = (f > 0.0) & (r(1) == 0.0)
+    on = np.where(start, 1.0 - u_on, np.nan)
+    off = np.where(end, u_off, np.nan)
+    return on, off, np.where(start, a_on, np.nan), np.where(end, a_off, np.nan)
 
 
 def monotone_slopes(f):

@@ -102,20 +102,25 @@ def test_monotone_area_interpolation_closed_forms():
 
 
 def test_opening_ramps_reproduce_a_kinked_onset_and_closing():
-    """Closed form: an orifice that opens linearly from a phase inside a grid cell and
-    closes linearly inside another is located to the cell fraction by the two open nodes'
-    line, so the ramp inside those cells is the exact area."""
+    """Closed form: orifices that open like ``(x - x0)^a`` from a phase inside a grid cell
+    (a = 1: a tip corner passing an edge; a = 2: a corner entering a groove; 1.5) and close
+    alike are located to the cell fraction, with the power, by the three open nodes, so the
+    law inside those cells is the exact area."""
     from gearmodel.network.network import opening_ramps
 
     n = 60
     x = np.arange(n, dtype=float)
-    x0, x1 = 10.37, 31.62                      # onset and closing, in cells
-    f = np.clip(np.minimum(2.0 * (x - x0), 1.5 * (x1 - x)), 0.0, None)[:, None]
-    on, off = opening_ramps(f)
-    assert np.nonzero(~np.isnan(on[:, 0]))[0].tolist() == [10]
-    assert np.nonzero(~np.isnan(off[:, 0]))[0].tolist() == [31]
-    assert on[10, 0] == pytest.approx(0.37, abs=1e-12)
-    assert off[31, 0] == pytest.approx(0.62, abs=1e-12)
+    for a, x0, x1 in ((1.0, 10.37, 31.62), (2.0, 10.0, 31.9), (1.5, 10.2, 31.3)):
+        f = np.clip(np.minimum(x - x0, x1 - x), 0.0, None) ** a
+        on, off, p_on, p_off = opening_ramps(f[:, None])
+        i_on = int(np.floor(x0))
+        i_off = int(np.ceil(x1)) - 1
+        assert np.nonzero(~np.isnan(on[:, 0]))[0].tolist() == [i_on]
+        assert np.nonzero(~np.isnan(off[:, 0]))[0].tolist() == [i_off]
+        assert on[i_on, 0] == pytest.approx(x0 - i_on, abs=1e-9)
+        assert off[i_off, 0] == pytest.approx(x1 - i_off, abs=1e-9)
+        assert p_on[i_on, 0] == pytest.approx(a, abs=1e-9)
+        assert p_off[i_off, 0] == pytest.approx(a, abs=1e-9)
 
 
 def test_switch_cells_mark_jumps_only():
