@@ -80,3 +80,10 @@ def chromium(tmp_path_factory):
         return p.stdout, console
 
     return run
+
+
+def pytest_collection_modifyitems(config, items):
+    """The whole-campaign tests (tests/integration, the longest: table15 runs its campaign three
+    times, about 12 minutes) first, so that the two xdist workers of ``.ci/run`` do not wait
+    for it at the end of the slow suite; the order is otherwise unchanged."""
+    items.sort(key=lambda item: not item.nodeid.startswith("tests/integration/"))
