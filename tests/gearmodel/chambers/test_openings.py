@@ -242,7 +242,7 @@ def test_rule2_switch_phase_does_not_depend_on_the_grid(ref2):
     undeformed grid phase, and a grid of another size gives the same phases to the bisection
     precision (a 0.5 deg cell / 2^30)."""
     p, r = ref2
-    other = chamber_areas(p, n_steps=290, casing_radius=RC_REF2,
+    other = chamber_areas(p, n_steps=110, casing_radius=RC_REF2,
                           center_distance=r.geometry.center_distance)
     for key in ("dc1", "dc2"):
         lo, hi = r.transitions[key + "_switch"]
