@@ -160,8 +160,7 @@ def switch_cells(area, node_switch, up, dn):
     ws = np.where(np.isnan(su), sd, su)
     # an orifice also jumps when a neighbour of its DC switches (the DC2 of a pair when its
     # DC1 does: they share the var_out boundary): any switch in the cell
-    with np.errstate(all="ignore"):
-        anyw = np.nanmin(np.where(np.isnan(node_switch), np.inf, node_switch), axis=1)
+    anyw = np.min(np.where(np.isnan(node_switch), np.inf, node_switch), axis=1)
     anyw = np.where(np.isfinite(anyw), anyw, np.nan)[:, None]
     ws = np.where(np.isnan(ws), anyw, ws)
     step = np.abs(np.roll(a, -1, axis=0) - a)
