@@ -48,7 +48,6 @@ class Network:
     #: (n, Co) fraction of the cell at which an orifice of a spur DC jumps with the DC's
     #: Rule 2 switch (:func:`switch_cells`), NaN elsewhere
     o_switch: np.ndarray = None
-
     groups: dict = field(default_factory=dict)
 
     @property
@@ -218,13 +217,15 @@ def opening_ramps(f):
     def r(k):                                     # the values at node i + k
         return np.roll(f, -k, axis=0)
 
-    u_on, a_on = _power_onset(r(1), r(2), r(3))
-    u_off, a_off = _power_onset(f, r(-1), r(-2))
     start = (f == 0.0) & (r(1) > 0.0)
     end = (f > 0.0) & (r(1) == 0.0)
-    on = np.where(start, 1.0 - u_on, np.nan)
-    off = np.where(end, u_off, np.nan)
-    return on, off, np.where(start, a_on, np.nan), np.where(end, a_off, np.nan)
+    out = [np.full(f.shape, np.nan) for _ in range(4)]
+    # the fit only in the onset and closing cells (a few per column)
+    u, a = _power_onset(r(1)[start], r(2)[start], r(3)[start])
+    out[0][start], out[2][start] = 1.0 - u, a
+    u, a = _power_onset(f[end], r(-1)[end], r(-2)[end])
+    out[1][end], out[3][end] = u, a
+    return tuple(out)
 
 
 def monotone_slopes(f):

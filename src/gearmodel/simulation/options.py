@@ -117,8 +117,9 @@ class SimulationOptions:
         are one vectorized evaluation). A revolution that needs more ends the run with a
         :class:`gearmodel.errors.SolverError` (a failed simulation, which a caller can treat
         as an infeasible design) instead of running on. The cost is bounded by a count, not
-        a clock, so the same inputs fail or pass on every machine. Ref 2 spur, 2000 rpm, 110 steps: about 2e4
-        evaluations per revolution (0.8 ms each); the default 1e6 is about 15 minutes.
+        a clock, so the same inputs fail or pass on every machine. Ref 2 spur, 2000 rpm,
+        110 steps: about 2e4 evaluations per revolution (0.8 ms each); the default 1e6 is
+        about 15 minutes.
     """
 
     cq_max: float = 0.7
