@@ -505,7 +505,16 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
     m = float(pair.module)
     n = default_steps(pair.teeth) if n_steps is None else int(n_steps)
     a = None if center_distance is None else float(center_distance) / m
-    rc = None if casing_radius is None else float(casing_radius) / m
+    if casing_radius is None:
+        # the default in metres at 15 digits, as a resolved simulation.yaml gives it back, so
+        # that a rerun of that file builds the same table bit for bit (an ulp of difference in
+        # the casing radius changed the ripple RMS by 4e-5 through the adaptive steps)
+        from gearmodel.chambers.placement import default_casing_radius
+        from gearmodel.profiles.involute import addendum_radius
+
+        ra = float(addendum_radius(pair.teeth, pair.profile_shift, pair.addendum))
+        casing_radius = float(f"{default_casing_radius(ra) * m:.15g}")
+    rc = float(casing_radius) / m
     result = chamber_areas(pair, n_steps=n, center_distance=a, casing_radius=rc,
                            opening_angle=opening_angle, n_jobs=n_jobs)
     return involute_table_from_chambers(pair, result, outlines=outlines)

@@ -43,8 +43,8 @@ def layout_from_mapping(data, pair):
     Keys: ``name``, ``source``, ``design`` (free text), ``kind`` and per kind
 
     * ``section4.4``: ``eta1`` (``eta``), ``eta2``, ``contact``, ``align``, ``width`` /
-      ``width_mm``, ``outer`` / ``outer_mm`` (:func:`section44_layout` at the pair's centre
-      distance);
+      ``width_mm``, ``outer`` / ``outer_mm``, ``overlap_deg`` (:func:`section44_layout` at
+      the pair's centre distance);
     * ``figure212``: ``delivery`` and optionally ``suction`` mappings with ``distance``,
       ``offset``, ``width`` (module units or ``*_mm``) and ``tilt_deg``; ``symmetry``;
       ``outer`` / ``outer_mm``;
@@ -64,7 +64,8 @@ def layout_from_mapping(data, pair):
                                 source=src, contact=data.get("contact", "auto"),
                                 align=data.get("align", "contacts"),
                                 width=_length(data, "width", pair),
-                                outer=_length(data, "outer", pair))
+                                outer=_length(data, "outer", pair),
+                                overlap=math.radians(float(data.get("overlap_deg", 0.0))))
     if kind == "figure212":
         a = pair.center_distance_module_units()
 

@@ -58,6 +58,8 @@ class GroovePlacement:
     outer : float
         Outer edge distance from the line of centres.
     root_radius, outer_radius : float
+    overlap : float
+        Porting overlap [rad] (see :func:`section44_placement`).
     """
 
     contact: str
@@ -80,6 +82,7 @@ class GroovePlacement:
     outer: float
     root_radius: float
     outer_radius: float
+    overlap: float = 0.0
 
     @property
     def symmetric(self):
@@ -106,7 +109,7 @@ class GroovePlacement:
                "delivery_edge": list(self.delivery_edge),
                "suction_edge": list(self.suction_edge),
                "delivery_x": list(self.delivery_x), "suction_x": list(self.suction_x),
-               "outer": self.outer}
+               "outer": self.outer, "overlap_deg": math.degrees(self.overlap)}
         if self.module is not None:
             mm = self.module * 1e3
             for key in ("center_distance", "outer"):
@@ -118,7 +121,8 @@ class GroovePlacement:
 
 
 def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact="auto",
-                        eps=DUAL_FLANK_BACKLASH, align="contacts", width=None, outer=None):
+                        eps=DUAL_FLANK_BACKLASH, align="contacts", width=None, outer=None,
+                        overlap=0.0):
     """Groove edges that switch every tooth space where Section 4.4 assumes (Eqs 137, 147-148).
 
     Parameters
@@ -145,6 +149,14 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
         Outer edge distance [module units]; default the height of the addendum-circle
         intersection ``sqrt(r_a^2 - a^2/4)`` (where the port begins), at least the largest
         inner edge plus half the width.
+    overlap : float
+        Porting overlap [rad of gear rotation], at least 0: the delivery groove closes
+        ``overlap / 2`` after the Section 4.4 switching angle and the suction groove opens
+        ``overlap / 2`` before it, so each space sees both grooves for ``overlap`` (the "small
+        overlapping porting designed to release internal pressure overshoot" of Section
+        4.4.1, which the kinematic analysis treats as connected porting). Each inner edge
+        moves towards the line of centres by the travel of its switching contact along its
+        line of action, ``r_b (overlap / 2)``, projected on ``y`` (``cos alpha'``).
 
     Returns
     -------
@@ -158,12 +170,27 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
     :func:`gearmodel.kinematics.porting.secondary_contact_ratio`); base pitches use the design
     angles (ERRATA E6). Dual flank requires ``|C1 - C2| < 1`` (Eq 148) and the coast sealing
     of Eq 142.
+
+    At ``eta = 0`` and no overlap the delivery groove reaches a space only through the cusp
+    between the two tangent flanks at its delimiting contact, so the lateral opening (the
+    overlap area of Eq 191) closes much faster than the contact reaches the edge: Ref 2 spur
+    HG1 is 0.34, 0.054, 0.005, 0.0006 and 0 mm^2 at 1.5, 0.74, 0.50, 0.25 and 0 deg before
+    the minimum volume, while the volume still falls (0.56 mm^3/deg^2 about the minimum).
+    The space is then nearly sealed for the last half degree: at 0 bar without leakage it
+    peaks at 94 bar at 100 rpm and the outlet flow misses that space's last delivery, a notch
+    that makes the outlet ripple 12-16 % larger than the kinematic one at every speed from
+    100 to 2000 rpm. A porting overlap of 1 deg (each groove 0.5 deg longer) keeps it within
+    1.0-4.7 %, as Figure 189 shows for maximum-delivery porting.
     """
     eta1 = float(eta)
     eta2 = eta1 if eta2 is None else float(eta2)
     for v in (eta1, eta2):
         if not 0.0 <= v <= 1.0:
             raise ValueError(f"delivery-reduction ratio {v} outside [0, 1] (Section 4.4)")
+    overlap = float(overlap)
+    if not 0.0 <= overlap < 2.0 * math.pi / float(pair.teeth):
+        raise ValueError(f"overlap = {math.degrees(overlap):g} deg: allowed 0 <= overlap < one "
+                         f"angular pitch ({360.0 / float(pair.teeth):g} deg)")
     if align not in ("contacts", "pitch"):
         raise ValueError(f"align = {align!r}: allowed 'contacts' or 'pitch'")
     z = int(pair.teeth)
@@ -190,8 +217,9 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
         cr_s = c2 = float("nan")
         eta2 = eta1
         c1 = 1.0 + (cr_p - 1.0) * eta1
-        ud = 0.5 * float(base_pitch(pair.alpha_d)) * c1              # |u| of the upper contact
-        us = 0.5 * float(base_pitch(pair.alpha_d)) * (2.0 - c1)      # u of the lower contact
+        shift = 0.5 * overlap * rbd                                    # contact travel
+        ud = 0.5 * float(base_pitch(pair.alpha_d)) * c1 - shift      # |u| of the upper contact
+        us = 0.5 * float(base_pitch(pair.alpha_d)) * (2.0 - c1) - shift  # u of the lower one
         e_d = (ud * math.cos(awd),) * 2
         e_s = (us * math.cos(awd),) * 2
         dcon = ((h - ud * math.sin(awd), ud * math.cos(awd)),)
@@ -207,6 +235,9 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
             raise ValueError(f"|C1 - C2| = {abs(c1 - c2):.3f} >= 1: Eq 147 does not apply")
         ed = (0.5 * np.pi * cd * c1, 0.5 * np.pi * cc * c2)             # DC1 drive, DC2 coast
         es = (0.5 * np.pi * cc * (1.0 - c1), 0.5 * np.pi * cd * (1.0 - c2))
+        if overlap:                        # contact travel along each line of action
+            ed = (ed[0] - 0.5 * overlap * rbd, ed[1] - 0.5 * overlap * rbc)
+            es = (es[0] - 0.5 * overlap * rbc, es[1] - 0.5 * overlap * rbd)
         e_d = (ed[0] * math.cos(awd), ed[1] * math.cos(awc))
         e_s = (es[0] * math.cos(awc), es[1] * math.cos(awd))
         dcon = ((h - ed[0] * math.sin(awd), e_d[0]), (h + ed[1] * math.sin(awc), e_d[1]))
@@ -229,7 +260,7 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
         delivery_contacts=tuple(tuple(float(c) for c in p) for p in dcon),
         suction_contacts=tuple(tuple(float(c) for c in p) for p in scon),
         delivery_x=(xd - 0.5 * w, xd + 0.5 * w), suction_x=(xs - 0.5 * w, xs + 0.5 * w),
-        outer=float(outer), root_radius=rr, outer_radius=ra)
+        outer=float(outer), root_radius=rr, outer_radius=ra, overlap=overlap)
 
 
 def section44_layout(pair, eta=0.0, eta2=None, name="", source="Section 4.4 (Eqs 137, 147-148)",

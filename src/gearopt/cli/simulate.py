@@ -60,9 +60,10 @@ def add_parser(subparsers):
     p.add_argument("--steps", type=int, metavar="N",
                    help="angular steps per revolution, a multiple of 2N (default: at least 1440 for "
                         "involute pumps, 720 for CCHGP)")
-    p.add_argument("--grooves", metavar="NAME|none",
-                   help="relief grooves: section4.4 (involute default), none, or a shipped "
-                        "layout")
+    p.add_argument("--grooves", metavar="NAME|none|FILE.yaml",
+                   help="relief grooves: section4.4 (involute default), none, a shipped "
+                        "layout, or a groove-layout file (kind: section4.4 with eta1, eta2, "
+                        "overlap_deg; figure212; polygons)")
     p.add_argument("--no-leakage", action="store_true", help="remove RL, LL and DL")
     p.add_argument("--fluid", metavar="NAME", help="iso-vg46-table11 (default), iso-vg46-50c, stiff")
     p.add_argument("--geometry", metavar="GEOMETRY.npz",

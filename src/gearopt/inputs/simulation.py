@@ -218,9 +218,11 @@ class SimulationFile(_Strict):
             return "none"
         if v is None:
             return v
+        if isinstance(v, str) and v.lower().endswith((".yaml", ".yml")):
+            return v                    # a groove-layout file, read in prepare (relative to the file)
         if v not in groove_choices():
             raise ValueError(f"unknown groove layout '{v}' (allowed: "
-                             f"{', '.join(groove_choices())})")
+                             f"{', '.join(groove_choices())}, or a groove-layout .yaml file)")
         return v
 
     @field_validator("design")

@@ -20,7 +20,12 @@ from gearmodel.data.validation import (
 from gearmodel.design.pair import check_operating_geometry
 from gearmodel.units import BAR, MM, UM
 from gearopt.errors import InputError
-from gearopt.inputs.simulation import MIN_STEPS, GeometrySpec, SimulationFile
+from gearopt.inputs.simulation import (
+    MIN_STEPS,
+    GeometrySpec,
+    SimulationFile,
+    groove_choices,
+)
 
 
 # ----------------------------------------------------------------------------------------
@@ -152,6 +157,14 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
         prep.pair, prep.teeth = pair, pair.teeth
         prep.design_name = pair.name or str(spec.design)
         grooves = spec.grooves or "section4.4"
+        if grooves.lower().endswith((".yaml", ".yml")):
+            gp = Path(grooves)
+            if base_dir is not None and not gp.is_absolute():
+                gp = Path(base_dir) / gp
+            if not gp.is_file():
+                raise InputError(f"{where}: grooves: groove-layout file '{grooves}' not found "
+                                 f"(allowed: {', '.join(groove_choices())}, or a .yaml file)")
+            grooves = str(gp.resolve())   # absolute, so that simulation.yaml reruns anywhere
         cd = pair.center_distance
         rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
                                       else 60.0)

@@ -243,6 +243,43 @@ def test_minimum_delivery_switches_at_the_start_of_the_flank_sealing(gear1, gear
     assert a2 - TOL_PHASE <= expect <= b2 + TOL_PHASE
 
 
+def test_porting_overlap_keeps_both_grooves_open_around_the_minimum(gear1, gear2):
+    """``overlap`` (Section 4.4.1's small overlapping porting): the delivery groove closes
+    ``overlap / 2`` after the maximum-delivery switch (the minimum volume) and the suction
+    groove opens ``overlap / 2`` before it, for dual (gear 1) and single flank (gear 2); each
+    inner edge moves by the contact travel ``r_b overlap / 2`` projected on ``y``. 6 deg: half
+    of it is more than one step of the coarse gear-1 grid (2.57 deg), so the shifted switch
+    cannot share a bracket with the unshifted one."""
+    d = math.radians(6.0)
+    p, r = gear1
+    base, wide = section44_placement(p), section44_placement(p, overlap=d)
+    z = p.teeth
+    rbd, rbc = z * math.cos(p.alpha_d) / 2, z * math.cos(p.alpha_c) / 2
+    assert base.delivery_edge[0] - wide.delivery_edge[0] == pytest.approx(
+        rbd * d / 2 * math.cos(base.alpha_w_d), rel=1e-12)
+    assert base.suction_edge[0] - wide.suction_edge[0] == pytest.approx(
+        rbc * d / 2 * math.cos(base.alpha_w_c), rel=1e-12)
+    assert wide.record()["overlap_deg"] == pytest.approx(6.0)
+    lo = lateral_openings(r, section44_layout(p, overlap=d))
+    M = lo.psi.size
+    for gear, area, centre in ((1, r.area1, 0.0), (2, r.area2, -r.geometry.phase)):
+        psi_min = _area_minimum(lo.psi, _on_grid(r, area, M), centre)
+        a, b = _closing(lo.psi, lo.curves[("delivery", "top"), gear], psi_min + d / 2)
+        assert a - TOL_PHASE <= psi_min + d / 2 <= b + TOL_PHASE
+        a2, b2 = _opening(lo.psi, lo.curves[("suction", "top"), gear], psi_min - d / 2)
+        assert a2 - TOL_PHASE <= psi_min - d / 2 <= b2 + TOL_PHASE
+    p, r = gear2
+    lo = lateral_openings(r, section44_layout(p, overlap=d))
+    M = lo.psi.size
+    psi_min = _area_minimum(lo.psi, _on_grid(r, r.area1 + r.area2, M), -0.1)
+    a, b = _closing(lo.psi, lo.curves[("delivery", "top"), 1], psi_min + d / 2)
+    assert a - TOL_PHASE <= psi_min + d / 2 <= b + TOL_PHASE
+    a2, b2 = _opening(lo.psi, lo.curves[("suction", "top"), 2], psi_min - d / 2)
+    assert a2 - TOL_PHASE <= psi_min - d / 2 <= b2 + TOL_PHASE
+    with pytest.raises(ValueError, match="overlap = -1 deg: allowed 0 <= overlap"):
+        section44_placement(p, overlap=math.radians(-1.0))
+
+
 def test_asymmetric_dual_flank_stepped_edges_switch_each_dc_at_its_minimum():
     """Table 15 z = 14 row (alpha_d != alpha_c, dual flank): DC1 and DC2 switch at
     different edge heights (d* cos(alpha'_d) vs d* cos(alpha'_c)), one per gear side."""

@@ -185,6 +185,12 @@ def _sim_yaml(tmp_path, **changes):
     return str(f)
 
 
+def _groove_file(tmp_path, **keys):
+    f = tmp_path / "g.yaml"
+    f.write_text(yaml.safe_dump({"name": "test", "kind": "section4.4", **keys}))
+    return "g.yaml"                      # relative to the simulation file
+
+
 # id -> (argv after "simulate" (a callable of tmp_path for files), substrings of the error)
 BAD = {
     "negative-speed": (["ref2-spur", "--speed-rpm", "-100"],
@@ -214,6 +220,11 @@ BAD = {
                                 ["operating_point.speed_rpm", "allowed: 0.0 .. 100000.0"]),
     "yaml-bad-circuit": (lambda t: [_sim_yaml(t, circuit="open")],
                          ["circuit", "allowed: VT, RT"]),
+    "yaml-grooves-file-missing": (lambda t: [_sim_yaml(t, grooves="nowhere/min.yaml")],
+                                  ["sim.yaml: grooves", "nowhere/min.yaml", "not found",
+                                   "or a .yaml file"]),
+    "yaml-grooves-file-bad-eta": (lambda t: [_sim_yaml(t, grooves=_groove_file(t, eta1=1.5))],
+                                  ["sim.yaml: grooves", "g.yaml", "outside [0, 1]"]),
     "yaml-inline-design-bad-key": (lambda t: [_sim_yaml(t, design={**REF2, "colour": 1})],
                                    ["sim.yaml: design: colour", "unknown key", "module_mm"]),
 }
@@ -309,3 +320,76 @@ def test_mechanics_block_and_forces_file(run1):
     f = pd.read_parquet(out / "forces.parquet")
     assert f["shaft_torque_Nm"].mean() == pytest.approx(m["shaft_torque_Nm"], rel=1e-12)
     assert 0.8 < m["shaft_torque_Nm"] / m["ideal_torque_Nm"] < 1.3
+
+
+#: summary entries that name the route rather than describe the result
+ROUTE = TIMING | {"name", "description", "source"}
+
+
+def _same_summary(a, b):
+    """The two summaries agree in every entry but the route's own names and the timings."""
+    def strip(s):
+        return {k: v for k, v in s.items() if k not in ROUTE}
+
+    a, b = strip(a), strip(b)
+    a["inputs"] = {k: v for k, v in a["inputs"].items() if k not in ROUTE}
+    b["inputs"] = {k: v for k, v in b["inputs"].items() if k not in ROUTE}
+    assert a == b
+
+
+def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypatch):
+    """Issue 14, Must show 3: CLI flags, a YAML file with the same inputs, the flags run's own
+    ``simulation.yaml`` and the Python API give the same summary to the last digit (the
+    chamber model and the integration are deterministic; before the tolerance fix two routes
+    differed by 0.5 % in eta_v because the run ended on round-off, and until the default
+    casing radius was resolved in metres a rerun of simulation.yaml differed by 4e-5 in the
+    ripple RMS). One revolution per route keeps it cheap: the identity does not depend on
+    how far the run goes."""
+    from gearopt import api
+
+    monkeypatch.chdir(tmp_path)
+    flags = [a if a != "3" else "1" for a in RUN]            # --max-revolutions 1
+    code, from_flags, err = _cli(flags + ["--out", "f"])
+    assert code == 0, err
+    from_flags = json.loads(from_flags)
+    f = tmp_path / "same.yaml"
+    f.write_text(yaml.safe_dump({
+        "name": "same-inputs", "design": "ref2-spur",
+        "operating_point": {"speed_rpm": 3000, "delta_p_bar": 50},
+        "geometry": {"center_distance_mm": 31.79, "steps": 110},
+        "solver": {"max_revolutions": 1, "min_revolutions": 1}}, sort_keys=False))
+    code, from_yaml, err = _cli(["simulate", str(f), "--n-jobs", "1", "--out", "y"])
+    assert code == 0, err
+    code, again, err = _cli(["simulate", "f/simulation.yaml", "--n-jobs", "1", "--out", "a"])
+    assert code == 0, err
+    _same_summary(from_flags, json.loads(from_yaml))
+    _same_summary(from_flags, json.loads(again))
+    result, _ = api.simulate_design("ref2-spur", speed_rpm=3000, delta_p_bar=50, steps=110,
+                                    center_distance_mm=31.79,
+                                    solver={"max_revolutions": 1, "min_revolutions": 1})
+    for k in KEYS:
+        if k not in TIMING:
+            assert result.metrics[k] == from_flags[k], k
+
+
+def test_a_groove_layout_file_builds_its_section44_rule(tmp_path):
+    """``grooves: FILE.yaml`` (the groove-layout schema): minimum delivery (eta = 1) with a
+    porting overlap gives the grooves of :func:`section44_layout` with the same arguments; the
+    resolved path is absolute so the run's simulation.yaml reruns from anywhere."""
+    from shapely import equals_exact
+
+    from gearmodel.grooves.placement import section44_layout
+    from gearopt.inputs.simulation import load_simulation
+    from gearopt.inputs.simulation_si import prepare
+    from gearopt.services.simulate import groove_layout
+
+    f = Path(_sim_yaml(tmp_path, grooves=_groove_file(tmp_path, eta1=1.0, eta2=1.0,
+                                                       overlap_deg=1.0)))
+    spec, base = load_simulation(f)
+    prep = prepare(spec, "sim.yaml", base)
+    assert prep.spec.grooves == str((tmp_path / "g.yaml").resolve())
+    layout = groove_layout(prep)
+    ref = section44_layout(prep.pair, eta=1.0, eta2=1.0, overlap=math.radians(1.0))
+    assert layout.parameters["eta1"] == 1.0 and layout.parameters["overlap_deg"] == 1.0
+    for kind in ("delivery", "suction"):
+        assert equals_exact(layout.groove(kind, "top"), ref.groove(kind, "top"), 1e-12)
