@@ -15,3 +15,10 @@ geometry:
   opening_angle_deg: 70
 leakage:
   lateral_gap_um: 20
+# The cycle-to-cycle change of the Ref 3 chamber pressures levels off at 0.6-4 % of their
+# swing (the sealed parts' 800 bar peaks and the lower DCs' 0.03-60 bar dips), above the
+# periodicity test's 0.2 %, while the summary metrics settle by the third revolution (eta_v
+# 0.97542 after 3 revolutions, 0.97570 after 40): the run stops after 10 and says it is not
+# periodic (summary `periodic: false`) instead of running 40.
+solver:
+  max_revolutions: 10

@@ -294,7 +294,7 @@ def helical_volumes(chambers, rotation):
         V_up, V_lo = np.empty((n, z)), np.empty((n, z))
         D_up, D_lo = np.empty((n, z)), np.empty((n, z))
         for k in range(z):
-            s = seal[k] + 2.0 * np.pi * np.round((phi - seal[k]) / (2.0 * np.pi))
+            s = _seal_image(seal[k], phi)
             V_up[:, k], V_lo[:, k] = _split_volumes(F, k, phi, s, th)
             u_p, l_p = _split_volumes(F, k, phi + h, s, th)
             u_m, l_m = _split_volumes(F, k, phi - h, s, th)
@@ -389,8 +389,15 @@ class CchgpOpenings:
 
 
 def _seal_image(seal, phi):
-    """Periodic image of the sealing phase ``seal`` nearest to each ``phi``."""
-    return seal + 2.0 * np.pi * np.round((phi - seal) / (2.0 * np.pi))
+    """Periodic image of the sealing phase ``seal`` nearest to each ``phi``.
+
+    Half a revolution from the seal the two images are equally near; the tie goes to the
+    later one for every space alike (a bias of 1e-9 of a revolution, far above round-off).
+    With plain rounding the grid nodes on the tie were booked as the upper DC for some
+    spaces and the lower for others (Ref 3, 160 steps: spaces 0-2 of gear 1), so the spaces
+    were not pitch-shifted copies of each other.
+    """
+    return seal + 2.0 * np.pi * np.floor((phi - seal) / (2.0 * np.pi) + 0.5 + 1e-9)
 
 
 def upper_fraction(phi, seal, rotation):

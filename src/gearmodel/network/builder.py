@@ -32,7 +32,7 @@ import numpy as np
 
 from gearmodel.errors import InputError
 from gearmodel.network.leakage import _leakages
-from gearmodel.network.network import Network, _Builder, switch_cells
+from gearmodel.network.network import Network, _Builder, relabel_flips, switch_cells
 from gearmodel.network.openings import (
     cchgp_openings,
     groove_connections,
@@ -89,7 +89,7 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
     rate[:, IN], rate[:, OUT] = table.dvar_in, table.dvar_out
     volume[:, LINE] = pr["line_volume"]
     relabel = np.zeros((n, S))
-    relabel_port = np.zeros((n, S), dtype=np.int8)
+    relabel_port = np.zeros((n, S), dtype=np.int16)
     node_switch = np.full((n, S), np.nan)
     for name in clusters:
         volume[:, dc[name]] = table.volumes[name] + dead
@@ -140,5 +140,5 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
         g_cond=stack(b.g, 3), g_couette=stack(b.g, 4), g_names=g_names,
         restriction=restriction, outlet_port=outlet_port, inlet_port=inlet_port,
         drains=np.array(drains, dtype=int), relabel=relabel, relabel_port=relabel_port,
-        volume_floor=0.5 * dead,
+        volume_floor=0.5 * dead, flip=relabel_flips(volume, dc) if cchgp else None,
         groups={k: np.array(v) for k, v in groups.items()})

@@ -44,6 +44,10 @@ class Network:
     drains: np.ndarray            # gap indices of DL (journal drain to the inlet source)
     relabel: np.ndarray = None    # (n, S) Rule 2 switch part of ``rate`` [m^3/rad]
     relabel_port: np.ndarray = None  # (n, S) node (inlet 0 / outlet 1) the switch trades with
+    #: (n, S) CCHGP relabel of a whole space between its lower and upper DC in the cell that
+    #: starts at the node (:func:`relabel_flips`): the receiving DC holds the donor's node
+    #: index, the donor -2, every other entry -1
+    flip: np.ndarray = None
     volume_floor: float = 0.0     # lower bound of the interpolated volumes [m^3]
     #: (n, Co) fraction of the cell at which an orifice of a spur DC jumps with the DC's
     #: Rule 2 switch (:func:`switch_cells`), NaN elsewhere
@@ -96,6 +100,18 @@ class Network:
                + (w3 - w2) * d1)
         rate = ((6 * w2 - 6 * w) * v0 + (3 * w2 - 4 * w + 1) * d0 + (-6 * w2 + 6 * w) * v1
                 + (3 * w2 - 2 * w) * d1) / h
+        flip = None
+        if self.flip is not None:
+            fl = self.flip[i0]
+            flip = fl != -1
+            if np.any(flip):
+                # a whole space changes label inside the cell: both DCs follow the chord, and
+                # the receiver takes the donor's fluid with the volume (a relabelling, no flow)
+                chord = (v1 - v0) / h
+                vol = np.where(flip, lerp(self.volume), vol)
+                rate = np.where(flip, chord, rate)
+            else:
+                flip = None
         # an emptied chamber (a CCHGP part whose sealing surface has left the face) keeps
         # the floor volume and is neither compressed nor expanded by interpolation overshoot
         empty = vol < self.volume_floor
@@ -126,9 +142,49 @@ class Network:
                 before = w < ws
                 area = np.where(jump, np.where(before, left, right), area)
                 dh = np.where(jump, np.where(before, self.o_dh[i0], self.o_dh[i1]), dh)
-        return (vol, rate, area, dh,
-                lerp(self.g_cond), lerp(self.g_couette), lerp(self.relabel),
-                self.relabel_port[np.where(w[:, 0] < 0.5, i0, i1)])
+        R = lerp(self.relabel)
+        Rport = self.relabel_port[np.where(w[:, 0] < 0.5, i0, i1)]
+        if flip is not None:
+            recv = fl >= 0
+            R = np.where(recv, rate, R)
+            Rport = np.where(recv, fl, Rport)
+        return (vol, rate, area, dh, lerp(self.g_cond), lerp(self.g_couette), R, Rport)
+
+
+def relabel_flips(volume, clusters, tol=1e-6):
+    """Cells where a CCHGP space moves whole from one DC to its partner, (n, S) int.
+
+    A space with no sealing surface is booked as its upper DC before its sealing phase and as
+    its lower DC after it (:func:`gearmodel.chambers.cchgp.helical_volumes`), so half a
+    revolution from the mesh, in the casing, its whole volume changes DC inside one grid cell
+    while nothing moves. Interpolated, that cell would squeeze the donor to its dead volume
+    and expand the receiver from it with the fluid left behind (Ref 3: 69 % of the inlet mass
+    lost per revolution without leakage). The receiving DC's entry is the donor's node index,
+    the donor's -2, every other -1.
+
+    Parameters
+    ----------
+    volume : ndarray (n, S)
+        Node volumes on the grid [m^3].
+    clusters : dict
+        ``{"V1": nodes, ..., "V4": nodes}`` (index arrays per gear tooth space).
+    tol : float
+        Relative mismatch of the two jumps (of the largest volume) still taken as one move.
+    """
+    n, S = volume.shape
+    flip = np.full((n, S), -1, dtype=np.int16)
+    vmax = float(np.max(volume[:, 3:])) if S > 3 else 0.0
+    dv = np.roll(volume, -1, axis=0) - volume             # change over the cell i -> i + 1
+    for upper, lower in (("V1", "V3"), ("V2", "V4")):
+        if upper not in clusters or lower not in clusters:
+            continue
+        for a, b in zip(clusters[upper], clusters[lower]):
+            da, db = dv[:, a], dv[:, b]
+            move = (np.abs(da) > 0.5 * vmax) & (np.abs(da + db) <= tol * vmax)
+            for i in np.nonzero(move)[0]:
+                recv, donor = (a, b) if da[i] > 0 else (b, a)
+                flip[i, recv], flip[i, donor] = donor, -2
+    return flip
 
 
 def switch_cells(area, node_switch, up, dn):

@@ -56,9 +56,14 @@ class _Model:
         self.raw = raw
         # the excess node masses are the states (mass form, see :meth:`pressures`) unless the
         # dynamic cavitation model needs the pressures
-        self.mass_form = (options.states == "mass" and not self.dynamic
-                          and float(fluid.bulk_modulus(op.outlet_pressure)) < MASS_FORM_MAX_K
-                          and _volume_ratio(net) >= MASS_FORM_MIN_VOLUME)
+        mass = options.states == "mass" and not self.dynamic
+        stiff = float(fluid.bulk_modulus(op.outlet_pressure)) >= MASS_FORM_MAX_K
+        empties = _volume_ratio(net) < MASS_FORM_MIN_VOLUME
+        self.mass_form = mass and not stiff and not empties
+        # chambers that empty (CCHGP parts) cannot take the excess masses; their log
+        # densities keep the mass error of a node ``rho V d(ln rho)`` independent of the bulk
+        # modulus, where the pressure form's ``rho V dp / K`` grew 1e5-fold in released gas
+        self.density_form = mass and not stiff and empties
         # reference densities of the excess-mass states (mass form): the port volumes at
         # their port pressures, the chambers at the inlet pressure
         self.rho_ref = np.full(S, float(fluid.density(op.inlet_pressure)))
@@ -107,6 +112,8 @@ class _Model:
         """
         y = np.asarray(y, dtype=float)
         y = y if y.ndim == 2 else y[:, None]
+        if self.density_form:
+            return self.fluid.pressure(self.rho_ref[:, None] * np.exp(y[: self.S]))
         if not self.mass_form:
             return y[: self.S]
         geo = self.geometry(t, y.shape[1]) if geometry is None else geometry
@@ -115,6 +122,8 @@ class _Model:
     def states_from_pressures(self, t, p):
         """Initial states of node pressures ``p`` (S,) at time ``t``."""
         p = np.asarray(p, dtype=float)
+        if self.density_form:
+            return np.log(np.asarray(self.fluid.density(p)) / self.rho_ref)
         if not self.mass_form:
             return p
         return (np.asarray(self.fluid.density(p)) - self.rho_ref) * self.geometry(t, 1)[0][0]
@@ -165,6 +174,8 @@ class _Model:
         h = 1e-6 * np.maximum(np.abs(y), BAR)
         if self.mass_form:
             h[: self.S] = self.mass_step
+        elif self.density_form:
+            h[: self.S] = 1e-8              # 14 Pa in the liquid
         h[self.S:self.S + self.n_fractions] = 1e-7          # vapour / gas mass fractions
         h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
         f1 = self(t, y[:, None] + np.diag(h))
@@ -226,6 +237,10 @@ class _Model:
             rel_out = np.sum(np.where(Pt == 1, m_rel, 0.0), axis=0)
             mdot[0] -= rel_in
             mdot[1] -= rel_out
+            # a CCHGP space moving whole to its partner DC (Network.flip): the donor is a DC
+            dc = (Pt >= 3) & (Rt != 0.0)
+            if np.any(dc):
+                np.subtract.at(mdot, (Pt[dc], np.broadcast_to(cols, Pt.shape)[dc]), m_rel[dc])
         n = self.net
         if self.dynamic:
             # species balance d(M f)/dt = sum(upwind f mdot) + M r (Eqs 181-183), M = rho V
@@ -245,6 +260,8 @@ class _Model:
             dp = K / rho * ((mdot - rho * self.op.omega * dV.T) / V.T - drv * dfv - drg * dfg)
         elif self.mass_form:
             dp = mdot - self.rho_ref[:, None] * self.op.omega * dV.T     # dz/dt
+        elif self.density_form:
+            dp = (mdot / rho - self.op.omega * dV.T) / V.T               # d ln(rho) / dt
         else:
             dp = K / V.T * (mdot / rho - self.op.omega * dV.T)
         drain = m_g[n.drains].sum(axis=0) if len(n.drains) else np.zeros(dp.shape[1])
@@ -309,7 +326,7 @@ def port_pressure_drop(net, table, op, options, props):
     return 0.5 * rho * (q / (options.cq_max * a)) ** 2
 
 
-def _tolerances(net, table, op, options, props, n_fractions, mass_form=False):
+def _tolerances(net, table, op, options, props, n_fractions, form="pressure"):
     """Absolute tolerances of the states: pressures [Pa] or node masses [kg], mass fractions,
     port masses [kg].
 
@@ -328,18 +345,24 @@ def _tolerances(net, table, op, options, props, n_fractions, mass_form=False):
     tighter pressure tolerance. The relative tolerance of the integrator is then negligible
     (:func:`integrator_rtol`): a relative tolerance on ``rho V`` would be one on the
     density, ``rtol K`` in pressure (140 bar at ``rtol = 1e-4``).
+
+    In the density form (log densities ``ln(rho / rho_ref)``, chambers that empty) the
+    tolerance is the same pressure tolerance over ``K`` in the liquid: ``(p_tol + rtol
+    p_ref) / K``, a relative mass tolerance that holds also where gas is released.
     """
     S = net.n_states
     p_tol = min(float(options.atol), 0.01 * port_pressure_drop(net, table, op, options, props))
     m_rev = table.displacement * float(props.density(op.inlet_pressure))
     tail = np.concatenate([np.full(n_fractions, 1e-9), np.full(_Model.N_MASS, 1e-7 * m_rev)])
-    if not mass_form:
+    if form == "pressure":
         return np.concatenate([np.full(S, p_tol), tail])
     p_ref = np.full(S, np.sqrt(op.inlet_pressure * op.outlet_pressure))
     p_ref[0], p_ref[1:3] = op.inlet_pressure, op.outlet_pressure
     p_liquid = np.maximum(p_ref, 10.0 * max(float(getattr(props.fluid, "gas_saturation_pressure",
                                                           1e5)), 1e5))
     rho, K = props.density_and_bulk_modulus(p_liquid)
+    if form == "density":
+        return np.concatenate([(p_tol + options.rtol * p_ref) / K, tail])
     v_mean = np.mean(net.volume, axis=0)[:S]
     return np.concatenate([rho * v_mean / K * (p_tol + options.rtol * p_ref), tail])
 
@@ -354,7 +377,7 @@ def integrator_rtol(model, options):
     form. At ``1e-12`` the Newton tolerance was 4.5 times tighter and a revolution took 2.1
     times the right-hand-side calls (Ref 2 spur VT, 440 steps).
     """
-    if not model.mass_form:
+    if not (model.mass_form or model.density_form):
         return options.rtol
     return 10.0 * np.finfo(float).eps / min(0.03, float(options.rtol) ** 0.5)
 
@@ -366,4 +389,6 @@ def _node_masses(model, t, y):
     if model.mass_form:
         return y + model.rho_ref * model.geometry(t, 1)[0][0]
     V = model.geometry(t, 1)[0][0]
+    if model.density_form:
+        return model.rho_ref * np.exp(y) * V
     return np.asarray(model.fluid.density(y)) * V

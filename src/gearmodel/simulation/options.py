@@ -101,11 +101,14 @@ class SimulationOptions:
         known ``rho_ref V(t)`` (Ref 2 spur VT 2000 rpm / 200 bar: 4e-8 of the inlet mass per
         revolution against 1.0e-3 in the pressure form) at 7 % more time. ``pressure``:
         Eq 176 integrated in the pressures, which conserves mass only to the integration
-        tolerance (see ``rtol``). The dynamic cavitation model, and a fluid stiffer than
+        tolerance (see ``rtol``). The dynamic cavitation model and a fluid stiffer than
         :data:`gearmodel.simulation.model.MASS_FORM_MAX_K` (1e10 Pa, where the pressure
-        form's mass error vanishes and the mass form stalls), and a pump whose chambers
-        empty (CCHGP parts: :data:`gearmodel.simulation.model.MASS_FORM_MIN_VOLUME`) always
-        integrate pressures.
+        form's mass error vanishes and the mass form stalls) always integrate pressures. A
+        pump whose chambers empty (CCHGP parts:
+        :data:`gearmodel.simulation.model.MASS_FORM_MIN_VOLUME`) integrates with ``mass``
+        the log densities ``ln(rho / rho_ref)`` of the nodes instead: a node's mass error is
+        then ``rho V d(ln rho)`` whatever its bulk modulus, where the pressure form's
+        ``rho V dp / K`` grows 1e5-fold where gas is released.
     restriction_iterations : int
         RT circuit: the most revolutions over which the restriction area is sized for the
         mean delivery-line pressure target: the line is held at the target and the area

@@ -133,7 +133,8 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         q = table.displacement * op.speed_rpm / 60.0
         model.area_scale[net.restriction] = q / (opt.cq_max * np.sqrt(2.0 * dp / rho)) / 1e-6
         model.hold_line = sizing
-    atol = _tolerances(net, table, op, opt, props, model.n_fractions, model.mass_form)
+    form = "mass" if model.mass_form else "density" if model.density_form else "pressure"
+    atol = _tolerances(net, table, op, opt, props, model.n_fractions, form)
     rtol = integrator_rtol(model, opt)
     history = []
     prev = None

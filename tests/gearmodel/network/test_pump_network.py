@@ -139,3 +139,78 @@ def test_switch_cells_mark_jumps_only():
     assert np.nonzero(~np.isnan(ws[:, 0]))[0].tolist() == [12]
     assert ws[12, 0] == pytest.approx(0.4)
     assert np.all(np.isnan(ws[:, 1]))
+
+
+def test_a_cchgp_space_moving_whole_to_its_partner_dc_keeps_its_fluid(design_data):
+    """Half a revolution from the mesh a CCHGP space with no sealing surface changes from its
+    lower to its upper DC inside one cell (the booking of ``helical_volumes``). The network
+    moves its fluid with it: both DCs follow the chord, the receiver takes the donor's
+    density, and the mass in the pump changes only by the port flows (a conservation law
+    checked on the right-hand side inside the cell: before, the cell squeezed the donor and
+    Ref 3 lost 69 % of its inlet mass per revolution with the leakage off)."""
+    from gearmodel.chambers.table import cchgp_table
+    from gearmodel.fluid import get_fluid
+    from gearmodel.fluid.table import TabulatedFluid
+    from gearmodel.simulation.model import _Model, _node_masses
+    from gearmodel.simulation.options import OperatingPoint, SimulationOptions
+
+    d = design_data("ref3")
+    z = d["teeth"]
+    t = cchgp_table(z, np.radians(d["transverse_pressure_angle_deg"]),
+                    d["transverse_module_mm"] * 1e-3, d["width_mm"] * 1e-3,
+                    np.radians(d["helix_angle_deg"]), n_steps=80,
+                    casing_radius=d["casing_radius_mm"] * 1e-3,
+                    opening_angle=np.radians(d["casing_opening_start_deg"]))
+    net = build_network(t, leakage=LeakageSettings(enabled=False))
+    recv = np.argwhere(net.flip >= 0)
+    assert len(recv) == 2 * z                        # each space of both gears, once a turn
+    i, r = recv[0]
+    donor = int(net.flip[i, r])
+    assert net.flip[i, donor] == -2
+    h = 2 * np.pi / t.n_steps
+    phi = (i + np.array([0.1, 0.5, 0.9])) * h
+    vol, rate, *_, R, Rport = net.at(phi)
+    total = net.volume[i, r] + net.volume[i, donor]
+    np.testing.assert_allclose(vol[:, r] + vol[:, donor], total, rtol=1e-12)
+    np.testing.assert_allclose(rate[:, r], (net.volume[i + 1, r] - net.volume[i, r]) / h,
+                               rtol=1e-12)
+    np.testing.assert_allclose(R[:, r], rate[:, r], rtol=0)
+    assert np.all(Rport[:, r] == donor)
+    # the right-hand side inside the cell conserves the mass
+    op = OperatingPoint.from_delta_p(2000.0, 100.0)
+    props = TabulatedFluid(get_fluid("iso-vg46-table11"))
+    model = _Model(net, props, op, SimulationOptions(), (op.inlet_pressure, op.outlet_pressure))
+    assert model.density_form                        # the CCHGP parts empty
+    S = net.n_states
+    rng = np.random.default_rng(0)
+    p = op.inlet_pressure + rng.uniform(0.0, 1.0, S) * op.delta_p
+    tt = phi[1] / op.omega
+    y = np.concatenate([model.states_from_pressures(tt, p), np.zeros(_Model.N_MASS)])
+    f = model(tt, y)
+    eps = 1e-9 / op.omega
+    dm = (_node_masses(model, tt + eps, y[:S] + eps * f[:S])
+          - _node_masses(model, tt - eps, y[:S] - eps * f[:S])).sum() / (2 * eps)
+    ports = f[S] - f[S + 1]                          # inlet in minus outlet out [kg/s]
+    assert abs(dm - ports) <= 1e-6 * abs(model.op.omega * R[1, r] * props.density(p[donor]))
+
+
+def test_cchgp_spaces_are_pitch_shifted_copies(design_data):
+    """Every space of a Ref 3 gear is its neighbour one pitch later, in each of the four DC
+    clusters: the booking of a space with no sealing surface breaks the half-revolution tie
+    alike for all spaces (with plain rounding the grid nodes on the tie went to the upper DC
+    for spaces 0-2 of gear 1 and to the lower DC for the others at 160 steps)."""
+    from gearmodel.chambers.table import cchgp_table
+
+    d = design_data("ref3")
+    z = d["teeth"]
+    n = 160
+    t = cchgp_table(z, np.radians(d["transverse_pressure_angle_deg"]),
+                    d["transverse_module_mm"] * 1e-3, d["width_mm"] * 1e-3,
+                    np.radians(d["helix_angle_deg"]), n_steps=n,
+                    casing_radius=d["casing_radius_mm"] * 1e-3,
+                    opening_angle=np.radians(d["casing_opening_start_deg"]))
+    for name in ("V1", "V2", "V3", "V4"):
+        V = t.volumes[name]
+        for k in range(z):
+            np.testing.assert_allclose(V[:, (k + 1) % z], np.roll(V[:, k], -(n // z)),
+                                       rtol=0, atol=1e-12 * V.max(), err_msg=f"{name} {k}")
