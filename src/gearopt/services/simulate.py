@@ -224,10 +224,17 @@ def run_warnings(prep, result):
     m = result.metrics
     if not m.get("periodic", True):
         h = result.history[-1]
+        last = ", ".join(f"{e['pressure_change']:.3g}" for e in result.history[-3:])
         notes.append(f"not periodic after {h['revolution']} revolutions (pressure change "
-                     f"{h['pressure_change']:.3g} > periodic_tol {prep.options.periodic_tol:g});"
-                     " raise --max-revolutions")
+                     f"{h['pressure_change']:.3g} > periodic_tol {prep.options.periodic_tol:g};"
+                     f" the last ones {last}): raise --max-revolutions if it still falls")
     op = prep.operating_point
+    top = m.get("max_chamber_pressure_bar")
+    limit = max(2e9, 20.0 * op.outlet_pressure) / BAR      # the simulator's fluid table
+    if top is not None and np.isfinite(top) and top > limit:
+        notes.append(f"a chamber reached {top:.0f} bar, beyond the fluid properties' "
+                     f"{limit:.0f} bar: a space is sealed while its volume changes (check "
+                     "the relief grooves, or open the lateral gaps)")
     line = m.get("mean_delivery_pressure_bar")
     if prep.circuit == "RT" and line is not None and np.isfinite(line):
         target, rise = op.outlet_pressure / BAR, op.delta_p / BAR

@@ -302,6 +302,11 @@ def test_run_warnings_flag_an_rt_line_pressure_off_target():
     assert run_warnings(prep, res) == []
     res.metrics["periodic"] = False
     assert "not periodic after 10 revolutions" in run_warnings(prep, res)[0]
+    # a sealed space beyond the fluid table (minimum-delivery grooves at 0 bar without
+    # leakage reach 47542 bar for Ref 2 spur at 2000 rpm)
+    res.metrics.update(periodic=True, max_chamber_pressure_bar=47542.0)
+    (note,) = run_warnings(prep, res)
+    assert "47542 bar" in note and "20000 bar" in note and "sealed" in note
 
 
 def test_mechanics_block_and_forces_file(run1):
