@@ -16,6 +16,7 @@ _EXPORTS = {
     "groove_layout_names": "layouts",
     "helical_section44_layout": "placement",
     "lateral_openings": "openings",
+    "layout_from_file": "layouts",
     "layout_from_mapping": "layouts",
     "overlap_areas": "openings",
     "polygon_groove": "shapes",

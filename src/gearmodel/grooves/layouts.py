@@ -8,7 +8,7 @@ from importlib import resources
 from gearmodel.grooves.placement import section44_layout
 from gearmodel.grooves.shapes import GrooveLayout, figure212_layout, polygon_groove
 
-__all__ = ["get_groove_layout", "groove_layout_names", "layout_from_mapping"]
+__all__ = ["get_groove_layout", "groove_layout_names", "layout_from_file", "layout_from_mapping"]
 
 
 # ----------------------------------------------------------------------------------------
@@ -98,6 +98,35 @@ def layout_from_mapping(data, pair):
                             name=name, source=src, parameters={"kind": "polygons"})
     raise ValueError(f"groove layout kind = {kind!r}: allowed 'section4.4', 'figure212', "
                      "'polygons'")
+
+
+def layout_from_file(path, pair):
+    """The :class:`GrooveLayout` of a groove-layout YAML file (the schema of
+    :func:`layout_from_mapping`, as the shipped ``data/grooves`` files) built for ``pair``.
+
+    Raises
+    ------
+    ValueError
+        The file cannot be read or holds a value out of range.
+    TypeError
+        The file is not a mapping.
+    """
+    from pathlib import Path
+
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise ValueError(f"cannot read {path}: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise TypeError(f"{path}: a mapping with a 'kind' key is needed")
+    try:
+        layout = layout_from_mapping(data, pair)
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"{path}: {exc!r}") from None
+    layout.parameters["design"] = data.get("design")
+    return layout
 
 
 def get_groove_layout(name, pair):

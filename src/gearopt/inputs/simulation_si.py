@@ -165,6 +165,12 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
                 raise InputError(f"{where}: grooves: groove-layout file '{grooves}' not found "
                                  f"(allowed: {', '.join(groove_choices())}, or a .yaml file)")
             grooves = str(gp.resolve())   # absolute, so that simulation.yaml reruns anywhere
+            from gearmodel.grooves.layouts import layout_from_file
+
+            try:                          # refused before any work, not after the chambers
+                layout_from_file(grooves, pair)
+            except (ValueError, TypeError) as exc:
+                raise InputError(f"{where}: grooves: '{spec.grooves}': {first_line(exc)}") from None
         cd = pair.center_distance
         rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
                                       else 60.0)

@@ -289,7 +289,7 @@ def groove_layout(prep):
                 return gv.helical_section44_layout(prep.pair, rot, eta=0.0, name="section4.4")
             return gv.section44_layout(prep.pair, eta=0.0, name="section4.4")
         if name.lower().endswith((".yaml", ".yml")):
-            layout = groove_file_layout(name, prep.pair)
+            layout = gv.layout_from_file(name, prep.pair)
         else:
             layout = gv.get_groove_layout(name, prep.pair)
     except (ValueError, KeyError, TypeError) as exc:
@@ -300,25 +300,6 @@ def groove_layout(prep):
                 f"rule for '{prep.design_name}'")
         if note not in prep.warnings:
             prep.warnings.append(note)
-    return layout
-
-
-def groove_file_layout(path, pair):
-    """The layout of a groove-layout YAML file (the schema of ``gearmodel/data/grooves``:
-    ``kind: section4.4`` with ``eta1``, ``eta2``, ``overlap_deg``, ..., ``figure212`` or
-    ``polygons``) built for ``pair``."""
-    import yaml
-
-    from gearmodel.grooves.layouts import layout_from_mapping
-
-    try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ValueError(f"cannot read {path}: {first_line(exc)}") from None
-    if not isinstance(data, dict):
-        raise TypeError(f"{path}: a mapping with a 'kind' key is needed")
-    layout = layout_from_mapping(data, pair)
-    layout.parameters["design"] = data.get("design")
     return layout
 
 

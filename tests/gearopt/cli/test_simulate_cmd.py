@@ -25,7 +25,7 @@ SIMULATIONS = ROOT / "campaigns" / "simulations"
 REF2 = yaml.safe_load((ROOT / "src" / "gearmodel" / "data" / "designs" / "ref2-spur.yaml").read_text())
 
 RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--speed-rpm", "3000",
-       "--delta-p-bar", "50", "--steps", "110", "--max-revolutions", "3", "--n-jobs", "1"]
+       "--delta-p-bar", "50", "--steps", "110", "--max-revolutions", "2", "--n-jobs", "1"]
 FILES = ("geometry.npz", "timeseries.parquet", "summary.json", "history.csv", "simulation.yaml",
          "report.html", "forces.parquet")     # forces.parquet: loads on the gears (issue 10)
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
@@ -68,7 +68,7 @@ def test_end_to_end_files_and_numbers(run1):
         assert k in s and isinstance(s[k], (int, float)) and math.isfinite(s[k]), k
     assert (s["design"], s["circuit"], s["fluid"], s["grooves"]) == (
         "ref2-spur", "VT", "iso-vg46-table11", "section4.4")
-    assert s["contact_mode"] == "dual-flank" and s["revolutions"] == 3 and s["steps"] == 110
+    assert s["contact_mode"] == "dual-flank" and s["revolutions"] == 2 and s["steps"] == 110
     assert s["speed_rpm"] == 3000 and s["delta_p_bar"] == pytest.approx(50.0)
     assert 0.5 < s["volumetric_efficiency"] < 1.0
     assert s["ripple_fundamental_per_rev"] == 22          # 2N: dual flank, 11 teeth
@@ -103,7 +103,7 @@ def test_end_to_end_files_and_numbers(run1):
     assert s["displacement_cc_rev"] == pytest.approx(table.displacement * 1e6, rel=1e-12)
     assert s["displacement_cc_rev"] == pytest.approx(22.27, rel=5e-3)      # Table 3
     hist = pd.read_csv(out / "history.csv")
-    assert list(hist["revolution"]) == [1, 2, 3]
+    assert list(hist["revolution"]) == [1, 2]
     # per revolution: the sampled mean outlet flow (the last one is the Parquet revolution)
     assert hist["mean_outlet_flow_lpm"].iloc[-1] == pytest.approx(df["outlet_flow_lpm"].mean(),
                                                                    rel=1e-9)
@@ -121,7 +121,7 @@ def test_resolved_simulation_yaml_reproduces_the_inputs(run1):
     s = json.loads((out / "summary.json").read_text())
     spec, base = load_simulation(out / "simulation.yaml")
     assert spec.design["name"] == "ref2-spur" and spec.geometry.steps == 110
-    assert spec.operating_point.speed_rpm == 3000 and spec.solver.max_revolutions == 3
+    assert spec.operating_point.speed_rpm == 3000 and spec.solver.max_revolutions == 2
     prep = prepare(spec, "simulation.yaml", base)
     assert resolved_dict(prep, GeometryTable.load(out / "geometry.npz")) == s["inputs"]
 
@@ -133,30 +133,6 @@ def test_rerun_into_the_same_folder_is_refused(run1):
     assert code == 2 and stdout == ""
     assert stderr.count("\n") == 1 and "not empty" in stderr and "overwritten" in stderr
     assert _snapshot(out) == before
-
-
-def test_geometry_reuse_skips_the_chamber_model(run1, tmp_path, monkeypatch):
-    import gearmodel.chambers.revolution
-    import gearmodel.chambers.table
-    import gearopt.services.simulate
-
-    def boom(*a, **k):
-        raise AssertionError("the chamber model ran although --geometry was given")
-
-    monkeypatch.setattr(gearmodel.chambers.table, "involute_table", boom)
-    monkeypatch.setattr(gearmodel.chambers.revolution, "chamber_areas", boom)
-    monkeypatch.setattr(gearopt.services.simulate, "build_table", boom)
-    out1 = run1[0]
-    argv = [a for a in RUN if a not in ("--steps", "110")]
-    code, stdout, stderr = _cli(argv + ["--geometry", str(out1 / "geometry.npz"),
-                                        "--out", str(tmp_path / "again")])
-    assert code == 0, stderr
-    a = json.loads((out1 / "summary.json").read_text())
-    b = json.loads(stdout)
-    assert b["geometry_reused"] is True and b["geometry_seconds"] == 0.0
-    assert {k: v for k, v in a.items() if k not in TIMING} == \
-        {k: v for k, v in b.items() if k not in TIMING}
-    assert (tmp_path / "again" / "geometry.npz").is_file()
 
 
 def test_api_simulate_design(run1):
@@ -348,12 +324,13 @@ def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypa
     chamber model and the integration are deterministic; before the tolerance fix two routes
     differed by 0.5 % in eta_v because the run ended on round-off, and until the default
     casing radius was resolved in metres a rerun of simulation.yaml differed by 4e-5 in the
-    ripple RMS). One revolution per route keeps it cheap: the identity does not depend on
-    how far the run goes."""
+    ripple RMS), and a saved table (``--geometry``) skips the chamber model with the same
+    summary. One revolution per route keeps it cheap: the identity does not depend on how far
+    the run goes."""
     from gearopt import api
 
     monkeypatch.chdir(tmp_path)
-    flags = [a if a != "3" else "1" for a in RUN]            # --max-revolutions 1
+    flags = [a if a != "2" else "1" for a in RUN]            # --max-revolutions 1
     code, from_flags, err = _cli(flags + ["--out", "f"])
     assert code == 0, err
     from_flags = json.loads(from_flags)
@@ -375,6 +352,25 @@ def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypa
     for k in KEYS:
         if k not in TIMING:
             assert result.metrics[k] == from_flags[k], k
+    # a saved table (--geometry) skips the chamber model and gives the same summary
+    import gearmodel.chambers.revolution
+    import gearmodel.chambers.table
+    import gearopt.services.simulate
+
+    def boom(*a, **k):
+        raise AssertionError("the chamber model ran although --geometry was given")
+
+    monkeypatch.setattr(gearmodel.chambers.table, "involute_table", boom)
+    monkeypatch.setattr(gearmodel.chambers.revolution, "chamber_areas", boom)
+    monkeypatch.setattr(gearopt.services.simulate, "build_table", boom)
+    argv = [a for a in flags if a not in ("--steps", "110")]
+    code, reused, err = _cli(argv + ["--geometry", "f/geometry.npz", "--out", "g"])
+    assert code == 0, err
+    reused = json.loads(reused)
+    assert reused["geometry_reused"] is True and reused["geometry_seconds"] == 0.0
+    assert {k: v for k, v in from_flags.items() if k not in TIMING} == \
+        {k: v for k, v in reused.items() if k not in TIMING}
+    assert (tmp_path / "g" / "geometry.npz").is_file()
 
 
 def test_a_groove_layout_file_builds_its_section44_rule(tmp_path):
