@@ -102,7 +102,9 @@ def layout_from_mapping(data, pair):
 
 def layout_from_file(path, pair):
     """The :class:`GrooveLayout` of a groove-layout YAML file (the schema of
-    :func:`layout_from_mapping`, as the shipped ``data/grooves`` files) built for ``pair``.
+    :func:`layout_from_mapping`, as the shipped ``data/grooves`` files) built for ``pair``;
+    ``path`` is a path or a package resource. ``parameters["design"]`` is the file's
+    ``design`` key (the design the layout was made for).
 
     Raises
     ------
@@ -115,8 +117,9 @@ def layout_from_file(path, pair):
 
     import yaml
 
+    path = path if hasattr(path, "read_text") else Path(path)   # a Path or a package resource
     try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, yaml.YAMLError) as exc:
         raise ValueError(f"cannot read {path}: {str(exc).splitlines()[0]}") from None
     if not isinstance(data, dict):
@@ -145,12 +148,7 @@ def get_groove_layout(name, pair):
     -------
     GrooveLayout
     """
-    import yaml
-
     names = groove_layout_names()
     if name not in names:
         raise ValueError(f"unknown groove layout {name!r} (shipped: {', '.join(names)})")
-    data = yaml.safe_load((_grooves_folder() / f"{name}.yaml").read_text(encoding="utf-8"))
-    layout = layout_from_mapping(data, pair)
-    layout.parameters["design"] = data.get("design")
-    return layout
+    return layout_from_file(_grooves_folder() / f"{name}.yaml", pair)

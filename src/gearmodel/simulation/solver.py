@@ -59,12 +59,18 @@ from gearmodel.simulation.options import SimulationOptions
 from gearmodel.simulation.results import SimulationResult, summary_metrics
 from gearmodel.units import BAR
 
-__all__ = ["simulate"]
+__all__ = ["fluid_table_limit", "simulate"]
 
 
 #: largest mass stored in the pump over a revolution, relative to the inlet mass, of a
 #: periodic state
 MASS_TOL = 1e-3
+
+
+def fluid_table_limit(op):
+    """Highest pressure [Pa] of the fluid-property table a simulation at ``op`` uses: 2e9 Pa
+    (20000 bar), or 20 times the outlet pressure if that is more."""
+    return max(2e9, 20.0 * op.outlet_pressure)
 
 
 def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", leakage=None,
@@ -108,7 +114,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                          f"is not above the inlet pressure {op.inlet_pressure / BAR:g} bar: the "
                          "RT circuit needs a restriction pressure drop (allowed: outlet > inlet)")
     f = fl.get_fluid(fluid) if isinstance(fluid, str) else fluid
-    props = TabulatedFluid(f, p_max=max(2e9, 20.0 * op.outlet_pressure))
+    props = TabulatedFluid(f, p_max=fluid_table_limit(op))
     net = build_network(table, circuit, leakage or LeakageSettings(), ports or PortSettings(),
                         grooves, vl_area)
     tank = op.inlet_pressure

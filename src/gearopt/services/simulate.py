@@ -230,7 +230,9 @@ def run_warnings(prep, result):
                      f" the last ones {last}): raise --max-revolutions if it still falls")
     op = prep.operating_point
     top = m.get("max_chamber_pressure_bar")
-    limit = max(2e9, 20.0 * op.outlet_pressure) / BAR      # the simulator's fluid table
+    from gearmodel.simulation.solver import fluid_table_limit
+
+    limit = fluid_table_limit(op) / BAR
     if top is not None and np.isfinite(top) and top > limit:
         notes.append(f"a chamber reached {top:.0f} bar, beyond the fluid properties' "
                      f"{limit:.0f} bar: a space is sealed while its volume changes (check "
