@@ -9,6 +9,7 @@ _EXPORTS = {
     "GroovePlacement": "placement",
     "LateralOpenings": "openings",
     "annular_sector": "shapes",
+    "backflow_sectors": "shapes",
     "backflow_openings": "openings",
     "figure212_groove": "shapes",
     "figure212_layout": "shapes",

@@ -5,8 +5,13 @@ from __future__ import annotations
 import math
 from importlib import resources
 
-from gearmodel.grooves.placement import section44_layout
-from gearmodel.grooves.shapes import GrooveLayout, figure212_layout, polygon_groove
+from gearmodel.grooves.placement import helical_section44_layout, section44_layout
+from gearmodel.grooves.shapes import (
+    GrooveLayout,
+    backflow_sectors,
+    figure212_layout,
+    polygon_groove,
+)
 
 __all__ = ["get_groove_layout", "groove_layout_names", "layout_from_file", "layout_from_mapping"]
 
@@ -53,19 +58,56 @@ def layout_from_mapping(data, pair):
       ``backflow_top`` / ``backflow_bottom``: vertex lists in ``units`` (``module`` or
       ``mm``).
 
+    A helical pair gets the ``section4.4`` plates of :func:`helical_section44_layout` (as the
+    simulator's ``section4.4`` keyword does). Any kind may add ``backflow_sectors``: a mapping
+    ``{edge_deg (60), lead_deg, lag_deg (0), inner / inner_mm, outer / outer_mm}`` of
+    :func:`gearmodel.grooves.shapes.backflow_sectors`, the same on both plates.
+
     ``recorded`` (constructor output kept for reference) is not read.
     """
+    layout = _base_layout(data, pair)
+    spec = data.get("backflow_sectors")
+    if spec is None:
+        return layout
+    if not isinstance(spec, dict):
+        raise TypeError("backflow_sectors needs a mapping (edge_deg, lead_deg, lag_deg, inner, "
+                         "outer)")
+    unknown = set(spec) - {"edge_deg", "lead_deg", "lag_deg", "inner", "inner_mm", "outer",
+                           "outer_mm"}
+    if unknown:
+        raise ValueError(f"backflow_sectors: unknown key(s) {sorted(unknown)}")
+    inner, outer = _length(spec, "inner", pair), _length(spec, "outer", pair)
+    if inner is None or outer is None or "lead_deg" not in spec:
+        raise ValueError("backflow_sectors needs lead_deg, inner (or inner_mm) and outer "
+                         "(or outer_mm)")
+    geom = backflow_sectors(pair.center_distance_module_units(),
+                            math.radians(float(spec.get("edge_deg", 60.0))),
+                            math.radians(float(spec["lead_deg"])),
+                            math.radians(float(spec.get("lag_deg", 0.0))), inner, outer)
+    out = layout.with_backflow(geom)
+    out.parameters["backflow_sectors"] = dict(spec)
+    return out
+
+
+def _base_layout(data, pair):
+    """The delivery and suction grooves of a layout mapping (:func:`layout_from_mapping`)."""
     kind = data.get("kind")
     name, src = str(data.get("name", "")), str(data.get("source", ""))
     if kind == "section4.4":
         eta1 = float(data.get("eta1", data.get("eta", 0.0)))
         eta2 = data.get("eta2")
-        return section44_layout(pair, eta1, None if eta2 is None else float(eta2), name=name,
-                                source=src, contact=data.get("contact", "auto"),
-                                align=data.get("align", "contacts"),
-                                width=_length(data, "width", pair),
-                                outer=_length(data, "outer", pair),
-                                overlap=math.radians(float(data.get("overlap_deg", 0.0))))
+        kw = {"name": name, "contact": data.get("contact", "auto"),
+              "align": data.get("align", "contacts"), "width": _length(data, "width", pair),
+              "outer": _length(data, "outer", pair),
+              "overlap": math.radians(float(data.get("overlap_deg", 0.0)))}
+        eta2 = None if eta2 is None else float(eta2)
+        if pair.helix_angle:
+            from gearmodel.meshing.helical import helix_rotation
+
+            rot = float(helix_rotation(pair.width, pair.helix_angle, pair.teeth, pair.module))
+            return helical_section44_layout(pair, rot, eta1, eta2, source=src or
+                                            "Section 4.4 placement for helical faces", **kw)
+        return section44_layout(pair, eta1, eta2, source=src, **kw)
     if kind == "figure212":
         a = pair.center_distance_module_units()
 

@@ -84,7 +84,7 @@ from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 from shapely.geometry.polygon import orient
 
-__all__ = ["GrooveLayout", "annular_sector", "figure212_groove", "figure212_layout", "polygon_groove", "rectangular_groove"]
+__all__ = ["GrooveLayout", "annular_sector", "backflow_sectors", "figure212_groove", "figure212_layout", "polygon_groove", "rectangular_groove"]
 
 EMPTY = Polygon()
 FACES = ("top", "bottom")
@@ -295,6 +295,46 @@ def annular_sector(center, r_inner, r_outer, angle, half_angle, n_arc=32):
     return Polygon(np.vstack([outer, inner]))
 
 
+def backflow_sectors(center_distance, edge, lead, lag, inner, outer, n_arc=32):
+    """Backflow grooves of both gears at the delivery end of the casing arc (Section 7.3, Figure
+    183; Table 6, HS).
+
+    Each gear gets one annular sector on the delivery side (``y > 0``) that reaches from
+    ``lag`` inside the delivery opening sector to ``lead`` onto the sealed casing arc, measured
+    at the gear's centre from the casing edge at ``edge`` from the line of centres. While the
+    sector bridges the tooth between the last sealed space and the space ahead of it (already
+    open to the delivery), the sealed space is pressurized through it (``HS1``, ``HS2`` of
+    :func:`gearmodel.grooves.openings.backflow_openings`) before its radial passage opens.
+
+    Parameters
+    ----------
+    center_distance : float
+        [module units]; gear 2 is centred at ``(a, 0)`` and gets the mirror image.
+    edge : float
+        Casing edge (port opening angle) [rad] from the line of centres.
+    lead, lag : float
+        Angular reach [rad] onto the sealed arc and into the opening sector; ``lead`` between
+        a tip land and one pitch makes the groove join two spaces (earlier pressurization the
+        longer it is).
+    inner, outer : float
+        Radial extent [module units], between the root and the addendum radius.
+
+    Returns
+    -------
+    shapely geometry
+        Both sectors (a MultiPolygon).
+    """
+    if not (lead > 0.0 and lag >= 0.0 and lead + lag < np.pi and 0.0 < inner < outer):
+        raise ValueError(f"backflow groove needs lead > 0, lag >= 0, lead + lag < 180 deg and "
+                         f"0 < inner < outer, got lead={lead}, lag={lag}, inner={inner}, "
+                         f"outer={outer}")
+    half = 0.5 * (lead + lag)
+    mid = edge + 0.5 * (lead - lag)
+    g1 = annular_sector((0.0, 0.0), inner, outer, mid, half, n_arc)
+    g2 = annular_sector((float(center_distance), 0.0), inner, outer, np.pi - mid, half, n_arc)
+    return shapely.union_all([g1, g2])
+
+
 # ----------------------------------------------------------------------------------------
 # layout
 # ----------------------------------------------------------------------------------------
@@ -350,6 +390,15 @@ class GrooveLayout:
         """Whether top and bottom plates carry identical grooves."""
         return all(self.groove(k, "top").equals_exact(self.groove(k, "bottom"), 0.0)
                    for k in ("delivery", "suction", "backflow"))
+
+    def with_backflow(self, top, bottom=None):
+        """A copy with the backflow grooves ``top`` (and ``bottom``, default the same)."""
+        import dataclasses
+
+        params = dict(self.parameters)
+        return dataclasses.replace(self, backflow_top=top,
+                                   backflow_bottom=top if bottom is None else bottom,
+                                   parameters=params)
 
     def with_faces(self, top=None, bottom=None, name=None):
         """A copy with the (delivery, suction) grooves of ``top`` and/or ``bottom`` replaced

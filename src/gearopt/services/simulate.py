@@ -306,13 +306,18 @@ def groove_layout(prep):
 
 
 def groove_openings(prep, table):
-    """Relief-groove openings ``HG1, LG1, HG2, LG2`` [m^2] on the table's grid, or None."""
-    from gearmodel.grooves.openings import lateral_openings
+    """Relief-groove openings ``HG1, LG1, HG2, LG2`` [m^2] on the table's grid (and ``HS1``,
+    ``HS2`` of a layout with backflow grooves), or None."""
+    from gearmodel.grooves.openings import backflow_openings, lateral_openings
 
     layout = groove_layout(prep)
     if layout is None:
         return None
-    return lateral_openings(table, layout).as_dict(table.module)
+    out = lateral_openings(table, layout).as_dict(table.module)
+    if not (layout.backflow_top.is_empty and layout.backflow_bottom.is_empty):
+        hs = backflow_openings(table, layout)
+        out.update({k: hs[k] * table.module ** 2 for k in ("HS1", "HS2")})
+    return out
 
 
 def execute(prep, table, progress=None):

@@ -44,7 +44,11 @@ from gearmodel.grooves.openings import (
     lateral_openings,
     overlap_areas,
 )
-from gearmodel.grooves.placement import section44_layout, section44_placement
+from gearmodel.grooves.placement import (
+    helical_section44_layout,
+    section44_layout,
+    section44_placement,
+)
 from gearmodel.grooves.shapes import (
     GrooveLayout,
     annular_sector,
@@ -497,3 +501,56 @@ def test_openings_in_square_metres(gear1):
     si = lo.as_dict(p.module)
     np.testing.assert_allclose(si["HG1"], lo.HG1 * p.module ** 2, rtol=1e-15)
     assert set(si) == {"HG1", "LG1", "HG2", "LG2"}
+
+
+# --- backflow grooves (Section 7.3.2, Table 6 HS) ----------------------------------------------
+def test_backflow_sectors_pressurize_the_last_sealed_space_early():
+    """A backflow groove from the casing edge onto the sealed arc joins the last sealed space
+    to the open one ahead of it before the sealed space's radial passage opens; gear 2's
+    groove is the mirror image, so its connection opens half a pitch later (symmetric dual
+    flank, Eq 288)."""
+    from gearmodel.chambers.table import involute_table
+    from gearmodel.ripple import opening_onsets
+
+    p = load_design("ref2-spur")
+    t = involute_table(p, n_steps=264, n_jobs=1, center_distance=0.03179, casing_radius=0.01936)
+    spec = {"kind": "section4.4", "backflow_sectors": {"lead_deg": 18, "lag_deg": 4,
+                                                       "inner": 4.9, "outer": 5.7}}
+    lay = layout_from_mapping(spec, p)
+    assert lay.backflow_top.equals(lay.backflow_bottom)
+    mirror = affinity.scale(lay.backflow_top, -1.0, 1.0, origin=(11.0 / 2, 0.0))
+    assert shapely.symmetric_difference(mirror, lay.backflow_top).area < 1e-9
+    hs = backflow_openings(t, lay)
+    pitch = 2 * np.pi / 11
+    on_hs1, on_hv1 = (opening_onsets(t.phi, a)[0] for a in (hs["HS1"], t.openings["HV1"]))
+    early = np.mod(on_hv1 - on_hs1, 2 * np.pi)
+    assert 0.0 < early < 0.5 * pitch                 # before the radial passage, within a pitch
+    on_hs2 = opening_onsets(t.phi, hs["HS2"])[0]
+    assert np.mod(on_hs2 - on_hs1, pitch) == pytest.approx(pitch / 2, abs=2 * t.phi[1])
+
+
+def test_layout_mapping_refuses_a_bad_backflow_groove():
+    p = load_design("ref2-spur")
+    with pytest.raises(ValueError, match="unknown key"):
+        layout_from_mapping({"kind": "section4.4", "backflow_sectors": {"lead": 3}}, p)
+    with pytest.raises(ValueError, match="lead_deg"):
+        layout_from_mapping({"kind": "section4.4", "backflow_sectors": {"inner": 4, "outer": 5}}, p)
+    with pytest.raises(ValueError, match="inner < outer"):
+        layout_from_mapping({"kind": "section4.4",
+                             "backflow_sectors": {"lead_deg": 10, "inner": 5, "outer": 4}}, p)
+
+
+def test_a_section44_file_on_a_helical_pair_gets_the_helical_plates():
+    """The file kind ``section4.4`` builds the same plates as the simulator's ``section4.4``
+    keyword (Figure 102): a spur layout on a helical pump would join a space to both ports."""
+    from gearmodel.meshing.helical import helix_rotation
+
+    p = load_design("ref2-helical")
+    rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))
+    ref = helical_section44_layout(p, rot)
+    got = layout_from_mapping({"kind": "section4.4"}, p)
+    for kind in ("delivery", "suction"):
+        for face in ("top", "bottom"):
+            assert shapely.symmetric_difference(got.groove(kind, face),
+                                                ref.groove(kind, face)).area < 1e-12
+    assert not got.same_faces
