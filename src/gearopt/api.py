@@ -139,6 +139,54 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     return SimulationRun(result, table, resolved_dict(prep, table))
 
 
+def ripple_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, grooves=None,
+                  steps=None, s2="orifice", validate=False, impedance=False, out=None,
+                  n_jobs=1):
+    """The ripple-source model of Chapter 7; what ``gearopt ripple`` runs.
+
+    Parameters
+    ----------
+    design : str
+        A shipped design name, a design YAML or a simulation YAML.
+    speed_rpm, delta_p_bar, circuit, grooves, steps
+        Override the simulation file (as :func:`simulate_design`).
+    s2 : {"orifice", "linear"}
+        The pressurization source of the total (see :func:`gearopt.services.ripple.estimate`).
+    validate : bool
+        Run the full simulation and its ``dp = 0`` kinematic solution beside the model.
+    impedance : bool
+        The numerical impedance study of Section 7.3.3 (twelve simulations; needs ``out``).
+    out : path, optional
+        A new (or empty) folder for ``summary.json``, ``harmonics.csv``, ``series.parquet``
+        and ``report.html``; nothing is written without it.
+    n_jobs : int
+
+    Returns
+    -------
+    summary : dict
+        The ``summary.json`` record (``tau1_s``, ``tau2_s``, ``phase_delay_deg``, ...).
+    series : dict of ndarray
+        One revolution on uniform angles (SI): ``s1_source_m3s``, ``s1_m3s``, ``s2_m3s``,
+        ``total_m3s`` (and the simulated ones with ``validate``).
+    harmonics : dict of ndarray
+        Per harmonic of the pitch frequency: amplitudes [L/min], phases [deg], load impedance.
+    """
+    from pathlib import Path
+
+    from gearopt.services.ripple import prepare_input, run_ripple, write_ripple_folder
+    from gearopt.services.simulate import check_out
+
+    folder = check_out(out) if out is not None else None
+    values = {"speed_rpm": speed_rpm, "delta_p_bar": delta_p_bar, "circuit": circuit,
+              "grooves": grooves, "steps": steps}
+    prep = prepare_input(design, values)
+    summary, series, harm, study = run_ripple(prep, validate=validate, impedance=impedance,
+                                              s2_form=s2, out=folder, n_jobs=n_jobs)
+    if folder is not None:
+        write_ripple_folder(Path(folder), summary, series, harm, study)
+    return summary, series, harm
+
+
 __all__ = [
     "Campaign",
     "SimulationRun",
@@ -149,6 +197,7 @@ __all__ = [
     "load_campaign",
     "load_design",
     "parameter_set_names",
+    "ripple_design",
     "run_campaign",
     "simulate_design",
 ]

@@ -15,7 +15,7 @@ import sys
 from gearopt.errors import GearModelError, InputError
 
 #: command modules of :mod:`gearopt.cli`, in the order of ``gearopt --help``
-COMMANDS = ("run", "evaluate", "report", "profile", "geometry", "simulate", "designs")
+COMMANDS = ("run", "evaluate", "report", "profile", "geometry", "simulate", "ripple", "designs")
 
 
 def build_parser():

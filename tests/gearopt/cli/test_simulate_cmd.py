@@ -231,6 +231,7 @@ SHIPPED = {
     "ref2-spur-rt": ("ref2-spur", "RT", "ref2-spur-section4.4", 31.79),
     "ref2-helical-vt": ("ref2-helical", "VT", "section4.4", 31.79),
     "ref2-helical-rt": ("ref2-helical", "RT", "section4.4", 31.79),
+    "ref2-helical-rt-single-dc": ("ref2-helical", "RT", "section4.4", 31.79),   # issue 13
     "ref3": ("ref3", "VT", "none", None),
     "gear1-grooves": ("gear1", "VT", "gear1-section8.3", 35.0),
     "gear2-grooves": ("gear2", "VT", "gear2-section8.3", 35.0),
@@ -250,7 +251,9 @@ def test_shipped_simulation_files_validate():
         assert prep.grooves == grooves and prep.fluid == "iso-vg46-table11"
         assert prep.operating_point.speed_rpm == 2000
         assert prep.operating_point.delta_p == pytest.approx(200e5)
-        assert prep.leakage.enabled and prep.leakage.lateral_gap == 20e-6
+        # the single-DC problem of Section 7.3.1 has sealed spaces
+        assert prep.leakage.enabled == (not name.endswith("single-dc"))
+        assert prep.leakage.lateral_gap == 20e-6
         assert prep.steps % (2 * prep.teeth) == 0
         if cd is not None:
             assert prep.center_distance == pytest.approx(cd * 1e-3, rel=1e-12)

@@ -1,0 +1,68 @@
+"""``gearopt ripple DESIGN_OR_SIM_YAML [options] --out DIR``: the ripple-source model (Chapter 7).
+
+The kinematic source S1 through the linearized load and the closed-form pressurization source
+S2 of a design or simulation file (:mod:`gearopt.services.ripple`), in a few seconds without a
+full simulation. ``--validate`` runs the full simulation and its ``dp = 0`` kinematic solution
+beside the model (superposition error, fitted ``R1``); ``--impedance`` the numerical impedance
+study of Section 7.3.3 (configurations C1-C4, twelve simulations).
+
+Into a new (or empty) folder, every file written atomically: ``summary.json`` (printed to
+stdout too), ``harmonics.csv``, ``series.parquet`` and ``report.html``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from gearopt.errors import InputError
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "ripple", help="ripple-source model: kinematic and pressurization sources (Chapter 7)",
+        description="Delivered flow ripple as the kinematic source S1 through the load plus "
+                    "the pressurization source S2 (Chapter 7), without a full simulation; "
+                    "--validate and --impedance run the simulator beside it.")
+    p.add_argument("design", metavar="DESIGN_OR_SIM_YAML",
+                   help="shipped design name, design YAML, or simulation YAML")
+    p.add_argument("--speed-rpm", type=float, metavar="S", help="shaft speed [rpm] (default 2000)")
+    p.add_argument("--delta-p-bar", type=float, metavar="P", help="pressure rise [bar] (default 200)")
+    p.add_argument("--circuit", metavar="VT|RT", help="VT (default) or RT")
+    p.add_argument("--grooves", metavar="NAME|FILE.yaml", help="relief grooves (as gearopt simulate)")
+    p.add_argument("--steps", type=int, metavar="N",
+                   help="angular steps of the simulations (--validate, --impedance)")
+    p.add_argument("--s2", choices=("orifice", "linear"), default="orifice",
+                   help="S2 of the total: orifice pressurization through the opening "
+                        "(default) or the linear single DC of Eqs 282-285")
+    p.add_argument("--validate", action="store_true",
+                   help="run the full simulation and its dp = 0 kinematic solution beside it")
+    p.add_argument("--impedance", action="store_true",
+                   help="numerical impedance of S2 for the configurations C1-C4 (Section 7.3.3)")
+    p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
+    p.add_argument("--out", required=True, metavar="DIR", help="a new (or empty) folder")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args):
+    from gearopt.services.ripple import prepare_input, run_ripple, write_ripple_folder
+    from gearopt.services.simulate import check_out
+
+    out = check_out(args.out)
+    if args.n_jobs < 1:
+        raise InputError(f"ripple: --n-jobs {args.n_jobs}: allowed >= 1")
+    values = {"speed_rpm": args.speed_rpm, "delta_p_bar": args.delta_p_bar,
+              "circuit": args.circuit, "grooves": args.grooves, "steps": args.steps}
+    prep = prepare_input(args.design, values)
+    for note in prep.warnings:
+        print(f"gearopt: note: {note}", file=sys.stderr)
+    summary, series, harm, study = run_ripple(prep, validate=args.validate,
+                                              impedance=args.impedance, s2_form=args.s2,
+                                              out=out, n_jobs=args.n_jobs)
+    write_ripple_folder(out, summary, series, harm, study)
+    from gearmodel.data.validation import json_ready
+
+    brief = {k: v for k, v in json_ready(summary).items() if k != "figure195"}
+    print(json.dumps(brief, indent=2))
+    return 0

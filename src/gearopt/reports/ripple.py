@@ -1,0 +1,194 @@
+"""The HTML report of ``gearopt ripple`` (Chapter 7): Figures 186/196 (S1, S2, their sum and
+the simulation), 191 (the kinematic source under its load), 195 (single-DC pressurization),
+197-198 (S2 of the four configurations) and 199 (numerical impedance), from the files the
+command writes; nothing is recomputed here."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from gearopt.reports.html import CSS, TEMPLATE, color, esc, render
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return esc(v)
+
+
+def _rows(summary):
+    keys = (("s1_source", "S1 source"), ("s2_form", "S2 form"),
+            ("phase_delay_deg", "phase delay of Eq 288 [deg]"),
+            ("phase_delay_geometry_deg", "phase delay from the meshing geometry [deg]"),
+            ("r1_pa_s_m3", "effective R1 [Pa s/m^3]"), ("tau1_s", "tau1 [s]"),
+            ("tau2_s", "tau2 [s]"), ("s1_p2p_lpm", "S1 delivered p2p [L/min]"),
+            ("s2_p2p_lpm", "S2 p2p [L/min]"), ("s2_mean_lpm", "S2 mean [L/min]"),
+            ("eq270_mean_lpm", "Eq 270 mean [L/min]"), ("total_p2p_lpm", "S1 + S2 p2p [L/min]"),
+            ("total_rms_lpm", "S1 + S2 RMS [L/min]"), ("model_seconds", "model time [s]"))
+    out = [f"<tr><th>{esc(lab)}</th><td>{_fmt(summary[k])}</td></tr>"
+           for k, lab in keys if k in summary]
+    val = summary.get("validation") or {}
+    for k, lab in (("superposition_rms_error",
+                    "superposition RMS error (of the simulated ripple RMS)"),
+                   ("decomposition_rms_error", "simulated S1 + model S2 RMS error"),
+                   ("simulated_p2p_lpm", "simulated p2p [L/min]"),
+                   ("simulated_rms_lpm", "simulated RMS [L/min]"),
+                   ("r1_fitted_pa_s_m3", "R1 fitted to the simulated S2 [Pa s/m^3]")):
+        if k in val:
+            out.append(f"<tr><th>{esc(lab)}</th><td>{_fmt(val[k])}</td></tr>")
+    for k, v in (val.get("superposition_rms_error_by_s2") or {}).items():
+        out.append(f"<tr><th>{esc('superposition RMS error, S2 ' + k)}</th><td>{_fmt(v)}</td></tr>")
+    return "".join(out)
+
+
+def build_ripple_report(frame, harmonics, summary, study_series=None):
+    """The page (one string).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        ``series.parquet`` (one revolution: ``phi_deg`` and ``*_lpm`` columns).
+    harmonics : pandas.DataFrame
+        ``harmonics.csv``.
+    summary : dict
+        ``summary.json``.
+    study_series : dict, optional
+        Per configuration ``{"s2_vt": array, "s2_rt": array}`` [m^3/s] of the impedance study.
+    """
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    z = int(summary.get("teeth", 1))
+    deg = frame["phi_deg"].to_numpy()
+    window = deg < 2.0 * 360.0 / z                      # two pitches
+    figs = []
+
+    def line(fig, col, name, dash=None, width=2, row=None, i=0):
+        if col not in frame.columns:
+            return
+        y = frame[col].to_numpy()
+        kw = {"row": row, "col": 1} if row else {}
+        fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window], name=name,
+                                 mode="lines", line={"dash": dash, "width": width,
+                                                     "color": color(i)}), **kw)
+
+    fig = go.Figure()
+    line(fig, "simulated_lpm", "full simulation", width=3, i=3)
+    line(fig, "total_lpm", "S1 + S2 (model)", i=0)
+    line(fig, "s1_lpm", "S1 kinematic, delivered", "dash", i=2)
+    line(fig, "s2_lpm", "S2 pressurization", "dash", i=1)
+    line(fig, "simulated_s1_lpm", "S1 simulated (dp = 0)", "dot", i=4)
+    line(fig, "simulated_s2_lpm", "S2 simulated (full - S1)", "dot", i=5)
+    fig.update_layout(title="Delivered flow ripple: S1 + S2 against the simulation "
+                            "(Figures 186, 196), means removed",
+                      xaxis_title="shaft angle of gear 1 [deg]",
+                      yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=480)
+    figs.append(("Superposition", fig))
+
+    fig = go.Figure()
+    line(fig, "s1_source_lpm", "kinematic source (no load)", "dash", i=0)
+    line(fig, "s1_lpm", f"delivered through the {summary.get('circuit')} load", i=1)
+    fig.update_layout(title="The kinematic source and its load (Figure 191, Eq 279)",
+                      xaxis_title="shaft angle of gear 1 [deg]",
+                      yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=420)
+    figs.append(("Kinematic source", fig))
+
+    if "s2_linear_lpm" in frame.columns:
+        fig = go.Figure()
+        line(fig, "s2_orifice_lpm", "orifice pressurization through the opening", i=1)
+        line(fig, "s2_linear_lpm", "linear single DC (Eqs 282-285, R1 from the opening)",
+             "dash", i=0)
+        line(fig, "s2_fitted_lpm", "linear single DC, R1 fitted", "dot", i=2)
+        line(fig, "simulated_s2_lpm", "simulated S2", width=3, i=3)
+        fig.update_layout(title="Pressurization ripple S2 of both gears (Eqs 287-288)",
+                          xaxis_title="shaft angle of gear 1 [deg]",
+                          yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=420)
+        figs.append(("Pressurization", fig))
+
+    curves = summary.get("figure195")
+    if curves:
+        fig = make_subplots(rows=1, cols=2, subplot_titles=(
+            "Q2 R2 / dp, C = 0.1 (Figure 195a)", "this pump's single DC"))
+        t = np.asarray(curves["t"])
+        for i, (lab, q) in enumerate(curves["q2"].items()):
+            fig.add_trace(go.Scatter(x=t, y=q, name=f"R = {lab}", mode="lines",
+                                     line={"color": color(i)}), row=1, col=1)
+        own = curves.get("own")
+        if own:
+            fig.add_trace(go.Scatter(x=own["t"], y=own["p1"], name="p1*", mode="lines",
+                                     line={"color": color(5)}), row=1, col=2)
+            fig.add_trace(go.Scatter(x=own["t"], y=own["p2"], name="p2*", mode="lines",
+                                     line={"color": color(6)}), row=1, col=2)
+        fig.update_xaxes(title_text="t / (R1 C1)")
+        fig.update_layout(title="Single-DC pressurization (Eqs 282-285)", template=TEMPLATE,
+                          height=420)
+        figs.append(("Single DC", fig))
+
+    fig = go.Figure()
+    orders = harmonics["order_per_rev"].to_numpy()
+    for i, (col, lab) in enumerate((("s1_amp_lpm", "S1"), ("s2_amp_lpm", "S2"),
+                                    ("total_amp_lpm", "S1 + S2"),
+                                    ("simulated_amp_lpm", "simulated"))):
+        if col in harmonics.columns:
+            fig.add_trace(go.Bar(x=orders, y=harmonics[col], name=lab,
+                                 marker_color=color(i)))
+    fig.update_layout(title="Harmonic amplitudes (orders per revolution)", barmode="group",
+                      xaxis_title="order per revolution", yaxis_title="amplitude [L/min]",
+                      template=TEMPLATE, height=420)
+    figs.append(("Harmonics", fig))
+
+    imp = summary.get("impedance")
+    if imp and study_series:
+        fig = make_subplots(rows=2, cols=1, shared_xaxes=True,
+                            subplot_titles=("VT (Figure 197)", "RT (Figure 198)"))
+        for i, (lab, d) in enumerate(study_series.items()):
+            for r, key in ((1, "s2_vt"), (2, "s2_rt")):
+                if key in d:
+                    y = np.asarray(d[key]) * 6e4
+                    fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window],
+                                             name=f"{lab} {key[-2:].upper()}", mode="lines",
+                                             line={"color": color(i)}, showlegend=(r == 1)),
+                                  row=r, col=1)
+        fig.update_yaxes(title_text="S2 [L/min]")
+        fig.update_xaxes(title_text="shaft angle of gear 1 [deg]", row=2, col=1)
+        fig.update_layout(title="Pressurization ripple of C1-C4 (Section 7.3.2)",
+                          template=TEMPLATE, height=640)
+        figs.append(("C1-C4", fig))
+        fig = make_subplots(rows=1, cols=2, subplot_titles=("|Z|", "arg Z [deg]"))
+        ords = imp["orders_per_rev"]
+        for i, (lab, rec) in enumerate(imp["configurations"].items()):
+            if "impedance_mag" not in rec:
+                continue
+            fig.add_trace(go.Scatter(x=ords, y=rec["impedance_mag"], name=lab, mode="lines+markers",
+                                     line={"color": color(i)}), row=1, col=1)
+            fig.add_trace(go.Scatter(x=ords, y=rec["impedance_phase_deg"], name=lab,
+                                     mode="lines+markers", line={"color": color(i)},
+                                     showlegend=False), row=1, col=2)
+        if imp.get("s1_impedance_mag"):
+            fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_mag"], name="S1",
+                                     mode="lines", line={"dash": "dash", "color": "#000"}),
+                          row=1, col=1)
+            fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_phase_deg"], name="S1",
+                                     mode="lines", line={"dash": "dash", "color": "#000"},
+                                     showlegend=False), row=1, col=2)
+        fig.update_xaxes(title_text="order per revolution")
+        fig.update_layout(title="Numerical impedance Z = Q_VT / Q_RT of S2 (Figure 199, Eq 290)",
+                          template=TEMPLATE, height=440)
+        figs.append(("Impedance", fig))
+
+    body = []
+    for k, (name, fig) in enumerate(figs):
+        body.append(f"<h2>{esc(name)}</h2><div class='figure'>{render(fig, f'fig{k}', k == 0)}</div>")
+    title = esc(f"{summary.get('design')}: {summary.get('circuit')} "
+                f"{summary.get('speed_rpm', 0):g} rpm, {summary.get('delta_p_bar', 0):g} bar")
+    hsum = harmonics.to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                             classes="summary", border=0)
+    dump = esc(json.dumps({k: v for k, v in summary.items() if k != "figure195"}, indent=2,
+                          default=str))
+    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt ripple</title>"
+            f"<style>{CSS}</style></head><body><h1>Ripple-source model (Chapter 7)</h1>"
+            f"<p class='meta'>{title}</p><table class='summary'>{_rows(summary)}</table>"
+            f"{''.join(body)}<h2>Harmonics</h2>{hsum}<h2>summary.json</h2><pre>{dump}</pre>"
+            "</body></html>")

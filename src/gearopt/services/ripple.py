@@ -1,0 +1,674 @@
+"""The ripple-source workflow shared by ``gearopt ripple`` and :func:`gearopt.api.ripple_design`
+(Chapter 7): the linearized circuit of a simulation file's pump and load, the kinematic source
+S1 through the load, the closed-form pressurization source S2, their superposition, and on
+request the full simulations beside them (``validate``) and the numerical impedance study of
+Section 7.3.3 (``impedance``).
+
+The circuit is the simulator's own (:mod:`gearmodel.network.builder`), linearized at the
+operating point: the pump's outlet volume ``C_o`` (port volume, fixed and mean variable outlet
+volume) discharges through the outlet port (Eq 274 at the mean kinematic flow, ``R_p``) into
+the constant delivery pressure (VT) or into the delivery line ``C_l`` and its restriction
+``R_r = 2 dp / Q`` (RT). The delivered flow is the outlet-port flow, as in
+``gearopt simulate``'s ``outlet_flow``.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+
+import numpy as np
+
+from gearmodel.units import BAR
+from gearmodel.units import LPM_PER_M3S as LPM
+from gearopt.errors import InputError
+
+#: harmonics of the pitch frequency reported (orders N, 2N, ... per revolution)
+HARMONICS = 12
+#: the four configurations of Section 7.3.2: (label, backflow groove, leakage overrides)
+CONFIGURATIONS = (
+    ("C1", False, {"enabled": False}),
+    ("C2", True, {"enabled": False}),
+    ("C3", True, {"enabled": True, "radial_clearance_um": 15.0, "lateral_gap_um": 0.0,
+                  "journal_drain": False}),
+    ("C4", True, {"enabled": True, "radial_clearance_um": 15.0, "lateral_gap_um": 0.0,
+                  "journal_drain": False, "eccentricity1_um": [0.0, -15.0],
+                  "eccentricity2_um": [0.0, -15.0]}),
+)
+
+
+# ----------------------------------------------------------------------------------------
+# the linearized circuit
+# ----------------------------------------------------------------------------------------
+def _fluid_state(prep):
+    from gearmodel.fluid.parameters import get_fluid
+    from gearmodel.fluid.static import bulk_modulus, density
+
+    f = get_fluid(prep.fluid)
+    op = prep.operating_point
+    rho_hi, rho_lo = float(density(f, op.outlet_pressure)), float(density(f, op.inlet_pressure))
+    return f, rho_hi, rho_lo, float(bulk_modulus(f, op.outlet_pressure))
+
+
+def circuit_elements(prep, table):
+    """The linearized load and the single-DC elements of ``prep`` (SI), as a dict."""
+    from gearmodel.network.settings import PortSettings
+    from gearmodel.ripple import capacitance, orifice_resistance
+
+    op = prep.operating_point
+    _, rho, rho_lo, K = _fluid_state(prep)
+    pr = (prep.ports or PortSettings()).resolved(table)
+    q = table.displacement * op.speed_rpm / 60.0
+    cq = prep.options.cq_max
+    v_out = pr["outlet_volume"] + table.fixed_out + float(np.mean(table.var_out))
+    el = {"mean_flow": q, "density": rho, "bulk_modulus": K, "cq": cq,
+          "C_o": float(capacitance(v_out, K)),
+          "R_p": float(orifice_resistance(rho, q, pr["outlet_area"], cq))}
+    if prep.circuit == "RT":
+        el["C_l"] = float(capacitance(pr["line_volume"], K))
+        el["R_r"] = 2.0 * op.delta_p / q           # Eq 274 of the orifice sized for q at dp
+    # the space: its sealed volume, compressed from p_low to p_high (secant capacitance, so
+    # that C1 dp is the mass the pressurization carries at the fluid model's densities)
+    v_ts = max(float(np.max(v)) for k, v in table.volumes.items() if k.startswith("V"))
+    dp = op.delta_p
+    el["V_ts"] = v_ts
+    el["C1"] = v_ts * (rho - rho_lo) / (rho * dp) if dp > 0.0 else float(capacitance(v_ts, K))
+    return el
+
+
+def load_chain(el):
+    """The load seen by the kinematic source: a :class:`gearmodel.ripple.Chain` whose node 0
+    is the outlet volume and whose connection 0 is the outlet port."""
+    from gearmodel.ripple import Chain
+
+    if "C_l" in el:
+        return Chain((el["C_o"], el["C_l"]), (el["R_p"], el["R_r"]))
+    return Chain((el["C_o"],), (el["R_p"],))
+
+
+def pressurization_chain(el, r1):
+    """The single-DC circuit (Figure 194) with the load behind the outlet volume: node 0 the
+    space, node 1 the outlet volume, connection 1 the outlet port."""
+    from gearmodel.ripple import Chain
+
+    if "C_l" in el:
+        return Chain((el["C1"], el["C_o"], el["C_l"]), (r1, el["R_p"], el["R_r"]))
+    return Chain((el["C1"], el["C_o"]), (r1, el["R_p"]))
+
+
+# ----------------------------------------------------------------------------------------
+# sources
+# ----------------------------------------------------------------------------------------
+def _high_openings(prep, table):
+    """Per gear, the opening [m^2] (n, N) of every space towards high pressure: its radial
+    passage HV, the delivery groove HG and the backflow groove HS to its leading neighbour."""
+    from gearopt.services.simulate import groove_openings
+
+    g = groove_openings(prep, table) or {}
+    out = []
+    for gear in (1, 2):
+        a = np.array(table.openings[f"HV{gear}"], dtype=float)
+        for key in (f"HG{gear}", f"HS{gear}"):
+            if key in g:
+                a = a + g[key]
+        out.append(a)
+    return out
+
+
+def _onset(phi, area):
+    """Onset [rad] of the pressurization of space 0 and its opening [m^2] over one revolution
+    from the onset sample on: the opening that ends its longest closed stretch (the trip over
+    the sealed casing arc); the onset is interpolated between grid points (the opening grows
+    from zero)."""
+    a = np.asarray(area, dtype=float)[:, 0]
+    n = len(a)
+    on = a > 0.0
+    if not on.any() or on.all():
+        raise ValueError("a tooth space never seals or never opens to the delivery")
+    starts = np.flatnonzero(on & ~np.roll(on, 1))
+    closed = []
+    for s in starts:
+        k = 1
+        while not on[(s - k) % n]:
+            k += 1
+        closed.append(k)
+    i = int(starts[int(np.argmax(closed))])
+    h = phi[1] - phi[0]
+    a1, a2 = a[i], a[(i + 1) % n]
+    back = min(a1 / (a2 - a1), 1.0) if a2 > a1 else 0.0
+    return float(np.mod(phi[i] - back * h, 2.0 * math.pi)), np.roll(a, -i), i
+
+
+def kinematic_source(prep, table, n):
+    """S1 source [m^3/s] on ``n`` uniform angles of one revolution, and what it is."""
+    from gearmodel.ripple import align_to, groove_kinematic_flow, resample_periodic
+    from gearopt.services.simulate import groove_layout
+
+    omega = prep.operating_point.omega
+    ref = resample_periodic(table.phi, table.kinematic_flow * omega, n)
+    layout = groove_layout(prep) if prep.family == "involute" else None
+    pl = (layout.parameters.get("placement") if layout is not None else None)
+    if pl is None:
+        return ref, "chamber model (Section 4.1, connected porting)", 0.0
+    p = prep.pair
+    from gearmodel.profiles.involute import addendum_radius
+
+    ra = float(addendum_radius(p.teeth, p.profile_shift, p.addendum))
+    # a helical space is switched whole by the lateral plates at its mid-section's phase:
+    # its kinematic flow is the transverse one (the chamber model agrees: Ref 2 helical
+    # 1.6697 L/min p2p at 2000 rpm, as spur); the axial average of Eq 72 would assume every
+    # transverse slice switched at its own phase
+    _, q = groove_kinematic_flow(pl, ra, p.teeth, p.alpha_d, p.alpha_c, p.module, p.width,
+                                 omega, 0.0, n=n)
+    if len(q) != n:
+        q = resample_periodic((np.arange(len(q)) + 0.5) * 2.0 * np.pi / len(q), q, n)
+    shift, q = align_to(ref, q)
+    return q, (f"Eq 128 with Eq {'147' if pl.contact == 'dual' else '137'} (eta1 = "
+               f"{pl.eta1:g}, eta2 = {pl.eta2:g})"), shift * 2.0 * math.pi / n
+
+
+def pressurization(prep, table, el, r1=None, shift=0.0):
+    """The single-DC pressurization of ``prep``'s spaces: onsets and phase delay, the orifice
+    pulse through the opening, and the linear closed form (Eqs 282-285) with ``R1`` from the
+    opening (or the given one, shifted by ``shift`` [s])."""
+    from gearmodel.ripple import effective_resistance, orifice_pressurization
+
+    op = prep.operating_point
+    omega = op.omega
+    h = (table.phi[1] - table.phi[0]) / omega
+    a1, a2 = _high_openings(prep, table)
+    on1, lead1, _ = _onset(table.phi, a1)
+    on2, lead2, _ = _onset(table.phi, a2)
+    pitch = 2.0 * math.pi / table.teeth
+    out = {"onsets_rad": (on1, on2), "phase_delay_rad": float(np.mod(on2 - on1, pitch))}
+    if not op.delta_p > 0.0:
+        return out
+    args = (h, el["C1"], op.delta_p, el["density"], el["cq"])
+    out["pulses"] = [orifice_pressurization(lead, *args) for lead in (lead1, lead2)]
+    r1_open, delay = effective_resistance(lead1, *args)
+    if r1 is None:
+        r1 = r1_open
+    else:
+        delay = 0.0                               # a fitted R1 comes with its own shift
+    chain = pressurization_chain(el, r1)
+    init = np.zeros(chain.size)
+    init[0] = -op.delta_p
+    rates, amps = chain.modes(init, 1)
+    out.update(r1_opening=r1_open, delay_opening_s=delay, r1=r1, rates=rates, amplitudes=amps,
+               onset_times=(on1 / omega + shift + delay, on2 / omega + shift + delay))
+    return out
+
+
+def s2_flow(t, teeth, omega, pz, form, transfer):
+    """S2 [m^3/s] at ``t``: ``orifice`` (the pulses of both gears, one every pitch, through
+    the load) or ``linear`` (the closed form of Eqs 282-288)."""
+    from gearmodel.ripple import filtered, pitch_periodic, pump_pressurization_flow
+
+    if "rates" not in pz:
+        return np.zeros_like(t)
+    if form == "linear":
+        return pump_pressurization_flow(t, pz["rates"], pz["amplitudes"], teeth, omega,
+                                        pz["onset_times"])
+    period = 2.0 * math.pi / (teeth * omega)
+    raw = sum(pitch_periodic(t, pt, q, period, on / omega)
+              for (pt, q), on in zip(pz["pulses"], pz["onsets_rad"], strict=True))
+    k = np.arange(1, len(t) // 2 + 1) * omega
+    return filtered(raw, transfer(k))
+
+
+# ----------------------------------------------------------------------------------------
+# the estimate
+# ----------------------------------------------------------------------------------------
+def quick_steps(teeth, family):
+    """Angular steps of the table of a closed-form estimate: at least 264, a multiple of 2N."""
+    per = 2 * int(teeth) * (2 if family == "cchgp" else 1)
+    return per * max(math.ceil(264 / per), 6)
+
+
+S2_FORMS = ("orifice", "linear")
+
+
+def _harmonics(series, keys, orders, prefix=""):
+    from gearmodel.ripple import cosine_series
+
+    out = {}
+    for key in keys:
+        _, amp, ph = cosine_series(series[key])
+        name = prefix + key.removesuffix("_m3s")
+        out[f"{name}_amp_lpm"] = amp[orders - 1] * LPM
+        out[f"{name}_phase_deg"] = np.degrees(ph[orders - 1])
+    return out
+
+
+def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
+    """The ripple-source model of ``prep``: ``(summary, series, harmonics, table)``.
+
+    ``series`` holds one revolution on uniform angles (SI), ``harmonics`` one row per
+    harmonic of the pitch frequency (orders ``N, 2N, ...`` per revolution). Without a table
+    the chamber model runs at :func:`quick_steps`. ``s2_form`` picks the S2 of the total:
+    ``orifice`` (each space pressurized through its opening by Eq 273, the load linear) or
+    ``linear`` (Eqs 282-285 with the effective ``R1`` of the opening).
+    """
+    from gearmodel.ripple import delivered_flow, phase_delay
+
+    if s2_form not in S2_FORMS:
+        raise InputError(f"ripple: s2 = {s2_form!r}: allowed {', '.join(S2_FORMS)}")
+    t0 = time.perf_counter()
+    if table is None:
+        import dataclasses
+
+        from gearopt.services.simulate import build_table
+
+        prep = dataclasses.replace(prep, steps=quick_steps(prep.teeth, prep.family))
+        table = build_table(prep, n_jobs=n_jobs)
+    op = prep.operating_point
+    omega, z = op.omega, table.teeth
+    n = z * 384
+    el = circuit_elements(prep, table)
+    load = load_chain(el)
+    src, src_what, _ = kinematic_source(prep, table, n)
+    transfer = (lambda w: load.transfer(w, 0, 0))
+    s1 = delivered_flow(src, omega, transfer=transfer)
+    pz = pressurization(prep, table, el)
+    t = np.arange(n) * (2.0 * math.pi / n) / omega
+    s2 = {form: s2_flow(t, z, omega, pz, form, transfer) for form in S2_FORMS}
+    series = {"t_s": t, "phi_rad": omega * t, "s1_source_m3s": src, "s1_m3s": s1,
+              "s2_m3s": s2[s2_form], "s2_linear_m3s": s2["linear"],
+              "s2_orifice_m3s": s2["orifice"], "total_m3s": s1 + s2[s2_form]}
+    orders = z * np.arange(1, HARMONICS + 1)
+    zk = 1.0 / transfer(orders * omega)
+    harm = {"order_per_rev": orders, "frequency_hz": orders * op.speed_rpm / 60.0,
+            "load_impedance_mag": np.abs(zk),
+            "load_impedance_phase_deg": np.degrees(np.angle(zk)),
+            **_harmonics(series, ("s1_source_m3s", "s1_m3s", "s2_m3s", "total_m3s"), orders)}
+    total = series["total_m3s"]
+    summary = {
+        "design": prep.design_name, "circuit": prep.circuit,
+        "speed_rpm": op.speed_rpm, "delta_p_bar": op.delta_p / BAR, "teeth": int(z),
+        "grooves": str(prep.grooves), "s1_source": src_what, "s2_form": s2_form,
+        "circuit_elements": {
+            "pump_capacitance_m3_per_pa": el["C_o"], "port_resistance_pa_s_m3": el["R_p"],
+            **({"line_capacitance_m3_per_pa": el["C_l"],
+                "restriction_resistance_pa_s_m3": el["R_r"]} if "C_l" in el else {}),
+            "space_volume_cm3": el["V_ts"] * 1e6, "space_capacitance_m3_per_pa": el["C1"],
+            "bulk_modulus_bar": el["bulk_modulus"] / BAR, "density_kg_m3": el["density"]},
+        "phase_delay_deg": math.degrees(pz["phase_delay_rad"]),
+        "pressurization_onsets_deg": [math.degrees(v) for v in pz["onsets_rad"]],
+    }
+    if prep.family == "involute":
+        from gearmodel.chambers.placement import ChamberGeometry
+
+        g = ChamberGeometry.from_pair(prep.pair, table.center_distance / table.module,
+                                      table.casing_radius / table.module, table.opening_angle)
+        summary["phase_delay_geometry_deg"] = math.degrees(phase_delay(g))
+    if "rates" in pz:
+        t1, t2 = _tau_pair(el, pz["r1"])
+        # the flow lent by the delivery over one pressurization, over C1 dp (1 exactly)
+        lent = float(np.sum(pz["amplitudes"] / pz["rates"]))
+        summary.update(
+            r1_source="opening: the linear R1 and onset delay with the mean time and spread "
+                      "of the orifice pressurization through the space's opening",
+            r1_pa_s_m3=pz["r1"], r1_delay_s=pz["delay_opening_s"], tau1_s=t1, tau2_s=t2,
+            time_constants_s=sorted((-1.0 / r for r in pz["rates"]), reverse=True),
+            pressurization_volume_ratio=lent / (el["C1"] * op.delta_p))
+    summary["harmonics"] = {k: np.asarray(v).tolist() for k, v in harm.items()}
+    summary["figure195"] = figure195_curves(el, pz.get("r1"))
+    summary.update({
+        "s1_p2p_lpm": float(np.ptp(s1) * LPM), "s1_rms_lpm": float(np.std(s1) * LPM),
+        "s1_source_p2p_lpm": float(np.ptp(src) * LPM),
+        "s2_p2p_lpm": float(np.ptp(series["s2_m3s"]) * LPM),
+        "s2_rms_lpm": float(np.std(series["s2_m3s"]) * LPM),
+        "s2_mean_lpm": float(np.mean(series["s2_m3s"]) * LPM),
+        "eq270_mean_lpm": float(-2 * z * el["C1"] * op.delta_p * op.speed_rpm / 60.0 * LPM),
+        "total_p2p_lpm": float(np.ptp(total) * LPM), "total_rms_lpm": float(np.std(total) * LPM),
+        "model_seconds": time.perf_counter() - t0,
+    })
+    return summary, series, harm, table
+
+
+def figure195_curves(el, r1, c_ratio=0.1, r_ratios=(1.0, 5.0, 15.0, 50.0)):
+    """Normalized single-DC solutions (Eqs 282-283): ``p2* = Q2 R2 / dp`` against
+    ``t* = t / (R1 C1)`` for ``C = 0.1`` and several ``R`` (Figure 195a), and ``p1*``, ``p2*``
+    of this pump's space with its effective ``R1``."""
+    from gearmodel.ripple import single_dc_pressures
+
+    t = np.linspace(0.0, 8.0, 161)
+    out = {"t": t.tolist(), "q2": {}}
+    for r in r_ratios:
+        _, p2 = single_dc_pressures(t, 1.0, 1.0, 1.0 / r, 1.0 / c_ratio)
+        out["q2"][f"{r:g}"] = p2.tolist()
+    if r1:
+        p1, p2 = single_dc_pressures(t, 1.0, 1.0, el["R_p"] / r1, el["C_o"] / el["C1"])
+        out["own"] = {"t": t.tolist(), "p1": p1.tolist(), "p2": p2.tolist(),
+                      "c_ratio": el["C1"] / el["C_o"], "r_ratio": r1 / el["R_p"]}
+    return out
+
+
+def _tau_pair(el, r1):
+    """``tau1, tau2`` [s] of Eq 285 for the space and the outlet volume (``C2 = C_o``,
+    ``R2 = R_p``)."""
+    from gearmodel.ripple import time_constants
+
+    t1, t2 = time_constants(el["C1"] / el["C_o"], r1 / el["R_p"])
+    return float(t1) * r1 * el["C1"], float(t2) * r1 * el["C1"]
+
+
+# ----------------------------------------------------------------------------------------
+# simulations beside the model
+# ----------------------------------------------------------------------------------------
+def variant(data, where, base, **sections):
+    """A :class:`Prepared` of the simulation mapping ``data`` with top-level keys or whole
+    sections merged in (``operating_point={...}``, ``circuit="VT"``, ``leakage={...}``)."""
+    from gearopt.inputs.simulation import validate
+    from gearopt.inputs.simulation_si import prepare
+
+    d = copy.deepcopy(data)
+    for key, value in sections.items():
+        if isinstance(value, dict):
+            d[key] = {**(d.get(key) or {}), **value}
+        else:
+            d[key] = value
+    return prepare(validate(d, where), where, base)
+
+
+def _simulated(prep, table, n):
+    """Outlet flow [m^3/s] of a run of ``prep`` resampled on ``n`` uniform angles, and its
+    metrics; never raises for a failed run (``None`` and the reason)."""
+    from gearmodel.errors import GearModelError
+    from gearmodel.ripple import resample_periodic
+    from gearopt.services.simulate import execute
+
+    try:
+        res, seconds = execute(prep, table)
+    except (GearModelError, InputError, ValueError, FloatingPointError) as exc:
+        return None, {"failed": str(exc).splitlines()[0]}
+    m = dict(res.metrics)
+    m["simulation_seconds"] = seconds
+    return resample_periodic(res.phi, res.outlet_flow, n), m
+
+
+def kinematic_prep(prep):
+    """The kinematic circuit of ``prep`` (Figure 185, middle): the same pump at ``dp = 0`` in
+    the VT circuit (an RT restriction cannot be sized at ``dp = 0``)."""
+    return variant(prep.spec.model_dump(), prep.where, None, circuit="VT",
+                   operating_point={"delta_p_bar": 0.0})
+
+
+def kinematic_solution(q0, prep, p0, table):
+    """S1 of the simulator: the ``dp = 0`` VT outlet flow ``q0`` of :func:`kinematic_prep`,
+    for an RT circuit passed through the RT load over the VT one (``H_RT / H_VT`` per
+    harmonic)."""
+    from gearmodel.ripple import filtered
+
+    if q0 is None or prep.circuit == "VT":
+        return q0
+    vt, rt = load_chain(circuit_elements(p0, table)), load_chain(circuit_elements(prep, table))
+    k = np.arange(1, len(q0) // 2 + 1) * prep.operating_point.omega
+    return filtered(q0, rt.transfer(k, 0, 0) / vt.transfer(k, 0, 0))
+
+
+def validate_against_simulation(prep, table, summary, series, harm, n_jobs=1):
+    """Run the full simulation and its ``dp = 0`` kinematic solution on ``table`` (in parallel
+    with ``n_jobs`` > 1); add the decomposition (S2 = full - S1), the fitted ``R1`` and the
+    superposition errors."""
+    from joblib import Parallel, delayed
+
+    from gearmodel.ripple import fit_pressurization, superposition_error
+
+    n = len(series["t_s"])
+    op = prep.operating_point
+    omega, z = op.omega, table.teeth
+    el = circuit_elements(prep, table)
+    load = load_chain(el)
+    transfer = (lambda w: load.transfer(w, 0, 0))
+    p0 = kinematic_prep(prep)
+    (full, m_full), (q0, m_kin) = Parallel(n_jobs=min(int(n_jobs), 2))(
+        delayed(_simulated)(p, table, n) for p in (prep, p0))
+    s1_sim = kinematic_solution(q0, prep, p0, table)
+    out = {"simulation": _brief(m_full), "kinematic_simulation": _brief(m_kin)}
+    if full is None or s1_sim is None:
+        out["validation_failed"] = m_full.get("failed") or m_kin.get("failed")
+        return out
+    s2_sim = full - s1_sim
+    series.update(simulated_m3s=full, simulated_s1_m3s=s1_sim, simulated_s2_m3s=s2_sim)
+    pz0 = pressurization(prep, table, el)
+    t = series["t_s"]
+
+    def linear(r1, shift):
+        return s2_flow(t, z, omega, pressurization(prep, table, el, r1=r1, shift=shift),
+                       "linear", transfer)
+
+    pitch_t = 2.0 * math.pi / (z * omega)
+    r1f, shf = fit_pressurization(t, s2_sim, linear, pz0["r1"], 0.25 * pitch_t)
+    series["s2_fitted_m3s"] = linear(r1f, shf)
+    s1 = series["s1_m3s"]
+    forms = {"orifice": series["s2_orifice_m3s"], "linear_opening": series["s2_linear_m3s"],
+             "linear_fitted": series["s2_fitted_m3s"]}
+    chosen = series["s2_m3s"]
+    orders = harm["order_per_rev"]
+    harm.update(_harmonics(series, ("simulated_m3s", "simulated_s1_m3s", "simulated_s2_m3s"),
+                           orders))
+    out.update({
+        "superposition_rms_error": superposition_error(s1 + chosen, full),
+        "superposition_rms_error_by_s2": {k: superposition_error(s1 + v, full)
+                                          for k, v in forms.items()},
+        "s2_rms_error_by_s2": {k: superposition_error(v, s2_sim) for k, v in forms.items()},
+        "decomposition_rms_error": superposition_error(s1_sim + chosen, full),
+        "kinematic_rms_error": superposition_error(s1, s1_sim),
+        "r1_fitted_pa_s_m3": r1f, "r1_fitted_shift_deg": math.degrees(shf * omega),
+        "simulated_p2p_lpm": float(np.ptp(full) * LPM),
+        "simulated_rms_lpm": float(np.std(full) * LPM),
+        "simulated_s1_p2p_lpm": float(np.ptp(s1_sim) * LPM),
+        "simulated_s2_rms_lpm": float(np.std(s2_sim) * LPM),
+        "simulated_s2_mean_lpm": float(np.mean(s2_sim) * LPM),
+    })
+    return out
+
+
+def _brief(m):
+    keys = ("failed", "volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm",
+            "max_chamber_pressure_bar", "revolutions", "simulation_seconds")
+    return {k: m[k] for k in keys if k in m}
+
+
+# ----------------------------------------------------------------------------------------
+# the impedance study (Section 7.3.3)
+# ----------------------------------------------------------------------------------------
+def default_backflow(prep, table):
+    """The backflow-groove spec of C2-C4 (:func:`gearmodel.grooves.shapes.backflow_sectors`):
+    from the casing edge, 0.55 of a pitch onto the sealed arc and 0.12 into the opening,
+    between 25 % and 60 % of the tooth depth above the root (module units)."""
+    pitch = 360.0 / table.teeth
+    ra, rr = table.outer_radius / table.module, table.root_radius / table.module
+    return {"edge_deg": math.degrees(table.opening_angle), "lead_deg": 0.55 * pitch,
+            "lag_deg": 0.12 * pitch, "inner": rr + 0.25 * (ra - rr),
+            "outer": rr + 0.60 * (ra - rr)}
+
+
+def impedance_study(prep, table, out_dir, n_jobs=1):
+    """Section 7.3.2-7.3.3: the S2 of C1-C4 in VT and RT, and ``Z_k = Q_VT,k / Q_RT,k``.
+
+    Runs, for each configuration, the full VT and RT simulations and the ``dp = 0`` one on the
+    same table; the backflow groove of C2-C4 is written to ``out_dir/backflow-grooves.yaml``
+    (the base layout plus :func:`default_backflow`).
+    """
+    import yaml
+    from joblib import Parallel, delayed
+
+    from gearmodel.ripple import numerical_impedance
+    from gearopt.campaign.atomic import write_text
+
+    if prep.family != "involute":
+        raise InputError("ripple --impedance: the C1-C4 configurations need an involute pump "
+                         "(relief and backflow grooves)")
+    t0 = time.perf_counter()
+    n = table.teeth * 384
+    base_grooves = str(prep.grooves)
+    if base_grooves in ("none",):
+        raise InputError("ripple --impedance: the configurations need relief grooves "
+                         "(grooves: none given)")
+    layout = ({"kind": "section4.4"} if base_grooves == "section4.4"
+              else _layout_mapping(base_grooves))
+    layout = {**layout, "name": "backflow", "backflow_sectors": default_backflow(prep, table)}
+    bf_file = out_dir / "backflow-grooves.yaml"
+    write_text(bf_file, yaml.safe_dump(layout, sort_keys=False))
+    data = prep.spec.model_dump()
+    base = getattr(prep, "base_dir", None)
+    jobs = []
+    for label, backflow, leak in CONFIGURATIONS:
+        grooves = str(bf_file.resolve()) if backflow else base_grooves
+        for circuit, dp in (("VT", None), ("RT", None), ("VT", 0.0)):
+            op = {} if dp is None else {"delta_p_bar": dp}
+            jobs.append((label, circuit, dp, variant(data, prep.where, base, circuit=circuit,
+                                                     grooves=grooves, leakage=leak,
+                                                     operating_point=op)))
+    runs = Parallel(n_jobs=n_jobs)(delayed(_simulated)(p, table, n) for *_, p in jobs)
+    omega = prep.operating_point.omega
+    orders = _study_orders(runs, table.teeth)
+    configs = {}
+    s1_z = None
+    for c, (label, _, _) in enumerate(CONFIGURATIONS):
+        (_, _, _, p_vt), (_, _, _, p_rt), (_, _, _, p_0) = jobs[3 * c:3 * c + 3]
+        (q_vt, m_vt), (q_rt, m_rt), (q_0, m_0) = runs[3 * c:3 * c + 3]
+        rec = {"vt": _brief(m_vt), "rt": _brief(m_rt), "kinematic": _brief(m_0)}
+        if q_vt is None or q_rt is None or q_0 is None:
+            configs[label] = {**rec, "failed": "a simulation failed"}
+            continue
+        s2_vt = q_vt - q_0
+        s2_rt = q_rt - kinematic_solution(q_0, p_rt, p_0, table)
+        zk = numerical_impedance(s2_vt, s2_rt, orders)
+        w = orders * omega
+        s1_z = (load_chain(circuit_elements(p_vt, table)).transfer(w, 0, 0)
+                / load_chain(circuit_elements(p_rt, table)).transfer(w, 0, 0))
+        configs[label] = {**rec,
+                          "s2_vt_rms_lpm": float(np.std(s2_vt) * LPM),
+                          "s2_rt_rms_lpm": float(np.std(s2_rt) * LPM),
+                          "impedance_mag": np.abs(zk).tolist(),
+                          "impedance_phase_deg": np.degrees(np.angle(zk)).tolist(),
+                          "ratio_to_s1_mag": (np.abs(zk) / np.abs(s1_z)).tolist(),
+                          "s2_vt": s2_vt, "s2_rt": s2_rt}
+    return {"orders_per_rev": orders.tolist(),
+            "s1_impedance_mag": None if s1_z is None else np.abs(s1_z).tolist(),
+            "s1_impedance_phase_deg": None if s1_z is None else np.degrees(np.angle(s1_z)).tolist(),
+            "configurations": configs, "backflow_grooves": str(bf_file.name),
+            "simulations": len(jobs), "study_seconds": time.perf_counter() - t0}
+
+
+def _study_orders(runs, teeth):
+    """The first three harmonics of the ripple: multiples of its fundamental (2N for
+    symmetric dual-flank gears, whose two pressurizations are half a pitch apart and cancel
+    at the odd multiples of N), from the first configuration's VT S2."""
+    from gearmodel.kinematics.ripple import ripple
+
+    for c in range(0, len(runs), 3):
+        (q_vt, _), _, (q_0, _) = runs[c:c + 3]
+        if q_vt is not None and q_0 is not None:
+            f0 = ripple(q_vt - q_0).fundamental
+            if f0 > 0:
+                return f0 * np.arange(1, 4)
+    return int(teeth) * np.arange(1, 4)
+
+
+def _layout_mapping(path):
+    from gearmodel.data.validation import read_yaml
+
+    data = read_yaml(path, "groove layout")
+    if not isinstance(data, dict):
+        raise InputError(f"grooves: {path}: a layout mapping is needed")
+    return data
+
+
+# ----------------------------------------------------------------------------------------
+# the workflow
+# ----------------------------------------------------------------------------------------
+def prepare_input(target, values=None):
+    """A :class:`Prepared` of a design name, design YAML or simulation YAML with the
+    command-line ``values`` (as ``gearopt simulate``'s options) applied."""
+    from gearopt.inputs.simulation import validate
+    from gearopt.inputs.simulation_si import prepare
+    from gearopt.services.simulate import apply_overrides, read_input
+
+    data, where, base = read_input(target)
+    data = apply_overrides(data, dict(values or {}))
+    return prepare(validate(data, where), where, base)
+
+
+def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=None, n_jobs=1):
+    """The ripple-source model of ``prep``, with the simulations beside it on request.
+
+    Returns ``(summary, series, harmonics, study)``; ``out`` (a new or empty folder) is
+    needed for ``impedance`` (it receives the backflow-groove file). The closed-form model
+    alone runs the chamber model at :func:`quick_steps`; ``validate`` and ``impedance`` build
+    the simulator's table once and use it for the model and every run.
+    """
+    from gearopt.services.simulate import build_table
+
+    if prep.family != "involute":
+        raise InputError(f"ripple: {prep.design_name} is a CCHGP design; the ripple-source "
+                         "model is built for involute pumps (a CCHGP tooth space is two DCs "
+                         "split at its sealing surface, each with its own openings)")
+    t0 = time.perf_counter()
+    table = None
+    if validate or impedance:
+        try:
+            table = build_table(prep, n_jobs=n_jobs)
+        except ValueError as exc:
+            raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
+    try:
+        summary, series, harm, table = estimate(prep, table, n_jobs=n_jobs, s2_form=s2_form)
+    except ValueError as exc:
+        raise InputError(f"{prep.where}: ripple model: {str(exc).splitlines()[0]}") from None
+    study = None
+    if validate:
+        summary["validation"] = validate_against_simulation(prep, table, summary, series, harm,
+                                                            n_jobs=n_jobs)
+        summary["harmonics"] = {k: np.asarray(v).tolist() for k, v in harm.items()}
+    if impedance:
+        if out is None:
+            raise InputError("ripple: --impedance needs --out")
+        out.mkdir(parents=True, exist_ok=True)
+        study = impedance_study(prep, table, out, n_jobs=n_jobs)
+        summary["impedance"] = {k: v for k, v in study.items() if k != "configurations"}
+        summary["impedance"]["configurations"] = {
+            lab: {k: v for k, v in rec.items() if not isinstance(v, np.ndarray)}
+            for lab, rec in study["configurations"].items()}
+    summary["seconds"] = time.perf_counter() - t0
+    return summary, series, harm, study
+
+
+def write_ripple_folder(out, summary, series, harm, study=None):
+    """``summary.json``, ``harmonics.csv``, ``series.parquet`` and ``report.html`` (each
+    written atomically) into ``out``."""
+    import json
+
+    import pandas as pd
+
+    from gearmodel.data.validation import json_ready
+    from gearopt.campaign.atomic import atomic_path, write_text
+    from gearopt.reports.ripple import build_ripple_report
+
+    frame = pd.DataFrame({k: v for k, v in series.items()})
+    for k in list(frame.columns):
+        if k.endswith("_m3s"):
+            frame[k.removesuffix("_m3s") + "_lpm"] = frame[k] * LPM
+    frame.insert(1, "phi_deg", np.degrees(frame["phi_rad"].to_numpy()))
+    hf = pd.DataFrame(harm)
+    extra = None
+    if study is not None:
+        extra = {lab: {k: rec[k] for k in ("s2_vt", "s2_rt") if k in rec}
+                 for lab, rec in study["configurations"].items()}
+    page = build_ripple_report(frame, hf, summary, extra)
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_path(out / "series.parquet") as tmp:
+        frame.to_parquet(tmp, index=False)
+    with atomic_path(out / "harmonics.csv") as tmp:
+        hf.to_csv(tmp, index=False)
+    if extra:
+        s2 = pd.DataFrame({"phi_deg": frame["phi_deg"],
+                           **{f"{lab}_{k}_lpm": v * LPM for lab, d in extra.items()
+                              for k, v in d.items()}})
+        with atomic_path(out / "impedance_s2.parquet") as tmp:
+            s2.to_parquet(tmp, index=False)
+    write_text(out / "summary.json", json.dumps(json_ready(summary), indent=2))
+    write_text(out / "report.html", page)
