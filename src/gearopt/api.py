@@ -47,25 +47,14 @@ class SimulationRun(tuple):
 
 def _design_value(design):
     """A design name, path or mapping for a simulation file (a GearPair becomes a mapping)."""
-    import math
-
     from gearmodel import GearPair
+    from gearopt.inputs.design import pair_mapping
 
     if not isinstance(design, GearPair):
         return design
-    p = design
-    if p.module is None or p.width is None:
+    if design.module is None or design.width is None:
         raise ValueError("simulate_design: the GearPair needs 'module' and 'width' [m]")
-    d = {"name": p.name, "family": "involute-asymmetric", "teeth": int(p.teeth),
-         "module_mm": p.module * 1e3, "profile_shift": float(p.profile_shift),
-         "addendum": float(p.addendum), "dedendum": float(p.dedendum),
-         "pressure_angle_drive_deg": math.degrees(p.alpha_d),
-         "pressure_angle_coast_deg": math.degrees(p.alpha_c),
-         "fillet_radius_drive": float(p.rho_d), "fillet_radius_coast": float(p.rho_c),
-         "width_mm": p.width * 1e3, "helix_angle_deg": math.degrees(p.helix_angle)}
-    if p.center_distance is not None:
-        d["center_distance_mm"] = p.center_distance * 1e3
-    return d
+    return pair_mapping(design)
 
 
 def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, inlet_bar=None,
@@ -187,6 +176,36 @@ def ripple_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, gro
     return summary, series, harm
 
 
+def map_design(design, speeds_rpm, pressures_bar, out, *, circuit=None, steps=None,
+               grooves=None, n_jobs=2, resume=False, scheduler=None):
+    """An operating map (what ``gearopt map`` runs): the simulator over every speed [rpm] and
+    pressure rise [bar] of the grid, into the folder ``out`` (new, or with ``resume`` a map
+    folder of the same grid). Returns ``(frame, info)``: ``map.csv`` and ``map.json``."""
+    from types import SimpleNamespace
+
+    from gearopt.services.opmap import run_map
+    from gearopt.services.ripple import prepare_input
+
+    prep = prepare_input(design, {"circuit": circuit, "steps": steps, "grooves": grooves})
+    execution = (SimpleNamespace(backend="dask", scheduler=scheduler, workers=n_jobs)
+                 if scheduler else None)
+    return run_map(prep, [float(v) for v in speeds_rpm], [float(v) for v in pressures_bar],
+                   out, n_jobs=n_jobs, execution=execution, resume=resume)
+
+
+def verify_campaign(run_dir, operating_points=((2000.0, 200.0, "VT"),), *, front=False,
+                    displacement_cc=20.0, width_modules=10.0, module_mm=None, width_mm=None,
+                    steps=None, n_jobs=2, out=None):
+    """Simulate the picks of a kinematic run (what ``gearopt verify`` runs); returns the
+    ``verified.csv`` frame (one row per design and operating point ``(rpm, bar, circuit)``)."""
+    from gearopt.services.verify import verify_run
+
+    sizing = ({"module_mm": module_mm, "width_mm": width_mm} if module_mm is not None else
+              {"displacement_cc": displacement_cc, "width_modules": width_modules})
+    return verify_run(run_dir, list(operating_points), front=front, sizing=sizing, steps=steps,
+                      n_jobs=n_jobs, out=out)
+
+
 __all__ = [
     "Campaign",
     "SimulationRun",
@@ -196,8 +215,10 @@ __all__ = [
     "evaluate_designs",
     "load_campaign",
     "load_design",
+    "map_design",
     "parameter_set_names",
     "ripple_design",
     "run_campaign",
     "simulate_design",
+    "verify_campaign",
 ]

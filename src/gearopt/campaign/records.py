@@ -8,11 +8,13 @@ import pyarrow as pa
 STAGES = ("sobol", "nsga2")
 
 
-def evaluation_records(space, names, teeth, tip_width_min, stage, island, generation, X, F, G):
+def evaluation_records(space, names, teeth, tip_width_min, stage, island, generation, X, F, G,
+                       extra=None):
     """The evaluation-log table of designs ``X`` (decision vectors) with ``F`` and ``G``.
 
     Variables in user units (degrees for angles), constraint margins as float32 columns
-    named by equation.
+    named by equation; ``extra`` columns (e.g. ``of1_nominal`` of a robust problem) after the
+    objectives.
     """
     n = len(X)
     cols = {
@@ -27,6 +29,8 @@ def evaluation_records(space, names, teeth, tip_width_min, stage, island, genera
     cv = np.maximum(G, 0.0).sum(axis=1) if n else np.empty(0)
     cols.update(of1=F[:, 0] if n else np.empty(0), of2=F[:, 1] if n else np.empty(0), cv=cv,
                 feasible=(cv <= 0.0) if n else np.empty(0, dtype=bool))
+    for k, v in (extra or {}).items():
+        cols[k] = np.asarray(v)
     for k, name in enumerate(names):
         cols[name] = G[:, k].astype(np.float32) if n else np.empty(0, dtype=np.float32)
     # the decision vector itself, bit-exact, for the front and for resume checks

@@ -84,9 +84,12 @@ class Case:
 
     def __init__(self, campaign, tw, z, seed_seq, run_dir):
         c = campaign
+        rb = c.robust
         self.spec = CaseSpec(teeth=z, tip_width_min=tw, family=c.family,
                              bounds=tuple(sorted(c.bounds.resolved(c.family).items())),
-                             settings=c.constraints.settings(tw).__dict__)
+                             settings=c.constraints.settings(tw).__dict__,
+                             robust=() if rb is None else (rb.center_distance_tolerance_um * 1e-6,
+                                                           rb.module_mm * 1e-3, rb.samples))
         self.teeth, self.tip_width_min = z, tw
         self.islands = max(c.nsga2.islands, 1)
         s_sobol, s_cluster, *s_islands = seed_seq.spawn(2 + self.islands)
@@ -155,7 +158,8 @@ def _sobol_stage(campaign, cases, run_tasks, progress):
             problem = c.spec.problem()
             table = evaluation_records(problem.space, problem.constraint_names, c.teeth,
                                        c.tip_width_min, "sobol", -1, -1, r["X"][:take],
-                                       r["F"][:take], r["G"][:take])
+                                       r["F"][:take], r["G"][:take],
+                                       problem.extra_columns(r["X"][:take]))
             store.write_table(c.sobol_dir / f"chunk-{r['index']:06d}.parquet", table)
             s["kept"] += take
             s["next"] += 1
@@ -278,7 +282,8 @@ class _CaseScan:
         if t is None or t.num_rows == 0:
             return (pd.DataFrame(columns=["of1", "of2", *self.problem.space.user_names]),
                     np.empty((0, self.problem.n_var)))
-        df = t.select(["of1", "of2", *self.problem.space.user_names]).to_pandas()
+        extra = [k for k in ("of1_nominal", "mode_change") if k in t.column_names]
+        df = t.select(["of1", "of2", *self.problem.space.user_names, *extra]).to_pandas()
         X = decision_matrix(t, self.problem.space)
         _, first = np.unique(X, axis=0, return_index=True)    # first occurrence of a design
         first = np.sort(first)
@@ -287,6 +292,17 @@ class _CaseScan:
         keep = np.nonzero(pareto_mask(F))[0]
         keep = keep[np.argsort(F[keep, 0], kind="stable")]
         return df.iloc[keep].reset_index(drop=True), X[keep]
+
+    def nominal_front(self):
+        """A robust problem's front of the nominal OF1 against OF2 (same evaluations)."""
+        t = self.feasible
+        if t is None or t.num_rows == 0 or "of1_nominal" not in t.column_names:
+            return None
+        df = t.select(["of1_nominal", "of1", "of2", *self.problem.space.user_names]).to_pandas()
+        df = df.drop_duplicates().reset_index(drop=True)
+        F = df[["of1_nominal", "of2"]].to_numpy()
+        keep = np.nonzero(pareto_mask(F))[0]
+        return df.iloc[keep[np.argsort(F[keep, 0], kind="stable")]].reset_index(drop=True)
 
     def convergence(self, case, ref):
         """Hypervolume per generation: each island, and the case (islands and Sobol pooled)."""
@@ -374,6 +390,19 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
         front = pd.DataFrame({"front": "teeth", "teeth": c.teeth, "of1": df.of1, "of2": df.of2,
                               **{k: df[k] for k in user}, "tip_width_min": c.tip_width_min})
         front["active_constraints"] = [";".join(active_constraints(names, g, eps)) for g in G]
+        if "of1_nominal" in df.columns:
+            # robust OF1 (issue 12): the nominal value and the contact-mode change beside it,
+            # and the nominal front of the same evaluations for the report
+            front["of1_nominal"] = df["of1_nominal"].to_numpy()
+            front["mode_change"] = df["mode_change"].to_numpy().astype(bool)
+            meta_cases[-1]["front_mode_changes"] = int(front["mode_change"].sum())
+            nom = scan.nominal_front()
+            if nom is not None and len(nom):
+                fronts.append(pd.DataFrame({"front": "nominal", "teeth": c.teeth,
+                                            "of1": nom.of1, "of2": nom.of2,
+                                            **{k: nom[k] for k in user},
+                                            "tip_width_min": c.tip_width_min,
+                                            "of1_nominal": nom.of1_nominal}))
         fronts.append(front)
         sel = select(df[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
         i = sel.index
@@ -388,7 +417,11 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
         selected.append(row)
     user = cases[0].spec.problem().space.user_names if cases else USER_VARIABLES
     cols = ["front", "teeth", "of1", "of2", *user, "tip_width_min", "active_constraints"]
+    if campaign.robust is not None:
+        cols += ["of1_nominal", "mode_change"]
     per = pd.concat(fronts, ignore_index=True) if fronts else pd.DataFrame(columns=cols)
+    nominal = per[per["front"] == "nominal"] if len(per) else per
+    per = per[per["front"] != "nominal"] if len(per) else per
     globs, picks = [], []
     for tw, grp in per.groupby("tip_width_min", sort=False):
         glob = grp[pareto_mask(grp[["of1", "of2"]].to_numpy())].copy()
@@ -398,7 +431,7 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
         sel = select(glob[["of1", "of2"]].to_numpy(), campaign.mcdm.method, campaign.mcdm.weights)
         picks.append({k: (v.item() if hasattr(v, "item") else v)
                       for k, v in glob.iloc[sel.index].to_dict().items()})
-    pareto = pd.concat([per, *globs], ignore_index=True).reindex(columns=cols)
+    pareto = pd.concat([per, *globs, nominal], ignore_index=True).reindex(columns=cols)
     _write_csv(pareto, run_dir / "pareto.csv")
     sel_cols = (["teeth", *user, "of1", "of2"]
                 + [k for k in (selected[0] if selected else {}) if k not in ("teeth", *user, "of1", "of2", *SELECTED_TAIL)]

@@ -15,7 +15,9 @@ import sys
 from gearopt.errors import GearModelError, InputError
 
 #: command modules of :mod:`gearopt.cli`, in the order of ``gearopt --help``
-COMMANDS = ("run", "evaluate", "report", "profile", "geometry", "simulate", "ripple", "designs")
+COMMANDS = ("run", "evaluate", "report", "profile", "geometry", "simulate", "ripple", "map",
+            "verify",
+            "designs")
 
 
 def build_parser():

@@ -23,7 +23,7 @@ import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from gearmodel import ConstraintSettings
 from gearmodel.data.validation import (
@@ -151,6 +151,18 @@ class Execution(_Strict):
     checkpoint_every: int = Field(default=25, ge=1, le=100000)
 
 
+class Robust(_Strict):
+    """Robustness to the centre-distance tolerance of the built pump (issue 12): OF1 is the
+    worst case over ``[a_dual_flank, a_dual_flank + tolerance]``
+    (:func:`gearmodel.design.objectives.robust_of1`)."""
+
+    center_distance_tolerance_um: float = Field(gt=0.0, le=1000.0)
+    #: the module converts the tolerance (and Eq 90's backlash threshold) to module units;
+    #: the design space is in module units, so the default reads them as millimetres
+    module_mm: float = Field(default=1.0, gt=0.0, le=100.0)
+    samples: int = Field(default=5, ge=2, le=65)
+
+
 class Campaign(_Strict):
     """A campaign: one optimisation problem per tooth count."""
 
@@ -168,6 +180,14 @@ class Campaign(_Strict):
     execution: Execution = Execution()
     output: str = "runs"
     description: str = ""
+    robust: Robust | None = None
+
+    @model_validator(mode="after")
+    def _robust_family(self):
+        if self.robust is not None and self.family == "cosine":
+            raise ValueError("robust: the centre-distance tolerance is built for the involute "
+                             "families (allowed: involute-asymmetric, involute-symmetric)")
+        return self
 
     @field_validator("teeth", mode="before")
     @classmethod
@@ -223,6 +243,8 @@ class Campaign(_Strict):
         """Plain dict of the campaign with every default filled in (saved with a run)."""
         d = self.model_dump(mode="json", by_alias=True)
         d["bounds"] = {k: list(v) for k, v in self.bounds.resolved(self.family).items()}
+        if d.get("robust") is None:
+            d.pop("robust", None)           # runs without it keep their configuration hash
         return d
 
 

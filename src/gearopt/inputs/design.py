@@ -21,6 +21,24 @@ from gearmodel.data.validation import (
 )
 
 
+def pair_mapping(pair):
+    """The design-file mapping of an involute :class:`gearmodel.GearPair` with module and
+    width (lengths in module units, angles in degrees)."""
+    import math
+
+    p = pair
+    d = {"name": p.name, "family": "involute-asymmetric", "teeth": int(p.teeth),
+         "module_mm": p.module * 1e3, "profile_shift": float(p.profile_shift),
+         "addendum": float(p.addendum), "dedendum": float(p.dedendum),
+         "pressure_angle_drive_deg": math.degrees(p.alpha_d),
+         "pressure_angle_coast_deg": math.degrees(p.alpha_c),
+         "fillet_radius_drive": float(p.rho_d), "fillet_radius_coast": float(p.rho_c),
+         "width_mm": p.width * 1e3, "helix_angle_deg": math.degrees(p.helix_angle)}
+    if p.center_distance is not None:
+        d["center_distance_mm"] = p.center_distance * 1e3
+    return d
+
+
 def evaluate_any(name_or_path):
     """Metrics of a design of any family (involute, cosine, cchgp) as a JSON-ready dict."""
     from gearmodel.data.families import FAMILY_MODELS

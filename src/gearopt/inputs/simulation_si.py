@@ -171,6 +171,17 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
                 layout_from_file(grooves, pair)
             except (ValueError, TypeError) as exc:
                 raise InputError(f"{where}: grooves: '{spec.grooves}': {first_line(exc)}") from None
+        if pair.center_distance is None:
+            # the chamber model's default: the dual-flank centre distance (Eq 68)
+            from gearmodel.meshing.contact import dual_flank_pitch_radius
+
+            rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,
+                                                    pair.alpha_c)
+            if not bool(exists):
+                raise InputError(f"{dwhere}: the pair has no dual-flank centre distance (Eq 68); "
+                                 "give center_distance_mm")
+            pair = dataclasses.replace(pair, center_distance=2.0 * float(rw) * pair.module)
+            prep.pair = pair
         cd = pair.center_distance
         rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
                                       else 60.0)

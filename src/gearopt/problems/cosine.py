@@ -32,6 +32,10 @@ class CosinePumpProblem(Problem):
     #: designs per block of the flow evaluation (bounds memory)
     BLOCK = 64
 
+    def extra_columns(self, X):
+        """No columns besides the objectives."""
+        return {}
+
     def __init__(self, teeth, space=None):
         self.teeth = int(teeth)
         self.space = space or DesignSpace.create("cosine", None, teeth)

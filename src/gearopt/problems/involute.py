@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from pymoo.core.problem import Problem
 
 from gearmodel import ConstraintSettings, evaluate
@@ -14,7 +15,10 @@ class InvolutePumpProblem(Problem):
     """Minimise OF1 (Eq 303) and OF2 (Eq 306) for one tooth count, subject to Eqs 291-302
     (and BC > 1, E10). Evaluates a whole population per call."""
 
-    def __init__(self, teeth, space=None, settings=None):
+    def __init__(self, teeth, space=None, settings=None, robust=()):
+        #: ``(tolerance [m], module [m], samples)``: OF1 is the worst case over the centre
+        #: distances from dual flank to dual flank + tolerance (issue 12)
+        self.robust = tuple(robust or ())
         self.teeth = int(teeth)
         self.space = space or DesignSpace.create()
         self.settings = settings or ConstraintSettings()
@@ -30,10 +34,33 @@ class InvolutePumpProblem(Problem):
         """The full :class:`gearmodel.InvoluteEvaluation` of decision vectors ``X``."""
         return evaluate(self.teeth, self.space.to_model(X), self.settings)
 
+    def _robust_of1(self, e):
+        from gearmodel.design.objectives import robust_of1
+
+        tol, module, samples = self.robust
+        worst, single = robust_of1(e.outer_radius, e.pitch_radius_dual_flank, self.teeth,
+                                   e.X[:, 0], e.X[:, 3], e.X[:, 4], tol, module, samples)
+        worst = np.where(e.finite, np.maximum(worst, e.F[:, 0]), e.F[:, 0])
+        return worst, single
+
     def _evaluate(self, X, out, *args, **kwargs):
         e = self.evaluate_model(X)
-        out["F"] = e.F
+        F = e.F
+        if self.robust:
+            F = F.copy()
+            F[:, 0], _ = self._robust_of1(e)
+        out["F"] = F
         out["G"] = e.G
+
+    def extra_columns(self, X):
+        """Columns of the evaluation log besides the objectives: with ``robust``, the nominal
+        OF1 (``of1_nominal``) and whether the contact mode changes within the tolerance band
+        (``mode_change``)."""
+        if not self.robust or len(X) == 0:
+            return {}
+        e = self.evaluate_model(X)
+        _, single = self._robust_of1(e)
+        return {"of1_nominal": e.F[:, 0], "mode_change": single & e.finite}
 
     def summary(self, X):
         """Columns of selected.csv besides the variables and objectives."""

@@ -9,9 +9,10 @@ from gearopt.problems.space import DesignSpace
 __all__ = ["make_problem"]
 
 
-def make_problem(teeth, family="involute-asymmetric", bounds=None, settings=None):
-    """The pymoo problem of ``family`` for one tooth count."""
+def make_problem(teeth, family="involute-asymmetric", bounds=None, settings=None, robust=()):
+    """The pymoo problem of ``family`` for one tooth count (``robust``: see
+    :class:`gearopt.problems.involute.InvolutePumpProblem`)."""
     space = DesignSpace.create(family, bounds, teeth)
     if family == "cosine":
         return CosinePumpProblem(teeth, space)
-    return InvolutePumpProblem(teeth, space, settings)
+    return InvolutePumpProblem(teeth, space, settings, robust=robust)

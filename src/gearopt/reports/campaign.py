@@ -221,6 +221,8 @@ def _page(run_dir):
         parts.append(f"<div class='figure'>{render(fig, div_id, first)}</div>")
         first = False
 
+    parts.extend(_robust_section(pareto, teeth, notes, first))
+    parts.extend(_verified_sections(run_dir, notes))
     stamp = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     summary = _summary_table(ev, selected, teeth)
     note_html = "".join(f"<p class='note'>{esc(n)}</p>" for n in notes)
@@ -244,6 +246,70 @@ Tooth counts: {esc(", ".join(str(z) for z in teeth) or "none")}.</p>
 </body>
 </html>
 """
+
+
+def _robust_section(pareto, teeth, notes, first):
+    """With a robust OF1 (issue 12): the robust front of each tooth count beside the nominal
+    front of the same evaluations, and how many front designs change contact mode."""
+    import plotly.graph_objects as go
+
+    from gearopt.reports.html import TEMPLATE, color
+
+    if "front" not in pareto.columns or not (pareto["front"].astype(str) == "nominal").any():
+        return []
+    fig = go.Figure()
+    lines = []
+    for i, z in enumerate(teeth):
+        rob = pareto[(pareto["front"].astype(str) == "teeth") & (pareto["teeth"] == z)]
+        nom = pareto[(pareto["front"].astype(str) == "nominal") & (pareto["teeth"] == z)]
+        if rob.empty:
+            continue
+        rob, nom = rob.sort_values("of1"), nom.sort_values("of1_nominal")
+        fig.add_trace(go.Scatter(x=100 * rob["of1"], y=rob["of2"], name=f"z = {z} robust",
+                                 mode="lines+markers", line={"color": color(i)}))
+        fig.add_trace(go.Scatter(x=100 * nom["of1_nominal"], y=nom["of2"],
+                                 name=f"z = {z} nominal", mode="lines",
+                                 line={"color": color(i), "dash": "dash"}))
+        changed = int(rob["mode_change"].astype(bool).sum()) if "mode_change" in rob else 0
+        lines.append(f"z = {z}: {changed} of {len(rob)} front designs change contact mode "
+                     "(dual to single flank) within the band")
+    fig.update_layout(xaxis_title="OF1 [%]", yaxis_title="OF2", template=TEMPLATE, height=520)
+    text = ("OF1 as the worst case over the centre distances from dual flank to dual flank plus "
+            "the tolerance (solid, what the campaign optimised) against the nominal OF1 at the "
+            "dual-flank distance (dashed, the front of the same evaluations). " + "; ".join(lines)
+            + ".")
+    return [f"<h2>{esc('(k) Robust and nominal fronts (centre-distance tolerance)')}</h2>\n"
+            f"<p>{esc(text)}</p><div class='figure'>{render(fig, 'fig-robust', first)}</div>"]
+
+
+def _verified_sections(run_dir, notes):
+    """A section per ``verified*.csv`` of ``gearopt verify``: the kinematic picks ranked by
+    their simulated flow-ripple RMS at each operating point."""
+    import pandas as pd
+
+    from gearopt.services.verify import ranking
+
+    out = []
+    for path in sorted(run_dir.glob("verified*.csv")):
+        try:
+            frame = ranking(pd.read_csv(path))
+        except (OSError, ValueError, KeyError) as exc:
+            notes.append(f"{path.name} could not be read: {exc}")
+            continue
+        cols = [c for c in ("speed_rpm", "delta_p_bar", "circuit", "teeth", "of1",
+                            "kinematic_rank", "simulated_rank", "volumetric_efficiency",
+                            "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm",
+                            "max_chamber_pressure_bar", "min_chamber_pressure_bar",
+                            "module_mm", "status", "reason") if c in frame.columns]
+        table = frame[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                                    classes="summary", border=0, na_rep="")
+        out.append(f"<h2>{esc('(j) Simulated check of the picks: ' + path.name)}</h2>\n<p>"
+                   + esc("gearopt verify: each design sized to a common displacement, at its "
+                         "dual-flank centre distance with the Section 4.4 grooves made for it, "
+                         "simulated to its periodic state (Chapter 5). Ranked by the simulated "
+                         "flow-ripple RMS at each operating point (1 best), beside the "
+                         "kinematic rank by OF1.") + f"</p>{table}")
+    return out
 
 
 def _safe(fn, notes, *args):

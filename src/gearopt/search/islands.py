@@ -40,10 +40,13 @@ class CaseSpec:
     family: str
     bounds: tuple
     settings: dict = field(default_factory=dict)
+    #: ``(tolerance [m], module [m], samples)`` of a robust OF1, or empty
+    robust: tuple = ()
 
     def problem(self):
         settings = ConstraintSettings(**{**self.settings, "tip_width_min": self.tip_width_min})
-        return make_problem(self.teeth, self.family, dict(self.bounds), settings)
+        return make_problem(self.teeth, self.family, dict(self.bounds), settings,
+                            robust=self.robust)
 
     @property
     def case_id(self):
@@ -131,7 +134,7 @@ def run_island(spec, island, init, seed, cfg, ref_point, folder, stop_after=None
         if n_off:
             X, F, G = off.get("X", "F", "G")
             table = evaluation_records(space, names, spec.teeth, spec.tip_width_min, "nsga2",
-                                       island, gen, X, F, G)
+                                       island, gen, X, F, G, problem.extra_columns(X))
             part = folder / f"gens-{gen:06d}-{gen:06d}.parquet"
             store.write_table(part, table, fast=True)
             pending.append(part)

@@ -375,13 +375,12 @@ def variant(data, where, base, **sections):
 def _simulated(prep, table, n):
     """Outlet flow [m^3/s] of a run of ``prep`` resampled on ``n`` uniform angles, and its
     metrics; never raises for a failed run (``None`` and the reason)."""
-    from gearmodel.errors import GearModelError
     from gearmodel.ripple import resample_periodic
-    from gearopt.services.simulate import execute
+    from gearopt.services.simulate import execute, run_errors
 
     try:
         res, seconds = execute(prep, table)
-    except (GearModelError, InputError, ValueError, FloatingPointError) as exc:
+    except run_errors() as exc:
         return None, {"failed": str(exc).splitlines()[0]}
     m = dict(res.metrics)
     m["simulation_seconds"] = seconds

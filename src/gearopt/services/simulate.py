@@ -18,6 +18,18 @@ from gearopt.campaign.atomic import atomic_path, write_text
 from gearopt.errors import InputError
 from gearopt.inputs.simulation_si import first_line, to_si
 
+def run_errors():
+    """What a simulation of one design or operating point may raise that makes that run a
+    failure with a reason (inside a map, a verification or a study), not a crash: input
+    refused by the simulator, a failed integration, a chamber geometry shapely cannot build."""
+    from shapely.errors import ShapelyError
+
+    from gearmodel.errors import GearModelError
+
+    return (GearModelError, InputError, ValueError, FloatingPointError, np.linalg.LinAlgError,
+            ShapelyError)
+
+
 #: command-line option -> key path in the simulation file
 OVERRIDES = {
     "speed_rpm": ("operating_point", "speed_rpm"),

@@ -1,0 +1,92 @@
+"""``gearopt verify RUN_DIR [options]``: simulate the picks of a kinematic campaign (issue 12).
+
+The selected designs (or the global front with ``--front``) of a ``gearopt run`` folder are
+sized to a common displacement, given Section 4.4 grooves and simulated at the operating
+points (every combination of ``--speed-rpm``, ``--delta-p-bar`` and ``--circuit``, each a
+comma list). Writes ``verified.csv`` (one row per design and operating point; a design the
+simulator cannot run is a row with its reason) and rebuilds ``report.html`` with a ranking.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from gearopt.errors import InputError
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser(
+        "verify", help="simulate the picks of a kinematic campaign run",
+        description="Simulate the selected designs (or the global front) of a run folder with "
+                    "Section 4.4 grooves and write verified.csv; the report ranks them.")
+    p.add_argument("run_dir", metavar="RUN_DIR", help="a gearopt run folder")
+    p.add_argument("--speed-rpm", default="2000", metavar="S[,S..]", help="speeds [rpm] (default 2000)")
+    p.add_argument("--delta-p-bar", default="200", metavar="P[,P..]",
+                   help="pressure rises [bar] (default 200)")
+    p.add_argument("--circuit", default="VT", metavar="VT|RT[,..]", help="circuits (default VT)")
+    p.add_argument("--front", action="store_true", help="the whole global front, not the picks")
+    p.add_argument("--displacement-cc", type=float, default=20.0, metavar="V",
+                   help="size every design to this displacement [cm^3/rev] (default 20)")
+    p.add_argument("--width-modules", type=float, default=10.0, metavar="K",
+                   help="face width in modules (default 10)")
+    p.add_argument("--module-mm", type=float, metavar="M", help="a fixed module instead")
+    p.add_argument("--width-mm", type=float, metavar="B", help="with --module-mm: the face width")
+    p.add_argument("--steps", type=int, metavar="N", help="angular steps per revolution, rounded up to a multiple of 2N per design "
+                        "(default the simulator's)")
+    p.add_argument("--max-revolutions", type=int, metavar="K", help="revolution limit (default 40)")
+    p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
+    p.add_argument("--out", metavar="FILE.csv", help="default RUN_DIR/verified.csv")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=run)
+    return p
+
+
+def _values(text, option, cast, low=None, high=None):
+    out = []
+    for item in str(text).split(","):
+        item = item.strip()
+        try:
+            v = cast(item)
+        except ValueError:
+            raise InputError(f"verify: {option} {item!r}: not a number") from None
+        if low is not None and not (low <= v <= high):
+            raise InputError(f"verify: {option} {v:g}: allowed [{low:g}, {high:g}]")
+        out.append(v)
+    return out
+
+
+def run(args):
+    from gearopt.services.verify import verify_run
+
+    if args.n_jobs < 1:
+        raise InputError(f"verify: --n-jobs {args.n_jobs}: allowed >= 1")
+    for opt, v, lo in (("--displacement-cc", args.displacement_cc, 0.0),
+                       ("--width-modules", args.width_modules, 0.0)):
+        if not v > lo:
+            raise InputError(f"verify: {opt} {v:g}: allowed > 0")
+    speeds = _values(args.speed_rpm, "--speed-rpm", float, 1e-6, 1e5)
+    dps = _values(args.delta_p_bar, "--delta-p-bar", float, 0.0, 5000.0)
+    circuits = [c.upper() for c in _values(args.circuit, "--circuit", str)]
+    bad = [c for c in circuits if c not in ("VT", "RT")]
+    if bad:
+        raise InputError(f"verify: --circuit {bad[0]}: allowed VT or RT")
+    ops = [(s, p, c) for s in speeds for p in dps for c in circuits]
+    sizing = ({"module_mm": args.module_mm, "width_mm": args.width_mm}
+              if args.module_mm is not None else
+              {"displacement_cc": args.displacement_cc, "width_modules": args.width_modules})
+
+    def progress(k, n, rows, eta):
+        if not args.quiet:
+            bad = [r["reason"] for r in rows if r["status"] != "ok"]
+            print(f"verify: design {k}/{n} done ({len(rows)} points"
+                  + (f", failed: {bad[0]}" if bad else "") + f"); ETA {eta:.0f} s",
+                  file=sys.stderr)
+
+    frame = verify_run(args.run_dir, ops, front=args.front, sizing=sizing, steps=args.steps,
+                       max_revolutions=args.max_revolutions, n_jobs=args.n_jobs, out=args.out,
+                       progress=progress)
+    cols = [c for c in ("teeth", "speed_rpm", "delta_p_bar", "circuit", "status",
+                        "volumetric_efficiency", "flow_ripple_rms_lpm", "reason")
+            if c in frame.columns]
+    print(frame[cols].to_string(index=False))
+    return 0

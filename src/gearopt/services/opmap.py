@@ -1,0 +1,178 @@
+"""Operating maps (issue 12): a design or simulation file simulated over a grid of speeds and
+pressure rises, as pump catalogues show them. Shared by ``gearopt map`` and
+:func:`gearopt.api.map_design`.
+
+The chamber table is built once (speed and pressure do not change the geometry) and saved as
+``geometry.npz``; every point is one task (joblib's loky processes or a Dask cluster) whose
+summary is written atomically to ``points/<i>_<j>.json`` as soon as it finishes, so a killed
+map resumed with ``resume`` re-runs only the points without a file. A point the simulator
+cannot run is a row with its reason. ``map.csv`` holds one row per point (the summary keys of
+``gearopt simulate`` and the mechanics keys), ``map.json`` the grid and the timings.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gearopt.errors import InputError
+
+#: the summary keys of every row of map.csv (then the mechanics keys)
+KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
+        "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
+        "mean_delivery_pressure_bar", "max_chamber_pressure_bar", "min_chamber_pressure_bar",
+        "max_gas_volume_fraction", "mass_balance_error", "revolutions", "periodic",
+        "seconds_per_revolution")
+MECHANICS = ("shaft_torque_Nm", "ideal_torque_Nm", "axial_force_driver_N",
+             "axial_force_driven_N")
+
+
+def parse_grid(text, option, low, high):
+    """Values of ``A:B:N`` (``N`` evenly spaced from ``A`` to ``B``) or ``V1,V2,...``, each in
+    ``[low, high]``; a bad grid names ``option`` and the allowed form."""
+    s = str(text).strip()
+    try:
+        if ":" in s:
+            a, b, n = s.split(":")
+            n = int(n)
+            if n < 1 or n > 200:
+                raise ValueError
+            vals = np.linspace(float(a), float(b), n) if n > 1 else np.array([float(a)])
+        else:
+            vals = np.array([float(v) for v in s.split(",") if v.strip()])
+    except ValueError:
+        raise InputError(f"map: {option} {text!r}: allowed 'A:B:N' (N from 1 to 200) or a "
+                         "comma list of numbers") from None
+    if vals.size == 0 or not np.all(np.isfinite(vals)):
+        raise InputError(f"map: {option} {text!r}: no finite values")
+    bad = vals[(vals < low) | (vals > high)]
+    if bad.size:
+        raise InputError(f"map: {option} {bad[0]:g}: allowed [{low:g}, {high:g}]")
+    return [float(v) for v in vals]
+
+
+def _point_prep(prep, speed, dp):
+    from gearopt.services.ripple import variant
+
+    return variant(prep.spec.model_dump(), prep.where, None,
+                   operating_point={"speed_rpm": speed, "delta_p_bar": dp})
+
+
+def _run_point(prep, table, speed, dp, path):
+    """Simulate one point and write its record (never raises for a failed simulation)."""
+    from gearmodel.data.validation import json_ready
+    from gearopt.campaign.atomic import write_text
+    from gearopt.services.simulate import run_errors, simulate_prepared
+
+    t0 = time.perf_counter()
+    rec = {"speed_rpm": speed, "delta_p_bar": dp, "circuit": prep.circuit}
+    try:
+        p = _point_prep(prep, speed, dp)
+        res, _, _, _, _ = simulate_prepared(p, table)
+        m = res.metrics
+        rec.update({"status": "ok", "reason": ""})
+        rec.update({k: m.get(k) for k in KEYS})
+        mech = m.get("mechanics") or {}
+        rec.update({k: mech.get(k) for k in MECHANICS})
+        peaks = {name: float(np.hypot(v[0], v[1]))
+                 for name, v in (mech.get("bearing_load_max_N") or {}).items()}
+        for name, v in peaks.items():
+            rec[f"bearing_load_max_{name}_N"] = v
+        if peaks:
+            rec["bearing_load_max_N"] = max(peaks.values())
+    except run_errors() as exc:
+        rec.update({"status": "failed", "reason": str(exc).splitlines()[0]})
+    rec["seconds"] = time.perf_counter() - t0
+    write_text(path, json.dumps(json_ready(rec)))
+    return rec
+
+
+def map_spec(prep, speeds, pressures):
+    """What defines a map (compared on resume)."""
+    return {"design": prep.design_name, "input": prep.spec.model_dump(mode="json"),
+            "speeds_rpm": list(speeds), "pressures_bar": list(pressures)}
+
+
+def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False,
+            progress=None):
+    """Simulate the grid into ``out``; returns ``(frame, info)``.
+
+    ``out`` is a new (or empty) folder, or with ``resume`` a map folder of the same grid and
+    input: its finished points are kept and only the others run.
+    """
+    import pandas as pd
+
+    from gearopt.campaign.atomic import atomic_path, write_text
+    from gearopt.campaign.execution import executor
+    from gearopt.inputs.simulation_si import load_table
+    from gearopt.services.simulate import build_table, check_out
+
+    out = Path(out)
+    spec = map_spec(prep, speeds, pressures)
+    if resume:
+        f = out / "map.json"
+        if not f.is_file():
+            raise InputError(f"map: --resume {out}: no map.json (not a map folder)")
+        old = json.loads(f.read_text(encoding="utf-8"))
+        if old.get("spec") != json.loads(json.dumps(spec)):
+            raise InputError(f"map: --resume {out}: the folder holds another map (grid or "
+                             "input differ); start a new folder")
+    else:
+        check_out(out)
+        for speed in speeds:                      # every point checked before any work
+            for dp in pressures:
+                _point_prep(prep, speed, dp)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "points").mkdir(exist_ok=True)
+    t0 = time.perf_counter()
+    geo = out / "geometry.npz"
+    if geo.is_file():
+        table = load_table(geo, "map geometry")
+    else:
+        try:
+            table = build_table(prep, n_jobs=n_jobs)
+        except ValueError as exc:
+            raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
+        with atomic_path(geo) as tmp:
+            table.save(tmp)
+    write_text(out / "map.json", json.dumps({"spec": spec, "status": "running"}, indent=2))
+    tasks, done = [], []
+    for i, speed in enumerate(speeds):
+        for j, dp in enumerate(pressures):
+            path = out / "points" / f"{i:03d}_{j:03d}.json"
+            if path.is_file():
+                done.append(json.loads(path.read_text(encoding="utf-8")))
+            else:
+                tasks.append((prep, table, speed, dp, path))
+    reused = len(done)
+    start = time.perf_counter()
+    with executor(execution, n_jobs) as map_tasks:
+        for k, rec in enumerate(map_tasks(_run_point, tasks)):
+            done.append(rec)
+            if progress is not None:
+                el = time.perf_counter() - start
+                eta = el / (k + 1) * (len(tasks) - k - 1)
+                progress(k + 1, len(tasks), rec, eta)
+    wall = time.perf_counter() - start
+    frame = pd.DataFrame(done).sort_values(["speed_rpm", "delta_p_bar"]).reset_index(drop=True)
+    own = float(sum(r["seconds"] for r in done[reused:]))
+    info = {"spec": spec, "status": "done", "points": len(done), "simulated": len(tasks),
+            "reused": reused, "failed": int((frame["status"] != "ok").sum()),
+            "wall_seconds": wall, "sum_point_seconds": own,
+            "wall_over_sum": wall / own if own > 0 else None,
+            "total_seconds": time.perf_counter() - t0, "n_jobs": n_jobs}
+    with atomic_path(out / "map.csv") as tmp:
+        frame.to_csv(tmp, index=False)
+    from gearopt.reports.opmap import build_map_report
+
+    write_text(out / "report.html", build_map_report(frame, info))
+    write_text(out / "map.json", json.dumps(info, indent=2))
+    return frame, info
+
+
+def fmt_eta(seconds):
+    return f"{seconds / 60:.1f} min" if seconds >= 90 else f"{math.ceil(seconds)} s"
