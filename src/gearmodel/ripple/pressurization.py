@@ -356,10 +356,21 @@ def orifice_pressurization(area_after_onset, step, c1, delta_p, density, cq, ref
 
 def pitch_periodic(t, pulse_t, pulse, period, onset):
     """``sum_j pulse(t - onset - j T)`` of a pulse sampled at ``pulse_t`` (0 outside), one
-    every ``period`` ``T`` (Eq 287 for a pulse of any shape)."""
-    s = np.mod(np.asarray(t, dtype=float) - onset, period)
+    every ``period`` ``T`` (Eq 287 for a pulse of any shape), as averages over the cells of
+    the uniform grid ``t``: the pulse's integral is kept whatever its duration against the
+    grid spacing (a sealed spur space pressurizes within microseconds)."""
+    t = np.asarray(t, dtype=float)
+    dt = float(t[1] - t[0]) if t.size > 1 else float(period)
+    pt = np.asarray(pulse_t, dtype=float)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (pulse[1:] + pulse[:-1]) * np.diff(pt))])
+
+    def F(x):                                  # integral of the pulse from its start to x
+        return np.interp(x, pt, cum, left=0.0, right=cum[-1])
+
+    s = np.mod(t - onset, period)
     out = np.zeros(np.shape(s))
-    span = float(pulse_t[-1])
-    for j in range(int(np.ceil(span / period)) + 1):
-        out = out + np.interp(s + j * period, pulse_t, pulse, left=0.0, right=0.0)
+    span = float(pt[-1]) + dt
+    for j in range(-1, int(np.ceil(span / period)) + 1):
+        x = s + j * period
+        out = out + (F(x + 0.5 * dt) - F(x - 0.5 * dt)) / dt
     return out

@@ -268,7 +268,8 @@ def _robust_section(pareto, teeth, notes, first):
         fig.add_trace(go.Scatter(x=100 * rob["of1"], y=rob["of2"], name=f"z = {z} robust",
                                  mode="lines+markers", line={"color": color(i)}))
         fig.add_trace(go.Scatter(x=100 * nom["of1_nominal"], y=nom["of2"],
-                                 name=f"z = {z} nominal", mode="lines",
+                                 name=f"z = {z} nominal", mode="lines+markers",
+                                 marker={"symbol": "x", "size": 7},
                                  line={"color": color(i), "dash": "dash"}))
         changed = int(rob["mode_change"].astype(bool).sum()) if "mode_change" in rob else 0
         lines.append(f"z = {z}: {changed} of {len(rob)} front designs change contact mode "

@@ -137,7 +137,25 @@ def _onset(phi, area):
     h = phi[1] - phi[0]
     a1, a2 = a[i], a[(i + 1) % n]
     back = min(a1 / (a2 - a1), 1.0) if a2 > a1 else 0.0
-    return float(np.mod(phi[i] - back * h, 2.0 * math.pi)), np.roll(a, -i), i
+    return float(np.mod(phi[i] - back * h, 2.0 * math.pi)), np.roll(a, -i), i, back
+
+
+def _lead_series(lead, back, h, c1, dp, density, cq):
+    """The opening from the onset on a uniform time grid fine enough for its pressurization:
+    zero at the onset, ``lead[0]`` a fraction ``back`` of a step ``h`` [s] later, then the
+    table's samples; the step resolves the orifice charge time of the first opening."""
+    t = np.concatenate([[0.0], back * h + h * np.arange(len(lead))])
+    a = np.concatenate([[0.0], lead])
+    # the area-time sqrt(dp) / k that completes the charge (Eq 273, see
+    # gearmodel.ripple.pressurization.effective_resistance), reached on the table's samples
+    need = math.sqrt(max(dp, 1.0)) * 2.0 * c1 / (cq * math.sqrt(2.0 / density))
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * np.diff(t))])
+    k = int(np.searchsorted(cum, need))
+    done = float(t[min(k, len(t) - 1)]) if k < len(t) else float(t[-1])
+    step = min(h / 16.0, max(done / 400.0, 1e-12))
+    end = min(t[-1], 1.5 * done + 2.0 * h)
+    grid = np.arange(0.0, end + step, step)
+    return step, np.interp(grid, t, a)
 
 
 def kinematic_source(prep, table, n):
@@ -178,25 +196,67 @@ def pressurization(prep, table, el, r1=None, shift=0.0):
     omega = op.omega
     h = (table.phi[1] - table.phi[0]) / omega
     a1, a2 = _high_openings(prep, table)
-    on1, lead1, _ = _onset(table.phi, a1)
-    on2, lead2, _ = _onset(table.phi, a2)
+    on1, lead1, i1, back1 = _onset(table.phi, a1)
+    on2, lead2, i2, back2 = _onset(table.phi, a2)
     pitch = 2.0 * math.pi / table.teeth
     out = {"onsets_rad": (on1, on2), "phase_delay_rad": float(np.mod(on2 - on1, pitch))}
     if not op.delta_p > 0.0:
         return out
-    args = (h, el["C1"], op.delta_p, el["density"], el["cq"])
-    out["pulses"] = [orifice_pressurization(lead, *args) for lead in (lead1, lead2)]
-    r1_open, delay = effective_resistance(lead1, *args)
+    pre = prepressures(prep, table, el, (i1, i2))
+    left = [max(op.delta_p - v, 0.0) for v in pre]     # what the pulse still has to lift
+    out["prepressure_pa"] = pre
+    out["pulse_rise_pa"] = left
+    tiny = 1e-3 * op.delta_p                           # a space already at the delivery
+    pulses = []
+    for lead, back, dp in zip((lead1, lead2), (back1, back2), left, strict=True):
+        if dp > tiny:
+            step, area = _lead_series(lead, back, h, el["C1"], dp, el["density"], el["cq"])
+            pulses.append(orifice_pressurization(area, step, el["C1"], dp, el["density"],
+                                                 el["cq"], refine=1))
+        else:
+            pulses.append((np.array([0.0, h]), np.zeros(2)))
+    out["pulses"] = pulses
+    rise = left[0] if left[0] > tiny else op.delta_p
+    step, area = _lead_series(lead1, back1, h, el["C1"], rise, el["density"], el["cq"])
+    r1_open, delay = effective_resistance(area, step, el["C1"], rise, el["density"], el["cq"],
+                                          refine=4)
     if r1 is None:
         r1 = r1_open
     else:
         delay = 0.0                               # a fitted R1 comes with its own shift
     chain = pressurization_chain(el, r1)
     init = np.zeros(chain.size)
-    init[0] = -op.delta_p
+    init[0] = -left[0]
     rates, amps = chain.modes(init, 1)
     out.update(r1_opening=r1_open, delay_opening_s=delay, r1=r1, rates=rates, amplitudes=amps,
                onset_times=(on1 / omega + shift + delay, on2 / omega + shift + delay))
+    return out
+
+
+def prepressures(prep, table, el, onset_samples):
+    """Pressure rise [Pa] above the suction of a space of each gear when its pressurization
+    starts: 0 with leakage off (sealed spaces, Section 7.3.1), else from the leakage network
+    of the sealed casing arc (:func:`gearmodel.ripple.prepressure.sealed_arc_pressures`)."""
+    if not prep.leakage.enabled:
+        return [0.0, 0.0]
+    from gearmodel.fluid.parameters import get_fluid
+    from gearmodel.fluid.static import dynamic_viscosity
+    from gearmodel.network.builder import build_network
+    from gearmodel.ripple.prepressure import sealed_arc_pressures
+    from gearopt.services.simulate import groove_openings
+
+    op = prep.operating_point
+    net = build_network(table, prep.circuit, prep.leakage, prep.ports,
+                        groove_openings(prep, table))
+    mu = float(dynamic_viscosity(get_fluid(prep.fluid),
+                                 0.5 * (op.inlet_pressure + op.outlet_pressure)))
+    P = sealed_arc_pressures(net, op.inlet_pressure, op.outlet_pressure, op.omega, mu,
+                             el["bulk_modulus"], el["density"], el["cq"])
+    n = table.n_steps
+    out = []
+    for name, i in zip(("V1", "V2"), onset_samples, strict=True):
+        node = net.dc_slices[name].start           # space 0 of the gear
+        out.append(float(P[(i - 1) % n, node] - op.inlet_pressure))
     return out
 
 
@@ -295,6 +355,9 @@ def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
             "bulk_modulus_bar": el["bulk_modulus"] / BAR, "density_kg_m3": el["density"]},
         "phase_delay_deg": math.degrees(pz["phase_delay_rad"]),
         "pressurization_onsets_deg": [math.degrees(v) for v in pz["onsets_rad"]],
+        "prepressure_bar": [v / BAR for v in pz.get("prepressure_pa", (0.0, 0.0))],
+        "prepressure_model": ("leakage network of the sealed arc (RL, LL, DL, HS)"
+                              if prep.leakage.enabled else "sealed spaces (leakage off)"),
     }
     if prep.family == "involute":
         from gearmodel.chambers.placement import ChamberGeometry
@@ -304,14 +367,17 @@ def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
         summary["phase_delay_geometry_deg"] = math.degrees(phase_delay(g))
     if "rates" in pz:
         t1, t2 = _tau_pair(el, pz["r1"])
-        # the flow lent by the delivery over one pressurization, over C1 dp (1 exactly)
+        # the flow lent by the delivery over one pressurization, over C1 times the rise the
+        # pulse lifts (1 exactly)
         lent = float(np.sum(pz["amplitudes"] / pz["rates"]))
+        rise = pz["pulse_rise_pa"][0]
         summary.update(
             r1_source="opening: the linear R1 and onset delay with the mean time and spread "
                       "of the orifice pressurization through the space's opening",
             r1_pa_s_m3=pz["r1"], r1_delay_s=pz["delay_opening_s"], tau1_s=t1, tau2_s=t2,
             time_constants_s=sorted((-1.0 / r for r in pz["rates"]), reverse=True),
-            pressurization_volume_ratio=lent / (el["C1"] * op.delta_p))
+            pressurization_volume_ratio=(lent / (el["C1"] * rise) if rise > 0.0 else 1.0),
+            pulse_share=[v / op.delta_p for v in pz["pulse_rise_pa"]])
     summary["harmonics"] = {k: np.asarray(v).tolist() for k, v in harm.items()}
     summary["figure195"] = figure195_curves(el, pz.get("r1"))
     summary.update({

@@ -263,3 +263,34 @@ def test_population_delivered_ripple_is_one_vectorized_call():
                                                 ev.pitch_radius_dual_flank[j:j + 1], ad[j:j + 1],
                                                 ac[j:j + 1], 11, m, b, w, C[j], R[j])
         assert p2p[j] == pytest.approx(pj[0], rel=1e-12) and rms[j] == pytest.approx(rj[0])
+
+
+def test_sealed_arc_pressures_divide_like_equal_resistors():
+    """Three sealed spaces joined by equal gaps, the suction volume before the first and the
+    delivery volume after the last: the periodic state is the resistor divider
+    p_low + dp k / 4; a Couette flow from the delivery towards the suction shifts it by
+    q / G per gap towards the delivery."""
+    from types import SimpleNamespace
+
+    from gearmodel.ripple.prepressure import sealed_arc_pressures
+
+    n, S = 16, 6                                      # IN, OUT, LINE, three spaces
+    g = 1e-15                 # h^3 b / (12 L) [m^4]: C mu / g = 0.03 s, a revolution
+    mu = 0.04
+    ups, dns = np.array([0, 3, 4, 5]), np.array([3, 4, 5, 1])
+    net = SimpleNamespace(volume=np.full((n, S), 1e-6), dc_slices={"V1": slice(3, 6)},
+                          o_area=np.zeros((n, 1)), o_up=np.array([0]), o_dn=np.array([1]),
+                          g_cond=np.full((n, 4), g), g_couette=np.zeros((n, 4)),
+                          g_up=ups, g_dn=dns)
+    lo, hi = 1e5, 2e7
+    P = sealed_arc_pressures(net, lo, hi, 200.0, mu, 1.5e9, 860.0, revolutions=60)
+    np.testing.assert_allclose(P[-1, 3:6], lo + (hi - lo) * np.arange(1, 4) / 4, rtol=1e-6)
+    # a Couette flow q in every gap from its up node (suction side) to its down node
+    q_per_omega = 2e-10
+    net.g_couette = np.full((n, 4), q_per_omega)
+    P = sealed_arc_pressures(net, lo, hi, 200.0, mu, 1.5e9, 860.0, revolutions=60)
+    G, q = g / mu, q_per_omega * 200.0
+    # each gap carries the same flow Q: G (p_k - p_k+1) + q = Q, summing over four gaps
+    Q = (G * (lo - hi) + 4 * q) / 4
+    expect = lo - (Q - q) / G * np.arange(1, 4)
+    np.testing.assert_allclose(P[-1, 3:6], expect, rtol=1e-6)

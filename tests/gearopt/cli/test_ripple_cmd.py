@@ -58,11 +58,14 @@ def test_ripple_writes_its_folder(helical_rt, gearopt_cli, tmp_path):
 
 
 def test_pressurization_conserves_the_eq270_flow(helical_rt):
-    """Both gears lend 2N C1 dp per revolution (Eq 270's share per space); the linear modes
-    integrate to C1 dp exactly; the orifice pulses to it within the quadrature (1 %)."""
+    """Both gears lend 2N C1 dp per revolution (Eq 270's share per space) less what the
+    leakage pre-pressurized on the casing arc: N C1 (dp - p_on) per gear; the linear modes
+    integrate to C1 (dp - p_on) exactly, the orifice pulses to it within the quadrature."""
     _, s = helical_rt
     assert s["pressurization_volume_ratio"] == pytest.approx(1.0, abs=1e-8)
-    assert s["s2_mean_lpm"] == pytest.approx(s["eq270_mean_lpm"], rel=1e-2)
+    share = 0.5 * sum(s["pulse_share"])
+    assert 0.0 < share < 0.5                          # a 65 um tip gap: most comes by leakage
+    assert s["s2_mean_lpm"] == pytest.approx(s["eq270_mean_lpm"] * share, rel=2e-2)
     e = s["circuit_elements"]
     assert s["eq270_mean_lpm"] == pytest.approx(
         -2 * 11 * e["space_capacitance_m3_per_pa"] * 200e5 * 2000 / 60 * 6e4, rel=1e-9)
