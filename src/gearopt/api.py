@@ -162,8 +162,8 @@ def ripple_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, gro
     """
     from pathlib import Path
 
-    from gearopt.services.ripple import prepare_input, run_ripple, write_ripple_folder
-    from gearopt.services.simulate import check_out
+    from gearopt.services.ripple import run_ripple, write_ripple_folder
+    from gearopt.services.simulate import check_out, prepare_input
 
     folder = check_out(out) if out is not None else None
     values = {"speed_rpm": speed_rpm, "delta_p_bar": delta_p_bar, "circuit": circuit,
@@ -184,7 +184,7 @@ def map_design(design, speeds_rpm, pressures_bar, out, *, circuit=None, steps=No
     from types import SimpleNamespace
 
     from gearopt.services.opmap import run_map
-    from gearopt.services.ripple import prepare_input
+    from gearopt.services.simulate import prepare_input
 
     prep = prepare_input(design, {"circuit": circuit, "steps": steps, "grooves": grooves})
     execution = (SimpleNamespace(backend="dask", scheduler=scheduler, workers=n_jobs)

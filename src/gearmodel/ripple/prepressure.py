@@ -93,28 +93,34 @@ def sealed_arc_pressures(net, p_low, p_high, omega, viscosity, bulk_modulus, den
                 rhs = cap / h * p[free]
                 full = np.concatenate([np.where(fixed, value, p), [p_low, p_high]])
 
-                def couple(uu, dd, g, q):
-                    for node, other, sign in ((uu, dd, 1.0), (dd, uu, -1.0)):
-                        j = idx[node]
-                        if j < 0:
-                            continue
-                        # flow out of node: g (p_node - p_other) (+ couette from up to down)
-                        M[j, j] += g
-                        jo = idx[other]
-                        if jo >= 0:
-                            M[j, jo] -= g
-                        else:
-                            rhs[j] += g * full[other]
-                        rhs[j] -= sign * q
-
+                system = (M, rhs, idx, full)
                 for k in range(len(net.g_up)):
-                    couple(int(net.g_up[k]), int(net.g_dn[k]), g_lin[i, k], cou[i, k])
+                    _couple(system, int(net.g_up[k]), int(net.g_dn[k]), g_lin[i, k], cou[i, k])
                 for k in np.flatnonzero(g_o[i] > 0.0):
                     u, d = int(net.o_up[k]), int(net.o_dn[k])
                     if u < S and d < S and dc[u] and dc[d]:
-                        couple(u, d, g_o[i, k], 0.0)
+                        _couple(system, u, d, g_o[i, k], 0.0)
                 p[free] = np.linalg.solve(M, rhs)
             p[fixed[:S]] = value[:S][fixed[:S]]
             if rev == int(revolutions) - 1:
                 out[i] = p
     return out
+
+
+def _couple(system, up, down, g, q):
+    """Add a connection of conductance ``g`` and Couette flow ``q`` (from ``up`` to ``down``)
+    to the implicit step ``M p = rhs`` of the free nodes (``idx`` their rows, -1 for fixed
+    nodes whose pressures ``full`` holds)."""
+    M, rhs, idx, full = system
+    for node, other, sign in ((up, down, 1.0), (down, up, -1.0)):
+        j = idx[node]
+        if j < 0:
+            continue
+        # flow out of the node: g (p_node - p_other), plus the Couette flow out of up
+        M[j, j] += g
+        jo = idx[other]
+        if jo >= 0:
+            M[j, jo] -= g
+        else:
+            rhs[j] += g * full[other]
+        rhs[j] -= sign * q

@@ -45,7 +45,7 @@ def run(args):
     import json
 
     from gearopt.services.opmap import fmt_eta, parse_grid, run_map
-    from gearopt.services.ripple import prepare_input
+    from gearopt.services.simulate import prepare_input
 
     if args.n_jobs < 1:
         raise InputError(f"map: --n-jobs {args.n_jobs}: allowed >= 1")

@@ -46,8 +46,8 @@ def add_parser(subparsers):
 
 
 def run(args):
-    from gearopt.services.ripple import prepare_input, run_ripple, write_ripple_folder
-    from gearopt.services.simulate import check_out
+    from gearopt.services.ripple import run_ripple, write_ripple_folder
+    from gearopt.services.simulate import check_out, prepare_input
 
     out = check_out(args.out)
     if args.n_jobs < 1:

@@ -56,7 +56,7 @@ def parse_grid(text, option, low, high):
 
 
 def _point_prep(prep, speed, dp):
-    from gearopt.services.ripple import variant
+    from gearopt.services.simulate import variant
 
     return variant(prep.spec.model_dump(), prep.where, None,
                    operating_point={"speed_rpm": speed, "delta_p_bar": dp})

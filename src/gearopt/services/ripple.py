@@ -14,7 +14,6 @@ the constant delivery pressure (VT) or into the delivery line ``C_l`` and its re
 
 from __future__ import annotations
 
-import copy
 import math
 import time
 
@@ -23,6 +22,7 @@ import numpy as np
 from gearmodel.units import BAR
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.errors import InputError
+from gearopt.services.simulate import variant
 
 #: harmonics of the pitch frequency reported (orders N, 2N, ... per revolution)
 HARMONICS = 12
@@ -186,10 +186,11 @@ def kinematic_source(prep, table, n):
                f"{pl.eta1:g}, eta2 = {pl.eta2:g})"), shift * 2.0 * math.pi / n
 
 
-def pressurization(prep, table, el, r1=None, shift=0.0):
+def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
     """The single-DC pressurization of ``prep``'s spaces: onsets and phase delay, the orifice
     pulse through the opening, and the linear closed form (Eqs 282-285) with ``R1`` from the
-    opening (or the given one, shifted by ``shift`` [s])."""
+    opening (or the given one, shifted by ``shift`` [s]); ``pre`` reuses the pre-pressures of
+    an earlier call (:func:`prepressures`)."""
     from gearmodel.ripple import effective_resistance, orifice_pressurization
 
     op = prep.operating_point
@@ -202,7 +203,8 @@ def pressurization(prep, table, el, r1=None, shift=0.0):
     out = {"onsets_rad": (on1, on2), "phase_delay_rad": float(np.mod(on2 - on1, pitch))}
     if not op.delta_p > 0.0:
         return out
-    pre = prepressures(prep, table, el, (i1, i2))
+    if pre is None:
+        pre = prepressures(prep, table, el, (i1, i2))
     left = [max(op.delta_p - v, 0.0) for v in pre]     # what the pulse still has to lift
     out["prepressure_pa"] = pre
     out["pulse_rise_pa"] = left
@@ -423,21 +425,6 @@ def _tau_pair(el, r1):
 # ----------------------------------------------------------------------------------------
 # simulations beside the model
 # ----------------------------------------------------------------------------------------
-def variant(data, where, base, **sections):
-    """A :class:`Prepared` of the simulation mapping ``data`` with top-level keys or whole
-    sections merged in (``operating_point={...}``, ``circuit="VT"``, ``leakage={...}``)."""
-    from gearopt.inputs.simulation import validate
-    from gearopt.inputs.simulation_si import prepare
-
-    d = copy.deepcopy(data)
-    for key, value in sections.items():
-        if isinstance(value, dict):
-            d[key] = {**(d.get(key) or {}), **value}
-        else:
-            d[key] = value
-    return prepare(validate(d, where), where, base)
-
-
 def _simulated(prep, table, n):
     """Outlet flow [m^3/s] of a run of ``prep`` resampled on ``n`` uniform angles, and its
     metrics; never raises for a failed run (``None`` and the reason)."""
@@ -501,8 +488,8 @@ def validate_against_simulation(prep, table, summary, series, harm, n_jobs=1):
     t = series["t_s"]
 
     def linear(r1, shift):
-        return s2_flow(t, z, omega, pressurization(prep, table, el, r1=r1, shift=shift),
-                       "linear", transfer)
+        pz = pressurization(prep, table, el, r1=r1, shift=shift, pre=pz0["prepressure_pa"])
+        return s2_flow(t, z, omega, pz, "linear", transfer)
 
     pitch_t = 2.0 * math.pi / (z * omega)
     r1f, shf = fit_pressurization(t, s2_sim, linear, pz0["r1"], 0.25 * pitch_t)
@@ -647,18 +634,6 @@ def _layout_mapping(path):
 # ----------------------------------------------------------------------------------------
 # the workflow
 # ----------------------------------------------------------------------------------------
-def prepare_input(target, values=None):
-    """A :class:`Prepared` of a design name, design YAML or simulation YAML with the
-    command-line ``values`` (as ``gearopt simulate``'s options) applied."""
-    from gearopt.inputs.simulation import validate
-    from gearopt.inputs.simulation_si import prepare
-    from gearopt.services.simulate import apply_overrides, read_input
-
-    data, where, base = read_input(target)
-    data = apply_overrides(data, dict(values or {}))
-    return prepare(validate(data, where), where, base)
-
-
 def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=None, n_jobs=1):
     """The ripple-source model of ``prep``, with the simulations beside it on request.
 

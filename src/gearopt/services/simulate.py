@@ -5,6 +5,7 @@ table, running the simulator and writing the run folder (every file atomically).
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import time
@@ -66,6 +67,32 @@ def read_input(target):
     if is_simulation_data(data):
         return data, text, path.resolve().parent
     return {"design": text}, text, None
+
+
+def prepare_input(target, values=None):
+    """A :class:`Prepared` of a design name, design YAML or simulation YAML with the
+    command-line ``values`` (as ``gearopt simulate``'s options) applied."""
+    from gearopt.inputs.simulation import validate
+    from gearopt.inputs.simulation_si import prepare
+
+    data, where, base = read_input(target)
+    data = apply_overrides(data, dict(values or {}))
+    return prepare(validate(data, where), where, base)
+
+
+def variant(data, where, base, **sections):
+    """A :class:`Prepared` of the simulation mapping ``data`` with top-level keys or whole
+    sections merged in (``operating_point={...}``, ``circuit="VT"``, ``leakage={...}``)."""
+    from gearopt.inputs.simulation import validate
+    from gearopt.inputs.simulation_si import prepare
+
+    d = copy.deepcopy(data)
+    for key, value in sections.items():
+        if isinstance(value, dict):
+            d[key] = {**(d.get(key) or {}), **value}
+        else:
+            d[key] = value
+    return prepare(validate(d, where), where, base)
 
 
 def apply_overrides(data, values):

@@ -79,7 +79,7 @@ def size_pair(row, displacement_cc=20.0, width_modules=10.0, module_mm=None, wid
 
 def _verify_design(data, ops, where):
     """All operating points of one design on one chamber table: rows (never raises)."""
-    from gearopt.services.ripple import variant
+    from gearopt.services.simulate import variant
     from gearopt.services.simulate import build_table, run_errors, simulate_prepared
 
     rows = []

@@ -126,14 +126,17 @@ def test_dask_scheduler_and_workers_started_apart_match_loky(reference, tmp_path
 
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
-    procs = [subprocess.Popen(["dask", "scheduler", "--host", "127.0.0.1", "--port", str(port),
+    # ``dask scheduler`` / ``dask worker`` of this environment (the CLI modules behind them)
+    cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    procs = [subprocess.Popen([*cli, "--host", "127.0.0.1", "--port", str(port),
                                "--no-dashboard"], start_new_session=True,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
         time.sleep(2.0)
         for _ in range(2):
-            procs.append(subprocess.Popen(["dask", "worker", address, "--nworkers", "1",
-                                           "--nthreads", "1", "--no-dashboard"],
+            procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker",
+                                           address, "--nworkers", "1", "--nthreads", "1",
+                                           "--no-dashboard"],
                                           start_new_session=True, cwd=tmp_path,
                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         with Client(address, timeout="30s") as client:

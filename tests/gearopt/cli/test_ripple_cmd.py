@@ -93,7 +93,8 @@ def test_symmetric_dual_flank_gears_delay_half_a_pitch(helical_rt):
 def test_ref1_phase_delay_from_the_openings():
     """Ref 1 at 33.36 mm: the radial-passage onsets of the chamber table reproduce the printed
     9.338 deg. Tolerance 0.05 deg: the onsets are interpolated on a 1.25 deg grid."""
-    from gearopt.services.ripple import estimate, prepare_input
+    from gearopt.services.ripple import estimate
+    from gearopt.services.simulate import prepare_input
 
     prep = prepare_input("ref1", {"delta_p_bar": 100.0, "grooves": "none"})
     s, *_ = estimate(prep)
@@ -153,7 +154,7 @@ def test_a_backflow_groove_reaches_the_simulator(tmp_path):
     f = tmp_path / "bf.yaml"
     f.write_text(yaml.safe_dump({"kind": "section4.4", "backflow_sectors": {
         "lead_deg": 18, "lag_deg": 4, "inner": 4.9, "outer": 5.7}}))
-    from gearopt.services.ripple import prepare_input
+    from gearopt.services.simulate import prepare_input
 
     prep = prepare_input("ref2-spur", {"grooves": str(f), "steps": 110,
                                        "center_distance_mm": 31.79})
@@ -169,9 +170,9 @@ def test_impedance_study_recovers_a_known_s2_impedance(tmp_path, monkeypatch):
     and its ratio to the S1 impedance of the circuit. The configurations carry the leakage and
     groove settings of Section 7.3.2."""
     from gearopt.services import ripple as svc
-    from gearopt.services.simulate import build_table
+    from gearopt.services.simulate import build_table, prepare_input
 
-    prep = svc.prepare_input("ref2-spur", {"steps": 110, "circuit": "RT",
+    prep = prepare_input("ref2-spur", {"steps": 110, "circuit": "RT",
                                            "center_distance_mm": 31.79})
     table = build_table(prep)
     n = table.teeth * 384
