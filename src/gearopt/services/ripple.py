@@ -101,12 +101,13 @@ def pressurization_chain(el, r1):
 # sources
 # ----------------------------------------------------------------------------------------
 def _high_openings(prep, table):
-    """Per gear, the opening [m^2] (n, N) of every space towards high pressure: its radial
-    passage HV, the delivery groove HG and the backflow groove HS to its leading neighbour."""
+    """The groove openings of the network (``{}`` without grooves) and, per gear, the opening
+    [m^2] (n, N) of every space towards high pressure: its radial passage HV, the delivery
+    groove HG and the backflow groove HS to its leading neighbour."""
     from gearopt.services.simulate import groove_openings
 
     g = groove_openings(prep, table) or {}
-    out = []
+    out = [g]
     for gear in (1, 2):
         a = np.array(table.openings[f"HV{gear}"], dtype=float)
         for key in (f"HG{gear}", f"HS{gear}"):
@@ -196,7 +197,7 @@ def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
     op = prep.operating_point
     omega = op.omega
     h = (table.phi[1] - table.phi[0]) / omega
-    a1, a2 = _high_openings(prep, table)
+    grooves, a1, a2 = _high_openings(prep, table)
     on1, lead1, i1, back1 = _onset(table.phi, a1)
     on2, lead2, i2, back2 = _onset(table.phi, a2)
     pitch = 2.0 * math.pi / table.teeth
@@ -204,7 +205,7 @@ def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
     if not op.delta_p > 0.0:
         return out
     if pre is None:
-        pre = prepressures(prep, table, el, (i1, i2))
+        pre = prepressures(prep, table, el, (i1, i2), grooves or None)
     left = [max(op.delta_p - v, 0.0) for v in pre]     # what the pulse still has to lift
     out["prepressure_pa"] = pre
     out["pulse_rise_pa"] = left
@@ -235,7 +236,7 @@ def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
     return out
 
 
-def prepressures(prep, table, el, onset_samples):
+def prepressures(prep, table, el, onset_samples, grooves=None):
     """Pressure rise [Pa] above the suction of a space of each gear when its pressurization
     starts: 0 with leakage off (sealed spaces, Section 7.3.1), else from the leakage network
     of the sealed casing arc (:func:`gearmodel.ripple.prepressure.sealed_arc_pressures`)."""
@@ -249,11 +250,11 @@ def prepressures(prep, table, el, onset_samples):
 
     op = prep.operating_point
     net = build_network(table, prep.circuit, prep.leakage, prep.ports,
-                        groove_openings(prep, table))
+                        grooves if grooves is not None else groove_openings(prep, table))
     mu = float(dynamic_viscosity(get_fluid(prep.fluid),
                                  0.5 * (op.inlet_pressure + op.outlet_pressure)))
     P = sealed_arc_pressures(net, op.inlet_pressure, op.outlet_pressure, op.omega, mu,
-                             el["bulk_modulus"], el["density"], el["cq"])
+                             el["bulk_modulus"], el["density"], el["cq"], revolutions=2)
     n = table.n_steps
     out = []
     for name, i in zip(("V1", "V2"), onset_samples, strict=True):
