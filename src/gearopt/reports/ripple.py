@@ -29,6 +29,11 @@ def _rows(summary):
             ("total_rms_lpm", "S1 + S2 RMS [L/min]"), ("model_seconds", "model time [s]"))
     out = [f"<tr><th>{esc(lab)}</th><td>{_fmt(summary[k])}</td></tr>"
            for k, lab in keys if k in summary]
+    pre = summary.get("prepressure_bar")
+    if pre:
+        out.append("<tr><th>pre-pressure at the onset, gear 1 / gear 2 [bar] ("
+                   f"{esc(summary.get('prepressure_model', ''))})</th><td>"
+                   f"{pre[0]:.4g} / {pre[1]:.4g}</td></tr>")
     val = summary.get("validation") or {}
     for k, lab in (("superposition_rms_error",
                     "superposition RMS error (of the simulated ripple RMS)"),
