@@ -169,6 +169,7 @@ def test_impedance_study_recovers_a_known_s2_impedance(tmp_path, monkeypatch):
     divided by a known impedance Z = 2 (1 + 0.3 i) at every harmonic; the study recovers it,
     and its ratio to the S1 impedance of the circuit. The configurations carry the leakage and
     groove settings of Section 7.3.2."""
+    from gearopt.services import impedance as study_svc
     from gearopt.services import ripple as svc
     from gearopt.services.simulate import build_table, prepare_input
 
@@ -194,10 +195,10 @@ def test_impedance_study_recovers_a_known_s2_impedance(tmp_path, monkeypatch):
         spec[1:] /= z_true
         return s1_rt + np.fft.irfft(spec, m), {"volumetric_efficiency": 0.9}
 
-    monkeypatch.setattr(svc, "_simulated", fake)
+    monkeypatch.setattr(study_svc, "_simulated", fake)
     out = tmp_path / "imp"
     out.mkdir()
-    study = svc.impedance_study(prep, table, out, n_jobs=1)
+    study = study_svc.impedance_study(prep, table, out, n_jobs=1)
     assert study["orders_per_rev"] == [22, 44, 66]
     assert len(seen) == 12 and (out / "backflow-grooves.yaml").is_file()
     leak = {(p.leakage.enabled, p.leakage.radial_clearance) for p in seen}
