@@ -58,69 +58,63 @@ def sealed_arc_pressures(net, p_low, p_high, omega, viscosity, bulk_modulus, den
     n, S = net.volume.shape
     IN, OUT, LINE = 0, 1, 2
     src_in, src_out = S, S + 1
-    side = {IN: p_low, src_in: p_low, OUT: p_high, LINE: p_high, src_out: p_high}
     dc = np.zeros(S, dtype=bool)
     for sl in net.dc_slices.values():
         dc[sl] = True
+    # the pressure each node is held at when open to a port side (NaN: no port)
+    port_p = np.full(S + 2, np.nan)
+    port_p[[IN, src_in]] = p_low
+    port_p[[OUT, LINE, src_out]] = p_high
     h = (2.0 * np.pi / n) / omega
-    g_lin = net.g_cond / viscosity
-    cou = net.g_couette * omega
-    # orifices between two spaces (backflow grooves, mesh openings): secant conductance
+    # connections among the nodes: the gaps (laminar, Eq 180) and the orifices joining two
+    # spaces (backflow grooves, mesh openings) at their secant conductance
     dp_ref = max(p_high - p_low, 1.0)
-    g_o = cq * net.o_area * np.sqrt(2.0 / (density * dp_ref))
-    p = np.full(S, p_low)
-    p[[OUT, LINE]] = p_high
+    o_up, o_dn = np.asarray(net.o_up, dtype=int), np.asarray(net.o_dn, dtype=int)
+    between = (o_up < S) & (o_dn < S)
+    between &= dc[np.minimum(o_up, S - 1)] & dc[np.minimum(o_dn, S - 1)]
+    up = np.concatenate([np.asarray(net.g_up, dtype=int), o_up[between]])
+    dn = np.concatenate([np.asarray(net.g_dn, dtype=int), o_dn[between]])
+    g_all = np.concatenate([net.g_cond / viscosity,
+                            cq * net.o_area[:, between] * np.sqrt(2.0 / (density * dp_ref))],
+                           axis=1)
+    q_all = np.concatenate([net.g_couette * omega, np.zeros((n, int(between.sum())))], axis=1)
+    # an orifice from a space to a port side opens the space to that port
+    to_port = np.isfinite(port_p[o_dn]) & (o_up < S)
+    from_port = np.isfinite(port_p[o_up]) & (o_dn < S)
+    p = np.full(S + 2, p_low)
+    p[[OUT, LINE, src_out]] = p_high
     out = np.zeros((n, S))
     for rev in range(int(revolutions)):
         for i in range(n):
-            fixed = ~dc.copy()
-            value = np.where(fixed, 0.0, 0.0)
-            value[IN], value[OUT], value[LINE] = p_low, p_high, p_high
-            # a space joined by an open orifice to a port side is at that port's pressure
-            a = net.o_area[i]
-            for k in np.flatnonzero(a > 0.0):
-                u, d = int(net.o_up[k]), int(net.o_dn[k])
-                for node, other in ((u, d), (d, u)):
-                    if node < S and dc[node] and other in side and not fixed[node]:
-                        fixed[node] = True
-                        value[node] = side[other]
+            fixed = ~np.concatenate([dc, [False, False]])
+            value = port_p.copy()
+            a = net.o_area[i] > 0.0
+            for cond, node, other in ((a & to_port, o_up, o_dn), (a & from_port, o_dn, o_up)):
+                for k in np.flatnonzero(cond):
+                    nd = node[k]
+                    if dc[nd] and not fixed[nd]:
+                        fixed[nd] = True
+                        value[nd] = port_p[other[k]]
+            value = np.where(fixed & np.isnan(value), p, value)
             free = np.flatnonzero(~fixed)
             if free.size:
-                idx = -np.ones(S + 2, dtype=int)
-                idx[free] = np.arange(free.size)
+                # the conductance matrix of every node (Laplacian) in one call
+                L = np.zeros((S + 2, S + 2))
+                g = g_all[i]
+                np.add.at(L, (up, up), g)
+                np.add.at(L, (dn, dn), g)
+                np.add.at(L, (up, dn), -g)
+                np.add.at(L, (dn, up), -g)
+                # Couette flow q from up to down: a source out of up, into down
+                src = np.zeros(S + 2)
+                np.add.at(src, up, -q_all[i])
+                np.add.at(src, dn, q_all[i])
+                fx = np.flatnonzero(fixed)
                 cap = net.volume[i, free] / bulk_modulus
-                M = np.diag(cap / h)
-                rhs = cap / h * p[free]
-                full = np.concatenate([np.where(fixed, value, p), [p_low, p_high]])
-
-                system = (M, rhs, idx, full)
-                for k in range(len(net.g_up)):
-                    _couple(system, int(net.g_up[k]), int(net.g_dn[k]), g_lin[i, k], cou[i, k])
-                for k in np.flatnonzero(g_o[i] > 0.0):
-                    u, d = int(net.o_up[k]), int(net.o_dn[k])
-                    if u < S and d < S and dc[u] and dc[d]:
-                        _couple(system, u, d, g_o[i, k], 0.0)
+                M = np.diag(cap / h) + L[np.ix_(free, free)]
+                rhs = cap / h * p[free] - L[np.ix_(free, fx)] @ value[fx] + src[free]
                 p[free] = np.linalg.solve(M, rhs)
-            p[fixed[:S]] = value[:S][fixed[:S]]
+            p[fixed] = value[fixed]
             if rev == int(revolutions) - 1:
-                out[i] = p
+                out[i] = p[:S]
     return out
-
-
-def _couple(system, up, down, g, q):
-    """Add a connection of conductance ``g`` and Couette flow ``q`` (from ``up`` to ``down``)
-    to the implicit step ``M p = rhs`` of the free nodes (``idx`` their rows, -1 for fixed
-    nodes whose pressures ``full`` holds)."""
-    M, rhs, idx, full = system
-    for node, other, sign in ((up, down, 1.0), (down, up, -1.0)):
-        j = idx[node]
-        if j < 0:
-            continue
-        # flow out of the node: g (p_node - p_other), plus the Couette flow out of up
-        M[j, j] += g
-        jo = idx[other]
-        if jo >= 0:
-            M[j, jo] -= g
-        else:
-            rhs[j] += g * full[other]
-        rhs[j] -= sign * q
