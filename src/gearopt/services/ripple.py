@@ -315,7 +315,8 @@ def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
         from gearopt.services.simulate import build_table
 
         prep = dataclasses.replace(prep, steps=quick_steps(prep.teeth, prep.family))
-        table = build_table(prep, n_jobs=n_jobs)
+        # one process: starting a pool costs about what the few hundred steps do
+        table = build_table(prep, n_jobs=1)
     op = prep.operating_point
     omega, z = op.omega, table.teeth
     n = z * 384
