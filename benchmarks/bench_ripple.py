@@ -25,7 +25,7 @@ def main():
     values = {} if args.revolutions is None else {"max_revolutions": args.revolutions}
     prep = prepare_input(args.target, values)
     t0 = time.perf_counter()
-    summary, *_ = estimate(prep, n_jobs=1)
+    summary, *_ = estimate(prep)
     model = time.perf_counter() - t0
     print(f"ripple model (quick table included): {model:.2f} s "
           f"(S1 p2p {summary['s1_p2p_lpm']:.3f}, S2 p2p {summary['s2_p2p_lpm']:.3f} L/min)")

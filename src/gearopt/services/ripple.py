@@ -160,7 +160,7 @@ def kinematic_source(prep, table, n):
     layout = groove_layout(prep) if prep.family == "involute" else None
     pl = (layout.parameters.get("placement") if layout is not None else None)
     if pl is None:
-        return ref, "chamber model (Section 4.1, connected porting)", 0.0
+        return ref, "chamber model (Section 4.1, connected porting)"
     p = prep.pair
     from gearmodel.profiles.involute import addendum_radius
 
@@ -173,9 +173,9 @@ def kinematic_source(prep, table, n):
                                  omega, 0.0, n=n)
     if len(q) != n:
         q = resample_periodic((np.arange(len(q)) + 0.5) * 2.0 * np.pi / len(q), q, n)
-    shift, q = align_to(ref, q)
+    _, q = align_to(ref, q)
     return q, (f"Eq 128 with Eq {'147' if pl.contact == 'dual' else '137'} (eta1 = "
-               f"{pl.eta1:g}, eta2 = {pl.eta2:g})"), shift * 2.0 * math.pi / n
+               f"{pl.eta1:g}, eta2 = {pl.eta2:g})")
 
 
 def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
@@ -283,19 +283,19 @@ def quick_steps(teeth, family):
 S2_FORMS = ("orifice", "linear")
 
 
-def _harmonics(series, keys, orders, prefix=""):
+def _harmonics(series, keys, orders):
     from gearmodel.ripple import cosine_series
 
     out = {}
     for key in keys:
         _, amp, ph = cosine_series(series[key])
-        name = prefix + key.removesuffix("_m3s")
+        name = key.removesuffix("_m3s")
         out[f"{name}_amp_lpm"] = amp[orders - 1] * LPM
         out[f"{name}_phase_deg"] = np.degrees(ph[orders - 1])
     return out
 
 
-def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
+def estimate(prep, table=None, s2_form="orifice"):
     """The ripple-source model of ``prep``: ``(summary, series, harmonics, table)``.
 
     ``series`` holds one revolution on uniform angles (SI), ``harmonics`` one row per
@@ -322,7 +322,7 @@ def estimate(prep, table=None, n_jobs=1, s2_form="orifice"):
     n = z * 384
     el = circuit_elements(prep, table)
     load = load_chain(el)
-    src, src_what, _ = kinematic_source(prep, table, n)
+    src, src_what = kinematic_source(prep, table, n)
     transfer = (lambda w: load.transfer(w, 0, 0))
     s1 = delivered_flow(src, omega, transfer=transfer)
     pz = pressurization(prep, table, el)
@@ -542,7 +542,7 @@ def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=Non
         except ValueError as exc:
             raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
     try:
-        summary, series, harm, table = estimate(prep, table, n_jobs=n_jobs, s2_form=s2_form)
+        summary, series, harm, table = estimate(prep, table, s2_form=s2_form)
     except ValueError as exc:
         raise InputError(f"{prep.where}: ripple model: {str(exc).splitlines()[0]}") from None
     study = None

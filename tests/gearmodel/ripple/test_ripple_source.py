@@ -294,3 +294,28 @@ def test_sealed_arc_pressures_divide_like_equal_resistors():
     Q = (G * (lo - hi) + 4 * q) / 4
     expect = lo - (Q - q) / G * np.arange(1, 4)
     np.testing.assert_allclose(P[-1, 3:6], expect, rtol=1e-6)
+
+
+def test_orifice_pressurization_of_a_constant_opening():
+    """Constant opening A into a stiff delivery (Eq 273): the flow falls linearly,
+    q(t) = -cq A sqrt(2 dp / rho) (1 - t / t_f), t_f = C1 sqrt(2 rho dp) / (cq A), and lends
+    exactly C1 dp."""
+    rho, cq, a = 860.0, 0.7, 2.0e-6
+    tf = C1 * math.sqrt(2 * rho * DP) / (cq * a)
+    t, q = rp.orifice_pressurization(np.full(40, a), tf / 20, C1, DP, rho, cq)
+    expect = -cq * a * np.sqrt(2 * DP / rho) * np.clip(1 - t / tf, 0, None)
+    np.testing.assert_allclose(q, expect, rtol=1e-9, atol=1e-12 * abs(expect[0]))
+    assert np.trapezoid(q, t) == pytest.approx(-C1 * DP, rel=1e-6)
+
+
+def test_pitch_periodic_keeps_each_pulse_integral():
+    """Cell averages of a pulse far shorter than the grid spacing, one per period: the mean
+    over a period is the pulse integral over the period, whatever the onset."""
+    pulse_t = np.linspace(0.0, 1e-6, 50)
+    pulse = -np.sin(np.pi * pulse_t / 1e-6)                  # integral -2e-6 / pi
+    period = 1e-3
+    t = np.arange(100) * period / 100
+    for onset in (0.0, 3.3e-5, 7.77e-4):
+        q = rp.pitch_periodic(t, pulse_t, pulse, period, onset)
+        assert np.mean(q) * period == pytest.approx(np.trapezoid(pulse, pulse_t), rel=1e-9)
+        assert np.count_nonzero(q) <= 2                      # lands in the onset's cells
