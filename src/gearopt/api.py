@@ -206,6 +206,23 @@ def verify_campaign(run_dir, operating_points=((2000.0, 200.0, "VT"),), *, front
                       n_jobs=n_jobs, out=out)
 
 
+def run_grooves(campaign, *, out_dir=None, n_jobs=None, verbose=True, resume=None):
+    """Run a groove campaign (``problem: grooves``; what ``gearopt run`` runs for one): the
+    relief grooves of a fixed design optimised by the simulator (Section 8.3). ``campaign``
+    is the campaign file's path (its ``simulation`` is read relative to it). Returns the run
+    folder (``selected.csv``, ``evaluations.parquet``, ``report.html``, ...)."""
+    from gearopt.campaign.grooves import run_groove_campaign
+
+    c = load_campaign(campaign)
+    if getattr(c, "problem", None) != "grooves":
+        from gearopt.errors import InputError
+
+        raise InputError(f"{campaign}: problem = kinematic: run_grooves needs "
+                         "'problem: grooves' (run_campaign runs kinematic campaigns)")
+    return run_groove_campaign(c, campaign, out_dir=out_dir, n_jobs=n_jobs, verbose=verbose,
+                               resume=resume)
+
+
 __all__ = [
     "Campaign",
     "SimulationRun",
@@ -219,6 +236,7 @@ __all__ = [
     "parameter_set_names",
     "ripple_design",
     "run_campaign",
+    "run_grooves",
     "simulate_design",
     "verify_campaign",
 ]

@@ -1,16 +1,18 @@
 """Relief grooves on the lateral bushings: groove shapes, the Section 4.4 placement, the Eq 191
-lateral openings and the shipped layouts."""
+lateral openings, the shipped layouts and the Section 8.3 groove design space."""
 
 from gearmodel._exports import lazy_exports
 
 #: public names of the sub-modules, imported on first use (no import cycles)
 _EXPORTS = {
     "GrooveLayout": "shapes",
+    "GrooveSpace": "space",
     "GroovePlacement": "placement",
     "LateralOpenings": "openings",
     "annular_sector": "shapes",
     "backflow_sectors": "shapes",
     "backflow_openings": "openings",
+    "delivery_notch": "space",
     "figure212_groove": "shapes",
     "figure212_layout": "shapes",
     "get_groove_layout": "layouts",
@@ -24,6 +26,8 @@ _EXPORTS = {
     "rectangular_groove": "shapes",
     "section44_layout": "placement",
     "section44_placement": "placement",
+    "short_circuit_area": "space",
+    "symmetry_indices": "space",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -42,6 +42,9 @@ class SimulationResult:
     mass_per_revolution : dict
         ``inlet``, ``outlet``, ``drain`` mass [kg] through the ports and the journal drains
         over the last revolution, integrated with the pressures (exact cycle means).
+    final_state : ndarray (S,)
+        Node pressures [Pa] at the end of the last revolution (``phi = 0`` of the next):
+        the ``initial_state`` of a warm-started run of the same table and circuit.
     """
 
     phi: np.ndarray
@@ -57,6 +60,7 @@ class SimulationResult:
     history: list = field(default_factory=list)
     mass_per_revolution: dict = field(default_factory=dict)
     port_density: dict = field(default_factory=dict)
+    final_state: np.ndarray | None = None
 
     def to_frame(self):
         """The time series as a flat :class:`pandas.DataFrame` (SI units)."""

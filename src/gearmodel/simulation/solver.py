@@ -74,7 +74,8 @@ def fluid_table_limit(op):
 
 
 def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", leakage=None,
-             ports=None, grooves=None, options=None, vl_area=None, progress=None):
+             ports=None, grooves=None, options=None, vl_area=None, progress=None,
+             initial_state=None):
     """Periodic steady state of a pump at an operating point (Sections 5.1-5.6).
 
     Parameters
@@ -96,10 +97,17 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         CCHGP axial leakage areas [m^2] overriding the table's (Section 5.5).
     progress : callable, optional
         Called with the history entry after every revolution.
+    initial_state : ndarray (S,), optional
+        Node pressures [Pa] at ``phi = 0`` to start from: the ``final_state`` of an earlier
+        run of the same table and circuit (a warm start, e.g. a groove candidate from the
+        baseline's periodic state). Default: inlet pressure on the inlet side, outlet
+        pressure on the outlet side and a linear rise along the sealed arc. An RT run still
+        sizes its restriction from the kinematic flow.
 
     Returns
     -------
     SimulationResult
+        With ``final_state``, the node pressures at the end of the last revolution.
     """
     if table is None:
         raise InputError("simulate: no geometry table (build one with gearmodel.chambers.table "
@@ -124,6 +132,13 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     ns = opt.samples_per_revolution or output_samples(table.n_steps)
     ts = T * np.arange(ns + 1) / ns
     p_init = _initial_pressures(table, net, op)
+    if initial_state is not None:
+        warm = np.asarray(initial_state, dtype=float)
+        if warm.shape != p_init.shape or not np.all(np.isfinite(warm)) or np.any(warm <= 0.0):
+            raise InputError(f"simulate: initial_state needs {p_init.size} finite positive node "
+                             f"pressures [Pa] (the final_state of a run of this table and "
+                             f"circuit), got shape {warm.shape}")
+        p_init = warm
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
              if model.dynamic else np.zeros(0))
     y0 = np.concatenate([model.states_from_pressures(0.0, p_init), frac0,
@@ -243,6 +258,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.port_density = {"inlet": float(np.mean(props.density(res.pressures["inlet"]))),
                         "outlet": float(np.mean(props.density(res.pressures["outlet"])))}
     res.history = history
+    res.final_state = model.pressures(rev * T, y0[:net.n_states])[:, 0]
     res.metrics = summary_metrics(res, table, op, seconds, rev, circuit)
     last = history[-1]
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol

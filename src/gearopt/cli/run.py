@@ -26,9 +26,17 @@ def cmd_run(args):
 
     campaign = load_campaign(args.campaign)
     t0 = time.perf_counter()
-    run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs, verbose=not args.quiet,
-                           resume=args.resume)
-    _summary(run_dir, time.perf_counter() - t0)
+    if getattr(campaign, "problem", None) == "grooves":
+        from gearopt.campaign.grooves import run_groove_campaign
+
+        run_dir = run_groove_campaign(campaign, args.campaign, out_dir=args.out,
+                                      n_jobs=args.n_jobs, verbose=not args.quiet,
+                                      resume=args.resume)
+        _groove_summary(run_dir, time.perf_counter() - t0)
+    else:
+        run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs,
+                               verbose=not args.quiet, resume=args.resume)
+        _summary(run_dir, time.perf_counter() - t0)
     for w in json.loads((Path(run_dir) / "meta.json").read_text()).get("warnings", []):
         print(f"gearopt: warning: {w}", file=sys.stderr)
     return 0
@@ -70,4 +78,37 @@ def _summary(run_dir, seconds):
     # otherwise cut the cells to an 80-column guess)
     wide = None if sys.stderr.isatty() else 100_000
     Console(stderr=True, width=wide).print(table)
+    print(run_dir)
+
+
+def _groove_summary(run_dir, seconds):
+    """The selected layout(s) of a groove campaign against the baseline."""
+    import pandas as pd
+    from rich.console import Console
+    from rich.table import Table
+
+    meta = json.loads((Path(run_dir) / "meta.json").read_text())
+    sel = pd.read_csv(Path(run_dir) / "selected.csv") if (Path(run_dir) / "selected.csv").stat().st_size > 1 else pd.DataFrame()
+    table = Table(title=f"groove campaign ({seconds:.0f} s, {meta['evaluated']} candidates) -> "
+                        f"{run_dir}")
+    keys = list(meta["objectives"]) + ["volumetric_efficiency", "min_chamber_pressure_bar"]
+    keys = list(dict.fromkeys(keys))
+    table.add_column("layout")
+    for k in keys:
+        table.add_column(k)
+    table.add_column("mirror / point")
+    base = meta["baseline_full"][0]
+    sym = meta["baseline_symmetry"]
+    table.add_row("baseline", *[f"{base[k]:.4g}" for k in keys],
+                  f"{sym['mirror']:.3f} / {sym['point']:.3f}")
+    for _, r in sel.iterrows():
+        table.add_row(str(r["label"]), *[f"{r[k]:.4g}" if k in r and r[k] == r[k] else "-"
+                                         for k in keys],
+                      f"{r['symmetry_mirror']:.3f} / {r['symmetry_point']:.3f}")
+    wide = None if sys.stderr.isatty() else 100_000
+    Console(stderr=True, width=wide).print(table)
+    if meta.get("selected_change_pct") is not None:
+        print(f"{meta['objectives'][0]}: {meta['selected_change_pct']:+.1f} % against the "
+              f"baseline (full grid, {'constraints met' if meta['selected_confirmed'] else 'constraints NOT met'})",
+              file=sys.stderr)
     print(run_dir)

@@ -61,6 +61,13 @@ def _check_bound(value, info):
     return value
 
 
+def check_jobs(v, info=None):
+    """``n_jobs``: a positive number of processes, or -1 for all cores."""
+    if v == 0:
+        raise ValueError("must be a positive number of processes, or -1 for all cores")
+    return v
+
+
 class Bounds(_Strict):
     x: tuple[float, float] | None = None
     ha: tuple[float, float] | None = None
@@ -219,12 +226,7 @@ class Campaign(_Strict):
             raise ValueError("tooth counts must not repeat")
         return v
 
-    @field_validator("n_jobs")
-    @classmethod
-    def _n_jobs(cls, v):
-        if v == 0:
-            raise ValueError("must be a positive number of processes, or -1 for all cores")
-        return v
+    _n_jobs = field_validator("n_jobs")(check_jobs)
 
     @property
     def tooth_counts(self):
@@ -249,7 +251,24 @@ class Campaign(_Strict):
 
 
 def load_campaign(path):
-    """Read and validate a campaign file; errors are one-line :class:`InputError`."""
+    """Read and validate a campaign file; errors are one-line :class:`InputError`.
+
+    ``problem: grooves`` gives a :class:`gearopt.inputs.grooves.GrooveCampaign` (relief
+    grooves optimised by the simulator); without ``problem`` (or ``problem: kinematic``) a
+    kinematic :class:`Campaign`.
+    """
+    from gearmodel.errors import InputError
+
     data = read_yaml(path, "campaign")
-    check_keys(data, str(Path(path)))
-    return validate_model(Campaign, data, str(Path(path)))
+    where = str(Path(path))
+    check_keys(data, where)
+    problem = data.get("problem", "kinematic")
+    if problem == "grooves":
+        from gearopt.inputs.grooves import GrooveCampaign
+
+        return validate_model(GrooveCampaign, data, where)
+    if problem != "kinematic":
+        raise InputError(f"{where}: problem = {problem!r}: allowed 'kinematic' (the default) "
+                         "or 'grooves'")
+    data = {k: v for k, v in data.items() if k != "problem"}
+    return validate_model(Campaign, data, where)

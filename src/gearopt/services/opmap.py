@@ -108,8 +108,7 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
 
     from gearopt.campaign.atomic import atomic_path, write_text
     from gearopt.campaign.execution import executor
-    from gearopt.inputs.simulation_si import load_table
-    from gearopt.services.simulate import build_table, check_out
+    from gearopt.services.simulate import check_out, table_in
 
     out = Path(out)
     spec = map_spec(prep, speeds, pressures)
@@ -129,16 +128,7 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
     out.mkdir(parents=True, exist_ok=True)
     (out / "points").mkdir(exist_ok=True)
     t0 = time.perf_counter()
-    geo = out / "geometry.npz"
-    if geo.is_file():
-        table = load_table(geo, "map geometry")
-    else:
-        try:
-            table = build_table(prep, n_jobs=n_jobs)
-        except ValueError as exc:
-            raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
-        with atomic_path(geo) as tmp:
-            table.save(tmp)
+    table = table_in(out / "geometry.npz", prep, n_jobs, "map geometry")
     write_text(out / "map.json", json.dumps({"spec": spec, "status": "running"}, indent=2))
     tasks, done = [], []
     for i, speed in enumerate(speeds):

@@ -312,6 +312,23 @@ def build_table(prep, n_jobs=1):
     return table
 
 
+def table_in(path, prep, n_jobs=1, what="geometry"):
+    """The table saved at ``path`` (a run folder's), or :func:`build_table` of ``prep`` saved
+    there atomically; a chamber model that fails is an :class:`InputError`."""
+    from gearopt.inputs.simulation_si import load_table
+
+    path = Path(path)
+    if path.is_file():
+        return load_table(path, what)
+    try:
+        table = build_table(prep, n_jobs=n_jobs)
+    except ValueError as exc:
+        raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
+    with atomic_path(path) as tmp:
+        table.save(tmp)
+    return table
+
+
 def groove_layout(prep):
     """The :class:`gearmodel.grooves.shapes.GrooveLayout` of ``prep.grooves`` (None for ``none``)."""
     from gearmodel import grooves as gv

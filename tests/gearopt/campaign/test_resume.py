@@ -108,48 +108,14 @@ def test_unreachable_scheduler_is_an_input_error(tmp_path):
     assert not (tmp_path / "runs").exists()             # nothing written
 
 
-def _free_port():
-    import socket
-
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.mark.slow
-def test_dask_scheduler_and_workers_started_apart_match_loky(reference, tmp_path):
+def test_dask_scheduler_and_workers_started_apart_match_loky(reference, tmp_path, dask_apart):
     """Issue 12, must show 4 (kinematic campaigns): a ``dask scheduler`` and two ``dask worker``
     processes started separately on 127.0.0.1, the way a cluster user runs them, give the
     loky result."""
-    pytest.importorskip("dask.distributed")
-    from dask.distributed import Client
-
-    port = _free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    # ``dask scheduler`` / ``dask worker`` of this environment (the CLI modules behind them)
-    cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
-    procs = [subprocess.Popen([*cli, "--host", "127.0.0.1", "--port", str(port),
-                               "--no-dashboard"], start_new_session=True,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    try:
-        time.sleep(2.0)
-        for _ in range(2):
-            procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker",
-                                           address, "--nworkers", "1", "--nthreads", "1",
-                                           "--no-dashboard"],
-                                          start_new_session=True, cwd=tmp_path,
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        with Client(address, timeout="30s") as client:
-            client.wait_for_workers(2, timeout=60)
+    with dask_apart(tmp_path) as address:
         c = Campaign(**{**SMALL, "execution": {"backend": "dask", "scheduler": address,
                                                "checkpoint_every": 4}})
         run_dir = run_campaign(c, out_dir=tmp_path / "runs", verbose=False, report=False)
-        assert (run_dir / "pareto.csv").read_bytes() == (reference / "pareto.csv").read_bytes()
-        pd.testing.assert_frame_equal(_log(run_dir), _log(reference))
-    finally:
-        for p in procs:
-            try:
-                os.killpg(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            p.wait(timeout=30)
+    assert (run_dir / "pareto.csv").read_bytes() == (reference / "pareto.csv").read_bytes()
+    pd.testing.assert_frame_equal(_log(run_dir), _log(reference))

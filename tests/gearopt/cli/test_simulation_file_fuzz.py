@@ -58,9 +58,11 @@ def table_file(tmp_path_factory):
     return path
 
 
-# CI runs the same 200 examples every time (derandomized: a failure there reproduces here with
-# CI=1); a local run draws 40 new ones
-@settings(max_examples=200 if os.environ.get("CI") else 40, deadline=None,
+# CI runs the same 120 examples every time (derandomized: a failure there reproduces here with
+# CI=1). It ran 200 (650 s of the CI budget) until the groove campaigns' slow tests needed
+# the time; 120 still draw each of the 22 mutated paths several times. A local run draws 40
+# new ones
+@settings(max_examples=120 if os.environ.get("CI") else 40, deadline=None,
           derandomize=bool(os.environ.get("CI")),
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(mutations=st.lists(st.tuples(st.sampled_from(PATHS), VALUES), min_size=1, max_size=3),
