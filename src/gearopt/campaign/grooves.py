@@ -454,7 +454,7 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
             "total_seconds": time.perf_counter() - t_start,
             "constraints": list(campaign.constraints),
             "objectives": [o.key for o in campaign.objectives], "n_jobs": n_jobs,
-            "warnings": list(base.warnings)}
+            "warnings": list(base.warnings) + _rt_warning(points, campaign.search)}
     if not picks:
         info["warnings"].append("no feasible layout found: selected.csv holds no row; widen "
                                 "the space or relax the constraints")
@@ -504,6 +504,17 @@ def _feature_seeds(space, x_base):
             x[i] = space.lower[i] + f * (space.upper[i] - space.lower[i])
         out.append(x)
     return out
+
+
+def _rt_warning(points, search):
+    """An RT point searched with fewer revolutions than its restriction sizing needs."""
+    if search.max_revolutions < 3 and any(p.circuit == "RT" for p in points):
+        note = (f"search.max_revolutions = {search.max_revolutions} with an RT operating point: "
+                "the restriction is sized over several revolutions, so the search values of "
+                "RT points are not periodic (the full-grid re-simulation is); raise "
+                "search.min_revolutions/max_revolutions to 3 or more for RT")
+        return [note]
+    return []
 
 
 def _fmt(seconds):
