@@ -236,3 +236,23 @@ def test_gearopt_run_prints_the_selection_beside_the_baseline(files, monkeypatch
     dom, console = chromium(run / "report.html")
     assert dom.count("main-svg") >= 3, console
     assert not [c for c in console if "Error" in c], console
+
+
+@pytest.mark.parametrize("name", ["grooves_gear1", "grooves_gear2"])
+def test_shipped_groove_campaigns_load_and_start_from_their_baseline(name, repo_root):
+    import math
+
+    from gearmodel.grooves.space import GrooveSpace
+    from gearopt.campaign.grooves import _preparations
+    from gearopt.inputs.grooves import simulation_path
+    from gearopt.services.simulate import groove_layout
+
+    path = repo_root / "campaigns" / f"{name}.yaml"
+    c = load_campaign(path)
+    assert c.problem == "grooves" and c.variables.notch and c.variables.symmetry == "free"
+    base, points = _preparations(c, simulation_path(c, path))
+    assert len(points) == 1 and points[0].circuit == "VT"
+    space = GrooveSpace.for_pair(base.pair, math.radians(60.0), notch=True)
+    x, _ = space.point_of(groove_layout(base))
+    # the Section 4.4 baseline is the space's point (the notch at its smallest)
+    assert np.all(x[:6] > space.lower[:6]) and all(v < 0 for v in space.margins(x).values())
