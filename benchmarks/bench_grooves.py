@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gearopt.campaign.grooves import _preparations, _with_steps
+from gearopt.campaign.grooves import preparations, with_steps
 from gearopt.inputs.campaign import load_campaign
 from gearopt.inputs.grooves import simulation_path
 from gearopt.services import grooves as sg
@@ -30,7 +30,7 @@ def main():
     ap.add_argument("--candidates", type=int, default=2)
     args = ap.parse_args()
     c = load_campaign(args.campaign)
-    base, points = _preparations(c, simulation_path(c, args.campaign))
+    base, points = preparations(c, simulation_path(c, args.campaign))
     from gearmodel.grooves.space import GrooveSpace
 
     layout0 = groove_layout(base)
@@ -44,7 +44,7 @@ def main():
           f"{m['revolutions']} revolutions, RMS {m['flow_ripple_rms_lpm']:.4f} L/min)")
     # the campaign's one-off set-up: search table and the baseline's periodic state
     t0 = time.perf_counter()
-    sprep = _with_steps(points[0], c.search.steps)
+    sprep = with_steps(points[0], c.search.steps)
     search = build_table(sprep) if sprep.steps != base.steps else full
     _, res = sg.simulate_point(sprep, search, sg.openings_of(search, layout0))
     setup = time.perf_counter() - t0

@@ -54,7 +54,7 @@ UNSIMULATED = 1.0e9
 # ----------------------------------------------------------------------------------------
 # set-up
 # ----------------------------------------------------------------------------------------
-def _preparations(campaign, sim_path):
+def preparations(campaign, sim_path):
     """``(base, points)``: the simulation file's :class:`Prepared` and one per operating point
     (the file's own point when the campaign gives none)."""
     from gearopt.services.simulate import prepare_input, variant
@@ -100,11 +100,11 @@ def _tables(run_dir, base, steps, n_jobs):
     full = table_in(run_dir / "geometry-full.npz", base, n_jobs, "full geometry")
     if not steps or steps == base.steps:
         return full, full
-    return table_in(run_dir / "geometry-search.npz", _with_steps(base, steps), n_jobs,
+    return table_in(run_dir / "geometry-search.npz", with_steps(base, steps), n_jobs,
                     "search geometry"), full
 
 
-def _with_steps(prep, steps):
+def with_steps(prep, steps):
     from gearopt.services.simulate import variant
 
     if steps is None or steps == prep.steps:
@@ -243,7 +243,7 @@ def _screen(space, ctx, n_initial, n_screen, seed):
     d = len(space.names)
     sob = qmc.Sobol(d, scramble=True, seed=seed)
     keep, screened = [], 0
-    limit = ctx.extra.get("short_circuit_limit", 1e-3)
+    limit = ctx.short_circuit_limit
     while len(keep) < n_initial and screened < n_screen:
         batch = min(64, n_screen - screened)
         u = sob.random(batch)
@@ -284,7 +284,7 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
         raise InputError(str(exc)) from None
     resolved = campaign.resolved()
     resolved["simulation_input"] = None
-    base, points = _preparations(campaign, sim)
+    base, points = preparations(campaign, sim)
     resolved["simulation_input"] = base.spec.model_dump(mode="json")
     digest = config_hash(resolved)
     if resume is not None:
@@ -322,15 +322,15 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
         x_base, exact = space.point_of(layout0)
     except ValueError:
         x_base, exact = None, False
-    search_points = [sg.search_options(_with_steps(p, search.n_steps), campaign.search)
+    search_points = [sg.search_options(with_steps(p, search.n_steps), campaign.search)
                      for p in points]
-    full_points = [_with_steps(p, full.n_steps) for p in points]
+    full_points = [with_steps(p, full.n_steps) for p in points]
     sc_limit = next((c for k, op, _, _, c in map(parse_constraint, campaign.constraints)
                      if k == "short_circuit_mm2"), 1e-3)
 
     # baseline on both grids (in parallel: one task per grid)
     t0 = time.perf_counter()
-    grid_preps = [_with_steps(p, search.n_steps) for p in points]
+    grid_preps = [with_steps(p, search.n_steps) for p in points]
     jobs = [(run_dir / "baseline" / "search.json", grid_preps, search, layout0,
              "baseline" if full is search else None)]
     if full is not search:
@@ -346,7 +346,7 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     ctx = sg.GrooveContext(space=space, points=search_points, table=search, check_table=full,
                            warm=[np.array(s) for s in base_search["states"]]
                            if campaign.search.warm_start else None,
-                           module_mm=m_mm, extra={"short_circuit_limit": sc_limit})
+                           module_mm=m_mm, short_circuit_limit=sc_limit)
     scorer = _Scorer(campaign, base_search["points"], _weights(campaign, len(points)))
 
     cache = {}

@@ -14,7 +14,7 @@ import dataclasses
 import hashlib
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +36,8 @@ class GrooveContext:
 
     ``points`` are the prepared simulations per operating point (search options), ``table``
     the search grid's geometry table, ``check_table`` the full-resolution one the short
-    circuit is measured on, ``warm`` the baseline's periodic states per point (or ``None``).
+    circuit is measured on, ``warm`` the baseline's periodic states per point (or ``None``),
+    ``short_circuit_limit`` the campaign's bound on ``short_circuit_mm2`` [mm^2].
     """
 
     space: object
@@ -45,8 +46,7 @@ class GrooveContext:
     check_table: object
     warm: list | None = None
     module_mm: float = 1.0
-    shaft_radius: float | None = None
-    extra: dict = field(default_factory=dict)
+    short_circuit_limit: float = 1e-3
 
 
 def candidate_key(x):

@@ -243,14 +243,14 @@ def test_shipped_groove_campaigns_load_and_start_from_their_baseline(name, repo_
     import math
 
     from gearmodel.grooves.space import GrooveSpace
-    from gearopt.campaign.grooves import _preparations
+    from gearopt.campaign.grooves import preparations
     from gearopt.inputs.grooves import simulation_path
     from gearopt.services.simulate import groove_layout
 
     path = repo_root / "campaigns" / f"{name}.yaml"
     c = load_campaign(path)
     assert c.problem == "grooves" and c.variables.notch and c.variables.symmetry == "free"
-    base, points = _preparations(c, simulation_path(c, path))
+    base, points = preparations(c, simulation_path(c, path))
     assert len(points) == 1 and points[0].circuit == "VT"
     space = GrooveSpace.for_pair(base.pair, math.radians(60.0), notch=True)
     x, _ = space.point_of(groove_layout(base))
