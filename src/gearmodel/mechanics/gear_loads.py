@@ -21,8 +21,15 @@ import numpy as np
 from gearmodel.mechanics.contact import contact_force, contact_lines
 from gearmodel.mechanics.loads import bearing_loads
 
-__all__ = ["GearLoads", "BEARINGS", "gear_loads", "pressure_vector", "mesh_delta_pair",
-           "mechanics_summary"]
+__all__ = [
+    "BEARINGS",
+    "GearLoads",
+    "gear_loads",
+    "mechanics_summary",
+    "mesh_delta_pair",
+    "pressure_vector",
+    "unit_contact",
+]
 
 #: the four journal bearings: (gear index, "bottom" | "top")
 BEARINGS = {"driver_bottom": (0, 0), "driver_top": (0, 1), "driven_bottom": (1, 0),
@@ -45,7 +52,11 @@ class GearLoads:
         Torque the shaft puts into the driver [N m] (resisting torque of the fluid on both
         gears, the driven gear's carried through the contact).
     bearing_loads : dict of ndarray (m, 2)
-        ``(F_x, F_y)`` [N] each gear puts on each bearing (:data:`BEARINGS`).
+        ``(F_x, F_y)`` [N] each gear puts on each bearing (:data:`BEARINGS`) from the
+        pressure and the drive-flank contact.
+    motion : dict, optional
+        With moving gears, the run's :func:`gearmodel.simulation.motion.motion_samples`
+        (bearing loads with the mesh-correction and casing contacts, positions, gaps).
     """
 
     phi: np.ndarray
@@ -55,6 +66,7 @@ class GearLoads:
     contact_moment: np.ndarray
     shaft_torque: np.ndarray
     bearing_loads: dict
+    motion: dict | None = None
 
     @property
     def force(self):
@@ -108,9 +120,6 @@ def gear_loads(table, phi, pressures, pair, journal_length=None):
     -------
     GearLoads
     """
-    from gearmodel.design.evaluation import evaluate
-    from gearmodel.meshing.contact import base_pitch, contact_ratio
-
     if not table.forces:
         raise ValueError("gear_loads: the geometry table has no force groups (rebuild it)")
     phi = np.asarray(phi, dtype=float)
@@ -119,6 +128,30 @@ def gear_loads(table, phi, pressures, pair, journal_length=None):
     IM = _periodic_linear(table.phi, table.forces["IM"], phi)
     fp = np.einsum("mgcx,mc->mgx", A, p)
     mp = np.einsum("mgcx,mc->mgx", IM, p)
+    H = table.width
+    driven = np.maximum(-mp[:, 1, 2], 0.0)   # the fluid's torque resisting gear 2 (ccw)
+    uf, um = unit_contact(table, pair, phi)
+    fc, mc = uf * driven[:, None, None], um * driven[:, None, None]
+    shaft = mp[:, 0, 2] + mc[:, 0, 2]   # +z components resist the clockwise driver
+    ljb = 0.5 * (H if journal_length is None else journal_length)
+    loads = {}
+    F, M = fp + fc, mp + mc
+    for g in (0, 1):
+        bottom, top = bearing_loads(F[:, g].T, M[:, g].T, H, ljb, ljb)
+        loads[("driver", "driven")[g] + "_bottom"] = np.column_stack(bottom)
+        loads[("driver", "driven")[g] + "_top"] = np.column_stack(top)
+    return GearLoads(phi, fp, mp, fc, mc, shaft, loads)
+
+
+def unit_contact(table, pair, phi):
+    """Drive-flank contact force and moment on both gears per newton metre of the driven
+    gear's load torque, ``(m, 2, 3)`` each, at the driver angles ``phi`` and the table's centre
+    distance (Eqs 223-238: the contact force is proportional to that torque while it is
+    positive)."""
+    from gearmodel.design.evaluation import evaluate
+    from gearmodel.meshing.contact import base_pitch, contact_ratio
+
+    phi = np.asarray(phi, dtype=float)
     m, H, a = table.module, table.width, table.center_distance
     e = evaluate(pair.teeth, pair.variables()[None, :])
     rb = float(e.base_radius_drive[0]) * m
@@ -131,19 +164,10 @@ def gear_loads(table, phi, pressures, pair, journal_length=None):
     # contact module counts Theta positive when the driver's top face leads, hence -Theta
     lines = contact_lines(phi, mesh_delta_pair(pair, a), -table.rotation, rb, length,
                           table.teeth, H)
-    driven = -mp[:, 1, 2]              # the fluid's torque resisting gear 2 (ccw) rotation
-    cf = contact_force(driven, lines, rb, rb, a, H)
+    cf = contact_force(np.ones_like(phi), lines, rb, rb, a, H)
     fc = np.stack([np.column_stack(cf.force_driver), np.column_stack(cf.force_driven)], axis=1)
     mc = np.stack([np.column_stack(cf.moment_driver), np.column_stack(cf.moment_driven)], axis=1)
-    shaft = mp[:, 0, 2] + mc[:, 0, 2]   # +z components resist the clockwise driver
-    ljb = 0.5 * (H if journal_length is None else journal_length)
-    loads = {}
-    F, M = fp + fc, mp + mc
-    for g in (0, 1):
-        bottom, top = bearing_loads(F[:, g].T, M[:, g].T, H, ljb, ljb)
-        loads[("driver", "driven")[g] + "_bottom"] = np.column_stack(bottom)
-        loads[("driver", "driven")[g] + "_top"] = np.column_stack(top)
-    return GearLoads(phi, fp, mp, fc, mc, shaft, loads)
+    return fc, mc
 
 
 def mesh_delta_pair(pair, center_distance):
@@ -164,7 +188,7 @@ def mechanics_summary(loads, table, delta_p):
     ``Delta p V Theta / (2 pi H)``; ``ideal_torque_Nm`` is ``Delta p V / (2 pi)`` (Eq 260).
     """
     V, H, theta = table.displacement, table.width, table.rotation
-    mean = lambda x: float(np.mean(x))                                  # noqa: E731
+    mean = lambda x: float(np.mean(x))
     out = {
         "axial_force_driver_N": mean(loads.force[:, 0, 2]),
         "axial_force_driven_N": mean(loads.force[:, 1, 2]),

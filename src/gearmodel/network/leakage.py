@@ -13,17 +13,23 @@ from gearmodel.hydraulics.openings import (
     radial_tip_gap,
     tip_helix_angle,
 )
+from gearmodel.mechanics.casing import tip_angles
 
 
 def _tip_angles(table):
     """Tip centre angles (n, N) of the tooth between spaces k and k+1: gear 1 from +x at
     its centre, gear 2 from +x at its centre (for the eccentric gap)."""
-    z = table.teeth
-    psi = table.phi[:, None] + 2.0 * np.pi * np.arange(z)[None, :] / z
-    th1 = -psi - np.pi / z
-    phase = table.inputs.get("gear2_phase_rad", 0.0)
-    th2 = np.pi - (-(psi + phase) - np.pi / z)
-    return th1, th2
+    return tip_angles(table.phi, table.teeth, table.inputs.get("gear2_phase_rad", 0.0))
+
+
+def tip_land(table):
+    """Normal tip-land width ``L`` [m] of the radial gap (Table 6) and ``cos(beta_a)`` of the
+    tip helix (Eqs 192-193)."""
+    z, H, ra = table.teeth, table.width, table.outer_radius
+    cr_helix = table.rotation * z / (2.0 * np.pi)
+    beta_a = float(tip_helix_angle(ra, z, cr_helix, H)) if cr_helix else 0.0
+    cos_b = np.cos(beta_a)
+    return 2.0 * ra * table.tip_half_angle * cos_b, cos_b
 
 
 def _pairs(up_a, up_b):
@@ -49,10 +55,7 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
     th1, th2 = _tip_angles(table)
     h1 = radial_tip_gap(th1, rc, ra, *s.eccentricity1)
     h2 = radial_tip_gap(th2, rc, ra, *s.eccentricity2)
-    cr_helix = table.rotation * z / (2.0 * np.pi)
-    beta_a = float(tip_helix_angle(ra, z, cr_helix, H)) if cr_helix else 0.0
-    cos_b = np.cos(beta_a)
-    tip_len = 2.0 * ra * table.tip_half_angle * cos_b      # normal tip-land width [m]
+    tip_len, cos_b = tip_land(table)                       # normal tip-land width [m]
     nxt = np.roll(np.arange(z), -1)                         # k + 1
     u_tip, u_pitch = ra, 0.5 * a                            # speeds per rad/s
     cou = 1.0 if s.couette else 0.0

@@ -12,7 +12,6 @@ from gearmodel import hydraulics as con
 from gearmodel.numerics import wrap_angle
 from gearmodel.units import BAR
 
-
 #: largest bulk modulus [Pa] (at the outlet pressure) of a fluid integrated in the mass form.
 #: The excess-mass tolerance is ``rho V dp_tol / K``: for a fluid 700 times stiffer than oil
 #: (``K = 1e12``, the kinematic limit of the tests) the integrator must follow ``rho_ref V(t)``
@@ -47,8 +46,11 @@ class _Model:
     """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
     :class:`gearmodel.fluid.table.TabulatedFluid`."""
 
-    def __init__(self, net, fluid, op, options, boundary, raw=None):
+    def __init__(self, net, fluid, op, options, boundary, raw=None, mechanics=None):
         self.net, self.fluid, self.op, self.opt = net, fluid, op, options
+        #: the moving-gear sub-model (:class:`gearmodel.mechanics.micromotion.MicroMotion`)
+        #: or None (gears at their nominal centres)
+        self.mech = mechanics
         self.boundary = np.asarray(boundary, dtype=float)
         S = net.n_states
         self.S = S
@@ -75,6 +77,9 @@ class _Model:
             fv, fg = fl.equilibrium_fractions(raw, self.boundary)
             self.boundary_fractions = (np.asarray(fv, dtype=float), np.asarray(fg, dtype=float))
         self.n_fractions = 2 * S if self.dynamic else 0
+        # the journal positions follow the pressures and fractions (8 states with micro-motion)
+        self.j0 = S + self.n_fractions
+        self.n_journal = 8 if mechanics is not None else 0
         # RT circuit while the restriction is sized: the delivery line is held at its
         # target pressure (a boundary for the pump, see gearmodel.simulation.solver)
         self.hold_line = False
@@ -128,13 +133,19 @@ class _Model:
             return p
         return (np.asarray(self.fluid.density(p)) - self.rho_ref) * self.geometry(t, 1)[0][0]
 
-    def flows(self, t, y, geometry=None):
+    def flows(self, t, y, geometry=None, motion=None):
         """Connection volume flows (at the mean density) and their mass flows, shape (C, m),
-        for node pressures ``y`` (S, m)."""
+        for node pressures ``y`` (S, m); ``motion`` is the moving-gear state
+        (:meth:`gearmodel.mechanics.micromotion.MicroMotion.state`) whose tip gaps replace
+        the radial-leakage conductances of the nominal centres."""
         y = np.asarray(y, dtype=float)
         cols = y.shape[1]
         geo = self.geometry(t, cols) if geometry is None else geometry
         V, dV, A, Dh, G, Cou, R, Rport = geo
+        if motion is not None:
+            G, Cou = G.copy(), Cou.copy()
+            rl = self.mech.rl.ravel()
+            G[:, rl], Cou[:, rl] = self.mech.conductances(motion)
         P = np.vstack([y, np.repeat(self.boundary[:, None], cols, axis=1)])
         f, o = self.fluid, self.opt
         n = self.net
@@ -178,6 +189,8 @@ class _Model:
             h[: self.S] = 1e-8              # 14 Pa in the liquid
         h[self.S:self.S + self.n_fractions] = 1e-7          # vapour / gas mass fractions
         h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
+        if self.mech is not None:            # journal positions: 1e-5 of the clearance
+            h[self.j0:self.j0 + self.n_journal] = 1e-5 * self.mech.C
         f1 = self(t, y[:, None] + np.diag(h))
         return (f1 - f0[:, None]) / h[None, :]
 
@@ -217,7 +230,12 @@ class _Model:
             fv, fg = y2[S:2 * S], y2[2 * S:3 * S]
             rho_d, K_d, drv, drg = self._dynamic_state(p, fv, fg)
             self._sound = np.sqrt(K_d / rho_d)
-        V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo)
+        motion = None
+        if self.mech is not None:
+            J = y2[self.j0:self.j0 + self.n_journal]
+            motion = self.mech.state(self.op.omega * np.broadcast_to(np.atleast_1d(t),
+                                                                     (y2.shape[1],)), J)
+        V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo, motion)
         self._sound = None
         mdot = self.Bo @ m_o + self.Bg @ m_g
         rho, K = (x[: self.S] for x in self._node_state)
@@ -270,7 +288,8 @@ class _Model:
         suction = self.to_in @ np.maximum(-m_o, 0.0)
         if self.hold_line:
             dp[2] = 0.0
-        parts = [dp] + ([dfv, dfg] if self.dynamic else []) + [
+        parts = [dp] + ([dfv, dfg] if self.dynamic else []) + (
+            [self.mech.rates(motion, P)] if motion is not None else []) + [
             m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
             carry[None], suction[None], rel_in[None], rel_out[None]]
         out = np.vstack(parts)
@@ -326,7 +345,7 @@ def port_pressure_drop(net, table, op, options, props):
     return 0.5 * rho * (q / (options.cq_max * a)) ** 2
 
 
-def _tolerances(net, table, op, options, props, n_fractions, form="pressure"):
+def _tolerances(net, table, op, options, props, n_fractions, form="pressure", journal=None):
     """Absolute tolerances of the states: pressures [Pa] or node masses [kg], mass fractions,
     port masses [kg].
 
@@ -353,7 +372,9 @@ def _tolerances(net, table, op, options, props, n_fractions, form="pressure"):
     S = net.n_states
     p_tol = min(float(options.atol), 0.01 * port_pressure_drop(net, table, op, options, props))
     m_rev = table.displacement * float(props.density(op.inlet_pressure))
-    tail = np.concatenate([np.full(n_fractions, 1e-9), np.full(_Model.N_MASS, 1e-7 * m_rev)])
+    # journal positions [m]: 2e-4 of the clearance (10 nm at 50 um)
+    jt = np.full(8, 2e-4 * journal) if journal else np.zeros(0)
+    tail = np.concatenate([np.full(n_fractions, 1e-9), jt, np.full(_Model.N_MASS, 1e-7 * m_rev)])
     if form == "pressure":
         return np.concatenate([np.full(S, p_tol), tail])
     p_ref = np.full(S, np.sqrt(op.inlet_pressure * op.outlet_pressure))

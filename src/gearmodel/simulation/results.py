@@ -44,7 +44,12 @@ class SimulationResult:
         over the last revolution, integrated with the pressures (exact cycle means).
     final_state : ndarray (S,)
         Node pressures [Pa] at the end of the last revolution (``phi = 0`` of the next):
-        the ``initial_state`` of a warm-started run of the same table and circuit.
+        the ``initial_state`` of a warm-started run of the same table and circuit; with
+        micro-motion the 8 journal positions [m] follow.
+    motion : dict, optional
+        With micro-motion, per sample (:func:`gearmodel.simulation.motion.motion_samples`).
+    casing : CasingProfile, optional
+        After a wear run, the worn casing.
     """
 
     phi: np.ndarray
@@ -61,6 +66,8 @@ class SimulationResult:
     mass_per_revolution: dict = field(default_factory=dict)
     port_density: dict = field(default_factory=dict)
     final_state: np.ndarray | None = None
+    motion: dict | None = None
+    casing: object | None = None
 
     def to_frame(self):
         """The time series as a flat :class:`pandas.DataFrame` (SI units)."""

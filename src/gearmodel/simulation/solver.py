@@ -44,6 +44,7 @@ from scipy.integrate import solve_ivp
 from gearmodel import fluid as fl
 from gearmodel.errors import InputError, SolverError
 from gearmodel.fluid.table import TabulatedFluid
+from gearmodel.mechanics.micromotion import MicroMotion
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings, PortSettings
 from gearmodel.simulation.model import (
@@ -54,6 +55,11 @@ from gearmodel.simulation.model import (
     _tolerances,
     integrator_rtol,
     output_samples,
+)
+from gearmodel.simulation.motion import (
+    metal_contact_error,
+    metal_contact_event,
+    motion_samples,
 )
 from gearmodel.simulation.options import SimulationOptions
 from gearmodel.simulation.results import SimulationResult, summary_metrics
@@ -75,7 +81,7 @@ def fluid_table_limit(op):
 
 def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", leakage=None,
              ports=None, grooves=None, options=None, vl_area=None, progress=None,
-             initial_state=None):
+             initial_state=None, mechanics=None, pair=None):
     """Periodic steady state of a pump at an operating point (Sections 5.1-5.6).
 
     Parameters
@@ -102,12 +108,22 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         run of the same table and circuit (a warm start, e.g. a groove candidate from the
         baseline's periodic state). Default: inlet pressure on the inlet side, outlet
         pressure on the outlet side and a linear rise along the sealed arc. An RT run still
-        sizes its restriction from the kinematic flow.
+        sizes its restriction from the kinematic flow. With micro-motion it may carry the
+        8 journal positions [m] after the pressures (a ``final_state`` of such a run).
+    mechanics : MechanicsSettings, optional
+        ``micromotion=True`` integrates the four journals with the pressures
+        (:mod:`gearmodel.mechanics.micromotion`); default: gears at their nominal centres.
+    pair : GearPair, optional
+        The design of ``table`` (needed with micro-motion: contact lines, dual-flank
+        distance).
 
     Returns
     -------
     SimulationResult
-        With ``final_state``, the node pressures at the end of the last revolution.
+        With ``final_state``, the node pressures (then the journal positions, with
+        micro-motion) at the end of the last revolution, and with micro-motion ``motion``
+        (:func:`gearmodel.simulation.motion.motion_samples`) and, after a wear run,
+        ``casing`` (the worn :class:`gearmodel.mechanics.casing.CasingProfile`).
     """
     if table is None:
         raise InputError("simulate: no geometry table (build one with gearmodel.chambers.table "
@@ -123,17 +139,30 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                          "RT circuit needs a restriction pressure drop (allowed: outlet > inlet)")
     f = fl.get_fluid(fluid) if isinstance(fluid, str) else fluid
     props = TabulatedFluid(f, p_max=fluid_table_limit(op))
-    net = build_network(table, circuit, leakage or LeakageSettings(), ports or PortSettings(),
-                        grooves, vl_area)
+    leakage = leakage or LeakageSettings()
+    net = build_network(table, circuit, leakage, ports or PortSettings(), grooves, vl_area)
     tank = op.inlet_pressure
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
-    model = _Model(net, props, op, opt, boundary, raw=f)
+    mech = None
+    if mechanics is not None and mechanics.micromotion:
+        if pair is None:
+            raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
+        mu = float(props.density(op.inlet_pressure)) * float(
+            props.state(np.array([[op.inlet_pressure]]))[2][0, 0])
+        mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage)
+    model = _Model(net, props, op, opt, boundary, raw=f, mechanics=mech)
     T = 2.0 * np.pi / op.omega
     ns = opt.samples_per_revolution or output_samples(table.n_steps)
     ts = T * np.arange(ns + 1) / ns
     p_init = _initial_pressures(table, net, op)
+    j_init = np.zeros(model.n_journal)
     if initial_state is not None:
         warm = np.asarray(initial_state, dtype=float)
+        if mech is not None and warm.shape == (p_init.size + 8,):
+            warm, j_init = warm[:p_init.size], warm[p_init.size:]
+            if not np.all(np.hypot(j_init[0::2], j_init[1::2]) < mech.C):
+                raise InputError("simulate: initial_state's journal positions are outside "
+                                 f"the bearing clearance {mech.C * 1e6:g} um")
         if warm.shape != p_init.shape or not np.all(np.isfinite(warm)) or np.any(warm <= 0.0):
             raise InputError(f"simulate: initial_state needs {p_init.size} finite positive node "
                              f"pressures [Pa] (the final_state of a run of this table and "
@@ -141,9 +170,10 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         p_init = warm
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
              if model.dynamic else np.zeros(0))
-    y0 = np.concatenate([model.states_from_pressures(0.0, p_init), frac0,
+    y0 = np.concatenate([model.states_from_pressures(0.0, p_init), frac0, j_init,
                          np.zeros(_Model.N_MASS)])
-    nk = net.n_states + model.n_fractions           # states carried over between revolutions
+    # states carried over between revolutions: pressures, fractions, journals
+    nk = net.n_states + model.n_fractions + model.n_journal
     sizing = net.restriction is not None and opt.restriction_iterations > 0
     released = 0               # the revolution at whose end the line was released
     if net.restriction is not None:
@@ -155,10 +185,12 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         model.area_scale[net.restriction] = q / (opt.cq_max * np.sqrt(2.0 * dp / rho)) / 1e-6
         model.hold_line = sizing
     form = "mass" if model.mass_form else "density" if model.density_form else "pressure"
-    atol = _tolerances(net, table, op, opt, props, model.n_fractions, form)
+    atol = _tolerances(net, table, op, opt, props, model.n_fractions, form,
+                       mech.C if mech is not None else None)
+    events = metal_contact_event(model) if mech is not None else None
     rtol = integrator_rtol(model, opt)
     history = []
-    prev = None
+    prev = prev_j = None
     vmax = float(np.max(net.volume[:, 3:])) if net.n_states > 3 else 1.0
     t0 = time.perf_counter()
     rev = 0
@@ -170,7 +202,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         try:
             sol = solve_ivp(model, (start, end), y0, method=opt.method,
                             t_eval=np.clip(start + ts, start, end),
-                            rtol=rtol, atol=atol, vectorized=True,
+                            rtol=rtol, atol=atol, vectorized=True, events=events,
                             **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
         except EvaluationBudgetExceeded as exc:
             deg = np.degrees((exc.args[0] - start) * op.omega)
@@ -178,12 +210,15 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                               f"= {opt.max_evaluations} ODE evaluations (stopped at {deg:.3g} "
                               "deg of the revolution); raise it, or coarsen the tolerances"
                               ) from None
+        if sol.status == 1:
+            raise metal_contact_error(model, sol, start, rev)
         if not sol.success:
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
                                f"{sol.message}")
         S = net.n_states
         samples = model.pressures(start + ts[:-1], sol.y[:S, :-1])
-        fractions = sol.y[S:nk, :-1]
+        fractions = sol.y[S:S + model.n_fractions, :-1]
+        journals = sol.y[model.j0:nk, :-1]
         masses = sol.y[nk:, -1] - y0[nk:]
         storage = _node_masses(model, end, sol.y[:S, -1]) - _node_masses(model, start, y0[:S])
         y0 = np.concatenate([sol.y[:nk, -1], np.zeros(_Model.N_MASS)])
@@ -203,6 +238,10 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             # fluid swings by thousands of bar), at least the pressure rise plus 1 bar
             swing = np.maximum(np.ptp(samples, axis=1), op.delta_p + BAR)
             change = float(np.max(rms / swing))
+            if mech is not None:
+                # and every journal's RMS change relative to the clearance
+                jrms = np.sqrt(np.mean((journals - prev_j) ** 2, axis=1)) / mech.C
+                change = max(change, float(np.max(jrms)))
         qm = float(np.mean(q_out))
         # (m_in - m_out - m_drain) / m_in: the mass stored in the pump over the revolution
         # (zero at a periodic state) plus the integration error of the mass conservation;
@@ -212,6 +251,12 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         stored = abs(float(np.sum(storage))) / m_in if not model.dynamic else imbalance
         entry = {"revolution": rev, "pressure_change": change, "mean_outlet_flow": qm,
                  "mass_imbalance": float(imbalance), "mass_stored": float(stored)}
+        growth = 0.0
+        if mech is not None:
+            entry["eccentricity_ratio_max"] = float(np.max(mech.eccentricity_ratio(journals)))
+            if not mech.rigid:
+                growth = mech.record_wear(op.omega * (start + ts[:-1]), journals)
+                entry["wear_growth_um"] = growth * 1e6
         if net.restriction is not None:
             entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
             entry["line_pressure_mean"] = float(np.mean(P[2]))
@@ -246,12 +291,15 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                 p_end[2] = op.outlet_pressure + _line_ripple_start(
                     net_in + out, q_r, net.volume[0, 2], props, op, tank)
                 y0[2] = model.states_from_pressures(end, p_end)[2]
+        worn = mech is None or growth < opt.periodic_tol * mech.C
         if (rev >= opt.min_revolutions and change < opt.periodic_tol and dq < opt.periodic_tol
-                and stored < MASS_TOL and not resized):
+                and stored < MASS_TOL and not resized and worn):
             break
         prev = samples
+        prev_j = journals
     seconds = time.perf_counter() - t0
-    res = _result(model, net, table, op, props, circuit, T, ts[:-1], samples, fractions)
+    res = _result(model, net, table, op, props, circuit, T, ts[:-1], samples, fractions,
+                  journals)
     res.mass_per_revolution = dict(zip(_Model.MASS_NAMES, masses.tolist()))
     res.mass_per_revolution["storage_inlet"] = float(storage[0])
     res.mass_per_revolution["storage_total"] = float(np.sum(storage))
@@ -259,6 +307,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                         "outlet": float(np.mean(props.density(res.pressures["outlet"])))}
     res.history = history
     res.final_state = model.pressures(rev * T, y0[:net.n_states])[:, 0]
+    if mech is not None:
+        res.final_state = np.concatenate([res.final_state, y0[model.j0:nk]])
+        res.casing = mech.casing if not mech.rigid else None
     res.metrics = summary_metrics(res, table, op, seconds, rev, circuit)
     last = history[-1]
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
@@ -291,9 +342,10 @@ def _line_ripple_start(m_in, m_r, volume, props, op, tank):
     return float(np.fft.irfft(P, n)[0])
 
 
-def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None):
-    V, dV, P, q_o, m_o, q_g, m_g = model.flows(ts, y)
+def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None, journals=None):
     phi = np.mod(op.omega * ts, 2.0 * np.pi)
+    motion = model.mech.state(op.omega * ts, journals) if model.mech is not None else None
+    V, dV, P, q_o, m_o, q_g, m_g = model.flows(ts, y, motion=motion)
     rho_in, rho_out = f.density(P[0]), f.density(P[1])
     pressures = {"inlet": P[0], "outlet": P[1]}
     if circuit == "RT":
@@ -324,4 +376,5 @@ def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None):
         outlet_flow=m_o[net.outlet_port] / rho_out, inlet_flow=m_o[net.inlet_port] / rho_in,
         kinematic_flow=kin, leakages=leak,
         mass_flows={"inlet": m_o[net.inlet_port], "outlet": m_o[net.outlet_port], "drain": drain},
-        gas_fraction=gas, metrics={})
+        gas_fraction=gas, metrics={},
+        motion=motion_samples(model.mech, motion, P) if motion is not None else None)

@@ -10,6 +10,7 @@ pressure, shaft torque and bearing load).
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from gearopt.errors import InputError
 
@@ -30,6 +31,10 @@ def add_parser(subparsers):
     p.add_argument("--grooves", metavar="NAME|FILE.yaml", help="relief grooves (as gearopt simulate)")
     p.add_argument("--max-revolutions", type=int, metavar="K",
                    help="revolution limit per point (default the file's, 40)")
+    p.add_argument("--micromotion", action="store_true", default=None,
+                   help="move the gears on their journal bearings (mechanics.micromotion)")
+    p.add_argument("--casing", metavar="CASING.npz",
+                   help="a worn casing (the casing.npz of a wear run; needs --micromotion)")
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT|local",
                    help="run the points on a Dask cluster instead of local processes")
@@ -52,7 +57,8 @@ def run(args):
     speeds = parse_grid(args.speeds, "--speeds", 1e-6, 1e5)
     pressures = parse_grid(args.pressures, "--pressures", 0.0, 5000.0)
     values = {"circuit": args.circuit, "steps": args.steps, "grooves": args.grooves,
-              "max_revolutions": args.max_revolutions}
+              "max_revolutions": args.max_revolutions, "micromotion": args.micromotion,
+              "casing": args.casing and str(Path(args.casing).resolve())}
     prep = prepare_input(args.design, values)
     execution = None
     if args.scheduler:

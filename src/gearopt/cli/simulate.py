@@ -69,6 +69,10 @@ def add_parser(subparsers):
     p.add_argument("--geometry", metavar="GEOMETRY.npz",
                    help="reuse a saved geometry table instead of running the chamber model")
     p.add_argument("--max-revolutions", type=int, metavar="K", help="revolution limit (default 40)")
+    p.add_argument("--micromotion", action="store_true", default=None,
+                   help="move the gears on their journal bearings (mechanics.micromotion)")
+    p.add_argument("--casing", metavar="CASING.npz",
+                   help="a worn casing (the casing.npz of a wear run; needs --micromotion)")
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes for the chamber model (default 2)")
     p.add_argument("--out", required=True, metavar="DIR", help="a new (or empty) folder")
     p.set_defaults(func=run)
@@ -105,6 +109,10 @@ def prepare_from_args(args):
 
     data, where, base = read_input(args.design)
     values = {k: getattr(args, k, None) for k in OVERRIDES}
+    if values.get("casing"):
+        from pathlib import Path
+
+        values["casing"] = str(Path(values["casing"]).resolve())   # relative to the shell
     if getattr(args, "no_leakage", False):
         values["no_leakage"] = False
     data = apply_overrides(data, values)

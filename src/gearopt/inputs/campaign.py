@@ -34,7 +34,7 @@ from gearmodel.data.validation import (
 from gearopt.problems.space import TABLE14_BOUNDS, DesignSpace
 from gearopt.search.mcdm import METHODS
 
-__all__ = ["Campaign", "load_campaign", "METHODS"]
+__all__ = ["METHODS", "Campaign", "load_campaign"]
 
 
 class _Strict(BaseModel):

@@ -52,6 +52,18 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
       choking: true
       states: mass                     # mass (conserves mass exactly) | pressure
       max_evaluations: 1000000         # ODE evaluations per revolution before the run fails
+    mechanics:                         # involute pumps (Sections 5.7-5.8.4)
+      micromotion: false               # true: the four journals move with the loads (same ODE)
+      journal: {radius_mm: null, length_mm: null, clearance_um: 50}
+                                       # radius default 0.6 x root radius, below the root
+                                       # radius; length default min(2 radius, face width),
+                                       # at most the face width
+      mesh_stiffness_N_per_mm_um: 14   # dual-flank correction (Eq 239), ISO 6336-1 c'
+      casing_stiffness_N_per_mm_um: 14 # a tip on the rigid casing
+      sections: 20                     # axial sections of the tip gaps and the wear
+      casing: {wear: none, profile: null}
+                                       # wear: record -> casing.npz; profile: a casing.npz
+      metal_contact: 0.999             # journal e/C that stops the run (metal contact)
 
 :func:`load_simulation` reads and validates one (unknown keys and values out of range are
 one-line :class:`InputError` messages naming the key and the allowed range);
@@ -191,6 +203,44 @@ class SolverSpec(_Strict):
         return self
 
 
+class JournalSpec(_Strict):
+    """Journal bearings (mm, um): the same for all four."""
+
+    radius_mm: float | None = Field(default=None, gt=0.0, le=1e4)
+    length_mm: float | None = Field(default=None, gt=0.0, le=1e4)
+    clearance_um: float = Field(default=50.0, gt=0.0, le=5000.0)
+
+
+class CasingSpec(_Strict):
+    """``wear: record`` (a break-in run that writes ``casing.npz``), or ``profile: FILE`` (a
+    worn casing of an earlier wear run, relative to this file)."""
+
+    wear: Literal["record", "none"] = "none"
+    profile: str | None = None
+
+
+class MechanicsSpec(_Strict):
+    """Moving gears (:class:`gearmodel.mechanics.micromotion.MechanicsSettings`)."""
+
+    micromotion: bool = False
+    journal: JournalSpec = JournalSpec()
+    mesh_stiffness_N_per_mm_um: float = Field(default=14.0, gt=0.0, le=1e4)
+    casing_stiffness_N_per_mm_um: float = Field(default=14.0, gt=0.0, le=1e4)
+    sections: int = Field(default=20, ge=1, le=200)
+    casing: CasingSpec = CasingSpec()
+    metal_contact: float = Field(default=0.999, ge=0.5, lt=1.0)
+
+    @model_validator(mode="after")
+    def _needs_motion(self):
+        if not self.micromotion and (self.casing.wear == "record" or self.casing.profile):
+            raise ValueError("mechanics.casing: a wear run or a worn casing needs "
+                             "mechanics.micromotion: true (allowed with micromotion only)")
+        if self.casing.wear == "record" and self.sections < 20:
+            raise ValueError(f"mechanics.sections = {self.sections}: a wear run records the "
+                             "casing at >= 20 axial sections (allowed [20, 200])")
+        return self
+
+
 class SimulationFile(_Strict):
     """A simulation: design, operating point, circuit, fluid, grooves, leakage, ports, solver."""
 
@@ -205,6 +255,7 @@ class SimulationFile(_Strict):
     leakage: LeakageSpec = LeakageSpec()
     ports: PortSpec = PortSpec()
     solver: SolverSpec = SolverSpec()
+    mechanics: MechanicsSpec = MechanicsSpec()
 
     @field_validator("circuit", mode="before")
     @classmethod

@@ -57,6 +57,8 @@ class Prepared:
     leakage: object = None
     ports: object = None
     vl_area: object = None
+    #: :class:`gearmodel.mechanics.micromotion.MechanicsSettings`
+    mechanics: object = None
     #: notes for the user (e.g. a shipped groove layout rebuilt for another design)
     warnings: list = dataclasses.field(default_factory=list)
 
@@ -235,6 +237,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
             samples_per_revolution=s.samples_per_revolution,
             restriction_iterations=s.restriction_iterations, states=s.states,
             max_evaluations=s.max_evaluations)
+        prep.mechanics, mech_spec = _mechanics(spec.mechanics, cchgp, base_dir)
     except ValueError as exc:
         raise InputError(f"{where}: {first_line(exc)}") from None
     if lk.axial_leakage_area_mm2 is not None:
@@ -255,8 +258,42 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
         "design": inline, "grooves": grooves,
         "name": spec.name or prep.design_name,
         "geometry": GeometrySpec(**geo),
-        "leakage": lk.model_copy(update={"lateral_gap_um": gap_um})})
+        "leakage": lk.model_copy(update={"lateral_gap_um": gap_um}),
+        "mechanics": mech_spec})
     return prep
+
+
+def _mechanics(ms, cchgp, base_dir):
+    """``(MechanicsSettings, spec with the casing file's absolute path)`` of the ``mechanics``
+    section."""
+    from gearmodel.mechanics.casing import CasingProfile
+    from gearmodel.mechanics.micromotion import MechanicsSettings
+
+    if ms.micromotion and cchgp:
+        raise InputError("mechanics.micromotion: built for involute pumps (allowed false for "
+                         "family cchgp)")
+    profile = None
+    spec = ms
+    if ms.casing.profile:
+        path = Path(ms.casing.profile)
+        if base_dir is not None and not path.is_absolute():
+            path = Path(base_dir) / path
+        if not path.is_file():
+            raise InputError(f"mechanics.casing.profile = '{ms.casing.profile}': no such file "
+                             "(allowed: a casing.npz written by a wear run)")
+        profile = CasingProfile.load(path)
+        spec = ms.model_copy(update={"casing": ms.casing.model_copy(
+            update={"profile": str(path.resolve())})})
+    j = ms.journal
+    stiff = 1e9                                   # N/(mm um) -> N/m^2
+    settings = MechanicsSettings(
+        micromotion=ms.micromotion, journal_radius=to_si(j.radius_mm, MM),
+        journal_length=to_si(j.length_mm, MM), clearance=to_si(j.clearance_um, UM),
+        mesh_stiffness=ms.mesh_stiffness_N_per_mm_um * stiff,
+        casing_stiffness=ms.casing_stiffness_N_per_mm_um * stiff,
+        sections=ms.sections if profile is None else len(profile.z),
+        wear=ms.casing.wear == "record", casing=profile, metal_contact=ms.metal_contact)
+    return settings, spec
 
 
 def to_si(value, factor):

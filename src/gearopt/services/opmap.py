@@ -28,7 +28,8 @@ KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lp
         "max_gas_volume_fraction", "mass_balance_error", "revolutions", "periodic",
         "seconds_per_revolution")
 MECHANICS = ("shaft_torque_Nm", "ideal_torque_Nm", "axial_force_driver_N",
-             "axial_force_driven_N")
+             "axial_force_driven_N", "eccentricity_ratio_max", "min_tip_gap_um",
+             "dual_flank_fraction", "casing_contact_fraction", "mesh_penetration_max_um")
 
 
 def parse_grid(text, option, low, high):

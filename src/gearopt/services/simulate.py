@@ -19,6 +19,7 @@ from gearopt.campaign.atomic import atomic_path, write_text
 from gearopt.errors import InputError
 from gearopt.inputs.simulation_si import first_line, to_si
 
+
 def run_errors():
     """What a simulation of one design or operating point may raise that makes that run a
     failure with a reason (inside a map, a verification or a study), not a crash: input
@@ -43,6 +44,8 @@ OVERRIDES = {
     "grooves": ("grooves",),
     "fluid": ("fluid",),
     "max_revolutions": ("solver", "max_revolutions"),
+    "micromotion": ("mechanics", "micromotion"),
+    "casing": ("mechanics", "casing", "profile"),
 }
 
 
@@ -195,6 +198,9 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     if loads is not None:
         with atomic_path(out / "forces.parquet") as tmp:
             forces_frame(loads).to_parquet(tmp, index=False)
+    if getattr(result, "casing", None) is not None:
+        with atomic_path(out / "casing.npz") as tmp:
+            result.casing.save(tmp)
     header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
               "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
               "#   gearopt simulate simulation.yaml --out NEW_DIR"
@@ -225,7 +231,12 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     if loads is not None:
         from gearmodel.mechanics.gear_loads import mechanics_summary
 
-        result.metrics["mechanics"] = mechanics_summary(loads, table, prep.operating_point.delta_p)
+        block = mechanics_summary(loads, table, prep.operating_point.delta_p)
+        if result.motion is not None:
+            from gearmodel.simulation.motion import motion_summary
+
+            block.update(motion_summary(result.motion))
+        result.metrics["mechanics"] = block
     return result, table, geometry_seconds, seconds, loads
 
 
@@ -236,7 +247,12 @@ def run_loads(prep, table, result):
         return None
     from gearmodel.mechanics.gear_loads import gear_loads
 
-    return gear_loads(table, result.phi, result.pressures, prep.pair)
+    length = None
+    if result.motion is not None:
+        length = prep.mechanics.geometry(table, prep.leakage.shaft_radius)[1]
+    loads = gear_loads(table, result.phi, result.pressures, prep.pair, journal_length=length)
+    loads.motion = result.motion
+    return loads
 
 
 def forces_frame(loads):
@@ -251,9 +267,25 @@ def forces_frame(loads):
             for a, axis in enumerate("xyz"):
                 cols[f"{gear}_F{axis}_{part}_N"] = F[:, g, a]
                 cols[f"{gear}_M{axis}_{part}_Nm"] = M[:, g, a]
-    for name, f in loads.bearing_loads.items():
+    motion = getattr(loads, "motion", None)
+    for b, (name, f) in enumerate(loads.bearing_loads.items()):
         cols[f"bearing_{name}_Fx_N"] = f[:, 0]
         cols[f"bearing_{name}_Fy_N"] = f[:, 1]
+        if motion is not None:
+            # with moving gears the bearings also carry the mesh and casing contacts
+            for c, axis in enumerate("xy"):
+                cols[f"bearing_{name}_F{axis}_total_N"] = motion["bearing_load"][:, 2 * b + c]
+                cols[f"bearing_{name}_e{axis}_um"] = motion["journals"][:, 2 * b + c] * 1e6
+            cols[f"bearing_{name}_eccentricity_ratio"] = motion["eccentricity_ratio"][:, b]
+            cols[f"bearing_{name}_min_film_um"] = motion["film"][:, b] * 1e6
+    if motion is not None:
+        for j, face in enumerate(("bottom", "top")):
+            cols[f"center_distance_{face}_mm"] = motion["center_distance"][:, j] * 1e3
+            cols[f"mesh_correction_{face}_N"] = motion["correction_force"][:, j]
+        cols["contact_mode"] = np.where(motion["dual_flank"], "dual", "single")
+        for g, gear in enumerate(("driver", "driven")):
+            cols[f"{gear}_casing_force_N"] = motion["casing_force"][:, g]
+            cols[f"{gear}_min_tip_gap_um"] = motion["tip_gap_min"][:, g] * 1e6
     return pd.DataFrame(cols)
 
 
@@ -390,7 +422,8 @@ def execute(prep, table, progress=None):
     try:
         res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
                        leakage=prep.leakage, ports=prep.ports, grooves=grooves,
-                       options=prep.options, vl_area=prep.vl_area, progress=progress)
+                       options=prep.options, vl_area=prep.vl_area, progress=progress,
+                       mechanics=prep.mechanics, pair=prep.pair)
     except InputError as exc:
         raise InputError(f"{prep.where}: {first_line(exc)}") from None
     return res, time.perf_counter() - t0

@@ -243,7 +243,17 @@ def test_shipped_simulation_files_validate():
     from gearopt.inputs.simulation_si import prepare
     from gearopt.services.simulate import groove_layout
 
-    assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted(SHIPPED)
+    moving = {"ref2-helical-rt-micromotion": (2000, 200), "ref2-helical-breakin": (600, 250)}
+    assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving])
+    for name, (speed, dp) in moving.items():
+        # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips)
+        spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
+        prep = prepare(spec, name, base)
+        assert prep.mechanics.micromotion and prep.mechanics.clearance == pytest.approx(50e-6)
+        assert prep.mechanics.wear == name.endswith("breakin")
+        assert prep.casing_radius == pytest.approx(19.32e-3, rel=1e-12)
+        assert prep.operating_point.speed_rpm == speed
+        assert prep.operating_point.delta_p == pytest.approx(dp * 1e5)
     for name, (design, circuit, grooves, cd) in SHIPPED.items():
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
         prep = prepare(spec, name, base)

@@ -1,0 +1,387 @@
+"""Moving gears in the lumped simulator: the four journals as states of the same ODE as the
+pressures (Sections 5.7-5.8.4, Eqs 239-247, 250-252).
+
+Sub-model of :mod:`gearmodel.simulation` chosen by ``MechanicsSettings(micromotion=True)``;
+without it the gears stay at their nominal centres. Per right-hand-side call, for every column
+of states:
+
+1. the radial-surface pressure forces and moments (Eq 213) and the drive-flank contact that
+   carries the driven gear's torque (Eqs 225-238) as bearing loads (Eq 245): one precomputed
+   matrix per grid step times the chamber pressures (:meth:`MicroMotion.loads`);
+2. the dual-flank correction springs (Eq 239, Figure 126) from the centre distance at both
+   faces, and the rigid casing's contact at the tooth tips that reach it;
+3. Booker's mobility (Eqs 240-242) for the velocity of each journal;
+4. the tip gaps of every tooth at every axial section from the gear axis through its two
+   journals (Eq 247, Figure 109), which set the radial-leakage conductances
+   (:meth:`MicroMotion.conductances`).
+
+The chamber geometry, openings and force groups stay those of the table's centre distance:
+the gears move by tens of microns against a 0.2-0.5 mm backlash-free mesh, and the contact
+mode is read from the instantaneous centre distance (dual flank while a correction spring is
+compressed). State layout: ``(x, y)`` [m] of the journals ``driver_bottom, driver_top,
+driven_bottom, driven_top`` (:data:`gearmodel.mechanics.gear_loads.BEARINGS`), each relative to
+its bearing centre.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearmodel.errors import InputError
+from gearmodel.mechanics.bearings import journal_velocity
+from gearmodel.mechanics.casing import (
+    CasingProfile,
+    sealing_angle,
+    section_positions,
+    tip_angles,
+)
+from gearmodel.mechanics.contact import (
+    DEFAULT_SINGLE_STIFFNESS,
+    correction_force,
+    correction_loads,
+)
+from gearmodel.mechanics.gear_loads import BEARINGS, unit_contact
+from gearmodel.mechanics.loads import bearing_loads, eccentric_position
+
+__all__ = ["JOURNAL_STATES", "MechanicsSettings", "MicroMotion"]
+
+#: the journal states in order
+JOURNAL_STATES = tuple(f"{b}_{c}" for b in BEARINGS for c in "xy")
+
+
+@dataclass(frozen=True)
+class MechanicsSettings:
+    """Inputs of the moving-gear sub-model (SI).
+
+    Attributes
+    ----------
+    micromotion : bool
+        False (default) keeps the gears at their nominal centres.
+    journal_radius : float, optional
+        ``R`` [m]; default the leakage model's shaft radius (``0.6 r_f``).
+    journal_length : float, optional
+        Bearing length ``L`` [m] (Eq 246: the load acts ``L/2`` from the gear face), at most
+        the face width (the bushing that holds it is no longer than the gear); default
+        ``min(2 R, H)``.
+    clearance : float
+        Radial clearance ``C`` [m] of the four bearings (Ref 2, Ref 3: 50 um).
+    mesh_stiffness : float
+        Meshing stiffness per face width [N/m^2] of the dual-flank correction (Eq 239);
+        default ISO 6336-1's ``c' = 14 N/(mm um)``.
+    casing_stiffness : float
+        Contact stiffness of a tooth tip on the rigid casing per face width [N/m^2]; default
+        the same ``c'`` (the tooth's own bending compliance dominates a tip contact as it does
+        a flank contact).
+    sections : int
+        Axial sections of the tip gaps and the casing wear (>= 20 with ``wear``).
+    wear : bool
+        Break-in run: the tips cut the casing instead of meeting it; the bore keeps the
+        envelope of the cuts (:class:`gearmodel.mechanics.casing.CasingProfile`).
+    casing : CasingProfile, optional
+        A worn casing (a wear run's ``casing.npz``) to start from.
+    metal_contact : float
+        Eccentricity ratio at which a journal counts as on its bearing wall and the run stops
+        (Booker's film keeps ``e/C < 1`` exactly: within ``1e-3 C`` of the wall, 0.05 um at
+        50 um, no film is left that a surface finish would carry).
+    """
+
+    micromotion: bool = False
+    journal_radius: float | None = None
+    journal_length: float | None = None
+    clearance: float = 50e-6
+    mesh_stiffness: float = DEFAULT_SINGLE_STIFFNESS
+    casing_stiffness: float = DEFAULT_SINGLE_STIFFNESS
+    sections: int = 20
+    wear: bool = False
+    casing: CasingProfile | None = None
+    metal_contact: float = 0.999
+
+    def __post_init__(self):
+        # the fields as the simulation file names them, with their edge units
+        checks = (("journal.clearance_um", self.clearance, 1e6),
+                  ("journal.radius_mm", self.journal_radius, 1e3),
+                  ("journal.length_mm", self.journal_length, 1e3),
+                  ("mesh_stiffness_N_per_mm_um", self.mesh_stiffness, 1e-9),
+                  ("casing_stiffness_N_per_mm_um", self.casing_stiffness, 1e-9))
+        for name, v, unit in checks:
+            if v is not None and not (np.isfinite(v) and v > 0.0):
+                raise InputError(f"mechanics.{name} = {v * unit:g}: allowed > 0")
+        if not (isinstance(self.sections, (int, np.integer)) and 1 <= self.sections <= 200):
+            raise InputError(f"mechanics.sections = {self.sections}: allowed an integer in "
+                             "[1, 200]")
+        if self.wear and self.sections < 20:
+            raise InputError(f"mechanics.sections = {self.sections}: a wear run records the "
+                             "casing at >= 20 axial sections (allowed [20, 200])")
+        if not 0.5 <= self.metal_contact < 1.0:
+            raise InputError(f"mechanics.metal_contact = {self.metal_contact}: allowed [0.5, 1)")
+
+    def geometry(self, table, shaft_radius=None):
+        """``(R, L)`` [m] resolved against the pump of ``table`` (refused when they do not fit:
+        the journal inside the root circle, the bearing no longer than the face)."""
+        rr, H = table.root_radius, table.width
+        R = self.journal_radius or shaft_radius or 0.6 * rr
+        if not R < rr:
+            raise InputError(f"mechanics.journal.radius_mm = {R * 1e3:.4g}: allowed (0, "
+                             f"{rr * 1e3:.4g}) mm (below the root radius)")
+        L = self.journal_length or min(2.0 * R, H)
+        if not L <= H * (1.0 + 1e-12):
+            raise InputError(f"mechanics.journal.length_mm = {L * 1e3:.4g}: allowed (0, "
+                             f"{H * 1e3:.4g}] mm (the bushing is no longer than the face width)")
+        return R, L
+
+
+def _lerp_weights(phi, n):
+    x = np.mod(np.asarray(phi, dtype=float), 2.0 * np.pi) * (n / (2.0 * np.pi))
+    i0 = np.floor(x).astype(int) % n
+    return i0, (i0 + 1) % n, x - np.floor(x)
+
+
+class MicroMotion:
+    """The moving-gear sub-model of one pump and operating point (module docstring).
+
+    Parameters
+    ----------
+    table : GeometryTable
+        Involute pump with force groups.
+    net : Network
+        Its network (the radial-leakage gaps ``RL_V1_k``, ``RL_V2_k`` are re-evaluated).
+    settings : MechanicsSettings
+    pair : GearPair
+    omega : float
+        Driver speed [rad/s].
+    viscosity : float
+        Dynamic viscosity of the bearing films [Pa s] (the fluid at the drain, inlet pressure).
+    leakage : LeakageSettings
+        Of the run (nominal clearance, Couette term, shaft radius).
+    """
+
+    def __init__(self, table, net, settings, pair, omega, viscosity, leakage):
+        from gearmodel.chambers.table import tip_sealing
+        from gearmodel.network.leakage import tip_land
+
+        if table.family != "involute":
+            raise InputError("mechanics.micromotion: built for involute pumps (spur, helical); "
+                             f"this table is {table.family}")
+        if not table.forces:
+            raise InputError("mechanics.micromotion: the geometry table has no force groups "
+                             "(rebuild it with this version)")
+        if any(tuple(e) != (0.0, 0.0) for e in (leakage.eccentricity1, leakage.eccentricity2)):
+            raise InputError("leakage.eccentricity1_um / eccentricity2_um: not allowed with "
+                             "mechanics.micromotion (the gear positions are states)")
+        s = settings
+        self.settings, self.table, self.omega, self.mu = s, table, float(omega), float(viscosity)
+        self.R, self.L = s.geometry(table, leakage.shaft_radius)
+        self.C = s.clearance
+        H, z = table.width, table.teeth
+        self.H, self.ljb, self.a = H, 0.5 * self.L, table.center_distance
+        self.dual_flank = _dual_flank_distance(pair, table)
+        if self.a < self.dual_flank * (1.0 - 1e-9):
+            raise InputError(f"geometry.center_distance_mm = {self.a * 1e3:.5g}: allowed >= the "
+                             f"dual-flank distance {self.dual_flank * 1e3:.5g} mm with micro-motion")
+        self.ra = table.outer_radius
+        nominal = (leakage.radial_clearance if leakage.radial_clearance is not None
+                   else table.casing_radius - self.ra)
+        self.rc = self.ra + nominal
+        self.casing = s.casing
+        if self.casing is not None:
+            self.casing.check(table)
+        if s.wear and self.casing is None:
+            self.casing = CasingProfile.new(table, s.sections)
+        nsec = len(self.casing.z) if self.casing is not None else s.sections
+        self.z_sec = section_positions(H, nsec)
+        # control-area pressures from the node pressures: V1_k, V2_k, inlet, outlet
+        self.ctrl = np.concatenate([np.arange(net.dc_slices["V1"].start, net.dc_slices["V1"].stop),
+                                    np.arange(net.dc_slices["V2"].start, net.dc_slices["V2"].stop),
+                                    [0, 1]])
+        A, IM = table.forces["A"], table.forces["IM"]                 # (n, 2, C, 3)
+        self.L_press = np.concatenate([self._bearing_rows(A[:, g].transpose(2, 0, 1),
+                                                          IM[:, g].transpose(2, 0, 1))
+                                       for g in (0, 1)], axis=0).transpose(1, 0, 2)  # (n, 8, C)
+        self.torque = -IM[:, 1, :, 2]                                  # (n, C) driven load
+        uf, um = unit_contact(table, pair, table.phi)                  # (n, 2, 3)
+        self.L_contact = np.concatenate([self._bearing_rows(uf[:, g].T, um[:, g].T)
+                                         for g in (0, 1)], axis=0).T   # (n, 8)
+        # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
+        self.rl = np.zeros((2, z), dtype=int)
+        for g, name in enumerate(("V1", "V2")):
+            for k in range(z):
+                try:
+                    self.rl[g, k] = net.g_names.index(f"RL_{name}_{k}")
+                except ValueError:
+                    raise InputError("mechanics.micromotion: needs the tip-land radial leakage "
+                                     "(leakage.enabled: true, a design with tip lands)") from None
+        tip_len, cos_b = tip_land(table)
+        self.g_factor = H / cos_b / (12.0 * tip_len)
+        self.c_factor = (1.0 if leakage.couette else 0.0) * 0.5 * self.ra * H / cos_b
+        self.phase = table.inputs.get("gear2_phase_rad", 0.0)
+        self._twist = table.rotation * (0.5 - self.z_sec / H)
+        b = (2.0 * np.arange(z) + 1.0) * np.pi / z
+        self._tip_trig = ((np.cos(b), np.sin(b)), (np.cos(b + self.phase), np.sin(b + self.phase)))
+        # sealed fraction of every tip land per grid step, gear, section (n, 2, s, N)
+        th1, th2 = tip_angles(table.phi[:, None] + self._twist, z, self.phase)
+        self._seal = np.stack([tip_sealing(sealing_angle(th, g), table.tip_half_angle,
+                                           table.opening_angle)
+                               for g, th in enumerate((th1, th2))], axis=1)
+        self.k_mesh = s.mesh_stiffness
+        self.k_sec = s.casing_stiffness * H / nsec
+        self.rigid = not s.wear
+
+    # ------------------------------------------------------------------------------------
+    def _bearing_rows(self, F, M):
+        """Bearing loads (4 rows: bottom x, y, top x, y) of forces ``F`` and moments ``M``
+        (sequences of three arrays) on one gear (Eq 245)."""
+        bottom, top = bearing_loads(F, M, self.H, self.ljb, self.ljb)
+        return np.stack([bottom[0], bottom[1], top[0], top[1]])
+
+    def axes(self, J, z):
+        """Axis offsets ``(x, y)`` of both gears at axial positions ``z``: arrays of shape
+        ``(2, m) + z.shape`` from journal states ``J`` (8, m)."""
+        z = np.asarray(z, dtype=float)
+        ex = (slice(None),) + (None,) * z.ndim
+        out_x, out_y = [], []
+        for g in (0, 1):
+            b = (J[4 * g][ex], J[4 * g + 1][ex])
+            t = (J[4 * g + 2][ex], J[4 * g + 3][ex])
+            x, y = eccentric_position(z, b, t, self.H, self.ljb, self.ljb)
+            out_x.append(x)
+            out_y.append(y)
+        return np.stack(out_x), np.stack(out_y)
+
+    def state(self, phi, J, angles=False):
+        """Tip gaps and everything else that depends on the positions only, for journal
+        states ``J`` (8, m) at driver angles ``phi`` (m,); ``angles`` adds the tips' pump
+        angles ``theta`` (two arrays (m, s, N)) for the outputs.
+
+        The tip directions come from the section angles by the angle-addition formulas
+        (:func:`gearmodel.mechanics.casing.tip_angles`: ``theta1 = -(phi_z + b_k)``,
+        ``theta2 = pi + phi_z + phase + b_k`` with ``b_k = (2 k + 1) pi / N``), the sealed
+        fractions by linear interpolation of their grid values (exact on the grid).
+        """
+        J = np.asarray(J, dtype=float)
+        phi = np.broadcast_to(np.asarray(phi, dtype=float), J.shape[1:])
+        ax, ay = self.axes(J, self.z_sec)                        # (2, m, s)
+        a = phi[:, None] + self._twist                           # (m, s) section angles
+        ca, sa = np.cos(a)[..., None], np.sin(a)[..., None]
+        (c1, s1), (c2, s2) = self._tip_trig
+        cos = np.stack([ca * c1 - sa * s1, -(ca * c2 - sa * s2)])          # (2, m, s, N)
+        sin = np.stack([-(sa * c1 + ca * s1), -(sa * c2 + ca * s2)])
+        px = ax[..., None] + self.ra * cos
+        py = ay[..., None] + self.ra * sin
+        r = np.sqrt(px * px + py * py)
+        gap = self.rc - r
+        bore = None
+        if self.casing is not None:
+            bore = np.arctan2(py, px)
+            sec = np.arange(len(self.z_sec))[None, :, None]
+            gap = gap + np.stack([self.casing.depth_at(g, bore[g], sec) for g in (0, 1)])
+        i0, i1, w = _lerp_weights(phi, self.table.n_steps)
+        w = w[:, None, None, None]
+        seal = (self._seal[i0] * (1.0 - w) + self._seal[i1] * w).transpose(1, 0, 2, 3)
+        st = {"phi": phi, "J": J, "gap": gap, "bore": bore, "seal": seal,
+              "direction": (px / r, py / r)}
+        if angles:
+            st["theta"] = tip_angles(a, self.table.teeth, self.phase)
+        return st
+
+    def conductances(self, st):
+        """Radial-leakage conductances [m^4] and Couette flows per rad/s [m^3] of the gaps
+        ``self.rl`` (2, N), shape (m, 2 N): Eq 180 over the axial sections,
+        ``H / (12 L_tip cos(beta_a)) mean_s(w_s h_s^3)`` with ``w_s`` the tip land's sealed
+        fraction in section ``s`` (Table 6 with the gap of every section; a tip on a rigid
+        casing, ``h <= 0``, seals)."""
+        h = np.maximum(st["gap"], 0.0)                          # (2, m, s, N)
+        w = st["seal"]
+        G = self.g_factor * np.mean(w * h ** 3, axis=2)          # (2, m, N)
+        Cu = self.c_factor * np.mean(w * h, axis=2)
+        m = G.shape[1]
+        return G.transpose(1, 0, 2).reshape(m, -1), Cu.transpose(1, 0, 2).reshape(m, -1)
+
+    def loads(self, st, P):
+        """Bearing loads (8, m) [N] by part: ``pressure``, ``contact``, ``correction``,
+        ``casing``, and the quantities the outputs report (centre distances, spring forces,
+        casing contact force per gear)."""
+        phi, J = st["phi"], st["J"]
+        i0, i1, w = _lerp_weights(phi, self.table.n_steps)
+        p = np.asarray(P, dtype=float)[self.ctrl]                # (C, m)
+        Lp = self.L_press[i0] * (1.0 - w)[:, None, None] + self.L_press[i1] * w[:, None, None]
+        press = np.einsum("mbc,cm->bm", Lp, p)
+        Tq = self.torque[i0] * (1.0 - w)[:, None] + self.torque[i1] * w[:, None]
+        T = np.maximum(np.einsum("mc,cm->m", Tq, p), 0.0)
+        Lc = self.L_contact[i0] * (1.0 - w)[:, None] + self.L_contact[i1] * w[:, None]
+        contact = Lc.T * T
+        # dual-flank correction springs at both faces (Eq 239, Figure 126)
+        ax, ay = self.axes(J, np.array([0.0, self.H]))           # (2, m, 2): bottom, top
+        dx, dy = self.a + ax[1] - ax[0], ay[1] - ay[0]
+        dist = np.hypot(dx, dy)                                  # (m, 2)
+        fb, ft = correction_force(dist[:, 1], dist[:, 0], self.dual_flank, self.k_mesh, self.H)[::-1]
+        mid = np.hypot(dx.mean(axis=1), dy.mean(axis=1))
+        nx, ny = dx.mean(axis=1) / mid, dy.mean(axis=1) / mid
+        f1, m1, f2, m2 = correction_loads(ft, fb, nx, ny, self.H)
+        corr = np.concatenate([self._bearing_rows(f1, m1), self._bearing_rows(f2, m2)])
+        out = {"pressure": press, "contact": contact, "correction": corr,
+               "center_distance": dist, "correction_force": np.stack([fb, ft], axis=1),
+               "driven_torque": T}
+        if self.rigid:
+            cut = np.maximum(-st["gap"], 0.0) * st["seal"]        # (2, m, s, N)
+            f = -self.k_sec * cut
+            cb, sb = st["direction"]
+            fx, fy = np.sum(f * cb, axis=3), np.sum(f * sb, axis=3)   # (2, m, s)
+            zc = self.z_sec - 0.5 * self.H
+            rows = []
+            for g in (0, 1):
+                Fx, Fy = fx[g].sum(axis=1), fy[g].sum(axis=1)
+                Mx, My = -(fy[g] * zc).sum(axis=1), (fx[g] * zc).sum(axis=1)
+                zero = np.zeros_like(Fx)
+                rows.append(self._bearing_rows((Fx, Fy, zero), (Mx, My, zero)))
+            out["casing"] = np.concatenate(rows)
+            out["casing_force"] = np.stack([np.hypot(fx[g].sum(axis=1), fy[g].sum(axis=1))
+                                            for g in (0, 1)], axis=1)
+        else:
+            out["casing"] = np.zeros_like(press)
+            out["casing_force"] = np.zeros((len(phi), 2))
+        out["total"] = press + contact + corr + out["casing"]
+        return out
+
+    def rates(self, st, P):
+        """Journal velocities (8, m) [m/s] (Eqs 240-242) under the loads of :meth:`loads`."""
+        J = st["J"]
+        load = self.loads(st, P)["total"]
+        w = np.repeat(np.array([-self.omega, self.omega]), 2)[:, None]   # gear 1 clockwise
+        vx, vy = journal_velocity(J[0::2], J[1::2], load[0::2], load[1::2], w, 0.0, self.mu,
+                                  self.R, self.L, self.C)
+        out = np.empty_like(J)
+        out[0::2], out[1::2] = vx, vy
+        return out
+
+    def eccentricity_ratio(self, J):
+        """``|e| / C`` of the four journals, (4, m)."""
+        J = np.asarray(J, dtype=float)
+        J = J if J.ndim == 2 else J[:, None]
+        return np.hypot(J[0::2], J[1::2]) / self.C
+
+    def record_wear(self, phi, J):
+        """Deepen the casing to every cut of the sampled revolution (``phi`` (m,), ``J``
+        (8, m)); returns the largest deepening [m]."""
+        st = self.state(phi, J)
+        before = self.casing.depth.copy()
+        st["bore"] = np.arctan2(*st["direction"][::-1])
+        sec = np.broadcast_to(np.arange(len(self.z_sec))[None, :, None], st["gap"].shape[1:])
+        for g in (0, 1):
+            # the tip's reach past the unworn bore: the gap to the worn bore less its depth
+            reach = self.casing.depth_at(g, st["bore"][g], sec) - st["gap"][g]
+            self.casing.record(g, st["bore"][g], sec, np.where(st["seal"][g] > 0.0, reach, 0.0))
+        return float(np.max(self.casing.depth - before))
+
+
+def _dual_flank_distance(pair, table):
+    """Dual-flank centre distance [m] of the pair (Eqs 68-70); the table's own where the
+    design has none (its nominal centre distance is then the closest the gears come)."""
+    from gearmodel.meshing.contact import dual_flank_pitch_radius
+
+    rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,
+                                            pair.alpha_c)
+    if not bool(np.all(exists)):
+        return table.center_distance
+    return float(2.0 * np.asarray(rw).ravel()[0] * pair.module)

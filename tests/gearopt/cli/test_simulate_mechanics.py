@@ -1,0 +1,122 @@
+"""``gearopt simulate --micromotion``: the moving-gear outputs and the refused mechanics inputs
+(issue 10, must show 8). One cheap real run (Ref 2 spur, 110 steps, 1 revolution, about 10 s)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from gearopt.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[3]
+SIMULATIONS = ROOT / "campaigns" / "simulations"
+RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--casing-radius-mm", "19.32",
+       "--speed-rpm", "2000", "--delta-p-bar", "150", "--steps", "110", "--max-revolutions", "1",
+       "--n-jobs", "1", "--micromotion"]
+
+
+def _cli(argv):
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def moving(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mm") / "run"
+    code, stdout, stderr = _cli(RUN + ["--out", str(out)])
+    assert code == 0, stderr
+    return out
+
+
+def test_summary_and_forces_carry_the_motion(moving):
+    s = json.loads((moving / "summary.json").read_text())
+    m = s["mechanics"]
+    for key in ("bearing_eccentricity_mean_um", "eccentricity_ratio_max", "min_tip_gap_um",
+                "dual_flank_fraction", "bearing_load_max_N", "casing_contact_fraction",
+                "mesh_penetration_max_um", "min_film_thickness_um", "tip_gap_mean_um"):
+        assert key in m, key
+    assert set(m["bearing_eccentricity_mean_um"]) == {"driver_top", "driver_bottom",
+                                                      "driven_top", "driven_bottom"}
+    f = pd.read_parquet(moving / "forces.parquet")
+    for col in ("bearing_driver_top_ex_um", "bearing_driven_bottom_min_film_um",
+                "center_distance_top_mm", "contact_mode", "driver_min_tip_gap_um",
+                "bearing_driver_top_Fx_total_N"):
+        assert col in f.columns, col
+    assert set(f["contact_mode"]) <= {"dual", "single"}
+    assert np.mean(f["contact_mode"] == "dual") == pytest.approx(m["dual_flank_fraction"])
+    ecc = np.hypot(f["bearing_driven_top_ex_um"], f["bearing_driven_top_ey_um"]) / 50.0
+    np.testing.assert_allclose(ecc, f["bearing_driven_top_eccentricity_ratio"], rtol=1e-9)
+    # the resolved input repeats the mechanics section
+    sim = yaml.safe_load((moving / "simulation.yaml").read_text())
+    assert sim["mechanics"]["micromotion"] is True
+    assert sim["mechanics"]["journal"]["clearance_um"] == 50.0
+
+
+def _sim_yaml(tmp_path, **mechanics):
+    d = yaml.safe_load((SIMULATIONS / "ref2-spur-vt.yaml").read_text())
+    d["geometry"] = {**(d.get("geometry") or {}), "steps": 110}
+    d["mechanics"] = mechanics
+    f = tmp_path / "sim.yaml"
+    f.write_text(yaml.safe_dump(d, sort_keys=False))
+    return str(f)
+
+
+def _other_casing(tmp_path):
+    """A casing file of Gear 1 (not Ref 2)."""
+    from gearmodel.chambers.revolution import chamber_areas
+    from gearmodel.chambers.table import involute_table_from_chambers
+    from gearmodel.data.design_files import load_design
+    from gearmodel.mechanics.casing import CasingProfile
+
+    pair = load_design("gear1")
+    t = involute_table_from_chambers(pair, chamber_areas(pair, n_steps=12 * pair.teeth),
+                                     outlines=False)
+    path = tmp_path / "gear1-casing.npz"
+    CasingProfile.new(t).save(path)
+    return str(path)
+
+
+BAD = {
+    "zero-clearance": (lambda t: [_sim_yaml(t, micromotion=True, journal={"clearance_um": 0})],
+                       ["mechanics.journal.clearance_um", "greater than 0"]),
+    "negative-clearance": (lambda t: [_sim_yaml(t, micromotion=True,
+                                                journal={"clearance_um": -5})],
+                           ["mechanics.journal.clearance_um", "greater than 0"]),
+    "bearing-too-long": (lambda t: [_sim_yaml(t, micromotion=True, journal={"length_mm": 40})],
+                         ["mechanics.journal.length_mm = 40", "allowed (0, 30] mm"]),
+    "journal-past-the-root": (lambda t: [_sim_yaml(t, micromotion=True,
+                                                   journal={"radius_mm": 20})],
+                              ["mechanics.journal.radius_mm = 20", "below the root radius"]),
+    "wear-without-motion": (lambda t: [_sim_yaml(t, casing={"wear": "record"})],
+                            ["mechanics", "needs mechanics.micromotion: true"]),
+    "casing-file-missing": (lambda t: [_sim_yaml(t, micromotion=True,
+                                                 casing={"profile": "nowhere.npz"})],
+                            ["mechanics.casing.profile = 'nowhere.npz'", "no such file"]),
+    "casing-of-another-design": (lambda t: [*RUN[1:2], "--steps", "110", "--micromotion",
+                                            "--casing", _other_casing(t)],
+                                 ["mechanics.casing.profile", "another design", "teeth = 14 in the file, 11 here"]),
+    "micromotion-on-cchgp": (["ref3", "--micromotion"], ["mechanics.micromotion",
+                                                         "involute pumps"]),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_mechanics_input_is_one_line_naming_the_field(case, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    argv, needles = BAD[case]
+    argv = argv(tmp_path) if callable(argv) else argv
+    code, stdout, stderr = _cli(["simulate", *argv, "--out", "out"])
+    assert code == 2 and stdout == "", stderr
+    assert stderr.startswith("gearopt: error: ") and stderr.count("\n") == 1, stderr
+    for n in needles:
+        assert n in stderr, (n, stderr)
+    assert not (tmp_path / "out").exists()
