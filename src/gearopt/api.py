@@ -59,7 +59,7 @@ def _design_value(design):
 
 def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, inlet_bar=None,
                     fluid=None, grooves=None, leakage=None, ports=None, solver=None,
-                    steps=None, center_distance_mm=None, casing_radius_mm=None,
+                    mechanics=None, steps=None, center_distance_mm=None, casing_radius_mm=None,
                     geometry=None, n_jobs=1, progress=None):
     """Simulate a pump to its periodic steady state (Chapter 5); what ``gearopt simulate`` runs.
 
@@ -75,6 +75,12 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     leakage, ports, solver : dict, optional
         Keys of the ``leakage`` (micrometres), ``ports`` (cm^3, mm^2) and ``solver`` sections
         of a simulation file (``leakage=False`` is ``{"enabled": False}``).
+    mechanics : dict, optional
+        Keys of the ``mechanics`` section (issue 10): ``{"micromotion": True, "journal":
+        {"clearance_um": 50}, "casing": {"wear": "record"}}`` moves the gears on their
+        journals; ``result.metrics["mechanics"]`` then carries the eccentricities, tip gaps
+        and contact fractions, ``result.motion`` the per-sample state and, after a wear run,
+        ``result.casing`` the worn bore (``CasingProfile.save`` writes a ``casing.npz``).
     steps, center_distance_mm, casing_radius_mm
         Geometry (``geometry`` section) when the table is built here.
     geometry : GeometryTable or path, optional
@@ -114,7 +120,8 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
               "circuit": circuit, "fluid": fluid, "grooves": grooves, "steps": steps,
               "center_distance_mm": center_distance_mm, "casing_radius_mm": casing_radius_mm}
     data = apply_overrides(data, values)
-    for section, given in (("leakage", leakage), ("ports", ports), ("solver", solver)):
+    for section, given in (("leakage", leakage), ("ports", ports), ("solver", solver),
+                           ("mechanics", mechanics)):
         if given is False and section == "leakage":
             given = {"enabled": False}
         if given:

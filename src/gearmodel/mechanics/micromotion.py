@@ -15,10 +15,11 @@ of states:
    journals (Eq 247, Figure 109), which set the radial-leakage conductances
    (:meth:`MicroMotion.conductances`).
 
-The chamber geometry, openings and force groups stay those of the table's centre distance:
-the gears move by tens of microns against a 0.2-0.5 mm backlash-free mesh, and the contact
-mode is read from the instantaneous centre distance (dual flank while a correction spring is
-compressed). State layout: ``(x, y)`` [m] of the journals ``driver_bottom, driver_top,
+The chamber geometry, openings and force groups follow the centre distance of the two axes at
+mid-face, blended between tables built at a few centre distances
+(:mod:`gearmodel.mechanics.centre`); below the dual-flank distance (the correction springs
+compressed) they are the dual-flank table's. The contact mode is read from the instantaneous
+centre distance: dual flank while a correction spring is compressed, single flank otherwise. State layout: ``(x, y)`` [m] of the journals ``driver_bottom, driver_top,
 driven_bottom, driven_top`` (:data:`gearmodel.mechanics.gear_loads.BEARINGS`), each relative to
 its bearing centre.
 """
@@ -43,7 +44,7 @@ from gearmodel.mechanics.contact import (
     correction_loads,
 )
 from gearmodel.mechanics.gear_loads import BEARINGS, unit_contact
-from gearmodel.mechanics.loads import bearing_loads, eccentric_position
+from gearmodel.mechanics.loads import bearing_loads
 
 __all__ = ["JOURNAL_STATES", "MechanicsSettings", "MicroMotion"]
 
@@ -81,6 +82,10 @@ class MechanicsSettings:
         envelope of the cuts (:class:`gearmodel.mechanics.casing.CasingProfile`).
     casing : CasingProfile, optional
         A worn casing (a wear run's ``casing.npz``) to start from.
+    center_distances : int
+        Geometry tables over the centre distances the journals allow
+        (:func:`gearmodel.mechanics.centre.centre_distances`; 2: the nearest and the farthest,
+        blended linearly); 1 keeps the chamber geometry of the nominal centre distance.
     metal_contact : float
         Eccentricity ratio at which a journal counts as on its bearing wall and the run stops
         (Booker's film keeps ``e/C < 1`` exactly: within ``1e-3 C`` of the wall, 0.05 um at
@@ -96,6 +101,7 @@ class MechanicsSettings:
     sections: int = 20
     wear: bool = False
     casing: CasingProfile | None = None
+    center_distances: int = 2
     metal_contact: float = 0.999
 
     def __post_init__(self):
@@ -114,6 +120,10 @@ class MechanicsSettings:
         if self.wear and self.sections < 20:
             raise InputError(f"mechanics.sections = {self.sections}: a wear run records the "
                              "casing at >= 20 axial sections (allowed [20, 200])")
+        if not (isinstance(self.center_distances, (int, np.integer))
+                and 1 <= self.center_distances <= 9):
+            raise InputError(f"mechanics.center_distances = {self.center_distances}: allowed an "
+                             "integer in [1, 9]")
         if not 0.5 <= self.metal_contact < 1.0:
             raise InputError(f"mechanics.metal_contact = {self.metal_contact}: allowed [0.5, 1)")
 
@@ -155,9 +165,13 @@ class MicroMotion:
         Dynamic viscosity of the bearing films [Pa s] (the fluid at the drain, inlet pressure).
     leakage : LeakageSettings
         Of the run (nominal clearance, Couette term, shaft radius).
+    others : sequence of (GeometryTable, Network)
+        Tables of the same pump at other centre distances (:mod:`gearmodel.mechanics.centre`):
+        the chamber geometry, openings and force groups are then blended at the journals'
+        centre distance; without them they are the table's.
     """
 
-    def __init__(self, table, net, settings, pair, omega, viscosity, leakage):
+    def __init__(self, table, net, settings, pair, omega, viscosity, leakage, others=()):
         from gearmodel.chambers.table import tip_sealing
         from gearmodel.network.leakage import tip_land
 
@@ -176,7 +190,7 @@ class MicroMotion:
         self.C = s.clearance
         H, z = table.width, table.teeth
         self.H, self.ljb, self.a = H, 0.5 * self.L, table.center_distance
-        self.dual_flank = _dual_flank_distance(pair, table)
+        self.dual_flank = dual_flank_distance(pair, table)
         if self.a < self.dual_flank * (1.0 - 1e-9):
             raise InputError(f"geometry.center_distance_mm = {self.a * 1e3:.5g}: allowed >= the "
                              f"dual-flank distance {self.dual_flank * 1e3:.5g} mm with micro-motion")
@@ -195,14 +209,28 @@ class MicroMotion:
         self.ctrl = np.concatenate([np.arange(net.dc_slices["V1"].start, net.dc_slices["V1"].stop),
                                     np.arange(net.dc_slices["V2"].start, net.dc_slices["V2"].stop),
                                     [0, 1]])
-        A, IM = table.forces["A"], table.forces["IM"]                 # (n, 2, C, 3)
-        self.L_press = np.concatenate([self._bearing_rows(A[:, g].transpose(2, 0, 1),
-                                                          IM[:, g].transpose(2, 0, 1))
-                                       for g in (0, 1)], axis=0).transpose(1, 0, 2)  # (n, 8, C)
-        self.torque = -IM[:, 1, :, 2]                                  # (n, C) driven load
-        uf, um = unit_contact(table, pair, table.phi)                  # (n, 2, 3)
-        self.L_contact = np.concatenate([self._bearing_rows(uf[:, g].T, um[:, g].T)
-                                         for g in (0, 1)], axis=0).T   # (n, 8)
+        # bearing loads per unit chamber pressure and per unit driven torque, per table
+        self._B = self._bearing_map()
+        tables = sorted([(table, net), *others], key=lambda tn: tn[0].center_distance)
+        lp, tq, lc = [], [], []
+        for t, _ in tables:
+            if t.n_steps != table.n_steps or not t.forces:
+                raise InputError("mechanics.center_distances: the tables need the same grid "
+                                 "and their force groups")
+            A, IM = t.forces["A"], t.forces["IM"]                     # (n, 2, C, 3)
+            FM = np.concatenate([A[..., :2], IM[..., :2]], axis=-1)   # Fx, Fy, Mx, My
+            lp.append(np.einsum("rk,ngck->ngrc", self._B, FM).reshape(t.n_steps, 8, -1))
+            tq.append(-IM[:, 1, :, 2])                                # driven load torque
+            uf, um = unit_contact(t, pair, t.phi)                     # (n, 2, 3)
+            ufm = np.concatenate([uf[..., :2], um[..., :2]], axis=-1)
+            lc.append(np.einsum("rk,ngk->ngr", self._B, ufm).reshape(t.n_steps, 8))
+        self.L_press, self.torque, self.L_contact = np.stack(lp), np.stack(tq), np.stack(lc)
+        self.blend = None
+        if others:
+            from gearmodel.mechanics.centre import CentreBlend
+
+            self.blend = CentreBlend([t.center_distance for t, _ in tables],
+                                     [n for _, n in tables])
         # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
         self.rl = np.zeros((2, z), dtype=int)
         for g, name in enumerate(("V1", "V2")):
@@ -221,33 +249,67 @@ class MicroMotion:
         self._tip_trig = ((np.cos(b), np.sin(b)), (np.cos(b + self.phase), np.sin(b + self.phase)))
         # sealed fraction of every tip land per grid step, gear, section (n, 2, s, N)
         th1, th2 = tip_angles(table.phi[:, None] + self._twist, z, self.phase)
-        self._seal = np.stack([tip_sealing(sealing_angle(th, g), table.tip_half_angle,
-                                           table.opening_angle)
-                               for g, th in enumerate((th1, th2))], axis=1)
+        seal = np.stack([tip_sealing(sealing_angle(th, g), table.tip_half_angle,
+                                     table.opening_angle) for g, th in enumerate((th1, th2))],
+                        axis=1)
+        self._seal = np.where(seal > 1e-9, seal, 0.0)
         self.k_mesh = s.mesh_stiffness
         self.k_sec = s.casing_stiffness * H / nsec
         self.rigid = not s.wear
 
     # ------------------------------------------------------------------------------------
+    def _bearing_map(self):
+        """The 4 x 4 matrix of Eq 245 (:func:`gearmodel.mechanics.loads.bearing_loads`):
+        bottom x, y and top x, y loads of one gear from its ``(F_x, F_y, M_x, M_y)``."""
+        cols = []
+        for k in range(4):
+            e = np.zeros(4)
+            e[k] = 1.0
+            bottom, top = bearing_loads((e[0], e[1], 0.0), (e[2], e[3], 0.0), self.H, self.ljb,
+                                        self.ljb)
+            cols.append([bottom[0], bottom[1], top[0], top[1]])
+        return np.array(cols, dtype=float).T
+
     def _bearing_rows(self, F, M):
         """Bearing loads (4 rows: bottom x, y, top x, y) of forces ``F`` and moments ``M``
-        (sequences of three arrays) on one gear (Eq 245)."""
-        bottom, top = bearing_loads(F, M, self.H, self.ljb, self.ljb)
-        return np.stack([bottom[0], bottom[1], top[0], top[1]])
+        (sequences of at least two components) on one gear (Eq 245)."""
+        return self._B @ np.stack([F[0], F[1], M[0], M[1]])
 
     def axes(self, J, z):
-        """Axis offsets ``(x, y)`` of both gears at axial positions ``z``: arrays of shape
-        ``(2, m) + z.shape`` from journal states ``J`` (8, m)."""
-        z = np.asarray(z, dtype=float)
-        ex = (slice(None),) + (None,) * z.ndim
-        out_x, out_y = [], []
-        for g in (0, 1):
-            b = (J[4 * g][ex], J[4 * g + 1][ex])
-            t = (J[4 * g + 2][ex], J[4 * g + 3][ex])
-            x, y = eccentric_position(z, b, t, self.H, self.ljb, self.ljb)
-            out_x.append(x)
-            out_y.append(y)
-        return np.stack(out_x), np.stack(out_y)
+        """Axis offsets ``(x, y)`` of both gears at axial positions ``z`` (1-D): arrays of
+        shape ``(2, m, len(z))`` from journal states ``J`` (8, m): the straight axis through
+        the two journals (:func:`gearmodel.mechanics.loads.eccentric_position`)."""
+        z = np.atleast_1d(np.asarray(z, dtype=float))
+        t = (z + self.ljb) / (self.H + 2.0 * self.ljb)            # 0 at the bottom journal
+        J = np.asarray(J, dtype=float)
+        x = J[[0, 4]][:, :, None] * (1.0 - t) + J[[2, 6]][:, :, None] * t
+        y = J[[1, 5]][:, :, None] * (1.0 - t) + J[[3, 7]][:, :, None] * t
+        return x, y
+
+    def center_distance(self, J, J_rate=None):
+        """Centre distance [m] of the two axes at mid-face (m,) from journal states ``J``,
+        and with ``J_rate`` its rate [m/s]."""
+        x, y = self.axes(J, [0.5 * self.H])
+        dx, dy = self.a + x[1, :, 0] - x[0, :, 0], y[1, :, 0] - y[0, :, 0]
+        a = np.hypot(dx, dy)
+        if J_rate is None:
+            return a
+        vx, vy = self.axes(J_rate, [0.5 * self.H])
+        return a, (dx * (vx[1, :, 0] - vx[0, :, 0]) + dy * (vy[1, :, 0] - vy[0, :, 0])) / a
+
+    def geometry(self, phi, J):
+        """The network's angle tables at the journals' centre distance (``Network.at``
+        blended, :class:`gearmodel.mechanics.centre.CentreBlend`) and ``dV/da`` (m, S)
+        inside the tables' range (zero outside), for :meth:`volume_rate`."""
+        parts = self.blend.stacked.at(phi)
+        return self.blend.blend(parts, self.center_distance(J))
+
+    def volume_rate(self, geo, dvda, J, J_rate):
+        """``geo`` with the volume rates [m^3/rad] of the centre distance's motion added."""
+        _, a_rate = self.center_distance(J, J_rate)
+        geo = list(geo)
+        geo[1] = geo[1] + dvda * (a_rate / self.omega)[:, None]
+        return tuple(geo)
 
     def state(self, phi, J, angles=False):
         """Tip gaps and everything else that depends on the positions only, for journal
@@ -279,6 +341,7 @@ class MicroMotion:
         i0, i1, w = _lerp_weights(phi, self.table.n_steps)
         w = w[:, None, None, None]
         seal = (self._seal[i0] * (1.0 - w) + self._seal[i1] * w).transpose(1, 0, 2, 3)
+        seal = np.where(seal > 1e-9, seal, 0.0)      # no round-off slivers of a sealed land
         st = {"phi": phi, "J": J, "gap": gap, "bore": bore, "seal": seal,
               "direction": (px / r, py / r)}
         if angles:
@@ -305,14 +368,20 @@ class MicroMotion:
         phi, J = st["phi"], st["J"]
         i0, i1, w = _lerp_weights(phi, self.table.n_steps)
         p = np.asarray(P, dtype=float)[self.ctrl]                # (C, m)
-        Lp = self.L_press[i0] * (1.0 - w)[:, None, None] + self.L_press[i1] * w[:, None, None]
+        wp = w[:, None]
+        Lp = self.L_press[:, i0] * (1.0 - wp[..., None]) + self.L_press[:, i1] * wp[..., None]
+        Tq = self.torque[:, i0] * (1.0 - wp) + self.torque[:, i1] * wp
+        Lc = self.L_contact[:, i0] * (1.0 - wp) + self.L_contact[:, i1] * wp
+        if self.blend is not None:
+            a = self.center_distance(J)
+            Lp, Tq, Lc = (self.blend.matrices(x, a) for x in (Lp, Tq, Lc))
+        else:
+            Lp, Tq, Lc = Lp[0], Tq[0], Lc[0]
         press = np.einsum("mbc,cm->bm", Lp, p)
-        Tq = self.torque[i0] * (1.0 - w)[:, None] + self.torque[i1] * w[:, None]
         T = np.maximum(np.einsum("mc,cm->m", Tq, p), 0.0)
-        Lc = self.L_contact[i0] * (1.0 - w)[:, None] + self.L_contact[i1] * w[:, None]
         contact = Lc.T * T
         # dual-flank correction springs at both faces (Eq 239, Figure 126)
-        ax, ay = self.axes(J, np.array([0.0, self.H]))           # (2, m, 2): bottom, top
+        ax, ay = self.axes(J, [0.0, self.H])                     # (2, m, 2): bottom, top
         dx, dy = self.a + ax[1] - ax[0], ay[1] - ay[0]
         dist = np.hypot(dx, dy)                                  # (m, 2)
         fb, ft = correction_force(dist[:, 1], dist[:, 0], self.dual_flank, self.k_mesh, self.H)[::-1]
@@ -329,13 +398,10 @@ class MicroMotion:
             cb, sb = st["direction"]
             fx, fy = np.sum(f * cb, axis=3), np.sum(f * sb, axis=3)   # (2, m, s)
             zc = self.z_sec - 0.5 * self.H
-            rows = []
-            for g in (0, 1):
-                Fx, Fy = fx[g].sum(axis=1), fy[g].sum(axis=1)
-                Mx, My = -(fy[g] * zc).sum(axis=1), (fx[g] * zc).sum(axis=1)
-                zero = np.zeros_like(Fx)
-                rows.append(self._bearing_rows((Fx, Fy, zero), (Mx, My, zero)))
-            out["casing"] = np.concatenate(rows)
+            Fx, Fy = fx.sum(axis=2), fy.sum(axis=2)                  # (2, m)
+            Mx, My = -(fy * zc).sum(axis=2), (fx * zc).sum(axis=2)
+            out["casing"] = np.concatenate([self._bearing_rows((Fx[g], Fy[g]), (Mx[g], My[g]))
+                                            for g in (0, 1)])
             out["casing_force"] = np.stack([np.hypot(fx[g].sum(axis=1), fy[g].sum(axis=1))
                                             for g in (0, 1)], axis=1)
         else:
@@ -375,7 +441,7 @@ class MicroMotion:
         return float(np.max(self.casing.depth - before))
 
 
-def _dual_flank_distance(pair, table):
+def dual_flank_distance(pair, table):
     """Dual-flank centre distance [m] of the pair (Eqs 68-70); the table's own where the
     design has none (its nominal centre distance is then the closest the gears come)."""
     from gearmodel.meshing.contact import dual_flank_pitch_radius

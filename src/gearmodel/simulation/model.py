@@ -99,9 +99,15 @@ class _Model:
         self.to_out = (dc_up & (np.asarray(net.o_dn) == 1)).astype(float)
         self.to_in = (dc_up & (np.asarray(net.o_dn) == 0)).astype(float)
 
-    def geometry(self, t, cols):
-        """The network's angle tables at times ``t`` (scalar or (cols,))."""
-        return self.net.at(self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,)))
+    def geometry(self, t, cols, journals=None):
+        """The network's angle tables at times ``t`` (scalar or (cols,)); with moving gears
+        whose tables span several centre distances, at the centre distance of the journal
+        states ``journals`` (8, cols) (:meth:`gearmodel.mechanics.micromotion.MicroMotion.geometry`)."""
+        phi = self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,))
+        if journals is None or self.mech is None or self.mech.blend is None:
+            return self.net.at(phi)
+        J = np.broadcast_to(np.asarray(journals, dtype=float).reshape(8, -1), (8, cols))
+        return self.mech.geometry(phi, J)[0]
 
     def pressures(self, t, y, geometry=None):
         """Node pressures [Pa] (S, m) of states ``y`` (S or more rows) at times ``t``.
@@ -124,14 +130,16 @@ class _Model:
         geo = self.geometry(t, y.shape[1]) if geometry is None else geometry
         return self.fluid.pressure(y[: self.S] / geo[0].T + self.rho_ref[:, None])
 
-    def states_from_pressures(self, t, p):
-        """Initial states of node pressures ``p`` (S,) at time ``t``."""
+    def states_from_pressures(self, t, p, journals=None):
+        """Initial states of node pressures ``p`` (S,) at time ``t`` (journal positions
+        ``journals`` (8,) with moving gears)."""
         p = np.asarray(p, dtype=float)
         if self.density_form:
             return np.log(np.asarray(self.fluid.density(p)) / self.rho_ref)
         if not self.mass_form:
             return p
-        return (np.asarray(self.fluid.density(p)) - self.rho_ref) * self.geometry(t, 1)[0][0]
+        return ((np.asarray(self.fluid.density(p)) - self.rho_ref)
+                * self.geometry(t, 1, journals)[0][0])
 
     def flows(self, t, y, geometry=None, motion=None):
         """Connection volume flows (at the mean density) and their mass flows, shape (C, m),
@@ -224,17 +232,28 @@ class _Model:
             raise EvaluationBudgetExceeded(t)
         y2 = y if y.ndim == 2 else y[:, None]
         S = self.S
-        geo = self.geometry(t, y2.shape[1])
+        cols = y2.shape[1]
+        mech, motion = self.mech, None
+        if mech is not None:
+            J = y2[self.j0:self.j0 + self.n_journal]
+            phi = self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,))
+            if mech.blend is not None:
+                geo, dvda = mech.geometry(phi, J)
+            else:
+                geo = self.net.at(phi)
+        else:
+            geo = self.geometry(t, cols)
         p = self.pressures(t, y2, geo)
         if self.dynamic:
             fv, fg = y2[S:2 * S], y2[2 * S:3 * S]
             rho_d, K_d, drv, drg = self._dynamic_state(p, fv, fg)
             self._sound = np.sqrt(K_d / rho_d)
-        motion = None
-        if self.mech is not None:
-            J = y2[self.j0:self.j0 + self.n_journal]
-            motion = self.mech.state(self.op.omega * np.broadcast_to(np.atleast_1d(t),
-                                                                     (y2.shape[1],)), J)
+        if mech is not None:
+            motion = mech.state(phi, J)
+            journal_rates = mech.rates(motion, p)
+            if mech.blend is not None:
+                # the chambers also change with the centre distance: dV/da da/dt
+                geo = mech.volume_rate(geo, dvda, J, journal_rates)
         V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo, motion)
         self._sound = None
         mdot = self.Bo @ m_o + self.Bg @ m_g
@@ -289,7 +308,7 @@ class _Model:
         if self.hold_line:
             dp[2] = 0.0
         parts = [dp] + ([dfv, dfg] if self.dynamic else []) + (
-            [self.mech.rates(motion, P)] if motion is not None else []) + [
+            [journal_rates] if motion is not None else []) + [
             m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
             carry[None], suction[None], rel_in[None], rel_out[None]]
         out = np.vstack(parts)
@@ -403,13 +422,14 @@ def integrator_rtol(model, options):
     return 10.0 * np.finfo(float).eps / min(0.03, float(options.rtol) ** 0.5)
 
 
-def _node_masses(model, t, y):
-    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` from the states ``y`` (S,):
-    the states themselves in the mass form (static fluid model)."""
+def _node_masses(model, t, y, journals=None):
+    """Mass ``rho(p) V`` [kg] of every state node at time ``t`` from the states ``y`` (S,)
+    (and the journal positions (8,) with moving gears): the states themselves in the mass
+    form (static fluid model)."""
     y = np.asarray(y, dtype=float)
+    V = model.geometry(t, 1, journals)[0][0]
     if model.mass_form:
-        return y + model.rho_ref * model.geometry(t, 1)[0][0]
-    V = model.geometry(t, 1)[0][0]
+        return y + model.rho_ref * V
     if model.density_form:
         return model.rho_ref * np.exp(y) * V
     return np.asarray(model.fluid.density(y)) * V

@@ -113,6 +113,7 @@ def motion_summary(motion):
         "dual_flank_fraction": float(np.mean(motion["dual_flank"])),
         "mesh_penetration_max_um": float(np.max(motion["penetration"]) * um),
         "center_distance_mean_mm": float(np.mean(cd) * 1e3),
+        "dual_flank_distance_mm": motion["dual_flank_distance"] * 1e3,
         "center_distance_range_um": [float((np.min(cd) - motion["dual_flank_distance"]) * um),
                                      float((np.max(cd) - motion["dual_flank_distance"]) * um)],
         "bearing_load_total_max_N": {

@@ -81,7 +81,7 @@ def fluid_table_limit(op):
 
 def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", leakage=None,
              ports=None, grooves=None, options=None, vl_area=None, progress=None,
-             initial_state=None, mechanics=None, pair=None):
+             initial_state=None, mechanics=None, pair=None, center_tables=()):
     """Periodic steady state of a pump at an operating point (Sections 5.1-5.6).
 
     Parameters
@@ -116,6 +116,10 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     pair : GearPair, optional
         The design of ``table`` (needed with micro-motion: contact lines, dual-flank
         distance).
+    center_tables : sequence of (GeometryTable, grooves), optional
+        With micro-motion, tables of the same pump on the same grid at other centre
+        distances with their groove openings (:func:`gearmodel.mechanics.centre.centre_distances`):
+        the geometry then follows the journals' centre distance (blended linearly).
 
     Returns
     -------
@@ -140,7 +144,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     f = fl.get_fluid(fluid) if isinstance(fluid, str) else fluid
     props = TabulatedFluid(f, p_max=fluid_table_limit(op))
     leakage = leakage or LeakageSettings()
-    net = build_network(table, circuit, leakage, ports or PortSettings(), grooves, vl_area)
+    # every table's network gets the port volumes and areas of the nominal table
+    ports = PortSettings(**(ports or PortSettings()).resolved(table))
+    net = build_network(table, circuit, leakage, ports, grooves, vl_area)
     tank = op.inlet_pressure
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
     mech = None
@@ -149,7 +155,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
         mu = float(props.density(op.inlet_pressure)) * float(
             props.state(np.array([[op.inlet_pressure]]))[2][0, 0])
-        mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage)
+        others = [(t, build_network(t, circuit, leakage, ports, g, vl_area))
+                  for t, g in center_tables]
+        mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage, others)
     model = _Model(net, props, op, opt, boundary, raw=f, mechanics=mech)
     T = 2.0 * np.pi / op.omega
     ns = opt.samples_per_revolution or output_samples(table.n_steps)
@@ -170,7 +178,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         p_init = warm
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
              if model.dynamic else np.zeros(0))
-    y0 = np.concatenate([model.states_from_pressures(0.0, p_init), frac0, j_init,
+    y0 = np.concatenate([model.states_from_pressures(0.0, p_init, j_init), frac0, j_init,
                          np.zeros(_Model.N_MASS)])
     # states carried over between revolutions: pressures, fractions, journals
     nk = net.n_states + model.n_fractions + model.n_journal
@@ -216,13 +224,16 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
                                f"{sol.message}")
         S = net.n_states
-        samples = model.pressures(start + ts[:-1], sol.y[:S, :-1])
-        fractions = sol.y[S:S + model.n_fractions, :-1]
         journals = sol.y[model.j0:nk, :-1]
+        geo_s = model.geometry(start + ts[:-1], len(ts) - 1, journals if mech else None)
+        samples = model.pressures(start + ts[:-1], sol.y[:S, :-1], geo_s)
+        fractions = sol.y[S:S + model.n_fractions, :-1]
         masses = sol.y[nk:, -1] - y0[nk:]
-        storage = _node_masses(model, end, sol.y[:S, -1]) - _node_masses(model, start, y0[:S])
+        j_end, j_start = (sol.y[model.j0:nk, -1], y0[model.j0:nk]) if mech else (None, None)
+        storage = (_node_masses(model, end, sol.y[:S, -1], j_end)
+                   - _node_masses(model, start, y0[:S], j_start))
         y0 = np.concatenate([sol.y[:nk, -1], np.zeros(_Model.N_MASS)])
-        V_s, _, P, _, m_o, _, m_g = model.flows(start + ts[:-1], samples)
+        V_s, _, P, _, m_o, _, m_g = model.flows(start + ts[:-1], samples, geo_s)
         q_out = m_o[net.outlet_port] / props.density(P[1])
         # cycle-to-cycle change: the RMS over the revolution of each node's pressure change
         # (a sharp pressurisation spike that moves by one solver step would dominate a
@@ -287,10 +298,11 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                     or rev >= opt.restriction_iterations):
                 sizing = model.hold_line = False
                 released = rev
-                p_end = model.pressures(end, y0[:S])[:, 0]
+                j_end = y0[model.j0:nk] if mech else None
+                p_end = model.pressures(end, y0[:S], model.geometry(end, 1, j_end))[:, 0]
                 p_end[2] = op.outlet_pressure + _line_ripple_start(
                     net_in + out, q_r, net.volume[0, 2], props, op, tank)
-                y0[2] = model.states_from_pressures(end, p_end)[2]
+                y0[2] = model.states_from_pressures(end, p_end, j_end)[2]
         worn = mech is None or growth < opt.periodic_tol * mech.C
         if (rev >= opt.min_revolutions and change < opt.periodic_tol and dq < opt.periodic_tol
                 and stored < MASS_TOL and not resized and worn):
@@ -306,7 +318,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.port_density = {"inlet": float(np.mean(props.density(res.pressures["inlet"]))),
                         "outlet": float(np.mean(props.density(res.pressures["outlet"])))}
     res.history = history
-    res.final_state = model.pressures(rev * T, y0[:net.n_states])[:, 0]
+    j_end = y0[model.j0:nk] if mech else None
+    res.final_state = model.pressures(rev * T, y0[:net.n_states],
+                                      model.geometry(rev * T, 1, j_end))[:, 0]
     if mech is not None:
         res.final_state = np.concatenate([res.final_state, y0[model.j0:nk]])
         res.casing = mech.casing if not mech.rigid else None
@@ -345,7 +359,8 @@ def _line_ripple_start(m_in, m_r, volume, props, op, tank):
 def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None, journals=None):
     phi = np.mod(op.omega * ts, 2.0 * np.pi)
     motion = model.mech.state(op.omega * ts, journals) if model.mech is not None else None
-    V, dV, P, q_o, m_o, q_g, m_g = model.flows(ts, y, motion=motion)
+    V, dV, P, q_o, m_o, q_g, m_g = model.flows(ts, y, model.geometry(ts, len(ts), journals),
+                                               motion=motion)
     rho_in, rho_out = f.density(P[0]), f.density(P[1])
     pressures = {"inlet": P[0], "outlet": P[1]}
     if circuit == "RT":

@@ -292,7 +292,8 @@ def _mechanics(ms, cchgp, base_dir):
         mesh_stiffness=ms.mesh_stiffness_N_per_mm_um * stiff,
         casing_stiffness=ms.casing_stiffness_N_per_mm_um * stiff,
         sections=ms.sections if profile is None else len(profile.z),
-        wear=ms.casing.wear == "record", casing=profile, metal_contact=ms.metal_contact)
+        wear=ms.casing.wear == "record", casing=profile, metal_contact=ms.metal_contact,
+        center_distances=ms.center_distances)
     return settings, spec
 
 

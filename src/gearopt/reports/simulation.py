@@ -104,7 +104,7 @@ def _finite_or_none(values):
     return [float(v) if v is not None and np.isfinite(v) and v > 0 else None for v in values]
 
 
-def build_report(frame, summary, history):
+def build_report(frame, summary, history, forces=None, casing=None):
     """The HTML page (one string) of a simulation.
 
     Parameters
@@ -115,6 +115,11 @@ def build_report(frame, summary, history):
         ``summary.json``.
     history : list of dict
         Per revolution (``revolution``, ``pressure_change``, ``mean_outlet_flow`` [m^3/s]).
+    forces : pandas.DataFrame, optional
+        ``forces.parquet``: adds the loads and, with moving gears, the motion views
+        (:mod:`gearopt.reports.mechanics`).
+    casing : dict, optional
+        A wear run's casing profile (:func:`gearopt.reports.mechanics.casing_views`).
     """
     import plotly.graph_objects as go
     import plotly.io as pio
@@ -202,6 +207,10 @@ def build_report(frame, summary, history):
     fig.update_layout(title="Convergence to the periodic steady state", height=420)
     figs.append(fig)
 
+    if forces is not None:
+        from gearopt.reports.mechanics import mechanics_figures
+
+        figs.extend(mechanics_figures(forces, summary, casing))
     body = []
     for i, f in enumerate(figs):
         f.update_layout(template="plotly_white")
@@ -233,6 +242,10 @@ def build_report(frame, summary, history):
         for name, f in (mech.get("bearing_load_max_N") or {}).items():
             rows.append(f"<tr><td>{html.escape(f'peak bearing load {name} (x, y) [N]')}</td>"
                         f"<td>{f[0]:.5g}, {f[1]:.5g}</td></tr>")
+        from gearopt.reports.mechanics import motion_rows
+
+        rows.extend(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>"
+                    for a, b in motion_rows(mech))
     inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
     title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
                         f"{_num(summary.get('speed_rpm'))} rpm, "
@@ -260,4 +273,13 @@ def rebuild_report(folder):
     frame = pd.read_parquet(folder / "timeseries.parquet")
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     history = pd.read_csv(folder / "history.csv").to_dict("records")
-    return write_text(folder / "report.html", build_report(frame, summary, history))
+    forces = casing = None
+    if (folder / "forces.parquet").exists():
+        forces = pd.read_parquet(folder / "forces.parquet")
+    if (folder / "casing.npz").exists():
+        from gearmodel.mechanics.casing import CasingProfile
+        from gearopt.reports.mechanics import casing_views
+
+        casing = casing_views(CasingProfile.load(folder / "casing.npz"))
+    return write_text(folder / "report.html", build_report(frame, summary, history, forces,
+                                                           casing))

@@ -186,7 +186,12 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
 
     frame = frame_with_units(result)
     hist = history_frame(result.history)
-    page = build_report(frame, summary, hist.to_dict("records"))
+    forces = forces_frame(loads) if loads is not None else None
+    casing = getattr(result, "casing", None)
+    from gearopt.reports.mechanics import casing_views
+
+    page = build_report(frame, summary, hist.to_dict("records"), forces,
+                        casing_views(casing) if casing is not None else None)
     check_out(out)                      # nothing appeared while the simulation ran
     out.mkdir(parents=True, exist_ok=True)
     with atomic_path(out / "geometry.npz") as tmp:
@@ -195,12 +200,12 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
         frame.to_parquet(tmp, index=False)
     with atomic_path(out / "history.csv") as tmp:
         hist.to_csv(tmp, index=False)
-    if loads is not None:
+    if forces is not None:
         with atomic_path(out / "forces.parquet") as tmp:
-            forces_frame(loads).to_parquet(tmp, index=False)
-    if getattr(result, "casing", None) is not None:
+            forces.to_parquet(tmp, index=False)
+    if casing is not None:
         with atomic_path(out / "casing.npz") as tmp:
-            result.casing.save(tmp)
+            casing.save(tmp)
     header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
               "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
               "#   gearopt simulate simulation.yaml --out NEW_DIR"
@@ -286,6 +291,11 @@ def forces_frame(loads):
         for g, gear in enumerate(("driver", "driven")):
             cols[f"{gear}_casing_force_N"] = motion["casing_force"][:, g]
             cols[f"{gear}_min_tip_gap_um"] = motion["tip_gap_min"][:, g] * 1e6
+            # tooth 0 over the revolution: the gap around the casing (Figure 135b)
+            cols[f"{gear}_tip0_theta_deg"] = np.degrees(np.mod(motion["tip_theta"][:, g, 0],
+                                                               2.0 * np.pi))
+            cols[f"{gear}_tip0_gap_um"] = motion["tip_gap"][:, g, 0] * 1e6
+            cols[f"{gear}_tip0_sealed"] = motion["tip_seal"][:, g, 0]
     return pd.DataFrame(cols)
 
 
@@ -393,18 +403,46 @@ def groove_layout(prep):
     return layout
 
 
-def groove_openings(prep, table):
+def groove_openings(prep, table, layout=None):
     """Relief-groove openings ``HG1, LG1, HG2, LG2`` [m^2] on the table's grid (and ``HS1``,
-    ``HS2`` of a layout with backflow grooves), or None."""
+    ``HS2`` of a layout with backflow grooves), or None; of ``prep``'s layout unless one is
+    given."""
     from gearmodel.grooves.openings import backflow_openings, lateral_openings
 
-    layout = groove_layout(prep)
+    layout = groove_layout(prep) if layout is None else layout
     if layout is None:
         return None
     out = lateral_openings(table, layout).as_dict(table.module)
     if not (layout.backflow_top.is_empty and layout.backflow_bottom.is_empty):
         hs = backflow_openings(table, layout)
         out.update({k: hs[k] * table.module ** 2 for k in ("HS1", "HS2")})
+    return out
+
+
+def center_tables(prep, table, n_jobs=1):
+    """``[(table, grooves), ...]`` of the pump at the other centre distances its journals
+    allow (``mechanics.center_distances``; :func:`gearmodel.mechanics.centre.centre_distances`),
+    on the nominal table's grid; empty without micro-motion."""
+    mech = prep.mechanics
+    if mech is None or not mech.micromotion or mech.center_distances < 2:
+        return []
+    from gearmodel.mechanics.centre import centre_distances
+    from gearmodel.mechanics.micromotion import dual_flank_distance
+
+    a0 = table.center_distance
+    # the grooves are cut in the bushings: the same layout faces the moved gears
+    layout = groove_layout(prep)
+    out = []
+    for a in centre_distances(a0, dual_flank_distance(prep.pair, table), mech.clearance,
+                              mech.center_distances):
+        if abs(a - a0) <= 1e-12:
+            continue
+        p = variant(prep.spec.model_dump(), prep.where, None,
+                    geometry={"center_distance_mm": a * 1e3, "steps": table.n_steps,
+                              "casing_radius_mm": table.casing_radius * 1e3, "file": None},
+                    mechanics={"casing": {"wear": "none", "profile": None}})
+        t = build_table(p, n_jobs=n_jobs)
+        out.append((t, groove_openings(p, t, layout) if layout is not None else None))
     return out
 
 
@@ -418,12 +456,13 @@ def execute(prep, table, progress=None):
     from gearmodel.simulation.solver import simulate
 
     grooves = groove_openings(prep, table)
+    others = center_tables(prep, table)
     t0 = time.perf_counter()
     try:
         res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
                        leakage=prep.leakage, ports=prep.ports, grooves=grooves,
                        options=prep.options, vl_area=prep.vl_area, progress=progress,
-                       mechanics=prep.mechanics, pair=prep.pair)
+                       mechanics=prep.mechanics, pair=prep.pair, center_tables=others)
     except InputError as exc:
         raise InputError(f"{prep.where}: {first_line(exc)}") from None
     return res, time.perf_counter() - t0

@@ -81,3 +81,28 @@ def test_ref2_helical_moves_towards_the_inlet_and_seals_better():
     assert m["correction_force"][k, end] == pytest.approx(spring * m["penetration"][k, end],
                                                           rel=1e-9)
     assert dataclasses.is_dataclass(opt)
+
+
+@pytest.mark.slow
+def test_geometry_follows_the_centre_distance_with_backlash():
+    """Ref 2 spur with backlash (31.85 mm, 60 um above dual flank): the gears move inside the
+    tables' range (31.79-31.95 mm), so the blended geometry and its dV/da da/dt term are
+    active; the run stays mass-conservative and single flank."""
+    pair = load_design("ref2-spur")
+    tables = []
+    for a in (31.79e-3, 31.85e-3, 31.95e-3):
+        tables.append(involute_table_from_chambers(
+            pair, chamber_areas(pair, n_steps=110, center_distance=a / pair.module,
+                                casing_radius=19.32e-3 / pair.module), outlines=False))
+    nominal = tables[1]
+    op = OperatingPoint.from_delta_p(2000.0, 100.0)
+    opt = SimulationOptions(max_revolutions=1, min_revolutions=1)
+    res = simulate(nominal, op, options=opt, pair=pair, leakage=LeakageSettings(),
+                   mechanics=MechanicsSettings(micromotion=True),
+                   center_tables=[(tables[0], None), (tables[2], None)])
+    cd = res.motion["center_distance"]
+    assert 31.79e-3 < cd.min() < cd.max() < 31.95e-3
+    assert not res.motion["dual_flank"].any()
+    m = res.mass_per_revolution
+    assert abs(m["storage_total"]) > 1e-3 * m["inlet"]          # a transient revolution
+    assert abs(m["inlet"] - m["outlet"] - m["drain"] - m["storage_total"]) < 1e-6 * m["inlet"]

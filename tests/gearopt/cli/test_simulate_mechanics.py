@@ -120,3 +120,17 @@ def test_bad_mechanics_input_is_one_line_naming_the_field(case, tmp_path, monkey
     for n in needles:
         assert n in stderr, (n, stderr)
     assert not (tmp_path / "out").exists()
+
+
+def test_the_api_runs_the_same_moving_gears(moving):
+    from gearopt import api
+
+    result, _ = api.simulate_design(
+        "ref2-spur", speed_rpm=2000, delta_p_bar=150, steps=110, center_distance_mm=31.79,
+        casing_radius_mm=19.32, solver={"max_revolutions": 1, "min_revolutions": 1},
+        mechanics={"micromotion": True})
+    cli = json.loads((moving / "summary.json").read_text())["mechanics"]
+    mine = result.metrics["mechanics"]
+    for key in ("eccentricity_ratio_max", "dual_flank_fraction", "min_tip_gap_um"):
+        assert mine[key] == pytest.approx(cli[key], rel=1e-9, abs=1e-12), key
+    assert result.motion["journals"].shape == (result.phi.size, 8)
