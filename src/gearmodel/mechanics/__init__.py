@@ -1,1 +1,1 @@
-"""Mechanics of the gears (Sections 5.7.3, 5.8): contact forces, journal bearings, load allocation, rigid-body micro-motion."""
+"""Mechanics of the gears (Sections 5.7.3, 5.8): contact forces, journal bearings, load allocation, rigid-body micro-motion (in the simulator's ODE: :mod:`.micromotion`), tip gaps and casing wear (:mod:`.casing`), geometry at the instantaneous centre distance (:mod:`.centre`)."""

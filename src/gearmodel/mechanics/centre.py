@@ -87,11 +87,12 @@ class CentreBlend:
         inside = (a > self.a[0]) & (a < self.a[-1])
         return k0, x - k0, inside
 
-    def blend(self, parts, a):
+    def blend(self, parts, a, weights=None):
         """The angle tables of one network at centre distances ``a`` (m,) from the stacked
         ``parts`` (``Network.at`` of :attr:`stacked`), and ``dV/da`` [m^3/m] (m, S) of the
-        node volumes, zero outside the tables' range (where the nearest end is held)."""
-        k0, w, inside = self.weights(a)
+        node volumes, zero outside the tables' range (where the nearest end is held);
+        ``weights`` are :meth:`weights` of ``a`` if already known."""
+        k0, w, inside = self.weights(a) if weights is None else weights
         m = len(a)
         rows = np.arange(m)
         out = []
@@ -108,10 +109,10 @@ class CentreBlend:
                 dvda = np.where(inside[:, None], (hi - lo) / step, 0.0)
         return tuple(out), dvda
 
-    def matrices(self, stack, a):
+    def matrices(self, stack, weights):
         """Blend per-table arrays ``stack`` (K, m, ...) (already interpolated in the angle)
-        at centre distances ``a`` (m,)."""
-        k0, w, _ = self.weights(a)
-        rows = np.arange(len(a))
+        with the :meth:`weights` of the centre distances."""
+        k0, w, _ = weights
+        rows = np.arange(len(k0))
         lo, hi = stack[k0, rows], stack[k0 + 1, rows]
         return lo + (hi - lo) * w.reshape((-1,) + (1,) * (lo.ndim - 1))

@@ -246,7 +246,10 @@ class MicroMotion:
         self.phase = table.inputs.get("gear2_phase_rad", 0.0)
         self._twist = table.rotation * (0.5 - self.z_sec / H)
         b = (2.0 * np.arange(z) + 1.0) * np.pi / z
-        self._tip_trig = ((np.cos(b), np.sin(b)), (np.cos(b + self.phase), np.sin(b + self.phase)))
+        b = np.stack([b, b + self.phase])[:, None, None, :]      # (2, 1, 1, N)
+        sign = np.array([1.0, -1.0])[:, None, None, None]        # gear 2 is turned by pi
+        self._tip_trig = (np.cos(b), np.sin(b), sign * np.cos(b), sign * np.sin(b))
+        self._z_all = np.concatenate([self.z_sec, [0.0, H, 0.5 * H]])
         # sealed fraction of every tip land per grid step, gear, section (n, 2, s, N)
         th1, th2 = tip_angles(table.phi[:, None] + self._twist, z, self.phase)
         seal = np.stack([tip_sealing(sealing_angle(th, g), table.tip_half_angle,
@@ -286,27 +289,20 @@ class MicroMotion:
         y = J[[1, 5]][:, :, None] * (1.0 - t) + J[[3, 7]][:, :, None] * t
         return x, y
 
-    def center_distance(self, J, J_rate=None):
-        """Centre distance [m] of the two axes at mid-face (m,) from journal states ``J``,
-        and with ``J_rate`` its rate [m/s]."""
-        x, y = self.axes(J, [0.5 * self.H])
-        dx, dy = self.a + x[1, :, 0] - x[0, :, 0], y[1, :, 0] - y[0, :, 0]
-        a = np.hypot(dx, dy)
-        if J_rate is None:
-            return a
-        vx, vy = self.axes(J_rate, [0.5 * self.H])
-        return a, (dx * (vx[1, :, 0] - vx[0, :, 0]) + dy * (vy[1, :, 0] - vy[0, :, 0])) / a
-
-    def geometry(self, phi, J):
-        """The network's angle tables at the journals' centre distance (``Network.at``
-        blended, :class:`gearmodel.mechanics.centre.CentreBlend`) and ``dV/da`` (m, S)
-        inside the tables' range (zero outside), for :meth:`volume_rate`."""
+    def geometry(self, phi, st):
+        """The network's angle tables at the centre distance of the state ``st``
+        (:meth:`state`; ``Network.at`` blended, :class:`gearmodel.mechanics.centre.CentreBlend`)
+        and ``dV/da`` (m, S) inside the tables' range (zero outside), for
+        :meth:`volume_rate`."""
         parts = self.blend.stacked.at(phi)
-        return self.blend.blend(parts, self.center_distance(J))
+        return self.blend.blend(parts, st["distance"][:, 2], st["blend"])
 
-    def volume_rate(self, geo, dvda, J, J_rate):
-        """``geo`` with the volume rates [m^3/rad] of the centre distance's motion added."""
-        _, a_rate = self.center_distance(J, J_rate)
+    def volume_rate(self, geo, dvda, st, J_rate):
+        """``geo`` with the volume rates [m^3/rad] of the centre distance's motion added:
+        ``dV/da da/dt / omega`` with ``da/dt`` from the journal rates ``J_rate`` (8, m)."""
+        vx, vy = self.axes(J_rate, [0.5 * self.H])
+        dx, dy, a = st["dx"][:, 2], st["dy"][:, 2], st["distance"][:, 2]
+        a_rate = (dx * (vx[1, :, 0] - vx[0, :, 0]) + dy * (vy[1, :, 0] - vy[0, :, 0])) / a
         geo = list(geo)
         geo[1] = geo[1] + dvda * (a_rate / self.omega)[:, None]
         return tuple(geo)
@@ -323,12 +319,15 @@ class MicroMotion:
         """
         J = np.asarray(J, dtype=float)
         phi = np.broadcast_to(np.asarray(phi, dtype=float), J.shape[1:])
-        ax, ay = self.axes(J, self.z_sec)                        # (2, m, s)
+        ns = len(self.z_sec)
+        # the axes at the sections, the two faces and mid-face in one linear map
+        X, Y = self.axes(J, self._z_all)                         # (2, m, s + 3)
+        ax, ay = X[..., :ns], Y[..., :ns]
         a = phi[:, None] + self._twist                           # (m, s) section angles
-        ca, sa = np.cos(a)[..., None], np.sin(a)[..., None]
-        (c1, s1), (c2, s2) = self._tip_trig
-        cos = np.stack([ca * c1 - sa * s1, -(ca * c2 - sa * s2)])          # (2, m, s, N)
-        sin = np.stack([-(sa * c1 + ca * s1), -(sa * c2 + ca * s2)])
+        ca, sa = np.cos(a)[None, ..., None], np.sin(a)[None, ..., None]
+        Cb, Sb, Cc, Sc = self._tip_trig                          # (2, 1, 1, N) each
+        cos = ca * Cc - sa * Sc                                  # (2, m, s, N)
+        sin = -(sa * Cb + ca * Sb)
         px = ax[..., None] + self.ra * cos
         py = ay[..., None] + self.ra * sin
         r = np.sqrt(px * px + py * py)
@@ -336,14 +335,18 @@ class MicroMotion:
         bore = None
         if self.casing is not None:
             bore = np.arctan2(py, px)
-            sec = np.arange(len(self.z_sec))[None, :, None]
+            sec = np.arange(ns)[None, :, None]
             gap = gap + np.stack([self.casing.depth_at(g, bore[g], sec) for g in (0, 1)])
+        dx = self.a + X[1, :, ns:] - X[0, :, ns:]                # (m, 3): bottom, top, mid
+        dy = Y[1, :, ns:] - Y[0, :, ns:]
         i0, i1, w = _lerp_weights(phi, self.table.n_steps)
         w = w[:, None, None, None]
         seal = (self._seal[i0] * (1.0 - w) + self._seal[i1] * w).transpose(1, 0, 2, 3)
         seal = np.where(seal > 1e-9, seal, 0.0)      # no round-off slivers of a sealed land
+        dist = np.hypot(dx, dy)
         st = {"phi": phi, "J": J, "gap": gap, "bore": bore, "seal": seal,
-              "direction": (px / r, py / r)}
+              "direction": (px / r, py / r), "dx": dx, "dy": dy, "distance": dist,
+              "blend": self.blend.weights(dist[:, 2]) if self.blend is not None else None}
         if angles:
             st["theta"] = tip_angles(a, self.table.teeth, self.phase)
         return st
@@ -373,20 +376,17 @@ class MicroMotion:
         Tq = self.torque[:, i0] * (1.0 - wp) + self.torque[:, i1] * wp
         Lc = self.L_contact[:, i0] * (1.0 - wp) + self.L_contact[:, i1] * wp
         if self.blend is not None:
-            a = self.center_distance(J)
-            Lp, Tq, Lc = (self.blend.matrices(x, a) for x in (Lp, Tq, Lc))
+            Lp, Tq, Lc = (self.blend.matrices(x, st["blend"]) for x in (Lp, Tq, Lc))
         else:
             Lp, Tq, Lc = Lp[0], Tq[0], Lc[0]
         press = np.einsum("mbc,cm->bm", Lp, p)
         T = np.maximum(np.einsum("mc,cm->m", Tq, p), 0.0)
         contact = Lc.T * T
         # dual-flank correction springs at both faces (Eq 239, Figure 126)
-        ax, ay = self.axes(J, [0.0, self.H])                     # (2, m, 2): bottom, top
-        dx, dy = self.a + ax[1] - ax[0], ay[1] - ay[0]
-        dist = np.hypot(dx, dy)                                  # (m, 2)
+        dist = st["distance"][:, :2]                             # (m, 2): bottom, top
         fb, ft = correction_force(dist[:, 1], dist[:, 0], self.dual_flank, self.k_mesh, self.H)[::-1]
-        mid = np.hypot(dx.mean(axis=1), dy.mean(axis=1))
-        nx, ny = dx.mean(axis=1) / mid, dy.mean(axis=1) / mid
+        mid = st["distance"][:, 2]
+        nx, ny = st["dx"][:, 2] / mid, st["dy"][:, 2] / mid
         f1, m1, f2, m2 = correction_loads(ft, fb, nx, ny, self.H)
         corr = np.concatenate([self._bearing_rows(f1, m1), self._bearing_rows(f2, m2)])
         out = {"pressure": press, "contact": contact, "correction": corr,
@@ -400,10 +400,9 @@ class MicroMotion:
             zc = self.z_sec - 0.5 * self.H
             Fx, Fy = fx.sum(axis=2), fy.sum(axis=2)                  # (2, m)
             Mx, My = -(fy * zc).sum(axis=2), (fx * zc).sum(axis=2)
-            out["casing"] = np.concatenate([self._bearing_rows((Fx[g], Fy[g]), (Mx[g], My[g]))
-                                            for g in (0, 1)])
-            out["casing_force"] = np.stack([np.hypot(fx[g].sum(axis=1), fy[g].sum(axis=1))
-                                            for g in (0, 1)], axis=1)
+            out["casing"] = np.einsum("rk,kgm->grm", self._B,
+                                      np.stack([Fx, Fy, Mx, My])).reshape(8, -1)
+            out["casing_force"] = np.hypot(Fx, Fy).T
         else:
             out["casing"] = np.zeros_like(press)
             out["casing_force"] = np.zeros((len(phi), 2))

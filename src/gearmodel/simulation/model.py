@@ -107,7 +107,7 @@ class _Model:
         if journals is None or self.mech is None or self.mech.blend is None:
             return self.net.at(phi)
         J = np.broadcast_to(np.asarray(journals, dtype=float).reshape(8, -1), (8, cols))
-        return self.mech.geometry(phi, J)[0]
+        return self.mech.geometry(phi, self.mech.state(phi, J))[0]
 
     def pressures(self, t, y, geometry=None):
         """Node pressures [Pa] (S, m) of states ``y`` (S or more rows) at times ``t``.
@@ -237,8 +237,9 @@ class _Model:
         if mech is not None:
             J = y2[self.j0:self.j0 + self.n_journal]
             phi = self.op.omega * np.broadcast_to(np.atleast_1d(t), (cols,))
+            motion = mech.state(phi, J)
             if mech.blend is not None:
-                geo, dvda = mech.geometry(phi, J)
+                geo, dvda = mech.geometry(phi, motion)
             else:
                 geo = self.net.at(phi)
         else:
@@ -249,11 +250,10 @@ class _Model:
             rho_d, K_d, drv, drg = self._dynamic_state(p, fv, fg)
             self._sound = np.sqrt(K_d / rho_d)
         if mech is not None:
-            motion = mech.state(phi, J)
             journal_rates = mech.rates(motion, p)
             if mech.blend is not None:
                 # the chambers also change with the centre distance: dV/da da/dt
-                geo = mech.volume_rate(geo, dvda, J, journal_rates)
+                geo = mech.volume_rate(geo, dvda, motion, journal_rates)
         V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo, motion)
         self._sound = None
         mdot = self.Bo @ m_o + self.Bg @ m_g
