@@ -75,7 +75,8 @@ class CentreBlend:
         self.a = np.asarray(distances, dtype=float)
         if len(self.a) < 2 or np.any(np.diff(self.a) <= 0.0):
             raise InputError("mechanics.center_distances: allowed >= 2 increasing distances")
-        self.stacked = stack_networks(list(nets))
+        self.nets = list(nets)
+        self.stacked = stack_networks(self.nets)
         self.K = len(self.a)
 
     def weights(self, a):
@@ -86,6 +87,19 @@ class CentreBlend:
         k0 = np.minimum(np.floor(x).astype(int), self.K - 2)
         inside = (a > self.a[0]) & (a < self.a[-1])
         return k0, x - k0, inside
+
+    def at(self, phi, a, weights=None):
+        """:meth:`blend` of the tables at shaft angles ``phi`` and centre distances ``a``
+        (m,): where every column lies at or beyond one end of the range, that table alone
+        (the same values, a third of the interpolation work)."""
+        weights = self.weights(a) if weights is None else weights
+        k0, w, inside = weights
+        if not np.any(inside):
+            end = a <= self.a[0]
+            if np.all(end) or np.all(~end):
+                net = self.nets[0] if end[0] else self.nets[-1]
+                return net.at(phi), np.zeros((len(a), net.n_states))
+        return self.blend(self.stacked.at(phi), a, weights)
 
     def blend(self, parts, a, weights=None):
         """The angle tables of one network at centre distances ``a`` (m,) from the stacked

@@ -224,7 +224,10 @@ class MicroMotion:
             uf, um = unit_contact(t, pair, t.phi)                     # (n, 2, 3)
             ufm = np.concatenate([uf[..., :2], um[..., :2]], axis=-1)
             lc.append(np.einsum("rk,ngk->ngr", self._B, ufm).reshape(t.n_steps, 8))
-        self.L_press, self.torque, self.L_contact = np.stack(lp), np.stack(tq), np.stack(lc)
+        # one array (K, n, 8 C + C + 8) so that a call interpolates them all at once
+        self._nc = tq[0].shape[1]
+        self._loads = np.concatenate([np.stack(lp).reshape(len(tables), table.n_steps, -1),
+                                      np.stack(tq), np.stack(lc)], axis=2)
         self.blend = None
         if others:
             from gearmodel.mechanics.centre import CentreBlend
@@ -250,6 +253,7 @@ class MicroMotion:
         sign = np.array([1.0, -1.0])[:, None, None, None]        # gear 2 is turned by pi
         self._tip_trig = (np.cos(b), np.sin(b), sign * np.cos(b), sign * np.sin(b))
         self._z_all = np.concatenate([self.z_sec, [0.0, H, 0.5 * H]])
+        self._E_all = self._axis_map(self._z_all)
         # sealed fraction of every tip land per grid step, gear, section (n, 2, s, N)
         th1, th2 = tip_angles(table.phi[:, None] + self._twist, z, self.phase)
         seal = np.stack([tip_sealing(sealing_angle(th, g), table.tip_half_angle,
@@ -283,19 +287,29 @@ class MicroMotion:
         shape ``(2, m, len(z))`` from journal states ``J`` (8, m): the straight axis through
         the two journals (:func:`gearmodel.mechanics.loads.eccentric_position`)."""
         z = np.atleast_1d(np.asarray(z, dtype=float))
-        t = (z + self.ljb) / (self.H + 2.0 * self.ljb)            # 0 at the bottom journal
         J = np.asarray(J, dtype=float)
-        x = J[[0, 4]][:, :, None] * (1.0 - t) + J[[2, 6]][:, :, None] * t
-        y = J[[1, 5]][:, :, None] * (1.0 - t) + J[[3, 7]][:, :, None] * t
-        return x, y
+        E = self._axis_map(z) if z is not self._z_all else self._E_all
+        XY = (E @ J.reshape(8, -1)).reshape(2, 2, len(z), -1)    # (x|y, gear, z, m)
+        return XY[0].transpose(0, 2, 1), XY[1].transpose(0, 2, 1)
+
+    def _axis_map(self, z):
+        """The linear map (2 x 2 x len(z), 8) from the journal states to the axis offsets
+        ``x, y`` of both gears at ``z``: ``(1 - t) e_bottom + t e_top`` with ``t`` the
+        position between the journals."""
+        t = (z + self.ljb) / (self.H + 2.0 * self.ljb)            # 0 at the bottom journal
+        E = np.zeros((2, 2, len(z), 8))
+        for c in (0, 1):
+            for g in (0, 1):
+                E[c, g, :, 4 * g + c] = 1.0 - t
+                E[c, g, :, 4 * g + 2 + c] = t
+        return E.reshape(-1, 8)
 
     def geometry(self, phi, st):
         """The network's angle tables at the centre distance of the state ``st``
         (:meth:`state`; ``Network.at`` blended, :class:`gearmodel.mechanics.centre.CentreBlend`)
         and ``dV/da`` (m, S) inside the tables' range (zero outside), for
         :meth:`volume_rate`."""
-        parts = self.blend.stacked.at(phi)
-        return self.blend.blend(parts, st["distance"][:, 2], st["blend"])
+        return self.blend.at(phi, st["distance"][:, 2], st["blend"])
 
     def volume_rate(self, geo, dvda, st, J_rate):
         """``geo`` with the volume rates [m^3/rad] of the centre distance's motion added:
@@ -372,13 +386,10 @@ class MicroMotion:
         i0, i1, w = _lerp_weights(phi, self.table.n_steps)
         p = np.asarray(P, dtype=float)[self.ctrl]                # (C, m)
         wp = w[:, None]
-        Lp = self.L_press[:, i0] * (1.0 - wp[..., None]) + self.L_press[:, i1] * wp[..., None]
-        Tq = self.torque[:, i0] * (1.0 - wp) + self.torque[:, i1] * wp
-        Lc = self.L_contact[:, i0] * (1.0 - wp) + self.L_contact[:, i1] * wp
-        if self.blend is not None:
-            Lp, Tq, Lc = (self.blend.matrices(x, st["blend"]) for x in (Lp, Tq, Lc))
-        else:
-            Lp, Tq, Lc = Lp[0], Tq[0], Lc[0]
+        L = self._loads[:, i0] * (1.0 - wp) + self._loads[:, i1] * wp     # (K, m, .)
+        L = self.blend.matrices(L, st["blend"]) if self.blend is not None else L[0]
+        C = self._nc
+        Lp, Tq, Lc = L[:, :8 * C].reshape(-1, 8, C), L[:, 8 * C:9 * C], L[:, 9 * C:]
         press = np.einsum("mbc,cm->bm", Lp, p)
         T = np.maximum(np.einsum("mc,cm->m", Tq, p), 0.0)
         contact = Lc.T * T
@@ -387,12 +398,13 @@ class MicroMotion:
         fb, ft = correction_force(dist[:, 1], dist[:, 0], self.dual_flank, self.k_mesh, self.H)[::-1]
         mid = st["distance"][:, 2]
         nx, ny = st["dx"][:, 2] / mid, st["dy"][:, 2] / mid
-        f1, m1, f2, m2 = correction_loads(ft, fb, nx, ny, self.H)
-        corr = np.concatenate([self._bearing_rows(f1, m1), self._bearing_rows(f2, m2)])
+        f1, m1, _, _ = correction_loads(ft, fb, nx, ny, self.H)
+        rows = self._bearing_rows(f1, m1)           # the driven gear's are their negatives
+        corr = np.concatenate([rows, -rows])
         out = {"pressure": press, "contact": contact, "correction": corr,
                "center_distance": dist, "correction_force": np.stack([fb, ft], axis=1),
                "driven_torque": T}
-        if self.rigid:
+        if self.rigid and np.any(st["gap"] < 0.0):
             cut = np.maximum(-st["gap"], 0.0) * st["seal"]        # (2, m, s, N)
             f = -self.k_sec * cut
             cb, sb = st["direction"]
