@@ -30,7 +30,7 @@ def design_data():
     return load
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def gearopt_cli():
     """``gearopt_cli(*argv)``: ``(status, stdout, stderr)`` of ``gearopt`` run in-process."""
     from gearopt.cli.main import main

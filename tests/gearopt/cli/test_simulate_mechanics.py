@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 from pathlib import Path
 
@@ -13,8 +11,6 @@ import pandas as pd
 import pytest
 import yaml
 
-from gearopt.cli.main import main
-
 ROOT = Path(__file__).resolve().parents[3]
 SIMULATIONS = ROOT / "campaigns" / "simulations"
 RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--casing-radius-mm", "19.32",
@@ -22,17 +18,10 @@ RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--casing-radiu
        "--n-jobs", "1", "--micromotion"]
 
 
-def _cli(argv):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(argv)
-    return code, out.getvalue(), err.getvalue()
-
-
 @pytest.fixture(scope="module")
-def moving(tmp_path_factory):
+def moving(tmp_path_factory, gearopt_cli):
     out = tmp_path_factory.mktemp("mm") / "run"
-    code, stdout, stderr = _cli(RUN + ["--out", str(out)])
+    code, stdout, stderr = gearopt_cli(*RUN, "--out", out)
     assert code == 0, stderr
     return out
 
@@ -110,11 +99,12 @@ BAD = {
 
 
 @pytest.mark.parametrize("case", list(BAD))
-def test_bad_mechanics_input_is_one_line_naming_the_field(case, tmp_path, monkeypatch):
+def test_bad_mechanics_input_is_one_line_naming_the_field(case, tmp_path, monkeypatch,
+                                                          gearopt_cli):
     monkeypatch.chdir(tmp_path)
     argv, needles = BAD[case]
     argv = argv(tmp_path) if callable(argv) else argv
-    code, stdout, stderr = _cli(["simulate", *argv, "--out", "out"])
+    code, stdout, stderr = gearopt_cli("simulate", *argv, "--out", "out")
     assert code == 2 and stdout == "", stderr
     assert stderr.startswith("gearopt: error: ") and stderr.count("\n") == 1, stderr
     for n in needles:
