@@ -163,6 +163,9 @@ def motion_rows(mech):
     for name, v in (mech.get("bearing_eccentricity_mean_um") or {}).items():
         rows.append((f"mean eccentricity {name.replace('_', ' ')} (x, y) [um]",
                      f"{v[0]:.4g}, {v[1]:.4g}"))
+    for name, v in (mech.get("bearing_load_total_max_N") or {}).items():
+        rows.append((f"peak total bearing load {name.replace('_', ' ')} (with the mesh "
+                     "springs and the casing) [N]", f"{v:.5g}"))
     for name, v in (mech.get("tip_gap_mean_um") or {}).items():
         rows.append((f"mean sealed tip gap {name.replace('_', ', ')} side [um]", f"{v:.4g}"))
     return rows

@@ -240,7 +240,8 @@ def build_report(frame, summary, history, forces=None, casing=None):
                 text = (", ".join(f"{x:.5g}" for x in v) if isinstance(v, list) else f"{v:.5g}")
                 rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
         for name, f in (mech.get("bearing_load_max_N") or {}).items():
-            rows.append(f"<tr><td>{html.escape(f'peak bearing load {name} (x, y) [N]')}</td>"
+            label = f"peak bearing load {name} from pressure and contact (x, y) [N]"
+            rows.append(f"<tr><td>{html.escape(label)}</td>"
                         f"<td>{f[0]:.5g}, {f[1]:.5g}</td></tr>")
         from gearopt.reports.mechanics import motion_rows
 

@@ -124,3 +124,18 @@ def test_the_api_runs_the_same_moving_gears(moving):
     for key in ("eccentricity_ratio_max", "dual_flank_fraction", "min_tip_gap_um"):
         assert mine[key] == pytest.approx(cli[key], rel=1e-9, abs=1e-12), key
     assert result.motion["journals"].shape == (result.phi.size, 8)
+
+
+def test_the_report_shows_the_motion_from_the_files(moving):
+    from gearopt.reports.simulation import rebuild_report
+
+    titles = ("Axial forces on the gears", "Tilting moments", "Journal orbits in the bearings",
+              "Micro-motion over the revolution", "Tip gap of one tooth around the casing",
+              "largest journal eccentricity ratio")
+    page = (moving / "report.html").read_text()
+    missing = [t for t in titles if t not in page]        # (no multi-MB string diffs)
+    assert not missing
+    # rebuilt from the run folder's files alone (plotly's div ids differ between builds)
+    rebuild_report(moving)
+    page = (moving / "report.html").read_text()
+    assert not [t for t in titles if t not in page]
