@@ -382,7 +382,7 @@ class MicroMotion:
         """Bearing loads (8, m) [N] by part: ``pressure``, ``contact``, ``correction``,
         ``casing``, and the quantities the outputs report (centre distances, spring forces,
         casing contact force per gear)."""
-        phi, J = st["phi"], st["J"]
+        phi = st["phi"]
         i0, i1, w = _lerp_weights(phi, self.table.n_steps)
         p = np.asarray(P, dtype=float)[self.ctrl]                # (C, m)
         wp = w[:, None]
