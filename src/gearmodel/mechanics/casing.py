@@ -1,5 +1,6 @@
-"""Tooth tips in the casing bore of moving gears: the tip gap at every axial section, the rigid
-casing's contact and the casing wear of a break-in (Sections 5.6, 5.8.4; Figures 109, 131).
+"""Tooth tips in the casing bore of moving gears: tip angles, axial sections and the worn casing
+of a break-in (Sections 5.6, 5.8.4; Figures 109, 131). The gaps themselves are taken in
+:meth:`gearmodel.mechanics.micromotion.MicroMotion.state`.
 
 Frame: the pump frame of :mod:`gearmodel.mechanics.gear_loads`, each gear's bore centred at
 its nominal centre. A tooth tip's *pump angle* ``theta`` is its polar angle from ``+x`` at its
@@ -16,7 +17,7 @@ import numpy as np
 
 from gearmodel.errors import InputError
 
-__all__ = ["CasingProfile", "sealing_angle", "section_positions", "tip_angles", "tip_gap"]
+__all__ = ["CasingProfile", "sealing_angle", "section_positions", "tip_angles"]
 
 
 def section_positions(face_width, n_sections):
@@ -55,43 +56,6 @@ def sealing_angle(theta, gear):
     """The angle :func:`gearmodel.chambers.table.tip_sealing` takes (from the line of centres
     towards the other gear, upwards positive) of a pump angle ``theta`` of gear 0 or 1."""
     return np.asarray(theta, dtype=float) if gear == 0 else np.pi - np.asarray(theta, dtype=float)
-
-
-def tip_gap(theta, offset_x, offset_y, tip_radius, casing_radius, depth=0.0):
-    """Radial gap [m] between a tooth tip and the casing bore of an eccentric gear (Figure 109).
-
-    Parameters
-    ----------
-    theta : array_like
-        Pump angle of the tip [rad] at the gear's (displaced) centre.
-    offset_x, offset_y : array_like
-        Displacement of the gear axis from the bore centre at the tip's axial section [m].
-    tip_radius, casing_radius : float
-        ``r_a`` and the unworn bore radius ``R_c`` [m].
-    depth : array_like or callable
-        Casing wear depth [m] at the tip's bore angle: a number (array), or a function of the
-        bore angle [rad] (:meth:`CasingProfile.depth_at`).
-
-    Returns
-    -------
-    gap : ndarray
-        ``R_c + w(theta_c) - |e + r_a n(theta)|``: positive a clearance, negative the depth to
-        which the tip would cut into a rigid casing.
-    bore_angle : ndarray
-        ``theta_c``, the tip's polar angle at the bore centre [rad].
-
-    Notes
-    -----
-    Exact for a circular bore (the distance of the tip point from the bore centre along its
-    own ray): for ``|e| << r_a`` it is the linear gap ``c - e . n(theta)`` of Figure 109 to
-    ``|e|^2 / (2 r_a)`` (0.07 um at 50 um and ``r_a`` = 19.3 mm).
-    """
-    th = np.asarray(theta, dtype=float)
-    px = offset_x + tip_radius * np.cos(th)
-    py = offset_y + tip_radius * np.sin(th)
-    bore = np.arctan2(py, px)
-    w = depth(bore) if callable(depth) else depth
-    return casing_radius + w - np.hypot(px, py), bore
 
 
 @dataclass

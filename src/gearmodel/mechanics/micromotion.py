@@ -330,6 +330,13 @@ class MicroMotion:
         (:func:`gearmodel.mechanics.casing.tip_angles`: ``theta1 = -(phi_z + b_k)``,
         ``theta2 = pi + phi_z + phase + b_k`` with ``b_k = (2 k + 1) pi / N``), the sealed
         fractions by linear interpolation of their grid values (exact on the grid).
+
+        The gap of a tip is ``R_c + w(theta_c) - |e + r_a n(theta)|``: the radial distance at
+        the bore centre from the tip point to the (worn) bore, positive a clearance, negative
+        the depth a tip would cut into a rigid casing. Exact for a circular bore; to first
+        order the ``c - e . n`` of Figure 109 (:func:`gearmodel.hydraulics.openings.radial_tip_gap`
+        measures along the gear's ray and clips at 0; the two differ by ``|e_t|^2 / (2 r_a)``,
+        0.07 um at 50 um).
         """
         J = np.asarray(J, dtype=float)
         phi = np.broadcast_to(np.asarray(phi, dtype=float), J.shape[1:])

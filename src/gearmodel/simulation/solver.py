@@ -153,8 +153,8 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     if mechanics is not None and mechanics.micromotion:
         if pair is None:
             raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
-        mu = float(props.density(op.inlet_pressure)) * float(
-            props.state(np.array([[op.inlet_pressure]]))[2][0, 0])
+        rho, _, nu = props.state(np.array([[op.inlet_pressure]]))
+        mu = float(rho[0, 0] * nu[0, 0])             # the drain's film, inlet pressure
         others = [(t, build_network(t, circuit, leakage, ports, g, vl_area))
                   for t, g in center_tables]
         mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage, others)
@@ -358,7 +358,8 @@ def _line_ripple_start(m_in, m_r, volume, props, op, tank):
 
 def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None, journals=None):
     phi = np.mod(op.omega * ts, 2.0 * np.pi)
-    motion = model.mech.state(op.omega * ts, journals) if model.mech is not None else None
+    motion = (model.mech.state(op.omega * ts, journals, angles=True)
+              if model.mech is not None else None)
     V, dV, P, q_o, m_o, q_g, m_g = model.flows(ts, y, model.geometry(ts, len(ts), journals),
                                                motion=motion)
     rho_in, rho_out = f.density(P[0]), f.density(P[1])

@@ -246,15 +246,15 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
 
 
 def run_loads(prep, table, result):
-    """Loads on the gears (fixed centres) of an involute run, or ``None`` (CCHGP, a table
-    without force groups)."""
+    """Loads on the gears of an involute run (with the motion of a micro-motion run), or
+    ``None`` (CCHGP, a table without force groups)."""
     if prep.family != "involute" or not table.forces:
         return None
     from gearmodel.mechanics.gear_loads import gear_loads
 
-    length = None
-    if result.motion is not None:
-        length = prep.mechanics.geometry(table, prep.leakage.shaft_radius)[1]
+    # the bearings of the mechanics section, with the gears fixed or moving
+    length = (prep.mechanics.geometry(table, prep.leakage.shaft_radius)[1]
+              if prep.mechanics is not None else None)
     loads = gear_loads(table, result.phi, result.pressures, prep.pair, journal_length=length)
     loads.motion = result.motion
     return loads
