@@ -59,8 +59,8 @@ def _design_value(design):
 
 def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, inlet_bar=None,
                     fluid=None, grooves=None, leakage=None, ports=None, solver=None,
-                    mechanics=None, steps=None, center_distance_mm=None, casing_radius_mm=None,
-                    geometry=None, n_jobs=1, progress=None):
+                    mechanics=None, lateral=None, steps=None, center_distance_mm=None,
+                    casing_radius_mm=None, geometry=None, n_jobs=1, progress=None):
     """Simulate a pump to its periodic steady state (Chapter 5); what ``gearopt simulate`` runs.
 
     Parameters
@@ -81,6 +81,12 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
         journals; ``result.metrics["mechanics"]`` then carries the eccentricities, tip gaps
         and contact fractions, ``result.motion`` the per-sample state and, after a wear run,
         ``result.casing`` the worn bore (``CasingProfile.save`` writes a ``casing.npz``).
+    lateral : dict, optional
+        Keys of the ``lateral`` section (issue 11): ``{"model": "reynolds", "axial":
+        "dynamic", "pistons_mm": [12, 6]}`` replaces the fixed lateral gaps by the four
+        Reynolds films; ``result.metrics["lateral"]`` then carries the axial loads, the
+        thinnest films, the torque loss and the film leakage, ``result.lateral`` the
+        per-film-step outputs and pressure fields.
     steps, center_distance_mm, casing_radius_mm
         Geometry (``geometry`` section) when the table is built here.
     geometry : GeometryTable or path, optional
@@ -121,7 +127,7 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
               "center_distance_mm": center_distance_mm, "casing_radius_mm": casing_radius_mm}
     data = apply_overrides(data, values)
     for section, given in (("leakage", leakage), ("ports", ports), ("solver", solver),
-                           ("mechanics", mechanics)):
+                           ("mechanics", mechanics), ("lateral", lateral)):
         if given is False and section == "leakage":
             given = {"enabled": False}
         if given:

@@ -46,11 +46,14 @@ class _Model:
     """Right-hand side of the network (vectorized over columns of states); ``fluid`` is a
     :class:`gearmodel.fluid.table.TabulatedFluid`."""
 
-    def __init__(self, net, fluid, op, options, boundary, raw=None, mechanics=None):
+    def __init__(self, net, fluid, op, options, boundary, raw=None, mechanics=None, films=None):
         self.net, self.fluid, self.op, self.opt = net, fluid, op, options
         #: the moving-gear sub-model (:class:`gearmodel.mechanics.micromotion.MicroMotion`)
         #: or None (gears at their nominal centres)
         self.mech = mechanics
+        #: the lateral films (:class:`gearmodel.lubrication.films.LateralFilms`) or None (the
+        #: network's fixed LL/DL gaps)
+        self.films = films
         self.boundary = np.asarray(boundary, dtype=float)
         S = net.n_states
         self.S = S
@@ -80,6 +83,9 @@ class _Model:
         # the journal positions follow the pressures and fractions (8 states with micro-motion)
         self.j0 = S + self.n_fractions
         self.n_journal = 8 if mechanics is not None else 0
+        # then the gears' axial positions (2 states with floating gears, lateral.axial dynamic)
+        self.a0 = self.j0 + self.n_journal
+        self.n_axial = films.n_axial if films is not None else 0
         # RT circuit while the restriction is sized: the delivery line is held at its
         # target pressure (a boundary for the pump, see gearmodel.simulation.solver)
         self.hold_line = False
@@ -199,6 +205,8 @@ class _Model:
         h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
         if self.mech is not None:            # journal positions: 1e-5 of the clearance
             h[self.j0:self.j0 + self.n_journal] = 1e-5 * self.mech.C
+        if self.n_axial:                     # axial positions: 1e-5 of the mean gap
+            h[self.a0:self.a0 + self.n_axial] = 1e-5 * self.films.s.gap
         f1 = self(t, y[:, None] + np.diag(h))
         return (f1 - f0[:, None]) / h[None, :]
 
@@ -257,6 +265,14 @@ class _Model:
         V, dV, P, _, m_o, _, m_g = self.flows(t, p, geo, motion)
         self._sound = None
         mdot = self.Bo @ m_o + self.Bg @ m_g
+        films, w = self.films, None
+        if films is not None:
+            # the lateral films' mass flows (Eq 215's map of this film step), with the axial
+            # velocities of Eq 248 for floating gears
+            if self.n_axial:
+                w = films.axial_velocity(t, p, y2[self.a0:self.a0 + self.n_axial])
+            q_film, q_film_drain = films.flows(p, w)
+            mdot = mdot + q_film
         rho, K = (x[: self.S] for x in self._node_state)
         if self.dynamic:
             rho, K = rho_d, K_d
@@ -302,13 +318,16 @@ class _Model:
         else:
             dp = K / V.T * (mdot / rho - self.op.omega * dV.T)
         drain = m_g[n.drains].sum(axis=0) if len(n.drains) else np.zeros(dp.shape[1])
+        if films is not None:
+            drain = drain + q_film_drain
         back = self.to_out @ np.maximum(-m_o, 0.0)
         carry = self.to_in @ np.maximum(m_o, 0.0)
         suction = self.to_in @ np.maximum(-m_o, 0.0)
         if self.hold_line:
             dp[2] = 0.0
         parts = [dp] + ([dfv, dfg] if self.dynamic else []) + (
-            [journal_rates] if motion is not None else []) + [
+            [journal_rates] if motion is not None else []) + (
+            [w] if w is not None else []) + [
             m_o[n.inlet_port][None], m_o[n.outlet_port][None], drain[None], back[None],
             carry[None], suction[None], rel_in[None], rel_out[None]]
         out = np.vstack(parts)
@@ -364,7 +383,8 @@ def port_pressure_drop(net, table, op, options, props):
     return 0.5 * rho * (q / (options.cq_max * a)) ** 2
 
 
-def _tolerances(net, table, op, options, props, n_fractions, form="pressure", journal=None):
+def _tolerances(net, table, op, options, props, n_fractions, form="pressure", journal=None,
+                axial=None):
     """Absolute tolerances of the states: pressures [Pa] or node masses [kg], mass fractions,
     port masses [kg].
 
@@ -393,7 +413,9 @@ def _tolerances(net, table, op, options, props, n_fractions, form="pressure", jo
     m_rev = table.displacement * float(props.density(op.inlet_pressure))
     # journal positions [m]: 2e-4 of the clearance (10 nm at 50 um)
     jt = np.full(8, 2e-4 * journal) if journal else np.zeros(0)
-    tail = np.concatenate([np.full(n_fractions, 1e-9), jt, np.full(_Model.N_MASS, 1e-7 * m_rev)])
+    # axial positions [m] (floating gears): 1e-4 of the mean lateral gap (2 nm at 20 um)
+    at = np.full(2, 1e-4 * axial) if axial else np.zeros(0)
+    tail = np.concatenate([np.full(n_fractions, 1e-9), jt, at, np.full(_Model.N_MASS, 1e-7 * m_rev)])
     if form == "pressure":
         return np.concatenate([np.full(S, p_tol), tail])
     p_ref = np.full(S, np.sqrt(op.inlet_pressure * op.outlet_pressure))

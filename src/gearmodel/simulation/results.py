@@ -50,6 +50,9 @@ class SimulationResult:
         With micro-motion, per sample (:func:`gearmodel.simulation.motion.motion_samples`).
     casing : CasingProfile, optional
         After a wear run, the worn casing.
+    lateral : dict, optional
+        With the Reynolds films, their per-step outputs of the last revolution
+        (:func:`gearmodel.simulation.lateral.lateral_samples`).
     """
 
     phi: np.ndarray
@@ -68,6 +71,7 @@ class SimulationResult:
     final_state: np.ndarray | None = None
     motion: dict | None = None
     casing: object | None = None
+    lateral: dict | None = None
 
     def to_frame(self):
         """The time series as a flat :class:`pandas.DataFrame` (SI units)."""

@@ -36,6 +36,7 @@ Jacobian, revolution by revolution until the chamber pressures and the outlet fl
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -44,6 +45,7 @@ from scipy.integrate import solve_ivp
 from gearmodel import fluid as fl
 from gearmodel.errors import InputError, SolverError
 from gearmodel.fluid.table import TabulatedFluid
+from gearmodel.lubrication.films import LateralFilms
 from gearmodel.mechanics.micromotion import MicroMotion
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings, PortSettings
@@ -60,6 +62,13 @@ from gearmodel.simulation.motion import (
     metal_contact_error,
     metal_contact_event,
     motion_samples,
+)
+from gearmodel.simulation.lateral import (
+    balance_failed_error,
+    film_event,
+    integrate_with_films,
+    lateral_samples,
+    lateral_summary,
 )
 from gearmodel.simulation.options import SimulationOptions
 from gearmodel.simulation.results import SimulationResult, summary_metrics
@@ -81,7 +90,7 @@ def fluid_table_limit(op):
 
 def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", leakage=None,
              ports=None, grooves=None, options=None, vl_area=None, progress=None,
-             initial_state=None, mechanics=None, pair=None, center_tables=()):
+             initial_state=None, mechanics=None, pair=None, center_tables=(), lateral=None):
     """Periodic steady state of a pump at an operating point (Sections 5.1-5.6).
 
     Parameters
@@ -120,6 +129,12 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         With micro-motion, tables of the same pump on the same grid at other centre
         distances with their groove openings (:func:`gearmodel.mechanics.centre.centre_distances`):
         the geometry then follows the journals' centre distance (blended linearly).
+    lateral : LateralSettings, optional
+        ``model="reynolds"`` replaces the fixed lateral gaps (LL, DL) by the four Reynolds
+        films and, with ``axial="dynamic"``, lets the gears float on them
+        (:mod:`gearmodel.lubrication.films`, :mod:`gearmodel.simulation.lateral`); needs
+        ``pair``. The result then has ``lateral`` (:func:`lateral_samples`) and the summary
+        block ``metrics["lateral"]``.
 
     Returns
     -------
@@ -146,7 +161,15 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     leakage = leakage or LeakageSettings()
     # every table's network gets the port volumes and areas of the nominal table
     ports = PortSettings(**(ports or PortSettings()).resolved(table))
-    net = build_network(table, circuit, leakage, ports, grooves, vl_area)
+    films_on = lateral is not None and lateral.on
+    if films_on and pair is None:
+        raise InputError("simulate: lateral.model = reynolds needs the gear pair (pair=)")
+    if films_on and opt.cavitation == "dynamic":
+        raise InputError("simulate: lateral.model = reynolds runs with options.cavitation = "
+                         "'static' (the films carry no gas fractions)")
+    # the films replace the fixed lateral gaps LL and DL
+    leak_net = dataclasses.replace(leakage, lateral_gap=0.0) if films_on else leakage
+    net = build_network(table, circuit, leak_net, ports, grooves, vl_area)
     tank = op.inlet_pressure
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
     mech = None
@@ -155,17 +178,26 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
         rho, _, nu = props.state(np.array([[op.inlet_pressure]]))
         mu = float(rho[0, 0] * nu[0, 0])             # the drain's film, inlet pressure
-        others = [(t, build_network(t, circuit, leakage, ports, g, vl_area))
+        others = [(t, build_network(t, circuit, leak_net, ports, g, vl_area))
                   for t, g in center_tables]
         mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage, others)
-    model = _Model(net, props, op, opt, boundary, raw=f, mechanics=mech)
+    films = None
+    if films_on:
+        films = LateralFilms(table, net, lateral, pair, op, props, _shaft_radius(table, leakage))
+    model = _Model(net, props, op, opt, boundary, raw=f, mechanics=mech, films=films)
     T = 2.0 * np.pi / op.omega
     ns = opt.samples_per_revolution or output_samples(table.n_steps)
     ts = T * np.arange(ns + 1) / ns
     p_init = _initial_pressures(table, net, op)
     j_init = np.zeros(model.n_journal)
+    z_init = np.zeros(model.n_axial)
     if initial_state is not None:
         warm = np.asarray(initial_state, dtype=float)
+        if model.n_axial and warm.shape == (p_init.size + model.n_journal + 2,):
+            warm, z_init = warm[:-2], warm[-2:]
+            if not np.all(np.abs(z_init) < lateral.gap - lateral.min_film):
+                raise InputError("simulate: initial_state's axial positions leave less than "
+                                 f"lateral.min_film_um = {lateral.min_film * 1e6:g} um of film")
         if mech is not None and warm.shape == (p_init.size + 8,):
             warm, j_init = warm[:p_init.size], warm[p_init.size:]
             if not np.all(np.hypot(j_init[0::2], j_init[1::2]) < mech.C):
@@ -179,9 +211,9 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     frac0 = (np.concatenate([np.asarray(x, dtype=float) for x in fl.equilibrium_fractions(f, p_init)])
              if model.dynamic else np.zeros(0))
     y0 = np.concatenate([model.states_from_pressures(0.0, p_init, j_init), frac0, j_init,
-                         np.zeros(_Model.N_MASS)])
-    # states carried over between revolutions: pressures, fractions, journals
-    nk = net.n_states + model.n_fractions + model.n_journal
+                         z_init, np.zeros(_Model.N_MASS)])
+    # states carried over between revolutions: pressures, fractions, journals, axial positions
+    nk = net.n_states + model.n_fractions + model.n_journal + model.n_axial
     sizing = net.restriction is not None and opt.restriction_iterations > 0
     released = 0               # the revolution at whose end the line was released
     if net.restriction is not None:
@@ -194,11 +226,14 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         model.hold_line = sizing
     form = "mass" if model.mass_form else "density" if model.density_form else "pressure"
     atol = _tolerances(net, table, op, opt, props, model.n_fractions, form,
-                       mech.C if mech is not None else None)
-    events = metal_contact_event(model) if mech is not None else None
+                       mech.C if mech is not None else None,
+                       lateral.gap if model.n_axial else None)
+    events = [e for e in (metal_contact_event(model) if mech is not None else None,
+                          film_event(model) if model.n_axial else None) if e is not None]
+    events = events or None
     rtol = integrator_rtol(model, opt)
     history = []
-    prev = prev_j = None
+    prev = prev_j = prev_z = None
     vmax = float(np.max(net.volume[:, 3:])) if net.n_states > 3 else 1.0
     t0 = time.perf_counter()
     rev = 0
@@ -207,11 +242,14 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         start = (rev - 1) * T
         end = start + T
         model.evaluations_left = opt.max_evaluations
+        ivp = dict(method=opt.method, rtol=rtol, atol=atol, vectorized=True,
+                   **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
         try:
-            sol = solve_ivp(model, (start, end), y0, method=opt.method,
-                            t_eval=np.clip(start + ts, start, end),
-                            rtol=rtol, atol=atol, vectorized=True, events=events,
-                            **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
+            if films is not None:
+                sol = integrate_with_films(model, start, end, y0, ts, events, **ivp)
+            else:
+                sol = solve_ivp(model, (start, end), y0, t_eval=np.clip(start + ts, start, end),
+                                events=events, **ivp)
         except EvaluationBudgetExceeded as exc:
             deg = np.degrees((exc.args[0] - start) * op.omega)
             raise SolverError(f"simulate: revolution {rev} took more than solver.max_evaluations "
@@ -219,17 +257,20 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                               "deg of the revolution); raise it, or coarsen the tolerances"
                               ) from None
         if sol.status == 1:
-            raise metal_contact_error(model, sol, start, rev)
+            if mech is not None and len(sol.t_events[0]):
+                raise metal_contact_error(model, sol, start, rev)
+            raise balance_failed_error(model, sol, start, rev)
         if not sol.success:
             raise SolverError(f"simulate: the integrator failed in revolution {rev}: "
                                f"{sol.message}")
         S = net.n_states
-        journals = sol.y[model.j0:nk, :-1]
+        journals = sol.y[model.j0:model.j0 + model.n_journal, :-1]
         geo_s = model.geometry(start + ts[:-1], len(ts) - 1, journals if mech else None)
         samples = model.pressures(start + ts[:-1], sol.y[:S, :-1], geo_s)
         fractions = sol.y[S:S + model.n_fractions, :-1]
         masses = sol.y[nk:, -1] - y0[nk:]
-        j_end, j_start = (sol.y[model.j0:nk, -1], y0[model.j0:nk]) if mech else (None, None)
+        jn = model.j0 + model.n_journal
+        j_end, j_start = (sol.y[model.j0:jn, -1], y0[model.j0:jn]) if mech else (None, None)
         storage = (_node_masses(model, end, sol.y[:S, -1], j_end)
                    - _node_masses(model, start, y0[:S], j_start))
         y0 = np.concatenate([sol.y[:nk, -1], np.zeros(_Model.N_MASS)])
@@ -253,6 +294,11 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                 # and every journal's RMS change relative to the clearance
                 jrms = np.sqrt(np.mean((journals - prev_j) ** 2, axis=1)) / mech.C
                 change = max(change, float(np.max(jrms)))
+            if model.n_axial:
+                # and every gear's axial position relative to the mean gap
+                za = sol.y[model.a0:model.a0 + 2, :-1]
+                zrms = np.sqrt(np.mean((za - prev_z) ** 2, axis=1)) / lateral.gap
+                change = max(change, float(np.max(zrms)))
         qm = float(np.mean(q_out))
         # (m_in - m_out - m_drain) / m_in: the mass stored in the pump over the revolution
         # (zero at a periodic state) plus the integration error of the mass conservation;
@@ -298,7 +344,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
                     or rev >= opt.restriction_iterations):
                 sizing = model.hold_line = False
                 released = rev
-                j_end = y0[model.j0:nk] if mech else None
+                j_end = y0[model.j0:model.j0 + model.n_journal] if mech else None
                 p_end = model.pressures(end, y0[:S], model.geometry(end, 1, j_end))[:, 0]
                 p_end[2] = op.outlet_pressure + _line_ripple_start(
                     net_in + out, q_r, net.volume[0, 2], props, op, tank)
@@ -309,6 +355,8 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             break
         prev = samples
         prev_j = journals
+        if model.n_axial:
+            prev_z = sol.y[model.a0:model.a0 + 2, :-1]
     seconds = time.perf_counter() - t0
     res = _result(model, net, table, op, props, circuit, T, ts[:-1], samples, fractions,
                   journals)
@@ -318,17 +366,28 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.port_density = {"inlet": float(np.mean(props.density(res.pressures["inlet"]))),
                         "outlet": float(np.mean(props.density(res.pressures["outlet"])))}
     res.history = history
-    j_end = y0[model.j0:nk] if mech else None
+    j_end = y0[model.j0:model.j0 + model.n_journal] if mech else None
     res.final_state = model.pressures(rev * T, y0[:net.n_states],
                                       model.geometry(rev * T, 1, j_end))[:, 0]
     if mech is not None:
-        res.final_state = np.concatenate([res.final_state, y0[model.j0:nk]])
+        res.final_state = np.concatenate([res.final_state, y0[model.j0:model.j0 + 8]])
         res.casing = mech.casing if not mech.rigid else None
+    if model.n_axial:
+        res.final_state = np.concatenate([res.final_state, y0[model.a0:model.a0 + 2]])
     res.metrics = summary_metrics(res, table, op, seconds, rev, circuit)
+    if films is not None:
+        z_s = sol.y[model.a0:model.a0 + 2, :-1] if model.n_axial else None
+        res.lateral = lateral_samples(films, start + ts[:-1], samples, z_s)
+        res.metrics["lateral"] = lateral_summary(res.lateral, lateral)
     last = history[-1]
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
                                    and last["mass_stored"] < MASS_TOL)
     return res
+
+
+def _shaft_radius(table, leakage):
+    """The leakage model's shaft radius [m] (default ``0.6 r_f``)."""
+    return leakage.shaft_radius if leakage.shaft_radius is not None else 0.6 * table.root_radius
 
 
 def _line_ripple_start(m_in, m_r, volume, props, op, tank):

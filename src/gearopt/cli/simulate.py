@@ -73,6 +73,9 @@ def add_parser(subparsers):
                    help="move the gears on their journal bearings (mechanics.micromotion)")
     p.add_argument("--casing", metavar="CASING.npz",
                    help="a worn casing (the casing.npz of a wear run; needs --micromotion)")
+    p.add_argument("--lateral", choices=("fixed", "reynolds"),
+                   help="lateral gaps: fixed-height LL/DL connections (default) or the four "
+                        "Reynolds films (lateral.model)")
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes for the chamber model (default 2)")
     p.add_argument("--out", required=True, metavar="DIR", help="a new (or empty) folder")
     p.set_defaults(func=run)

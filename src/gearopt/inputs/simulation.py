@@ -244,6 +244,45 @@ class MechanicsSpec(_Strict):
         return self
 
 
+class LateralSpec(_Strict):
+    """Lateral lubricating films (:class:`gearmodel.lubrication.films.LateralSettings`)."""
+
+    model: Literal["fixed", "reynolds"] = "fixed"
+    mesh: Literal["coarse", "medium", "fine"] | int = "medium"
+    gap_um: float = Field(default=20.0, ge=0.5, le=500.0)
+    axial: Literal["static", "dynamic"] = "static"
+    pistons_mm: list[float] = Field(default_factory=lambda: [0.0, 0.0], min_length=2,
+                                    max_length=2)
+    steps: int = Field(default=90, ge=12, le=3600)
+    min_film_um: float = Field(default=1.0, gt=0.0, le=100.0)
+    wedge: bool = True
+
+    @field_validator("pistons_mm")
+    @classmethod
+    def _pistons(cls, v):
+        if any(not (0.0 <= d <= 200.0) for d in v):
+            raise ValueError(f"lateral.pistons_mm = {v}: allowed two diameters in [0, 200] mm "
+                             "(driver, driven)")
+        return v
+
+    @field_validator("mesh")
+    @classmethod
+    def _mesh(cls, v):
+        from gearmodel.lubrication.mesh import MAX_TRIANGLES, MIN_TRIANGLES
+
+        if isinstance(v, int) and not MIN_TRIANGLES <= v <= MAX_TRIANGLES:
+            raise ValueError(f"lateral.mesh = {v}: allowed coarse, medium, fine or a triangle "
+                             f"count in [{MIN_TRIANGLES}, {MAX_TRIANGLES}]")
+        return v
+
+    @model_validator(mode="after")
+    def _film(self):
+        if self.min_film_um >= self.gap_um:
+            raise ValueError(f"lateral.min_film_um = {self.min_film_um:g}: allowed below "
+                             f"lateral.gap_um = {self.gap_um:g}")
+        return self
+
+
 class SimulationFile(_Strict):
     """A simulation: design, operating point, circuit, fluid, grooves, leakage, ports, solver."""
 
@@ -259,6 +298,7 @@ class SimulationFile(_Strict):
     ports: PortSpec = PortSpec()
     solver: SolverSpec = SolverSpec()
     mechanics: MechanicsSpec = MechanicsSpec()
+    lateral: LateralSpec = LateralSpec()
 
     @field_validator("circuit", mode="before")
     @classmethod

@@ -46,6 +46,7 @@ OVERRIDES = {
     "max_revolutions": ("solver", "max_revolutions"),
     "micromotion": ("mechanics", "micromotion"),
     "casing": ("mechanics", "casing", "profile"),
+    "lateral": ("lateral", "model"),
 }
 
 
@@ -206,6 +207,10 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     if casing is not None:
         with atomic_path(out / "casing.npz") as tmp:
             casing.save(tmp)
+    lateral = getattr(result, "lateral", None)
+    if lateral is not None:
+        with atomic_path(out / "films.npz") as tmp:
+            save_films(tmp, lateral)
     header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
               "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
               "#   gearopt simulate simulation.yaml --out NEW_DIR"
@@ -243,6 +248,21 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
             block.update(motion_summary(result.motion))
         result.metrics["mechanics"] = block
     return result, table, geometry_seconds, seconds, loads
+
+
+def save_films(path, lateral):
+    """``films.npz`` of a run with the Reynolds films: the face mesh [m], the pressure fields
+    [Pa] of the four films (:data:`gearmodel.lubrication.films.FACES`) at a few phases of the
+    last revolution, and the per-film-step outputs (:func:`gearmodel.simulation.lateral.lateral_samples`)."""
+    from gearmodel.lubrication.films import FACES
+
+    arrays = {k: np.asarray(v) for k, v in lateral.items() if k != "fields"}
+    arrays["field_t"] = np.array([t for t, _, _ in lateral["fields"]])
+    arrays["fields"] = np.array([np.stack(f) for _, f, _ in lateral["fields"]])   # (k, 4, N) [Pa]
+    arrays["gaps"] = np.array([np.stack(h) for _, _, h in lateral["fields"]])     # (k, 4, N) [m]
+    arrays["faces"] = np.array([f"{g}_{f}" for g, f, _ in FACES])
+    with open(path, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
 
 
 def run_loads(prep, table, result):
@@ -462,7 +482,8 @@ def execute(prep, table, progress=None):
         res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
                        leakage=prep.leakage, ports=prep.ports, grooves=grooves,
                        options=prep.options, vl_area=prep.vl_area, progress=progress,
-                       mechanics=prep.mechanics, pair=prep.pair, center_tables=others)
+                       mechanics=prep.mechanics, pair=prep.pair, center_tables=others,
+                       lateral=prep.lateral)
     except InputError as exc:
         raise InputError(f"{prep.where}: {first_line(exc)}") from None
     return res, time.perf_counter() - t0

@@ -1,0 +1,372 @@
+"""The four lateral lubricating films of a pump in the lumped simulator, and the gears' axial
+motion (Sections 5.7.2, 5.8.3, 5.9; Eqs 215-222, 248-249).
+
+Sub-model of :mod:`gearmodel.simulation` chosen by ``LateralSettings(model="reynolds")``; the
+default ``"fixed"`` keeps the fixed-height lateral gap connections LL and DL of the network.
+
+Per film step (``steps`` per revolution, at fixed times) the Reynolds equation of every face
+is solved as an affine map (:class:`gearmodel.lubrication.reynolds.FilmMap`) of the
+pressures of its boundary control areas: every outline node takes the pressure of the tooth
+space it borders (the nodes of a tooth tip a linear blend of the two spaces beside it, the tip
+land being the radial gap between them) and the bore nodes the shaft drain, which is the
+inlet volume as for DL. The map carries the film's state of that step: the gap heights of
+Eq 218 from the gear's axial position and the tilt of its axis (the journals, with moving
+gears), the squeeze from their rates, and the density and viscosity of the fluid model at
+the film's pressure field of the step before (one fixed-point pass per step). Between film
+steps the lumped model's right-hand side evaluates the maps at its own chamber pressures, so
+the films' flows, forces and torques follow the pressures continuously and implicitly (the
+BDF integrator sees them in its Jacobian): Section 5.9 solves the films at fixed steps and
+advances them with RK2, holding their flows between steps.
+
+Axial motion (``axial``):
+
+- ``"static"``: the gears are held at equal mean gaps (``w = 0``); the thrust the axial
+  balance must supply is reported.
+- ``"dynamic"``: each gear's axial position is a state; its velocity is the root of the
+  axial force balance Eq 248, which is linear in ``w`` (the squeeze term), with the
+  radial-surface pressure force and the contact force of the force groups (Eqs 213, 226-238),
+  the films and an optional balancing piston (Figure 156) at the delivery pressure. The
+  squeeze coefficient of each face is scaled by ``(h_step / h)^3`` between film steps (exact
+  for a uniform gap), so that a gear approaching a bushing within a step is braked as the gap
+  closes. A film below ``min_film`` stops the run: the balance failed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from gearmodel.errors import InputError
+from gearmodel.lubrication.mesh import face_mesh, triangle_count
+from gearmodel.lubrication.reynolds import FilmSolver
+
+__all__ = ["FACES", "LateralFilms", "LateralSettings", "face_outline"]
+
+#: the four films: (gear, face, delta of Eq 219)
+FACES = (("driver", "top", -1.0), ("driver", "bottom", 1.0),
+         ("driven", "top", -1.0), ("driven", "bottom", 1.0))
+MODELS = ("fixed", "reynolds")
+AXIAL = ("static", "dynamic")
+
+
+@dataclass(frozen=True)
+class LateralSettings:
+    """Inputs of the lateral-film sub-model (SI).
+
+    Attributes
+    ----------
+    model : {"fixed", "reynolds"}
+        ``"fixed"`` keeps the network's LL/DL gap connections; ``"reynolds"`` replaces them by
+        the four films.
+    mesh : str or int
+        ``coarse``, ``medium``, ``fine`` (600, 2400, 9600 triangles per face) or a triangle
+        count.
+    gap : float
+        Mean gap of every face at the centred gear [m].
+    axial : {"static", "dynamic"}
+    pistons : (float, float)
+        Balancing-piston diameters [m] of driver and driven gear (0: none), at the delivery
+        pressure, acting against the gear's mean axial load.
+    steps : int
+        Film solves per revolution (>= 12).
+    min_film : float
+        Smallest film [m] counted as a full film (``film_ok``); below it the dynamic balance
+        has failed (default 1 um: the combined roughness of lapped faces).
+    wedge : bool
+        The rotation (Couette) term of Eq 215; False leaves pure pressure flow and squeeze.
+    shaft_radius : float, optional
+        Bore of the face mesh [m]; default the leakage model's shaft radius (0.6 r_f).
+    """
+
+    model: str = "fixed"
+    mesh: object = "medium"
+    gap: float = 20e-6
+    axial: str = "static"
+    pistons: tuple = (0.0, 0.0)
+    steps: int = 90
+    min_film: float = 1e-6
+    wedge: bool = True
+    shaft_radius: float | None = None
+
+    def __post_init__(self):
+        if self.model not in MODELS:
+            raise InputError(f"lateral.model = {self.model!r}: allowed {', '.join(MODELS)}")
+        if self.axial not in AXIAL:
+            raise InputError(f"lateral.axial = {self.axial!r}: allowed {', '.join(AXIAL)}")
+        triangle_count(self.mesh)
+        if not (np.isfinite(self.gap) and 0.5e-6 <= self.gap <= 500e-6):
+            raise InputError(f"lateral.gap_um = {self.gap * 1e6:g}: allowed [0.5, 500] um")
+        if not (np.isfinite(self.min_film) and 0.0 < self.min_film < self.gap):
+            raise InputError(f"lateral.min_film_um = {self.min_film * 1e6:g}: allowed (0, "
+                             f"gap_um = {self.gap * 1e6:g}) um")
+        if len(self.pistons) != 2 or not all(np.isfinite(d) and 0.0 <= d <= 0.2
+                                             for d in self.pistons):
+            raise InputError(f"lateral.pistons_mm = {list(self.pistons)}: allowed two diameters "
+                             "in [0, 200] mm (driver, driven)")
+        if not (isinstance(self.steps, (int, np.integer)) and 12 <= self.steps <= 3600):
+            raise InputError(f"lateral.steps = {self.steps!r}: allowed an integer in [12, 3600]")
+
+    @property
+    def on(self):
+        return self.model == "reynolds"
+
+
+def face_outline(pair, table):
+    """Transverse outline [m] of gear 1 in its frame at ``phi = 0`` (space 0 centred on +x,
+    tooth ``k`` at ``-(2k + 1) pi / N``, as :func:`gearmodel.mechanics.casing.tip_angles`)."""
+    from gearmodel.profiles.planar import rotate
+    from gearmodel.profiles.outline import gear_outline
+
+    if getattr(pair, "family", "involute") not in ("involute", None) or table.family == "cchgp":
+        raise InputError("lateral.model = reynolds: the face mesh is built for involute designs "
+                         f"(this design is {table.family!r})")
+    ring = gear_outline(pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum,
+                        pair.alpha_d, pair.alpha_c, pair.rho_d, pair.rho_c)
+    # tooth 0 is centred on +y: turn it to +pi/N (tooth -1 of the tables, space 0 on +x)
+    return rotate(ring, np.pi / table.teeth - 0.5 * np.pi) * table.module
+
+
+def _rot(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def _boundary_weights(mesh, teeth, tip_radius, tip_half_angle, sign):
+    """(N_b, N + 1) weights of the tooth spaces and the drain (last) for the boundary nodes.
+
+    The space index of an outline node at angle ``theta`` is the integer nearest to ``sign
+    theta N / 2 pi`` (spaces at integers, teeth at half-integers). The nodes of a tooth tip
+    (radius within 1e-6 of the tip radius, inside the tip's half angle) get no weights: the
+    tip land faces the casing bore, a wall for the lateral film (the radial gap between them is
+    the network's RL connection). With the tip at the pressures of the spaces beside it
+    instead (blended linearly across the land), the film's conductance between neighbouring
+    spaces of Ref 2 fell with the mesh (2.09, 1.80, 1.71e-15 m^4 at 560, 2290, 9350
+    triangles) where with the wall it rises (1.29, 1.45, 1.57e-15): both tend to the same
+    limit, and the wall needs no assumption on the radial gap's pressure profile.
+    """
+    z = int(teeth)
+    P = mesh.points[mesh.outer]
+    theta = np.arctan2(P[:, 1], P[:, 0])
+    r = np.hypot(P[:, 0], P[:, 1])
+    s = sign * theta * z / (2.0 * np.pi)
+    near = np.rint(s).astype(int) % z
+    u = (s - (np.floor(s) + 0.5)) / (tip_half_angle * z / (2.0 * np.pi))  # -1..1 on the land
+    tip = (r >= tip_radius * (1.0 - 1e-6)) & (np.abs(u) <= 1.0 + 1e-9)
+    W = np.zeros((len(mesh.outer) + len(mesh.inner), z + 1))
+    rows = np.flatnonzero(~tip)
+    W[rows, near[rows]] = 1.0
+    W[len(P):, z] = 1.0
+    return W
+
+
+class LateralFilms:
+    """The four films of a pump and the gears' axial motion.
+
+    Parameters
+    ----------
+    table : GeometryTable
+    net : Network
+        The network built without LL/DL (``LeakageSettings(lateral_gap=0)``).
+    settings : LateralSettings
+    pair : GearPair
+    op : OperatingPoint
+    props : TabulatedFluid
+    shaft_radius : float
+        Default bore radius [m] (the leakage model's shaft).
+    """
+
+    def __init__(self, table, net, settings, pair, op, props, shaft_radius):
+        self.s = settings
+        self.table, self.net, self.op, self.props = table, net, op, props
+        z = table.teeth
+        self.z = z
+        ring = face_outline(pair, table)
+        rb = settings.shaft_radius if settings.shaft_radius is not None else shaft_radius
+        self.mesh = face_mesh(ring, rb, triangle_count(settings.mesh))
+        tip_r = float(np.max(np.hypot(ring[:, 0], ring[:, 1])))
+        th = float(table.tip_half_angle)
+        # gear 1's mesh frame is its own; gear 2's is gear 1's turned by pi + phase (the
+        # chamber model's point reflection), where its space k sits at s = +theta N / 2 pi
+        self.solvers = (FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, -1.0)),
+                        FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, 1.0)))
+        self.phase2 = float(table.inputs.get("gear2_phase_rad", 0.0))
+        theta = float(table.rotation)
+        # helix: the section at z is the transverse pair at phi + Theta (1/2 - z/H)
+        self.face_offset = {"top": -0.5 * theta, "bottom": 0.5 * theta}
+        # group -> network node: the spaces of each gear; the drain (last group) is the inlet
+        # source as for DL, a boundary pressure ``gb`` whose flow leaves the pump
+        S = net.n_states
+        self.S = S
+        self.Wn = []
+        for g, name in enumerate(("V1", "V2")):
+            sl = net.dc_slices[name]
+            W = np.zeros((z + 1, S))
+            W[np.arange(z), np.arange(sl.start, sl.start + z)] = 1.0
+            self.Wn.append(W)
+        self.gb = np.zeros(z + 1)
+        self.gb[z] = op.inlet_pressure
+        self.dynamic = settings.axial == "dynamic"
+        self.n_axial = 2 if self.dynamic else 0
+        self.piston_area = np.pi * np.asarray(settings.pistons, dtype=float) ** 2 / 4.0
+        self._external_axial(table, pair)
+        # the piston pushes against the gear's mean axial load at the nominal pressures
+        self.piston_sign = -np.sign(self._fz_nominal)
+        self.omega = op.omega
+        self.maps = None
+        self.fields = None
+        self.record = []
+
+    # -- external axial load (force groups and contact), per grid step ------------------
+    def _external_axial(self, table, pair):
+        """Per-step maps of the radial-surface and contact axial forces on each gear from the
+        network node pressures: ``Fz_g = A[g] p + uc[g] max(-IM p, 0)``."""
+        n, S, z = table.n_steps, self.S, self.z
+        if not table.forces:
+            raise InputError("lateral.model = reynolds: the geometry table has no force groups "
+                             "(rebuild it)")
+        from gearmodel.mechanics.gear_loads import unit_contact
+
+        A = np.asarray(table.forces["A"])[..., 2]            # (n, 2, 2N + 2)
+        IM = np.asarray(table.forces["IM"])[:, 1, :, 2]      # driven gear's z-moment
+        cols = np.zeros((2 * z + 2, S))
+        for g, name in enumerate(("V1", "V2")):
+            sl = self.net.dc_slices[name]
+            cols[g * z + np.arange(z), sl.start + np.arange(z)] = 1.0
+        cols[2 * z, 0] = cols[2 * z + 1, 1] = 1.0             # in, out
+        self.A_ext = A @ cols                                  # (n, 2, S)
+        self.IM_ext = IM @ cols                                # (n, S)
+        uf, _ = unit_contact(table, pair, table.phi)
+        self.uc_ext = uf[:, :, 2]                              # (n, 2)
+        p0 = np.full(S, self.op.inlet_pressure)
+        p0[1] = self.op.outlet_pressure
+        self._fz_nominal = np.mean(self.external_force(table.phi, p0[:, None] * np.ones(n)), axis=1)
+
+    def external_force(self, phi, p):
+        """Axial force [N] (2, m) of the radial surfaces and the contact at driver angles
+        ``phi`` (m,) for node pressures ``p`` (S, m)."""
+        n = self.table.n_steps
+        s = np.mod(np.asarray(phi, dtype=float) - self.table.phi[0], 2.0 * np.pi) / (2.0 * np.pi) * n
+        i = np.floor(s).astype(int) % n
+        j = (i + 1) % n
+        u = s - np.floor(s)
+        # linear in the angle between the grid steps, as the force groups of gear_loads
+        A = (1.0 - u)[:, None, None] * self.A_ext[i] + u[:, None, None] * self.A_ext[j]
+        IM = (1.0 - u)[:, None] * self.IM_ext[i] + u[:, None] * self.IM_ext[j]
+        uc = (1.0 - u)[:, None] * self.uc_ext[i] + u[:, None] * self.uc_ext[j]
+        fp = np.einsum("mgs,sm->gm", A, p)
+        driven = np.maximum(-np.einsum("ms,sm->m", IM, p), 0.0)
+        return fp + uc.T * driven[None, :]
+
+    def piston_force(self, p):
+        """Balancing-piston forces [N] (2, m) at the delivery pressure ``p[1]``."""
+        return self.piston_sign[:, None] * self.piston_area[:, None] * (p[1] - self.op.inlet_pressure)[None, :]
+
+    # -- film states -----------------------------------------------------------------
+    def mean_gaps(self, zpos):
+        """Mean gaps (4,) [m] of :data:`FACES` at axial positions ``zpos`` (2,) [m] (up +)."""
+        zp = np.asarray(zpos, dtype=float)
+        return np.array([self.s.gap - zp[0], self.s.gap + zp[0],
+                         self.s.gap - zp[1], self.s.gap + zp[1]])
+
+    def _frame(self, gear, face, phi):
+        """Rotation (2, 2) of the mesh frame into the pump frame and the gear's signed speed."""
+        pf = phi + self.face_offset[face]
+        if gear == 0:
+            return _rot(-pf), -self.omega          # clockwise driver
+        return _rot(np.pi + self.phase2 + pf), self.omega
+
+    def update(self, t, p, zpos=(0.0, 0.0), tilt=None):
+        """Solve the four films at time ``t`` for node pressures ``p`` (S,), axial positions
+        ``zpos`` (2,) [m] and ``tilt`` (2, 4) ``(dtheta_x, dtheta_y, omega_x, omega_y)`` of
+        each gear's axis (zero without moving gears)."""
+        phi = self.omega * t
+        tilt = np.zeros((2, 4)) if tilt is None else np.asarray(tilt, dtype=float)
+        hbar = self.mean_gaps(zpos)
+        maps, fields, gaps = [], [], []
+        pts = self.mesh.points
+        for f, (gname, face, delta) in enumerate(FACES):
+            g = 0 if gname == "driver" else 1
+            R, om = self._frame(g, face, phi)
+            X = pts @ R.T
+            tx, ty, wx, wy = tilt[g]
+            h = hbar[f] + delta * (tx * X[:, 1] - ty * X[:, 0])
+            hdot = delta * (wx * X[:, 1] - wy * X[:, 0])
+            gp = self.Wn[g] @ p + self.gb
+            # density and viscosity at the film's field of the step before (first step: the
+            # mean of its boundary pressures)
+            pf = self.fields[f] if self.fields is not None else np.full(len(pts), gp.mean())
+            rho, _, nu = self.props.state(pf[None, :])
+            rho, mu = rho[0], rho[0] * nu[0]
+            if np.min(h) <= 0.0:
+                raise FilmClosed(gname, face, float(np.min(h)))
+            fm = self.solvers[g].solve(h, hdot, rho, mu, om, wedge=self.s.wedge)
+            maps.append(fm)
+            fields.append(fm.field(gp))
+            gaps.append(h)
+        self.maps, self.fields, self.gaps, self.hbar_step = maps, fields, gaps, hbar
+        self._assemble()
+
+    def _assemble(self):
+        """Network-space matrices of the current maps: flows ``Q = -(L p + q0 + qw w)``,
+        film forces ``F_g = a_g p + b_g + c_g w_g``."""
+        S = self.S
+        self.L = np.zeros((S, S))
+        self.q0 = np.zeros(S)
+        self.qw = np.zeros((S, 2))
+        self.fa = np.zeros((2, S))
+        self.fb = np.zeros(2)
+        self.fc = np.zeros(4)                 # per face: d F_z / d w (negative)
+        self.drain = (np.zeros(S), 0.0, np.zeros(2))
+        dl, d0, dw = np.zeros(S), 0.0, np.zeros(2)
+        for f, (gname, face, delta) in enumerate(FACES):
+            g = 0 if gname == "driver" else 1
+            fm, W, gb = self.maps[f], self.Wn[g], self.gb
+            # g = W p + gb (the drain at the inlet source pressure)
+            self.L += W.T @ fm.L @ W
+            self.q0 += W.T @ (fm.q0 + fm.L @ gb)
+            self.qw[:, g] += delta * (W.T @ fm.qw)
+            self.fa[g] += delta * (fm.force @ W)
+            self.fb[g] += delta * (fm.force @ gb + fm.force0)
+            self.fc[f] = fm.force_w                    # delta * delta
+            dl += fm.L[-1] @ W
+            d0 += fm.q0[-1] + fm.L[-1] @ gb
+            dw[g] += delta * fm.qw[-1]
+        self.drain = (dl, d0, dw)
+
+    def axial_velocity(self, t, p, zpos):
+        """Eq 248 solved for ``w`` (2, m) at node pressures ``p`` (S, m) and axial positions
+        ``zpos`` (2, m)."""
+        phi = self.omega * np.broadcast_to(np.atleast_1d(t), (p.shape[1],))
+        ext = self.external_force(phi, p) + self.piston_force(p)
+        film = self.fa @ p + self.fb[:, None]
+        hb = self.mean_gaps(zpos)                                      # (4, m)
+        scale = (self.hbar_step[:, None] / np.maximum(hb, 1e-9)) ** 3
+        c = self.fc[:, None] * scale
+        cg = np.vstack([c[0] + c[1], c[2] + c[3]])
+        return -(ext + film) / cg
+
+    def flows(self, p, w=None):
+        """Film mass flows into the network nodes (S, m) and into the drain (m,)."""
+        Q = -(self.L @ p + self.q0[:, None])
+        dl, d0, dw = self.drain
+        qd = -(dl @ p + d0)
+        if w is not None:
+            Q = Q - self.qw @ w
+            qd = qd - dw @ w
+        return Q, qd
+
+    def min_gap(self, zpos):
+        """Smallest gap (4, m) of every face at axial positions ``zpos`` (2, m), the tilt of
+        the last film step kept."""
+        hb = self.mean_gaps(zpos)
+        spread = np.array([fm.h_min for fm in self.maps]) - self.hbar_step
+        return hb + spread[:, None]
+
+
+class FilmClosed(RuntimeError):
+    """A film's gap reached zero on the face during a film step."""
+
+    def __init__(self, gear, face, h):
+        super().__init__(f"the {gear} {face} film closed ({h * 1e6:.3g} um)")
+        self.gear, self.face, self.h = gear, face, h

@@ -1,0 +1,216 @@
+"""Steady compressible Reynolds equation of a lateral film (Eqs 215-222) by linear finite
+elements (scikit-fem) on a :class:`gearmodel.lubrication.mesh.FaceMesh`.
+
+scikit-fem (BSD-3, pure numpy/scipy, installs from a wheel) assembles the forms on the fixed
+mesh; every film state (gap heights, squeeze rates, density and viscosity) is one assembly
+and one sparse LU factorisation (scipy's SuperLU). The film is then an affine map from the
+pressures of its boundary control areas ``g`` and the gear's axial velocity ``w`` to the
+pressure field, the mass flows into the control areas, the axial force, the tilting moments
+and the torque loss (:class:`FilmMap`): the lumped model evaluates that map at every
+right-hand-side call, so the films are coupled implicitly to the chamber pressures.
+
+Equation (weak form, Dirichlet on the whole boundary)::
+
+    int c grad(p).grad(v) dA = int rho h (u / 2).grad(v) dA - int rho hdot v dA,
+    c = rho h^3 / (12 mu),
+
+the conservative form of Eq 215, ``div(-c grad p + rho h u / 2) + rho hdot = 0`` (Eq 215 as
+printed drops ``(h / 2) u.grad(rho)``, which vanishes at a uniform density). ``u`` is the
+velocity of the gear surface relative to the bushing (Eq 216, ``Omega x r``; the bushing is at
+rest) and ``hdot`` the rate of the gap at a point fixed to the bushing (Eq 218). The gear frame
+of the mesh is a rotation of the bushing frame, which leaves the equation unchanged: the gap
+and its rate are evaluated at the nodes' bushing-frame positions and ``u`` in gear-frame
+components.
+
+The mass flow leaving the film into a boundary control area is the consistent (reaction)
+flux ``-sum_i (K p - F)_i`` over its boundary nodes: exact to round-off in the balance
+``sum of the flows = -int rho hdot dA``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+from skfem import Basis, BilinearForm, ElementTriP1, LinearForm, MeshTri, asm
+from skfem.helpers import dot, grad
+
+
+@BilinearForm
+def _diffusion(u, v, w):
+    return w["c"] * dot(grad(u), grad(v))
+
+
+@BilinearForm
+def _mass(u, v, w):
+    return u * v
+
+
+@LinearForm
+def _wedge(v, w):
+    # rho h (u / 2) . grad(v)
+    return w["rh"] * 0.5 * (w["ux"] * grad(v)[0] + w["uy"] * grad(v)[1])
+
+
+@LinearForm
+def _source(v, w):
+    return w["s"] * v
+
+
+@LinearForm
+def _spin(v, w):
+    # (h / 2) (x dv/dy - y dv/dx): the pressure-gradient part of the shear torque
+    return 0.5 * w["h"] * (w["x"] * grad(v)[1] - w["y"] * grad(v)[0])
+
+
+@dataclasses.dataclass
+class FilmMap:
+    """Affine map of one film state: ``p = P g + p0 + pw w`` and its integrals.
+
+    ``g`` (G,) are the control-area pressures [Pa] and ``w`` the axial velocity [m/s] that
+    enters the squeeze term as ``hdot = delta w`` (the sign ``delta`` of Eq 219 is folded in).
+
+    Attributes
+    ----------
+    P, p0, pw : ndarray (N, G), (N,), (N,)
+        Nodal pressure field.
+    L, q0, qw : ndarray (G, G), (G,), (G,)
+        Mass flows into the control areas ``Q = -(L g + q0 + qw w)`` [kg/s]. ``L`` is
+        symmetric with zero row sums (a uniform pressure drives no flow).
+    force, force0, force_w : ndarray (G,), float, float
+        ``int p dA`` [N] (the face's normal force, without the sign of Eq 220).
+    mx, my : tuple of (ndarray (G,), float, float)
+        ``int p x dA``, ``int p y dA`` [N m] in the gear frame.
+    torque, torque0, torque_w : ndarray (G,), float, float
+        Torque [N m] the film puts against the gear's rotation (Eqs 221-222, shear at the gear
+        surface).
+    h_min : float
+        Smallest gap [m] on the face.
+    """
+
+    P: np.ndarray
+    p0: np.ndarray
+    pw: np.ndarray
+    L: np.ndarray
+    q0: np.ndarray
+    qw: np.ndarray
+    force: np.ndarray
+    force0: float
+    force_w: float
+    mx: tuple
+    my: tuple
+    torque: np.ndarray
+    torque0: float
+    torque_w: float
+    h_min: float
+
+    def field(self, g, w=0.0):
+        return self.P @ g + self.p0 + self.pw * w
+
+    def flows(self, g, w=0.0):
+        """Mass flows into the control areas [kg/s] (G,) or (G, m) for ``g`` (G,) or (G, m)."""
+        return -(self.L @ g + _col(self.q0, g) + _col(self.qw, g) * w)
+
+
+def _col(v, g):
+    """``v`` (G,) shaped to broadcast against ``g`` (G,) or (G, m)."""
+    return v if np.ndim(g) == 1 else v[:, None]
+
+
+class FilmSolver:
+    """Finite-element Reynolds solver on one face mesh.
+
+    Parameters
+    ----------
+    mesh : FaceMesh
+    boundary_weights : ndarray (N_b, G)
+        For every boundary node (``mesh.outer`` then ``mesh.inner``) the weights of the
+        control-area pressures that set its pressure (rows sum to 1), or a row of zeros for a
+        node on a wall (no flux through the boundary there).
+    """
+
+    def __init__(self, mesh, boundary_weights):
+        self.mesh = mesh
+        m = MeshTri(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.triangles.T))
+        self.basis = Basis(m, ElementTriP1(), intorder=4)
+        N = len(mesh.points)
+        bnodes = np.concatenate([mesh.outer, mesh.inner]).astype(int)
+        B = np.asarray(boundary_weights, dtype=float)
+        if B.shape[0] != len(bnodes):
+            raise ValueError("FilmSolver: one weight row per boundary node")
+        # a boundary node with no weights is free: zero normal flux (natural condition)
+        fixed = B.sum(axis=1) > 0.0
+        self.bnodes, self.B = bnodes[fixed], B[fixed]
+        interior = np.ones(N, dtype=bool)
+        interior[self.bnodes] = False
+        self.inodes = np.flatnonzero(interior)
+        xq = np.asarray(self.basis.global_coordinates())
+        self.xq, self.yq = xq[0], xq[1]
+        self.M = asm(_mass, self.basis).tocsr()
+        ones = np.ones(N)
+        self.w_area = self.M @ ones
+        self.w_x = self.M @ mesh.points[:, 0]
+        self.w_y = self.M @ mesh.points[:, 1]
+        self.r2q = self.xq ** 2 + self.yq ** 2
+
+    def interpolate(self, nodal):
+        return np.asarray(self.basis.interpolate(np.asarray(nodal, dtype=float)))
+
+    def solve(self, h, hdot, rho, mu, omega, wedge=True):
+        """Film map of one state.
+
+        Parameters
+        ----------
+        h, hdot : ndarray (N,)
+            Gap [m] and its rate without the axial velocity [m/s] at the nodes.
+        rho, mu : ndarray (N,)
+            Density [kg/m^3] and dynamic viscosity [Pa s] at the nodes.
+        omega : float
+            Signed angular speed of the gear relative to the bushing [rad/s] (positive
+            counter-clockwise in the gear frame's orientation).
+        wedge : bool
+            Include the rotation (Couette) flux of Eq 215; False keeps pressure flow and
+            squeeze only (the shear torque keeps the rotation).
+
+        Returns
+        -------
+        FilmMap
+        """
+        hq, rq, mq = self.interpolate(h), self.interpolate(rho), self.interpolate(mu)
+        if np.any(hq <= 0.0):
+            raise ValueError("FilmSolver: the gap closes on the face")
+        K = asm(_diffusion, self.basis, c=rq * hq ** 3 / (12.0 * mq)).tocsr()
+        ux, uy = (-omega * self.yq, omega * self.xq) if wedge else (0.0 * self.yq, 0.0 * self.xq)
+        F0 = (asm(_wedge, self.basis, rh=rq * hq, ux=ux, uy=uy)
+              - asm(_source, self.basis, s=rq * self.interpolate(hdot)))
+        Fw = -asm(_source, self.basis, s=rq)
+        I, Bn = self.inodes, self.bnodes
+        KII = K[I][:, I].tocsc()
+        KIB = K[I][:, Bn]
+        lu = splu(KII)
+        rhs = np.column_stack([-(KIB @ self.B), F0[I], Fw[I]])
+        sol = lu.solve(rhs)
+        G = self.B.shape[1]
+        N = len(self.mesh.points)
+        Pall = np.zeros((N, G + 2))
+        Pall[I] = sol
+        Pall[Bn, :G] = self.B
+        R = K @ Pall
+        R[:, G] -= F0
+        R[:, G + 1] -= Fw
+        RB = self.B.T @ R[Bn]
+        P, p0, pw = Pall[:, :G], Pall[:, G], Pall[:, G + 1]
+        fa = self.w_area @ Pall
+        fx = self.w_x @ Pall
+        fy = self.w_y @ Pall
+        sign = 1.0 if omega >= 0.0 else -1.0
+        tv = sign * asm(_spin, self.basis, h=hq, x=self.xq, y=self.yq)
+        tq = tv @ Pall
+        couette = float(np.sum(self.basis.dx * mq * abs(omega) * self.r2q / hq))
+        return FilmMap(P, p0, pw, RB[:, :G], RB[:, G], RB[:, G + 1],
+                       fa[:G], float(fa[G]), float(fa[G + 1]),
+                       (fx[:G], float(fx[G]), float(fx[G + 1])),
+                       (fy[:G], float(fy[G]), float(fy[G + 1])),
+                       tq[:G], float(tq[G]) + couette, float(tq[G + 1]), float(np.min(h)))
