@@ -269,12 +269,16 @@ class LateralFilms:
         return np.array([self.s.gap - zp[0], self.s.gap + zp[0],
                          self.s.gap - zp[1], self.s.gap + zp[1]])
 
-    def _frame(self, gear, face, phi):
-        """Rotation (2, 2) of the mesh frame into the pump frame and the gear's signed speed."""
+    def frame_angle(self, gear, face, phi):
+        """Angle [rad] of the rotation of the mesh frame of ``gear`` (0, 1) into the pump frame
+        (about the gear's centre) at the driver angle ``phi``, for the ``face``'s section."""
         pf = phi + self.face_offset[face]
-        if gear == 0:
-            return _rot(-pf), -self.omega          # clockwise driver
-        return _rot(np.pi + self.phase2 + pf), self.omega
+        return -pf if gear == 0 else np.pi + self.phase2 + pf
+
+    def _frame(self, gear, face, phi):
+        """Rotation (2, 2) of the mesh frame into the pump frame and the gear's signed speed
+        (the driver turns clockwise)."""
+        return _rot(self.frame_angle(gear, face, phi)), (-self.omega if gear == 0 else self.omega)
 
     def update(self, t, p, zpos=(0.0, 0.0), tilt=None):
         """Solve the four films at time ``t`` for node pressures ``p`` (S,), axial positions

@@ -138,8 +138,10 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
                                 ) from None
         films.record.append(_record(model, ta, y, p))
         if j in snap_at:
+            angles = [films.frame_angle(0 if g == "driver" else 1, face, films.omega * ta)
+                      for g, face, _ in FACES]
             films.snapshots.append((ta, [f.copy() for f in films.fields],
-                                    [h.copy() for h in films.gaps]))
+                                    [h.copy() for h in films.gaps], angles))
         last = j == steps - 1
         sel = (t_out >= ta) & ((t_out < tb) | (last & (t_out <= tb)))
         keep = t_out[sel]
@@ -184,8 +186,9 @@ def lateral_samples(films, t, p, z=None):
         radial surfaces and the contact [N]; ``sample_piston`` (m, 2) the balancing pistons';
         ``sample_film`` (m, 2) both films of each gear (with floating gears the balance of
         Eq 248: minus the other two); ``sample_z`` (m, 2) [m]. ``fields``: ``(t, [4 nodal
-        pressure fields], [4 nodal gap fields])`` at :data:`FIELD_PHASES`; ``points``,
-        ``triangles`` of the face mesh.
+        pressure fields], [4 nodal gap fields], [4 frame angles])`` at :data:`FIELD_PHASES`
+        (the angle turns the mesh frame into the pump frame about the gear's centre); ``points``,
+        ``triangles``, ``outer``, ``inner`` (ring nodes) of the face mesh.
     """
     rec = films.record
     out = {k: np.array([r[k] for r in rec]) for k in rec[0] if k not in ("fa", "fb")}
@@ -207,7 +210,10 @@ def lateral_samples(films, t, p, z=None):
     out.update({"sample_t": t, "sample_external": ext.T, "sample_piston": pis.T,
                 "sample_film": film.T, "sample_z": np.asarray(z).T})
     out["fields"] = list(films.snapshots)
-    out["points"], out["triangles"] = films.mesh.points, films.mesh.triangles
+    out["center_distance"] = films.table.center_distance
+    m = films.mesh
+    out["points"], out["triangles"], out["outer"], out["inner"] = (m.points, m.triangles,
+                                                                   m.outer, m.inner)
     return out
 
 

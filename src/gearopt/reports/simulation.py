@@ -104,7 +104,7 @@ def _finite_or_none(values):
     return [float(v) if v is not None and np.isfinite(v) and v > 0 else None for v in values]
 
 
-def build_report(frame, summary, history, forces=None, casing=None):
+def build_report(frame, summary, history, forces=None, casing=None, films=None):
     """The HTML page (one string) of a simulation.
 
     Parameters
@@ -120,6 +120,9 @@ def build_report(frame, summary, history, forces=None, casing=None):
         (:mod:`gearopt.reports.mechanics`).
     casing : dict, optional
         A wear run's casing profile (:func:`gearopt.reports.mechanics.casing_views`).
+    films : dict, optional
+        ``films.npz`` of a run with the Reynolds films: adds the film pressure and gap maps,
+        the axial force components and the axial motion (:mod:`gearopt.reports.films`).
     """
     import plotly.graph_objects as go
     import plotly.io as pio
@@ -211,6 +214,10 @@ def build_report(frame, summary, history, forces=None, casing=None):
         from gearopt.reports.mechanics import mechanics_figures
 
         figs.extend(mechanics_figures(forces, summary, casing))
+    if films is not None:
+        from gearopt.reports.films import film_figures
+
+        figs.extend(film_figures(films, summary))
     body = []
     for i, f in enumerate(figs):
         f.update_layout(template="plotly_white")
@@ -247,6 +254,12 @@ def build_report(frame, summary, history, forces=None, casing=None):
 
         rows.extend(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>"
                     for a, b in motion_rows(mech))
+    lat = summary.get("lateral")
+    if isinstance(lat, dict):
+        from gearopt.reports.films import film_rows
+
+        rows.extend(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>"
+                    for a, b in film_rows(lat))
     inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
     title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
                         f"{_num(summary.get('speed_rpm'))} rpm, "
@@ -274,7 +287,11 @@ def rebuild_report(folder):
     frame = pd.read_parquet(folder / "timeseries.parquet")
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     history = pd.read_csv(folder / "history.csv").to_dict("records")
-    forces = casing = None
+    forces = casing = films = None
+    if (folder / "films.npz").exists():
+        from gearopt.reports.films import load_films
+
+        films = load_films(folder / "films.npz")
     if (folder / "forces.parquet").exists():
         forces = pd.read_parquet(folder / "forces.parquet")
     if (folder / "casing.npz").exists():
@@ -283,4 +300,4 @@ def rebuild_report(folder):
 
         casing = casing_views(CasingProfile.load(folder / "casing.npz"))
     return write_text(folder / "report.html", build_report(frame, summary, history, forces,
-                                                           casing))
+                                                           casing, films))

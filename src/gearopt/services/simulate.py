@@ -191,8 +191,10 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     casing = getattr(result, "casing", None)
     from gearopt.reports.mechanics import casing_views
 
+    lateral = getattr(result, "lateral", None)
+    films = films_arrays(lateral) if lateral is not None else None
     page = build_report(frame, summary, hist.to_dict("records"), forces,
-                        casing_views(casing) if casing is not None else None)
+                        casing_views(casing) if casing is not None else None, films)
     check_out(out)                      # nothing appeared while the simulation ran
     out.mkdir(parents=True, exist_ok=True)
     with atomic_path(out / "geometry.npz") as tmp:
@@ -207,10 +209,9 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     if casing is not None:
         with atomic_path(out / "casing.npz") as tmp:
             casing.save(tmp)
-    lateral = getattr(result, "lateral", None)
-    if lateral is not None:
+    if films is not None:
         with atomic_path(out / "films.npz") as tmp:
-            save_films(tmp, lateral)
+            save_films(tmp, films)
     header = ("# gearopt simulate: the fully resolved input of this run (SI inside; rpm, bar,\n"
               "# mm, um, cm^3, mm^2, deg here). Repeat it with\n"
               "#   gearopt simulate simulation.yaml --out NEW_DIR"
@@ -250,17 +251,28 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     return result, table, geometry_seconds, seconds, loads
 
 
-def save_films(path, lateral):
-    """``films.npz`` of a run with the Reynolds films: the face mesh [m], the pressure fields
-    [Pa] of the four films (:data:`gearmodel.lubrication.films.FACES`) at a few phases of the
-    last revolution, and the per-film-step outputs (:func:`gearmodel.simulation.lateral.lateral_samples`)."""
+def films_arrays(lateral):
+    """The arrays of ``films.npz`` from a result's ``lateral`` outputs
+    (:func:`gearmodel.simulation.lateral.lateral_samples`): the face mesh [m] (``points``,
+    ``triangles``, the ring nodes ``outer`` and ``inner``), the pressure fields [Pa] and gap
+    fields [m] of the four films (``faces``) at a few phases of the last revolution
+    (``field_t``, ``fields``, ``gaps``: (k, 4, N); ``frame_angles`` (k, 4) [rad] turn each
+    mesh into the pump frame about its gear's centre, ``center_distance`` [m]), and the per-film-step and per-sample
+    outputs."""
     from gearmodel.lubrication.films import FACES
 
     arrays = {k: np.asarray(v) for k, v in lateral.items() if k != "fields"}
-    arrays["field_t"] = np.array([t for t, _, _ in lateral["fields"]])
-    arrays["fields"] = np.array([np.stack(f) for _, f, _ in lateral["fields"]])   # (k, 4, N) [Pa]
-    arrays["gaps"] = np.array([np.stack(h) for _, _, h in lateral["fields"]])     # (k, 4, N) [m]
+    snaps = lateral["fields"]
+    arrays["field_t"] = np.array([s[0] for s in snaps])
+    arrays["fields"] = np.array([np.stack(s[1]) for s in snaps])
+    arrays["gaps"] = np.array([np.stack(s[2]) for s in snaps])
+    arrays["frame_angles"] = np.array([s[3] for s in snaps])
     arrays["faces"] = np.array([f"{g}_{f}" for g, f, _ in FACES])
+    return arrays
+
+
+def save_films(path, arrays):
+    """Write :func:`films_arrays` to ``path`` (an open temporary path of the folder)."""
     with open(path, "wb") as fh:
         np.savez_compressed(fh, **arrays)
 
