@@ -60,6 +60,17 @@ def _source(v, w):
 
 
 @LinearForm
+def _grad_x(v, w):
+    # (h / 2) dv/dx, (h / 2) dv/dy: the pressure-gradient part of the shear force
+    return 0.5 * w["h"] * grad(v)[0]
+
+
+@LinearForm
+def _grad_y(v, w):
+    return 0.5 * w["h"] * grad(v)[1]
+
+
+@LinearForm
 def _spin(v, w):
     # (h / 2) (x dv/dy - y dv/dx): the pressure-gradient part of the shear torque
     return 0.5 * w["h"] * (w["x"] * grad(v)[1] - w["y"] * grad(v)[0])
@@ -86,6 +97,9 @@ class FilmMap:
     torque, torque0, torque_w : ndarray (G,), float, float
         Torque [N m] the film puts against the gear's rotation (Eqs 221-222, shear at the gear
         surface).
+    shear : tuple of two (ndarray (G,), float, float)
+        In-plane shear force [N] of the film on the gear, ``(F_x, F_y)`` in the gear frame
+        (Eq 221 with the gear-surface stress ``-(h/2) grad p - mu u / h``).
     h_min : float
         Smallest gap [m] on the face.
     """
@@ -105,6 +119,7 @@ class FilmMap:
     torque0: float
     torque_w: float
     h_min: float
+    shear: tuple = ()
 
     def field(self, g, w=0.0):
         return self.P @ g + self.p0 + self.pw * w
@@ -209,8 +224,16 @@ class FilmSolver:
         tv = sign * asm(_spin, self.basis, h=hq, x=self.xq, y=self.yq)
         tq = tv @ Pall
         couette = float(np.sum(self.basis.dx * mq * abs(omega) * self.r2q / hq))
+        # shear force on the gear: -int (h/2) grad p dA - int mu u / h dA
+        drag = (-omega * self.yq, omega * self.xq)
+        shear = []
+        for axis, form in enumerate((_grad_x, _grad_y)):
+            sv = -asm(form, self.basis, h=hq) @ Pall
+            c0 = -float(np.sum(self.basis.dx * mq * drag[axis] / hq))
+            shear.append((sv[:G], float(sv[G]) + c0, float(sv[G + 1])))
         return FilmMap(P, p0, pw, RB[:, :G], RB[:, G], RB[:, G + 1],
                        fa[:G], float(fa[G]), float(fa[G + 1]),
                        (fx[:G], float(fx[G]), float(fx[G + 1])),
                        (fy[:G], float(fy[G]), float(fy[G + 1])),
-                       tq[:G], float(tq[G]) + couette, float(tq[G + 1]), float(np.min(h)))
+                       tq[:G], float(tq[G]) + couette, float(tq[G + 1]), float(np.min(h)),
+                       tuple(shear))

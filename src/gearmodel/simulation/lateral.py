@@ -59,15 +59,16 @@ def balance_failed_error(model, sol, start, revolution):
         f"at t = {t:.6g} s (revolution {revolution}, {deg:.1f} deg)")
 
 
-def _tilt(model, t, y):
+def _tilt(model, t, y, rates=True):
     """(2, 4) ``(dtheta_x, dtheta_y, omega_x, omega_y)`` of both gear axes from the journals
-    (zero for gears at their nominal centres)."""
+    (zero for gears at their nominal centres); the tilt rates from the journal velocities of
+    the right-hand side (with the film maps in place), zero with ``rates=False``."""
     mech = model.mech
     if mech is None:
         return np.zeros((2, 4))
     j0 = model.j0
     J = y[j0:j0 + 8]
-    rate = model(t, y[:, None])[j0:j0 + 8, 0]
+    rate = model(t, y[:, None])[j0:j0 + 8, 0] if rates else np.zeros(8)
     out = np.zeros((2, 4))
     for g in (0, 1):
         b, tp = J[4 * g:4 * g + 2], J[4 * g + 2:4 * g + 4]
@@ -85,7 +86,7 @@ def _record(model, t, y, p):
     w = (films.axial_velocity(t, pc, zpos[:, None])[:, 0] if model.n_axial else np.zeros(2))
     rho_in = float(model.fluid.density(model.op.inlet_pressure))
     force, torque, through, drain, hmin = (np.zeros(4) for _ in range(5))
-    moment = np.zeros((4, 2))
+    moment, shear = np.zeros((4, 2)), np.zeros((4, 2))
     for f, (gname, face, delta) in enumerate(FACES):
         g = 0 if gname == "driver" else 1
         fm, W = films.maps[f], films.Wn[g]
@@ -103,11 +104,12 @@ def _record(model, t, y, p):
         iy = fm.my[0] @ gp + fm.my[1] + fm.my[2] * we
         X, Y = R @ np.array([ix, iy])
         moment[f] = (delta * Y, -delta * X)
+        shear[f] = R @ np.array([v @ gp + c0 + cw * we for v, c0, cw in fm.shear])
     ext = films.external_force(np.array([films.omega * t]), pc)[:, 0]
     piston = films.piston_force(pc)[:, 0]
     return {"t": t, "z": zpos.copy(), "w": w, "hbar": films.hbar_step.copy(), "h_min": hmin,
-            "film_force": force, "film_moment": moment, "torque": torque, "leakage": through,
-            "drain": drain, "external": ext, "piston": piston, "fa": films.fa.copy(),
+            "film_force": force, "film_moment": moment, "film_shear": shear, "torque": torque,
+            "leakage": through, "drain": drain, "external": ext, "piston": piston, "fa": films.fa.copy(),
             "fb": films.fb.copy()}
 
 
@@ -132,6 +134,10 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
                                                            if model.mech else None))[:, 0]
         zpos = y[model.a0:model.a0 + 2] if model.n_axial else np.zeros(2)
         try:
+            if films.maps is None:
+                # the first film state: the tilt rates need the right-hand side, which needs
+                # film maps; a pass without them comes first
+                films.update(ta, p, zpos, _tilt(model, ta, y, rates=False))
             films.update(ta, p, zpos, _tilt(model, ta, y))
         except FilmClosed as exc:
             raise BalanceFailed(f"simulate: the axial balance failed: {exc} at t = {ta:.6g} s"
@@ -179,7 +185,8 @@ def lateral_samples(films, t, p, z=None):
         velocity [m/s] of driver and driven gear; ``hbar``, ``h_min`` (n, 4) mean and smallest
         gap [m] of :data:`gearmodel.lubrication.films.FACES`; ``film_force`` (n, 4) axial force
         of each film on its gear [N] (Eq 220, up +); ``film_moment`` (n, 4, 2) its ``(M_x,
-        M_y)`` [N m]; ``torque`` (n, 4) torque against the rotation [N m]; ``leakage`` (n, 4)
+        M_y)`` [N m] and ``film_shear`` (n, 4, 2) its in-plane shear force [N], both in the
+        pump frame; ``torque`` (n, 4) torque against the rotation [N m]; ``leakage`` (n, 4)
         throughflow (half the absolute sum of its boundary flows) and ``drain`` (n, 4) the
         flow into the shaft drain [m^3/s at the inlet density]; ``external``, ``piston`` (n,
         2). Per sample: ``sample_t`` (m,); ``sample_external`` (m, 2) the axial force of the

@@ -92,6 +92,12 @@ def test_rectangle_film_is_the_fixed_gap_formula():
     q = fm.flows(np.array([50e5, 1e5]))
     assert q[1] == pytest.approx(rho * h ** 3 * b * 49e5 / (12.0 * mu * Lc), rel=1e-9)
     assert q.sum() == pytest.approx(0.0, abs=1e-12 * q[1])
+    # the shear force of the pressure flow on the gear surface: -int (h/2) dp/dx dA =
+    # (h/2) (p_1 - p_2) b towards the low pressure (Eq 221 at the gear surface)
+    (sx, sx0, _), (sy, sy0, _) = fm.shear
+    g = np.array([50e5, 1e5])
+    assert sx @ g + sx0 == pytest.approx(0.5 * h * 49e5 * b, rel=1e-9)
+    assert abs(sy @ g + sy0) < 1e-9 * 0.5 * h * 49e5 * b
 
 
 def _films(pump, **kw):

@@ -94,3 +94,14 @@ def test_couette_torque_of_a_parallel_annulus(annulus):
     # equal boundary pressures
     exact = np.pi * MU * abs(omega) * (RO ** 4 - RI ** 4) / (2.0 * H0)
     assert fm.torque0 + fm.torque @ np.array([1e5, 1e5]) == pytest.approx(exact, rel=2e-3)
+
+
+def test_shear_force_of_a_pressure_drop_over_a_parallel_annulus(annulus):
+    mesh, solver = annulus
+    fm = solver.solve(*_state(mesh), omega=80.0)
+    # axisymmetric: no net in-plane force, the Couette drag cancels around the axis and the
+    # radial pressure gradient integrates to zero
+    g = np.array([200e5, 1e5])
+    for vec, c0, cw in fm.shear:
+        f = vec @ g + c0
+        assert abs(f) < 1e-6 * np.pi * MU * 80.0 * RO ** 3 / H0 + 1e-9 * 200e5 * H0 * RO

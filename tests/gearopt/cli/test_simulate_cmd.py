@@ -244,7 +244,19 @@ def test_shipped_simulation_files_validate():
     from gearopt.services.simulate import groove_layout
 
     moving = {"ref2-helical-rt-micromotion": (2000, 200), "ref2-helical-breakin": (600, 250)}
-    assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving])
+    films = {"ref2-helical-rt-films": ("static", False, (0.0, 0.0)),
+             "ref2-helical-rt-films-dynamic": ("dynamic", True, (8.5e-3, 0.0))}
+    assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving,
+                                                                          *films])
+    for name, (axial, micromotion, pistons) in films.items():
+        # issue 11: Ref 2 helical with the Reynolds films
+        spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
+        prep = prepare(spec, name, base)
+        assert prep.lateral.on and prep.lateral.axial == axial
+        assert prep.lateral.gap == pytest.approx(20e-6) and prep.lateral.steps == 90
+        assert prep.lateral.pistons == pytest.approx(pistons)
+        assert prep.mechanics.micromotion == micromotion
+        assert prep.operating_point.delta_p == pytest.approx(200e5) and prep.circuit == "RT"
     for name, (speed, dp) in moving.items():
         # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips)
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
