@@ -22,6 +22,13 @@ of the mesh is a rotation of the bushing frame, which leaves the equation unchan
 and its rate are evaluated at the nodes' bushing-frame positions and ``u`` in gear-frame
 components.
 
+Shear (Eqs 221-222): Eq 222 of [1] reads ``tau = -(h/2) grad p + (mu/h) v``; that is the
+fluid's stress on the bushing (the wall at rest). On the gear surface, which moves with ``v``,
+the fluid's stress is ``-(h/2) grad p - (mu/h) v``: the shear force on the gear is its
+integral, and the torque against the rotation ``int sign(Omega) (r x ((h/2) grad p + mu v /
+h))_z dA``. Eq 221's ``M_z = int |r x tau| dA`` takes the signed z-component, not the
+magnitude (an absolute value would count opposing local torques as loss).
+
 The mass flow leaving the film into a boundary control area is the consistent (reaction)
 flux ``-sum_i (K p - F)_i`` over its boundary nodes: exact to round-off in the balance
 ``sum of the flows = -int rho hdot dA``.

@@ -314,6 +314,12 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
             if not mech.rigid:
                 growth = mech.record_wear(op.omega * (start + ts[:-1]), journals)
                 entry["wear_growth_um"] = growth * 1e6
+        if films is not None:
+            entry["film_min_um"] = float(min(r["h_min"].min() for r in films.record) * 1e6)
+            if model.n_axial:
+                za = sol.y[model.a0:model.a0 + 2, -1] * 1e6
+                entry["axial_position_driver_um"] = float(za[0])
+                entry["axial_position_driven_um"] = float(za[1])
         if net.restriction is not None:
             entry["restriction_area"] = float(model.area_scale[net.restriction] * 1e-6)
             entry["line_pressure_mean"] = float(np.mean(P[2]))

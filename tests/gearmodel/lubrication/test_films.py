@@ -179,3 +179,22 @@ def test_lateral_settings_name_the_field_and_range():
         LateralSettings(model="reynolds", steps=5)
     with pytest.raises(InputError, match=r"lateral.axial = 'floating'"):
         LateralSettings(model="reynolds", axial="floating")
+
+
+def test_face_force_converges_with_the_mesh(helical):
+    # Figure 151 on Ref 2 helical (the README gives the revolution means of the periodic run:
+    # 0.17 % between 2290 and 9350 triangles): at one state, the driver top film's force moves
+    # by less than 2 % between the two finest of three meshes, and less than between the
+    # coarser pair
+    pair, table, props, fixed, net = helical
+    p = _initial_pressures(table, net, OP)
+    forces = []
+    for n in (300, 1200, 4800):
+        films = LateralFilms(table, net, LateralSettings(model="reynolds", mesh=n), pair, OP,
+                             props, 0.6 * table.root_radius)
+        films.update(0.0, p)
+        films.update(0.0, p)
+        fm = films.maps[0]
+        forces.append(fm.force @ (films.Wn[0] @ p + films.gb) + fm.force0)
+    d1, d2 = abs(forces[1] / forces[0] - 1.0), abs(forces[2] / forces[1] - 1.0)
+    assert d2 < 0.02 and d2 < d1
