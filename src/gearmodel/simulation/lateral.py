@@ -21,7 +21,7 @@ from gearmodel.errors import SolverError
 from gearmodel.lubrication.films import FACES, FilmClosed
 from gearmodel.mechanics.loads import rigid_body_motion
 
-__all__ = ["BalanceFailed", "balance_failed_error", "film_event", "integrate_with_films", "lateral_samples", "lateral_summary"]
+__all__ = ["BalanceFailed", "balance_failed_error", "film_drain_samples", "film_event", "integrate_with_films", "lateral_samples", "lateral_summary"]
 
 #: film steps whose pressure fields go to ``films.npz`` (fractions of the revolution)
 FIELD_PHASES = (0.0, 0.25, 0.5, 0.75)
@@ -109,8 +109,9 @@ def _record(model, t, y, p):
     piston = films.piston_force(pc)[:, 0]
     return {"t": t, "z": zpos.copy(), "w": w, "hbar": films.hbar_step.copy(), "h_min": hmin,
             "film_force": force, "film_moment": moment, "film_shear": shear, "torque": torque,
-            "leakage": through, "drain": drain, "external": ext, "piston": piston, "fa": films.fa.copy(),
-            "fb": films.fb.copy()}
+            "leakage": through, "drain": drain, "external": ext, "piston": piston,
+            "fa": films.fa.copy(), "fb": films.fb.copy(),
+            "drain_map": (films.drain[0].copy(), films.drain[1])}
 
 
 def integrate_with_films(model, start, end, y0, ts, events, **ivp):
@@ -198,12 +199,13 @@ def lateral_samples(films, t, p, z=None):
         ``triangles``, ``outer``, ``inner`` (ring nodes) of the face mesh.
     """
     rec = films.record
-    out = {k: np.array([r[k] for r in rec]) for k in rec[0] if k not in ("fa", "fb")}
+    out = {k: np.array([r[k] for r in rec]) for k in rec[0]
+           if k not in ("fa", "fb", "drain_map")}
     t = np.asarray(t, dtype=float)
     steps = len(rec)
     t0 = rec[0]["t"]
     T = 2.0 * np.pi / films.omega
-    seg = np.clip(np.floor((t - t0) / T * steps + 1e-9).astype(int), 0, steps - 1)
+    seg = np.floor(np.mod(t - t0 + 1e-9 * T, T) / T * steps).astype(int) % steps
     phi = films.omega * t
     ext = films.external_force(phi, p)
     pis = films.piston_force(p)
@@ -222,6 +224,19 @@ def lateral_samples(films, t, p, z=None):
     out["points"], out["triangles"], out["outer"], out["inner"] = (m.points, m.triangles,
                                                                    m.outer, m.inner)
     return out
+
+
+def film_drain_samples(films, t, p):
+    """Mass flow [kg/s] (m,) of the four films into the shaft drains at the output times ``t``
+    for node pressures ``p`` (S, m), each with the film map of its film step (the squeeze part
+    of floating gears left out)."""
+    rec = films.record
+    t = np.asarray(t, dtype=float)
+    T = 2.0 * np.pi / films.omega
+    seg = np.floor(np.mod(t - rec[0]["t"] + 1e-9 * T, T) / T * len(rec)).astype(int) % len(rec)
+    dl = np.array([r["drain_map"][0] for r in rec])[seg]              # (m, S)
+    d0 = np.array([r["drain_map"][1] for r in rec])[seg]
+    return -(np.einsum("ms,sm->m", dl, p) + d0)
 
 
 def lateral_summary(lat, settings):

@@ -65,6 +65,7 @@ from gearmodel.simulation.motion import (
 )
 from gearmodel.simulation.lateral import (
     balance_failed_error,
+    film_drain_samples,
     film_event,
     integrate_with_films,
     lateral_samples,
@@ -442,6 +443,9 @@ def _result(model, net, table, op, f, circuit, T, ts, y, fractions=None, journal
         if idx:
             leak[fam] = leak.get(fam, 0.0) + q_o[idx].sum(axis=0)
     drain = m_g[net.drains].sum(axis=0) if len(net.drains) else np.zeros(len(ts))
+    if model.films is not None:
+        # the films' flow into the shaft drains (they replace DL)
+        drain = drain + film_drain_samples(model.films, ts, y)
     kin = np.interp(phi, np.append(table.phi, 2.0 * np.pi),
                     np.append(table.kinematic_flow, table.kinematic_flow[0])) * op.omega
     gas = f.gas_volume_fraction(P[: net.n_states]).T

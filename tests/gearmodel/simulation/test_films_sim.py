@@ -36,6 +36,10 @@ def test_static_films_conserve_mass_and_carry_no_net_thrust(helical):
     # the films' drain leaves the pump like DL's: inlet = outlet + drain + storage
     assert m["drain"] > 0.0
     assert abs(m["inlet"] - m["outlet"] - m["drain"] - m["storage_total"]) < 1e-6 * m["inlet"]
+    # the sampled drain flow (each sample with its film step's map) integrates to the drained
+    # mass of the revolution
+    T = 2.0 * np.pi / OP.omega
+    assert np.mean(res.mass_flows["drain"]) * T == pytest.approx(m["drain"], rel=1e-3)
     s = res.metrics["lateral"]
     # centred, untilted films see the same space pressures on both faces: no net thrust
     assert abs(s["axial_film_force_driver_N"]) < 1e-9 * abs(s["axial_external_driver_N"])
