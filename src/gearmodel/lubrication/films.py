@@ -321,7 +321,6 @@ class LateralFilms:
         self.fa = np.zeros((2, S))
         self.fb = np.zeros(2)
         self.fc = np.zeros(4)                 # per face: d F_z / d w (negative)
-        self.drain = (np.zeros(S), 0.0, np.zeros(2))
         dl, d0, dw = np.zeros(S), 0.0, np.zeros(2)
         for f, (gname, face, delta) in enumerate(FACES):
             g = 0 if gname == "driver" else 1
