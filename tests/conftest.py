@@ -44,6 +44,39 @@ def gearopt_cli():
     return run
 
 
+@pytest.fixture(scope="session")
+def simulate_run(tmp_path_factory, gearopt_cli):
+    """``simulate_run(name, *argv)``: the new folder of a ``gearopt simulate *argv`` that must
+    succeed (its stderr is the failure message otherwise)."""
+
+    def run(name, *argv):
+        out = tmp_path_factory.mktemp(name) / "run"
+        code, _, stderr = gearopt_cli("simulate", *argv, "--out", out)
+        assert code == 0, stderr
+        return out
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def simulation_file():
+    """``simulation_file(folder, shipped, steps, **sections)``: a shipped simulation file
+    (``campaigns/simulations/<shipped>.yaml``) on ``steps`` geometry steps with sections merged
+    in, written to ``folder/sim.yaml``; returns its path."""
+    root = Path(__file__).resolve().parents[1] / "campaigns" / "simulations"
+
+    def write(folder, shipped, steps, **sections):
+        d = yaml.safe_load((root / f"{shipped}.yaml").read_text())
+        d["geometry"] = {**(d.get("geometry") or {}), "steps": steps}
+        for key, value in sections.items():
+            d[key] = {**(d.get(key) or {}), **value} if isinstance(value, dict) else value
+        f = Path(folder) / "sim.yaml"
+        f.write_text(yaml.safe_dump(d, sort_keys=False))
+        return str(f)
+
+    return write
+
+
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update",
                   "--disable-sync", "--hide-scrollbars", "--enable-logging=stderr", "--v=0")

@@ -40,6 +40,7 @@ import numpy as np
 from gearmodel.errors import InputError
 from gearmodel.lubrication.mesh import face_mesh, triangle_count
 from gearmodel.lubrication.reynolds import FilmSolver
+from gearmodel.mechanics.gear_loads import periodic_linear, unit_contact
 
 __all__ = ["FACES", "LateralFilms", "LateralSettings", "face_outline"]
 
@@ -188,8 +189,9 @@ class LateralFilms:
         th = float(table.tip_half_angle)
         # gear 1's mesh frame is its own; gear 2's is gear 1's turned by pi + phase (the
         # chamber model's point reflection), where its space k sits at s = +theta N / 2 pi
-        self.solvers = (FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, -1.0)),
-                        FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, 1.0)))
+        first = FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, -1.0))
+        self.solvers = (first, FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th,
+                                                                       1.0), like=first))
         self.phase2 = float(table.inputs.get("gear2_phase_rad", 0.0))
         theta = float(table.rotation)
         # helix: the section at z is the transverse pair at phi + Theta (1/2 - z/H)
@@ -225,8 +227,6 @@ class LateralFilms:
         if not table.forces:
             raise InputError("lateral.model = reynolds: the geometry table has no force groups "
                              "(rebuild it)")
-        from gearmodel.mechanics.gear_loads import unit_contact
-
         A = np.asarray(table.forces["A"])[..., 2]            # (n, 2, 2N + 2)
         IM = np.asarray(table.forces["IM"])[:, 1, :, 2]      # driven gear's z-moment
         cols = np.zeros((2 * z + 2, S))
@@ -245,15 +245,10 @@ class LateralFilms:
     def external_force(self, phi, p):
         """Axial force [N] (2, m) of the radial surfaces and the contact at driver angles
         ``phi`` (m,) for node pressures ``p`` (S, m)."""
-        n = self.table.n_steps
-        s = np.mod(np.asarray(phi, dtype=float) - self.table.phi[0], 2.0 * np.pi) / (2.0 * np.pi) * n
-        i = np.floor(s).astype(int) % n
-        j = (i + 1) % n
-        u = s - np.floor(s)
         # linear in the angle between the grid steps, as the force groups of gear_loads
-        A = (1.0 - u)[:, None, None] * self.A_ext[i] + u[:, None, None] * self.A_ext[j]
-        IM = (1.0 - u)[:, None] * self.IM_ext[i] + u[:, None] * self.IM_ext[j]
-        uc = (1.0 - u)[:, None] * self.uc_ext[i] + u[:, None] * self.uc_ext[j]
+        grid = self.table.phi
+        A, IM, uc = (periodic_linear(grid, v, phi)
+                     for v in (self.A_ext, self.IM_ext, self.uc_ext))
         fp = np.einsum("mgs,sm->gm", A, p)
         driven = np.maximum(-np.einsum("ms,sm->m", IM, p), 0.0)
         return fp + uc.T * driven[None, :]

@@ -151,12 +151,13 @@ class FilmSolver:
         For every boundary node (``mesh.outer`` then ``mesh.inner``) the weights of the
         control-area pressures that set its pressure (rows sum to 1), or a row of zeros for a
         node on a wall (no flux through the boundary there).
+    like : FilmSolver, optional
+        A solver on the same mesh whose basis, quadrature and mass matrix are reused (the
+        other gear's, with other boundary weights).
     """
 
-    def __init__(self, mesh, boundary_weights):
+    def __init__(self, mesh, boundary_weights, like=None):
         self.mesh = mesh
-        m = MeshTri(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.triangles.T))
-        self.basis = Basis(m, ElementTriP1(), intorder=4)
         N = len(mesh.points)
         bnodes = np.concatenate([mesh.outer, mesh.inner]).astype(int)
         B = np.asarray(boundary_weights, dtype=float)
@@ -168,11 +169,18 @@ class FilmSolver:
         interior = np.ones(N, dtype=bool)
         interior[self.bnodes] = False
         self.inodes = np.flatnonzero(interior)
+        if like is not None:
+            if like.mesh is not mesh:
+                raise ValueError("FilmSolver: like= needs a solver on the same mesh")
+            for k in ("basis", "xq", "yq", "M", "w_area", "w_x", "w_y", "r2q"):
+                setattr(self, k, getattr(like, k))
+            return
+        m = MeshTri(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.triangles.T))
+        self.basis = Basis(m, ElementTriP1(), intorder=4)
         xq = np.asarray(self.basis.global_coordinates())
         self.xq, self.yq = xq[0], xq[1]
         self.M = asm(_mass, self.basis).tocsr()
-        ones = np.ones(N)
-        self.w_area = self.M @ ones
+        self.w_area = self.M @ np.ones(N)
         self.w_x = self.M @ mesh.points[:, 0]
         self.w_y = self.M @ mesh.points[:, 1]
         self.r2q = self.xq ** 2 + self.yq ** 2

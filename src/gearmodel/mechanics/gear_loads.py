@@ -89,7 +89,7 @@ def pressure_vector(pressures, teeth):
     return np.column_stack([v1, v2, pressures["inlet"], pressures["outlet"]])
 
 
-def _periodic_linear(phi_grid, values, phi):
+def periodic_linear(phi_grid, values, phi):
     """Linear interpolation of ``values`` (n, ...) given on one revolution at ``phi``."""
     n = len(phi_grid)
     h = 2.0 * np.pi / n
@@ -124,8 +124,8 @@ def gear_loads(table, phi, pressures, pair, journal_length=None):
         raise ValueError("gear_loads: the geometry table has no force groups (rebuild it)")
     phi = np.asarray(phi, dtype=float)
     p = pressure_vector(pressures, table.teeth)
-    A = _periodic_linear(table.phi, table.forces["A"], phi)
-    IM = _periodic_linear(table.phi, table.forces["IM"], phi)
+    A = periodic_linear(table.phi, table.forces["A"], phi)
+    IM = periodic_linear(table.phi, table.forces["IM"], phi)
     fp = np.einsum("mgcx,mc->mgx", A, p)
     mp = np.einsum("mgcx,mc->mgx", IM, p)
     H = table.width

@@ -60,7 +60,7 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
     u_tip, u_pitch = ra, 0.5 * a                            # speeds per rad/s
     cou = 1.0 if s.couette else 0.0
     thick = table.tooth_thickness_pitch
-    shaft = s.shaft_radius if s.shaft_radius is not None else 0.6 * rr
+    shaft = s.shaft(rr)
     if not shaft < rr:
         raise InputError(f"leakage.shaft_radius = {shaft}: allowed < root radius {rr}")
     hl = s.lateral_gap

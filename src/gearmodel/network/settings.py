@@ -50,6 +50,11 @@ class LeakageSettings:
         if self.shaft_radius is not None and not self.shaft_radius > 0.0:
             raise InputError(f"leakage.shaft_radius = {self.shaft_radius}: allowed > 0 m")
 
+    def shaft(self, root_radius):
+        """The shaft radius [m] of a pump of root radius ``root_radius``: the given one or
+        ``0.6 r_r``."""
+        return self.shaft_radius if self.shaft_radius is not None else 0.6 * root_radius
+
 
 @dataclass(frozen=True)
 class PortSettings:

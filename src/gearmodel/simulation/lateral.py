@@ -157,7 +157,6 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
         sol = solve_ivp(model, (ta, tb), y, t_eval=t_eval, events=events, **ivp)
         nfev += sol.nfev
         if sol.status == 1 or not sol.success:
-            sol.t_segment = ta
             return sol
         ys.append(sol.y[:, :keep.size])
         tt.append(sol.t[:keep.size])
@@ -165,6 +164,15 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
     Y = np.hstack(ys)
     return SimpleNamespace(t=np.concatenate(tt), y=Y, status=0, success=True, message="",
                            nfev=nfev, t_events=None, y_events=None)
+
+
+def _film_step(films, t):
+    """Index of the film step of the last revolution that holds each time ``t`` (m,) [s]
+    (times of any revolution: taken modulo the period)."""
+    rec = films.record
+    T = 2.0 * np.pi / films.omega
+    t = np.asarray(t, dtype=float)
+    return np.floor(np.mod(t - rec[0]["t"] + 1e-9 * T, T) / T * len(rec)).astype(int) % len(rec)
 
 
 def lateral_samples(films, t, p, z=None):
@@ -202,10 +210,7 @@ def lateral_samples(films, t, p, z=None):
     out = {k: np.array([r[k] for r in rec]) for k in rec[0]
            if k not in ("fa", "fb", "drain_map")}
     t = np.asarray(t, dtype=float)
-    steps = len(rec)
-    t0 = rec[0]["t"]
-    T = 2.0 * np.pi / films.omega
-    seg = np.floor(np.mod(t - t0 + 1e-9 * T, T) / T * steps).astype(int) % steps
+    seg = _film_step(films, t)
     phi = films.omega * t
     ext = films.external_force(phi, p)
     pis = films.piston_force(p)
@@ -231,9 +236,7 @@ def film_drain_samples(films, t, p):
     for node pressures ``p`` (S, m), each with the film map of its film step (the squeeze part
     of floating gears left out)."""
     rec = films.record
-    t = np.asarray(t, dtype=float)
-    T = 2.0 * np.pi / films.omega
-    seg = np.floor(np.mod(t - rec[0]["t"] + 1e-9 * T, T) / T * len(rec)).astype(int) % len(rec)
+    seg = _film_step(films, t)
     dl = np.array([r["drain_map"][0] for r in rec])[seg]              # (m, S)
     d0 = np.array([r["drain_map"][1] for r in rec])[seg]
     return -(np.einsum("ms,sm->m", dl, p) + d0)

@@ -184,7 +184,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
         mech = MicroMotion(table, net, mechanics, pair, op.omega, mu, leakage, others)
     films = None
     if films_on:
-        films = LateralFilms(table, net, lateral, pair, op, props, _shaft_radius(table, leakage))
+        films = LateralFilms(table, net, lateral, pair, op, props, leakage.shaft(table.root_radius))
     model = _Model(net, props, op, opt, boundary, raw=f, mechanics=mech, films=films)
     T = 2.0 * np.pi / op.omega
     ns = opt.samples_per_revolution or output_samples(table.n_steps)
@@ -390,11 +390,6 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     res.metrics["periodic"] = bool(last["pressure_change"] < opt.periodic_tol
                                    and last["mass_stored"] < MASS_TOL)
     return res
-
-
-def _shaft_radius(table, leakage):
-    """The leakage model's shaft radius [m] (default ``0.6 r_f``)."""
-    return leakage.shaft_radius if leakage.shaft_radius is not None else 0.6 * table.root_radius
 
 
 def _line_ripple_start(m_in, m_r, volume, props, op, tank):

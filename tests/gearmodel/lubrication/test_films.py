@@ -112,7 +112,6 @@ def test_boundary_nodes_take_the_pressure_of_their_tooth_space(spur, helical):
         films = _films(pump)
         z = table.teeth
         phi = 0.3
-        t = phi / OP.omega
         for f, (gname, face, delta) in enumerate(FACES):
             g = 0 if gname == "driver" else 1
             R, _ = films._frame(g, face, phi)
@@ -128,7 +127,6 @@ def test_boundary_nodes_take_the_pressure_of_their_tooth_space(spur, helical):
             centre = np.angle(np.exp(1j * th) + np.exp(1j * np.roll(th, 1)))
             d = np.angle(np.exp(1j * (ang[on_space] - centre[k[on_space]])))
             assert np.max(np.abs(d)) < np.pi / z + 1e-9, (gname, face)
-        del t
 
 
 def test_films_conserve_mass_and_a_spur_pair_has_no_axial_load(spur):

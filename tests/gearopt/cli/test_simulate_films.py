@@ -15,26 +15,21 @@ ROOT = Path(__file__).resolve().parents[3]
 SIMULATIONS = ROOT / "campaigns" / "simulations"
 
 
-def _sim_yaml(tmp_path, **lateral):
-    d = yaml.safe_load((SIMULATIONS / "ref2-helical-rt-films.yaml").read_text())
-    d["geometry"] = {**(d.get("geometry") or {}), "steps": 132}
-    d["solver"] = {"max_revolutions": 1, "min_revolutions": 1}
-    d["lateral"] = {**d["lateral"], **lateral}
-    f = tmp_path / "sim.yaml"
-    f.write_text(yaml.safe_dump(d, sort_keys=False))
-    return str(f)
+@pytest.fixture(scope="session")
+def films_yaml(simulation_file):
+    def write(folder, **lateral):
+        return simulation_file(folder, "ref2-helical-rt-films", 132, lateral=lateral,
+                               solver={"max_revolutions": 1, "min_revolutions": 1})
+
+    return write
 
 
 @pytest.fixture(scope="module")
-def films_run(tmp_path_factory, gearopt_cli):
-    tmp = tmp_path_factory.mktemp("films")
-    sim = _sim_yaml(tmp, mesh="coarse", steps=24, model="fixed")
-    out = tmp / "run"
+def films_run(tmp_path_factory, simulate_run, films_yaml):
+    sim = films_yaml(tmp_path_factory.mktemp("films_yaml"), mesh="coarse", steps=24,
+                    model="fixed")
     # the command-line switch turns the films on over the file's fixed gaps
-    code, stdout, stderr = gearopt_cli("simulate", sim, "--lateral", "reynolds", "--n-jobs", "1",
-                                       "--out", out)
-    assert code == 0, stderr
-    return out
+    return simulate_run("films", sim, "--lateral", "reynolds", "--n-jobs", "1")
 
 
 def test_summary_films_npz_and_report_carry_the_films(films_run):
@@ -85,8 +80,8 @@ def test_the_report_is_rebuilt_from_the_folder(films_run):
     ({"min_film_um": 30}, "lateral.min_film_um"),
     ({"axial": "float"}, "lateral.axial"),
 ])
-def test_bad_lateral_input_names_the_field(tmp_path, gearopt_cli, lateral, message):
-    code, stdout, stderr = gearopt_cli("simulate", _sim_yaml(tmp_path, **lateral), "--out",
+def test_bad_lateral_input_names_the_field(tmp_path, gearopt_cli, films_yaml, lateral, message):
+    code, stdout, stderr = gearopt_cli("simulate", films_yaml(tmp_path, **lateral), "--out",
                                        tmp_path / "out")
     assert code != 0 and message in stderr, stderr
     assert "Traceback" not in stderr

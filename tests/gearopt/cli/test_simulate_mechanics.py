@@ -19,11 +19,8 @@ RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--casing-radiu
 
 
 @pytest.fixture(scope="module")
-def moving(tmp_path_factory, gearopt_cli):
-    out = tmp_path_factory.mktemp("mm") / "run"
-    code, stdout, stderr = gearopt_cli(*RUN, "--out", out)
-    assert code == 0, stderr
-    return out
+def moving(simulate_run):
+    return simulate_run("mm", *RUN[1:])
 
 
 def test_summary_and_forces_carry_the_motion(moving):
