@@ -74,8 +74,9 @@ import numpy as np
 
 from gearmodel.chambers.interfaces import control_labels, edge_labels, outline_edges
 
-__all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "edge_groups",
-           "radial_groups", "radial_groups_for_pair", "transverse_groups"]
+__all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "cchgp_groups",
+           "edge_groups", "radial_groups", "radial_groups_for_pair", "segment_integrals",
+           "transverse_groups"]
 
 #: the transverse groups of Eq 200, in the order of the last axis of ``TransverseGroups.groups``
 GROUPS = ("s_x", "s_y", "k_x", "k_y", "k_r", "j_x", "j_y")
@@ -428,8 +429,8 @@ def radial_groups(transverse, module, width, rotation=0.0):
     - ``z`` in Eqs 202, 204 is measured from the mid-face plane (Figure 55b), not from the
       bottom face of Table 9's bounds.
 
-    Table 9's split of the CCHGP tooth spaces at the sealing surface is not implemented (the
-    involute pumps have no sealing surface: every DC spans the whole face).
+    The involute pumps have no sealing surface: every DC spans the whole face. The CCHGP's
+    split at the sealing surface (Table 9) is :func:`cchgp_groups`.
 
     ``W0`` is :func:`gearmodel.chambers.helical.axial_average` (as the table volumes), which
     interpolates the periodic antiderivative linearly; ``W1`` integrates the linear
@@ -481,3 +482,151 @@ def radial_groups_for_pair(pair, result, max_edge=0.02):
     m, H = float(pair.module), float(pair.width)
     rot = float(helix_rotation(H, pair.helix_angle, pair.teeth, m)) if pair.helix_angle else 0.0
     return radial_groups(transverse_groups(result, max_edge), m, H, rot)
+
+
+# --------------------------------------------------------------------------------------------
+# CCHGP: the tooth spaces split at the sealing surface (Table 9)
+# --------------------------------------------------------------------------------------------
+def segment_integrals(values, phi, a, b, centre):
+    """``int_a^b g(u) du`` and ``int_a^b (u - centre) g(u) du`` of periodic curves.
+
+    Parameters
+    ----------
+    values : ndarray (n, K)
+        Columns sampled on the uniform grid ``phi`` of one revolution; ``g`` is their periodic
+        piecewise-linear interpolant.
+    phi : ndarray (n,)
+    a, b, centre : ndarray (n, K)
+        Bounds and moment centre of each integral [rad] (any real values, ``a <= b``
+        or not: the integrals are signed).
+
+    Returns
+    -------
+    I0, I1 : ndarray (n, K)
+
+    Notes
+    -----
+    Both are differences of exact antiderivatives of the interpolant on the unwrapped axis:
+    in cell ``j`` (``u = phi_0 + (j + t) h``) ``g`` is ``g_j + t d_j``, so
+    ``P0 = C0_j + h (g_j t + d_j t^2/2)`` and
+    ``P1 = int (u - phi_0) g du = C1_j + h [j h (g_j t + d_j t^2/2) + h (g_j t^2/2 + d_j t^3/3)]``;
+    ``T`` whole turns add ``T S0`` to ``P0`` and ``T S1 + pi S0 T (T - 1) + 2 pi T P0`` to
+    ``P1`` (``S0``, ``S1`` the integrals over one turn). Over a whole helix window they are
+    :func:`axial_moment` (exact for the same interpolant) times ``|Theta|``.
+    """
+    v = np.asarray(values, dtype=float)
+    n, K = v.shape
+    h = 2.0 * np.pi / n
+    g0, g1 = v, np.roll(v, -1, axis=0)
+    d = g1 - g0
+    jh = (np.arange(n) * h)[:, None]
+    c0 = h * (g0 + 0.5 * d)
+    c1 = h * (jh * (g0 + 0.5 * d) + h * (0.5 * g0 + d / 3.0))
+    C0 = np.vstack([np.zeros((1, K)), np.cumsum(c0, axis=0)])
+    C1 = np.vstack([np.zeros((1, K)), np.cumsum(c1, axis=0)])
+    S0, S1 = C0[-1], C1[-1]
+    col = np.arange(K)[None, :]
+
+    def prims(x):
+        s = (np.asarray(x, dtype=float) - phi[0]) / h
+        J = np.floor(s)
+        t = s - J
+        J = J.astype(int)
+        T = J // n
+        j = J - T * n
+        gj, dj = g0[j, col], d[j, col]
+        lin = gj * t + 0.5 * dj * t * t
+        p0 = C0[j, col] + h * lin
+        p1 = C1[j, col] + h * (j * h * lin + h * (0.5 * gj * t * t + dj * t ** 3 / 3.0))
+        return (T * S0 + p0,
+                T * S1 + np.pi * S0 * T * (T - 1) + 2.0 * np.pi * T * p0 + p1)
+
+    a0, a1 = prims(a)
+    b0, b1 = prims(b)
+    i0 = b0 - a0
+    return i0, (b1 - a1) - (np.asarray(centre, dtype=float) - phi[0]) * i0
+
+
+def cchgp_groups(chambers, module, width, rotation, max_edge=0.02):
+    """3-D force groups of the CCHGP with its tooth spaces split at the sealing surface
+    (Eqs 208-214, Table 9).
+
+    Parameters
+    ----------
+    chambers : gearmodel.chambers.cchgp.TransverseChambers
+        The transverse chamber model and the sealing phases of every space.
+    module, width : float
+        Transverse module and face width ``H`` [m].
+    rotation : float
+        Helix rotation ``Theta`` [rad], ``0 < Theta < 2 pi``.
+
+    Returns
+    -------
+    RadialForceGroups
+        Control areas :func:`gearmodel.chambers.interfaces.cchgp_control_labels`: ``V1_k``,
+        ``V2_k`` (upper DCs), ``V3_k``, ``V4_k`` (lower), ``in``, ``out``.
+
+    Notes
+    -----
+    The section at height ``z`` is the transverse pair at ``u = phi + Theta (1/2 - z/H)``
+    (Eq 73, as :func:`gearmodel.chambers.cchgp.helical_volumes`). Space ``k`` of gear 1 with
+    the sealing-phase image ``s`` nearest to ``phi`` belongs to the upper DC ``V1_k`` in the
+    sections ``u <= s`` (``z >= Z'_d``, Table 9) and to the lower DC ``V3_k`` in the others;
+    gear 2's spaces likewise (``V2_k``, ``V4_k``); a space without sealing surface is whole
+    in one of them, and the inlet and outlet areas span the face. With ``dz = -(H/Theta) du``
+    and ``zeta = z - H/2 = -(H/Theta)(u - phi)``, the groups of :func:`radial_groups` become
+    segment integrals (:func:`segment_integrals`) ``I0 = int g du``, ``I1 = int (u - phi) g du``
+    over each DC's phase interval:
+    ``A_x,y = (H/Theta) I0[s_x,y]``, ``A_z = theta' (H/Theta) I0[k_r]``,
+    ``IM_x = theta' (H/Theta) I0[j_y] + (H/Theta)^2 I1[s_y]``,
+    ``IM_y = -(H/Theta)^2 I1[s_x] - theta' (H/Theta) I0[j_x]``,
+    ``IM_z = -(H/Theta) (I0[k_x] + I0[k_y])``.
+    The upper and lower parts of a space add up to its whole-face groups, so a uniform
+    pressure still gives no net load, and ``A_z = -theta' IM_z`` (Eq 255) holds per DC.
+    The volume split of the table interpolates the antiderivative of the area linearly
+    between the steps, these integrals integrate the interpolant of the groups exactly: the
+    two differ by ``O(h^2)`` in the cell that holds the sealing phase.
+    """
+    from gearmodel.chambers.cchgp import _seal_image
+    from gearmodel.chambers.interfaces import cchgp_control_labels
+
+    T, m, H = float(rotation), float(module), float(width)
+    if not 0.0 < T < 2.0 * np.pi:
+        raise ValueError("helix rotation must be in (0, 2 pi)")
+    tg = transverse_groups(chambers.result, max_edge)
+    z, phi = tg.teeth, tg.phi
+    n = len(phi)
+    scale = np.array([m, m, m * m, m * m, m * m, m ** 3, m ** 3])
+    G = tg.groups * scale                                     # (n, 2, 2N + 2, 7), SI per width
+    lo, hi = (phi - 0.5 * T)[:, None], (phi + 0.5 * T)[:, None]
+    seal = np.column_stack([_seal_image(np.asarray(chambers.seal1)[None, :], phi[:, None]),
+                            _seal_image(np.asarray(chambers.seal2)[None, :], phi[:, None]),
+                            np.broadcast_to(hi, (n, 2))])     # (n, 2N + 2): in/out unsplit
+    sc = np.clip(seal, lo, hi)
+    shape = G.shape
+    flat = G.reshape(n, -1)
+
+    def spread(x):                                            # (n, C) -> (n, 2 C 7)
+        return np.broadcast_to(x[:, None, :, None], shape).reshape(n, -1)
+
+    centre = spread(np.broadcast_to(phi[:, None], sc.shape))
+    parts = []
+    for a, b in ((np.broadcast_to(lo, sc.shape), sc), (sc, np.broadcast_to(hi, sc.shape))):
+        i0, i1 = segment_integrals(flat, phi, spread(a), spread(b), centre)
+        parts.append((i0.reshape(shape), i1.reshape(shape)))
+    (u0, u1), (l0, l1) = parts
+    # 3-D control areas: V1 (upper of gear-1 spaces), V2, V3 (lower), V4, in, out
+    I0 = np.concatenate([u0[:, :, :2 * z], l0[:, :, :2 * z], u0[:, :, 2 * z:]], axis=2)
+    I1 = np.concatenate([u1[:, :, :2 * z], l1[:, :, :2 * z], u1[:, :, 2 * z:]], axis=2)
+    k = H / T
+    twist = np.array([T / H, -T / H])[None, :, None]
+    area = np.empty(I0.shape[:3] + (3,))
+    moment = np.empty(I0.shape[:3] + (3,))
+    area[..., 0] = k * I0[..., 0]
+    area[..., 1] = k * I0[..., 1]
+    area[..., 2] = twist * k * I0[..., 4]
+    moment[..., 0] = twist * k * I0[..., 6] + k * k * I1[..., 1]
+    moment[..., 1] = -k * k * I1[..., 0] - twist * k * I0[..., 5]
+    moment[..., 2] = -k * (I0[..., 2] + I0[..., 3])
+    return RadialForceGroups(phi=phi, labels=cchgp_control_labels(z), area=area, moment=moment,
+                             module=m, width=H, rotation=T, transverse=tg)

@@ -13,7 +13,7 @@ import shapely
 
 from gearmodel.chambers.openings import PROBE
 
-__all__ = ["OutlineEdges", "control_labels", "edge_labels", "outline_edges"]
+__all__ = ["OutlineEdges", "cchgp_control_labels", "control_labels", "edge_labels", "outline_edges"]
 
 
 def control_labels(teeth):
@@ -25,6 +25,13 @@ def control_labels(teeth):
     """
     z = int(teeth)
     return tuple([f"V1_{k}" for k in range(z)] + [f"V2_{k}" for k in range(z)] + ["in", "out"])
+
+
+def cchgp_control_labels(teeth):
+    """Control-area labels of the CCHGP force groups: the upper DCs ``V1_k``, ``V2_k``, the
+    lower DCs ``V3_k``, ``V4_k`` (the table's ``volumes`` order, Table 9), ``in``, ``out``."""
+    z = int(teeth)
+    return tuple([f"V{j}_{k}" for j in (1, 2, 3, 4) for k in range(z)] + ["in", "out"])
 
 
 # --------------------------------------------------------------------------------------------

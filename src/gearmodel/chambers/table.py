@@ -190,7 +190,9 @@ class GeometryTable:
         shape (n, 2, 2N + 2, 3): step, gear (driver, driven), control area
         (:func:`gearmodel.chambers.interfaces.control_labels`: ``V1_k``, ``V2_k``, ``in``,
         ``out``) and x, y, z; ``F = sum_c p_c A_c`` and ``M = sum_c p_c IM_c`` about each gear's
-        centre at mid-face. Empty for tables without them (CCHGP, older files).
+        centre at mid-face. CCHGP: (n, 2, 4N + 2, 3) with the tooth spaces split at the
+        sealing surface (:func:`gearmodel.chambers.forces.cchgp_groups`, control areas
+        :func:`gearmodel.chambers.interfaces.cchgp_control_labels`). Empty for older files.
     outlines : dict
         Pair-0 DC outlines at the pair phases ``phi`` (module units, pump frame) as ragged
         ``xy``/``offsets`` arrays per gear (``dc1``, ``dc2``; transverse mid-section).
@@ -639,6 +641,9 @@ def cchgp_table_from_chambers(tc, pressure_angle, transverse_module, width, heli
     flags = {"FG3_drive_upper": op.fg3_drive_upper, "CL3_drive_upper": op.cl3_drive_upper}
     fractions = {"up1": upper_fraction(tc.phi, tc.seal1, rot),
                  "up2": upper_fraction(tc.phi, tc.seal2, rot)}
+    from gearmodel.chambers.forces import cchgp_groups
+
+    groups = cchgp_groups(tc, m, H, rot)
     h = 2.0 * np.pi / n
     var_in, var_out = vol.var_in * s, vol.var_out * s
     out = {}
@@ -659,4 +664,5 @@ def cchgp_table_from_chambers(tc, pressure_angle, transverse_module, width, heli
                          kinematic_flow=flow.q_out * s, flags=flags,
                          vl={"VL1": op.vl1 * m * m, "VL2": op.vl2 * m * m},
                          fractions=fractions, extras=_extras(tc.result), outlines=out,
+                         forces={"A": groups.area, "IM": groups.moment},
                          inputs=inputs, **c)

@@ -42,7 +42,7 @@ from gearmodel.lubrication.mesh import face_mesh, triangle_count
 from gearmodel.lubrication.reynolds import FilmSolver
 from gearmodel.mechanics.gear_loads import periodic_linear, unit_contact
 
-__all__ = ["FACES", "LateralFilms", "LateralSettings", "face_outline"]
+__all__ = ["FACES", "LateralFilms", "LateralSettings", "face_outline", "tip_wall"]
 
 #: the four films: (gear, face, delta of Eq 219)
 FACES = (("driver", "top", -1.0), ("driver", "bottom", 1.0),
@@ -68,7 +68,8 @@ class LateralSettings:
     axial : {"static", "dynamic"}
     pistons : (float, float)
         Balancing-piston diameters [m] of driver and driven gear (0: none), at the delivery
-        pressure, acting against the gear's mean axial load.
+        pressure, under the bottom shaft end pushing up (Figure 156), or on top when the
+        gear's mean radial-surface and contact load pushes it up.
     steps : int
         Film solves per revolution (>= 12).
     min_film : float
@@ -115,17 +116,43 @@ class LateralSettings:
 
 def face_outline(pair, table):
     """Transverse outline [m] of gear 1 in its frame at ``phi = 0`` (space 0 centred on +x,
-    tooth ``k`` at ``-(2k + 1) pi / N``, as :func:`gearmodel.mechanics.casing.tip_angles`)."""
+    tooth ``k`` at ``-(2k + 1) pi / N``, as :func:`gearmodel.mechanics.casing.tip_angles`):
+    the involute design's (``pair``) or, for a CCHGP table, the involute/circular-arc outline
+    of :func:`gearmodel.profiles.cchgp.gear_outline` (``pair`` unused)."""
     from gearmodel.profiles.planar import rotate
-    from gearmodel.profiles.outline import gear_outline
 
-    if getattr(pair, "family", "involute") not in ("involute", None) or table.family == "cchgp":
-        raise InputError("lateral.model = reynolds: the face mesh is built for involute designs "
-                         f"(this design is {table.family!r})")
-    ring = gear_outline(pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum,
-                        pair.alpha_d, pair.alpha_c, pair.rho_d, pair.rho_c)
+    if table.family == "cchgp":
+        from gearmodel.profiles import cchgp
+
+        z = table.teeth
+        ring = cchgp.gear_outline(0.5 * z, z, float(table.inputs["pressure_angle_rad"]))
+    elif getattr(pair, "family", "involute") in ("involute", None):
+        from gearmodel.profiles.outline import gear_outline
+
+        ring = gear_outline(pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum,
+                            pair.alpha_d, pair.alpha_c, pair.rho_d, pair.rho_c)
+    else:
+        raise InputError("lateral.model = reynolds: the face mesh is built for involute and "
+                         f"CCHGP designs (this design is {pair.family!r})")
     # tooth 0 is centred on +y: turn it to +pi/N (tooth -1 of the tables, space 0 on +x)
     return rotate(ring, np.pi / table.teeth - 0.5 * np.pi) * table.module
+
+
+def tip_wall(table, ring):
+    """Radius [m] above which an outline node is on the tooth tip that faces the casing (a
+    wall of the film), and the tip land's angular half width [rad] (``None``: no limit).
+
+    Involute tips have a land at the tip radius (the table's ``tip_half_angle``). The CCHGP's
+    tip is a circular arc (Eq 35) that touches the casing bore at one line: its wall is the
+    arc where the radial gap is at most twice the smallest, ``r >= r_a - (R_c - r_a)``, which
+    holds the cubic-law resistance of the rounded radial gap (the pressure of the space on
+    either side holds up to it).
+    """
+    tip_r = float(np.max(np.hypot(ring[:, 0], ring[:, 1])))
+    if table.family == "cchgp":
+        clearance = max(float(table.casing_radius) - tip_r, 1e-6 * tip_r)
+        return tip_r - clearance, None
+    return tip_r * (1.0 - 1e-6), float(table.tip_half_angle)
 
 
 def _rot(angle):
@@ -133,18 +160,19 @@ def _rot(angle):
     return np.array([[c, -s], [s, c]])
 
 
-def _boundary_weights(mesh, teeth, tip_radius, tip_half_angle, sign):
+def _boundary_weights(mesh, teeth, wall_radius, tip_half_angle, sign):
     """(N_b, N + 1) weights of the tooth spaces and the drain (last) for the boundary nodes.
 
     The space index of an outline node at angle ``theta`` is the integer nearest to ``sign
     theta N / 2 pi`` (spaces at integers, teeth at half-integers). The nodes of a tooth tip
-    (radius within 1e-6 of the tip radius, inside the tip's half angle) get no weights: the
-    tip land faces the casing bore, a wall for the lateral film (the radial gap between them is
-    the network's RL connection). With the tip at the pressures of the spaces beside it
-    instead (blended linearly across the land), the film's conductance between neighbouring
-    spaces of Ref 2 fell with the mesh (2.09, 1.80, 1.71e-15 m^4 at 560, 2290, 9350
-    triangles) where with the wall it rises (1.29, 1.45, 1.57e-15): both tend to the same
-    limit, and the wall needs no assumption on the radial gap's pressure profile.
+    (radius at least ``wall_radius``, inside the tip's half angle when one is given,
+    :func:`tip_wall`) get no weights: the tip faces the casing bore, a wall for the lateral
+    film (the radial gap between them is the network's RL connection). With the tip at the
+    pressures of the spaces beside it instead (blended linearly across the land), the film's
+    conductance between neighbouring spaces of Ref 2 fell with the mesh (2.09, 1.80,
+    1.71e-15 m^4 at 560, 2290, 9350 triangles) where with the wall it rises (1.29, 1.45,
+    1.57e-15): both tend to the same limit, and the wall needs no assumption on the radial
+    gap's pressure profile.
     """
     z = int(teeth)
     P = mesh.points[mesh.outer]
@@ -152,8 +180,10 @@ def _boundary_weights(mesh, teeth, tip_radius, tip_half_angle, sign):
     r = np.hypot(P[:, 0], P[:, 1])
     s = sign * theta * z / (2.0 * np.pi)
     near = np.rint(s).astype(int) % z
-    u = (s - (np.floor(s) + 0.5)) / (tip_half_angle * z / (2.0 * np.pi))  # -1..1 on the land
-    tip = (r >= tip_radius * (1.0 - 1e-6)) & (np.abs(u) <= 1.0 + 1e-9)
+    tip = r >= wall_radius
+    if tip_half_angle is not None:
+        u = (s - (np.floor(s) + 0.5)) / (tip_half_angle * z / (2.0 * np.pi))  # -1..1 on land
+        tip &= np.abs(u) <= 1.0 + 1e-9
     W = np.zeros((len(mesh.outer) + len(mesh.inner), z + 1))
     rows = np.flatnonzero(~tip)
     W[rows, near[rows]] = 1.0
@@ -170,7 +200,8 @@ class LateralFilms:
     net : Network
         The network built without LL/DL (``LeakageSettings(lateral_gap=0)``).
     settings : LateralSettings
-    pair : GearPair
+    pair : GearPair or None
+        The involute design (``None`` for a CCHGP table).
     op : OperatingPoint
     props : TabulatedFluid
     shaft_radius : float
@@ -185,12 +216,11 @@ class LateralFilms:
         ring = face_outline(pair, table)
         rb = settings.shaft_radius if settings.shaft_radius is not None else shaft_radius
         self.mesh = face_mesh(ring, rb, triangle_count(settings.mesh))
-        tip_r = float(np.max(np.hypot(ring[:, 0], ring[:, 1])))
-        th = float(table.tip_half_angle)
+        wall, th = tip_wall(table, ring)
         # gear 1's mesh frame is its own; gear 2's is gear 1's turned by pi + phase (the
         # chamber model's point reflection), where its space k sits at s = +theta N / 2 pi
-        first = FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th, -1.0))
-        self.solvers = (first, FilmSolver(self.mesh, _boundary_weights(self.mesh, z, tip_r, th,
+        first = FilmSolver(self.mesh, _boundary_weights(self.mesh, z, wall, th, -1.0))
+        self.solvers = (first, FilmSolver(self.mesh, _boundary_weights(self.mesh, z, wall, th,
                                                                        1.0), like=first))
         self.phase2 = float(table.inputs.get("gear2_phase_rad", 0.0))
         theta = float(table.rotation)
@@ -200,24 +230,59 @@ class LateralFilms:
         # source as for DL, a boundary pressure ``gb`` whose flow leaves the pump
         S = net.n_states
         self.S = S
-        self.Wn = []
-        for g, name in enumerate(("V1", "V2")):
-            sl = net.dc_slices[name]
-            W = np.zeros((z + 1, S))
-            W[np.arange(z), np.arange(sl.start, sl.start + z)] = 1.0
-            self.Wn.append(W)
+        self.split = table.family == "cchgp"
+        self._node_maps = {}
+        self.Wn = [self._node_map(("V1", "V2")[g]) for g in range(2)]
+        self.Wf = [self.Wn[0], self.Wn[0], self.Wn[1], self.Wn[1]]    # per face (FACES)
         self.gb = np.zeros(z + 1)
         self.gb[z] = op.inlet_pressure
         self.dynamic = settings.axial == "dynamic"
         self.n_axial = 2 if self.dynamic else 0
         self.piston_area = np.pi * np.asarray(settings.pistons, dtype=float) ** 2 / 4.0
         self._external_axial(table, pair)
-        # the piston pushes against the gear's mean axial load at the nominal pressures
-        self.piston_sign = -np.sign(self._fz_nominal)
+        # the piston sits under the bottom shaft end and pushes up (+z, Figure 156), unless
+        # the gear's mean radial-surface and contact load at the nominal pressures pushes it
+        # up (then it sits on top); a load below 1e-6 of dp pi r_a^2 counts as none (the
+        # driven gear's, Eq 259), and the films' load then decides in the run
+        tol = 1e-6 * op.delta_p * np.pi * table.outer_radius ** 2
+        self.piston_sign = np.where(self._fz_nominal > tol, -1.0, 1.0)
         self.omega = op.omega
         self.maps = None
         self.fields = None
         self.record = []
+
+    def _node_map(self, name, lower=()):
+        """(N + 1, S) map of the network's node pressures to a face's boundary groups: space
+        ``k`` of the DC cluster ``name``, or of ``lower`` for the spaces flagged there."""
+        key = (name, tuple(np.flatnonzero(lower)))
+        if key not in self._node_maps:
+            W = np.zeros((self.z + 1, self.S))
+            k = np.arange(self.z)
+            cols = np.full(self.z, self.net.dc_slices[name].start) + k
+            if len(lower):
+                low = self.net.dc_slices[{"V1": "V3", "V2": "V4"}[name]].start + k
+                cols = np.where(lower, low, cols)
+            W[k, cols] = 1.0
+            self._node_maps[key] = W
+        return self._node_maps[key]
+
+    def face_maps(self, phi):
+        """Per face (:data:`FACES`) the node map of its boundary groups at the driver angle
+        ``phi``: the tooth spaces of each gear (involute); for the CCHGP the upper DC of a
+        space where the face's section comes before the space's sealing phase and the lower
+        DC after it (Table 9: the top face is in the upper DC while the sealing surface is on
+        the face or not yet on it, ``up > 0``; the bottom face only while it is not yet,
+        ``up = 1``)."""
+        if not self.split:
+            return self.Wf
+        out = []
+        for gname, face, _ in FACES:
+            g = 0 if gname == "driver" else 1
+            up = periodic_linear(self.table.phi, self.table.fractions[f"up{g + 1}"],
+                                 np.atleast_1d(phi))[0]
+            lower = up <= 0.0 if face == "top" else up < 1.0
+            out.append(self._node_map(("V1", "V2")[g], lower))
+        return out
 
     # -- external axial load (force groups and contact), per grid step ------------------
     def _external_axial(self, table, pair):
@@ -227,13 +292,15 @@ class LateralFilms:
         if not table.forces:
             raise InputError("lateral.model = reynolds: the geometry table has no force groups "
                              "(rebuild it)")
-        A = np.asarray(table.forces["A"])[..., 2]            # (n, 2, 2N + 2)
+        A = np.asarray(table.forces["A"])[..., 2]            # (n, 2, C)
         IM = np.asarray(table.forces["IM"])[:, 1, :, 2]      # driven gear's z-moment
-        cols = np.zeros((2 * z + 2, S))
-        for g, name in enumerate(("V1", "V2")):
+        names = ("V1", "V2", "V3", "V4") if self.split else ("V1", "V2")
+        C = len(names) * z + 2
+        cols = np.zeros((C, S))
+        for g, name in enumerate(names):
             sl = self.net.dc_slices[name]
             cols[g * z + np.arange(z), sl.start + np.arange(z)] = 1.0
-        cols[2 * z, 0] = cols[2 * z + 1, 1] = 1.0             # in, out
+        cols[C - 2, 0] = cols[C - 1, 1] = 1.0                 # in, out
         self.A_ext = A @ cols                                  # (n, 2, S)
         self.IM_ext = IM @ cols                                # (n, S)
         uf, _ = unit_contact(table, pair, table.phi)
@@ -284,6 +351,7 @@ class LateralFilms:
         hbar = self.mean_gaps(zpos)
         maps, fields, gaps = [], [], []
         pts = self.mesh.points
+        self.W_step = self.face_maps(phi)
         for f, (gname, face, delta) in enumerate(FACES):
             g = 0 if gname == "driver" else 1
             R, om = self._frame(g, face, phi)
@@ -291,7 +359,7 @@ class LateralFilms:
             tx, ty, wx, wy = tilt[g]
             h = hbar[f] + delta * (tx * X[:, 1] - ty * X[:, 0])
             hdot = delta * (wx * X[:, 1] - wy * X[:, 0])
-            gp = self.Wn[g] @ p + self.gb
+            gp = self.W_step[f] @ p + self.gb
             # density and viscosity at the film's field of the step before (first step: the
             # mean of its boundary pressures)
             pf = self.fields[f] if self.fields is not None else np.full(len(pts), gp.mean())
@@ -319,7 +387,7 @@ class LateralFilms:
         dl, d0, dw = np.zeros(S), 0.0, np.zeros(2)
         for f, (gname, face, delta) in enumerate(FACES):
             g = 0 if gname == "driver" else 1
-            fm, W, gb = self.maps[f], self.Wn[g], self.gb
+            fm, W, gb = self.maps[f], self.W_step[f], self.gb
             # g = W p + gb (the drain at the inlet source pressure)
             self.L += W.T @ fm.L @ W
             self.q0 += W.T @ (fm.q0 + fm.L @ gb)

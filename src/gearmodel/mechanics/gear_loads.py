@@ -24,6 +24,7 @@ from gearmodel.mechanics.loads import bearing_loads
 __all__ = [
     "BEARINGS",
     "GearLoads",
+    "cchgp_contact_geometry",
     "gear_loads",
     "mechanics_summary",
     "mesh_delta_pair",
@@ -80,13 +81,16 @@ class GearLoads:
 
 
 def pressure_vector(pressures, teeth):
-    """Control-area pressures ``(m, 2N + 2)`` in the order of the force groups
+    """Control-area pressures in the order of the force groups from a
+    :class:`gearmodel.simulation.results.SimulationResult`'s ``pressures``: ``(m, 2N + 2)``
     (:func:`gearmodel.chambers.interfaces.control_labels`: ``V1_k``, ``V2_k``, ``in``, ``out``)
-    from a :class:`gearmodel.simulation.results.SimulationResult`'s ``pressures``."""
-    v1, v2 = np.asarray(pressures["V1"]), np.asarray(pressures["V2"])
-    if v1.shape[1] != teeth or v2.shape[1] != teeth:
-        raise ValueError("pressures: V1 and V2 need one column per tooth space")
-    return np.column_stack([v1, v2, pressures["inlet"], pressures["outlet"]])
+    or, with the CCHGP's lower DCs ``V3``, ``V4``, ``(m, 4N + 2)``
+    (:func:`gearmodel.chambers.interfaces.cchgp_control_labels`)."""
+    names = ("V1", "V2", "V3", "V4") if "V3" in pressures else ("V1", "V2")
+    dcs = [np.asarray(pressures[k]) for k in names]
+    if any(v.ndim != 2 or v.shape[1] != teeth for v in dcs):
+        raise ValueError(f"pressures: {', '.join(names)} need one column per tooth space")
+    return np.column_stack(dcs + [pressures["inlet"], pressures["outlet"]])
 
 
 def periodic_linear(phi_grid, values, phi):
@@ -105,13 +109,14 @@ def gear_loads(table, phi, pressures, pair, journal_length=None):
     Parameters
     ----------
     table : GeometryTable
-        With ``forces`` (involute pumps).
+        With ``forces`` (involute pumps, CCHGP).
     phi : array_like (m,)
         Driver angles of the samples [rad].
     pressures : dict
         ``V1``, ``V2`` (m, N), ``inlet``, ``outlet`` (m,) [Pa].
-    pair : GearPair
-        The design (base radius, contact ratio at the operating centre distance).
+    pair : GearPair or None
+        The involute design (base radius, contact ratio at the operating centre distance);
+        ``None`` for a CCHGP.
     journal_length : float, optional
         Bearing length [m] (Eq 246: the load centre is half of it from the gear face); default
         the face width.
@@ -147,27 +152,59 @@ def unit_contact(table, pair, phi):
     """Drive-flank contact force and moment on both gears per newton metre of the driven
     gear's load torque, ``(m, 2, 3)`` each, at the driver angles ``phi`` and the table's centre
     distance (Eqs 223-238: the contact force is proportional to that torque while it is
-    positive)."""
-    from gearmodel.design.evaluation import evaluate
-    from gearmodel.meshing.contact import base_pitch, contact_ratio
+    positive).
 
+    ``pair`` is the involute design (``None`` for a CCHGP table, whose contact comes from the
+    table's inputs: :func:`cchgp_contact_geometry`).
+    """
     phi = np.asarray(phi, dtype=float)
-    m, H, a = table.module, table.width, table.center_distance
-    e = evaluate(pair.teeth, pair.variables()[None, :])
-    rb = float(e.base_radius_drive[0]) * m
-    rw = 0.5 * a / m
-    cr = float(contact_ratio(rw, e.base_radius_drive[0], e.r_uc_drive[0], e.outer_radius[0],
-                             pair.alpha_d))
-    length = cr * float(base_pitch(pair.alpha_d)) * m                    # Eq 223
+    H, a = table.width, table.center_distance
+    if table.family == "cchgp":
+        rb, length, delta = cchgp_contact_geometry(table)
+    else:
+        from gearmodel.design.evaluation import evaluate
+        from gearmodel.meshing.contact import base_pitch, contact_ratio
+
+        m = table.module
+        e = evaluate(pair.teeth, pair.variables()[None, :])
+        rb = float(e.base_radius_drive[0]) * m
+        rw = 0.5 * a / m
+        cr = float(contact_ratio(rw, e.base_radius_drive[0], e.r_uc_drive[0], e.outer_radius[0],
+                                 pair.alpha_d))
+        length = cr * float(base_pitch(pair.alpha_d)) * m                # Eq 223
+        delta = mesh_delta_pair(pair, a)
     # the chamber model's helix (gearmodel.chambers.helical): the section at z is the
     # transverse pair at phi + Theta (1/2 - z/H), the top face lagging the bottom one; the
     # contact module counts Theta positive when the driver's top face leads, hence -Theta
-    lines = contact_lines(phi, mesh_delta_pair(pair, a), -table.rotation, rb, length,
-                          table.teeth, H)
+    lines = contact_lines(phi, delta, -table.rotation, rb, length, table.teeth, H)
     cf = contact_force(np.ones_like(phi), lines, rb, rb, a, H)
     fc = np.stack([np.column_stack(cf.force_driver), np.column_stack(cf.force_driven)], axis=1)
     mc = np.stack([np.column_stack(cf.moment_driver), np.column_stack(cf.moment_driven)], axis=1)
     return fc, mc
+
+
+def cchgp_contact_geometry(table):
+    """Base radius ``r_b`` [m], drive-flank contact length ``L`` [m] on the line of action and
+    meshing angle ``delta`` [rad] of a CCHGP table (Section 2.2.1, Eqs 35-36).
+
+    Notes
+    -----
+    In a transverse section the contact runs along the drive-flank line of action for
+    ``|u| <= r`` (``r = r_b pi / (2N)`` the tip and root arc radius, Eq 35), jumps over the
+    coinciding tip and root arcs to the coast flank for ``|u| <= r``, and back
+    (:mod:`gearmodel.profiles.cchgp`): the drive-flank segment is ``L = 2 r = p_b / 2``
+    (``CR_p = 1/2``), and the sections in coast-flank contact carry no load while the driven
+    gear's load torque is positive (contact pushes only). The chamber model places a gear-2
+    tooth centred in space 0 of gear 1 at ``phi = 0`` (the arcs coincide at the pitch point,
+    :func:`gearmodel.chambers.cchgp.pair_geometry`), so the drive-flank contact crosses the
+    pitch point a quarter pitch later, ``delta = pi / (2N)`` (checked on the outline in the
+    tests: at ``phi = pi/(2N)`` gear 1 touches gear 2 at the pitch point with its outward
+    normal along the drive line of action ``(sin alpha, -cos alpha)``). The centre distance is
+    the pitch distance ``2R``, so the working pressure angle is the profile's ``alpha``.
+    """
+    z = int(table.teeth)
+    rb = 0.5 * table.module * z * np.cos(float(table.inputs["pressure_angle_rad"]))
+    return rb, np.pi * rb / z, 0.5 * np.pi / z
 
 
 def mesh_delta_pair(pair, center_distance):

@@ -89,7 +89,7 @@ def _record(model, t, y, p):
     moment, shear = np.zeros((4, 2)), np.zeros((4, 2))
     for f, (gname, face, delta) in enumerate(FACES):
         g = 0 if gname == "driver" else 1
-        fm, W = films.maps[f], films.Wn[g]
+        fm, W = films.maps[f], films.W_step[f]
         gp = W @ p + films.gb
         we = delta * w[g]
         force[f] = delta * (fm.force @ gp + fm.force0 + fm.force_w * we)

@@ -163,7 +163,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     # every table's network gets the port volumes and areas of the nominal table
     ports = PortSettings(**(ports or PortSettings()).resolved(table))
     films_on = lateral is not None and lateral.on
-    if films_on and pair is None:
+    if films_on and pair is None and table.family != "cchgp":
         raise InputError("simulate: lateral.model = reynolds needs the gear pair (pair=)")
     if films_on and opt.cavitation == "dynamic":
         raise InputError("simulate: lateral.model = reynolds runs with options.cavitation = "

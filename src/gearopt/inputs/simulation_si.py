@@ -240,7 +240,7 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
             restriction_iterations=s.restriction_iterations, states=s.states,
             max_evaluations=s.max_evaluations)
         prep.mechanics, mech_spec = _mechanics(spec.mechanics, cchgp, base_dir)
-        prep.lateral = _lateral(spec.lateral, cchgp)
+        prep.lateral = _lateral(spec.lateral)
     except ValueError as exc:
         raise InputError(f"{where}: {first_line(exc)}") from None
     if lk.axial_leakage_area_mm2 is not None:
@@ -300,13 +300,10 @@ def _mechanics(ms, cchgp, base_dir):
     return settings, spec
 
 
-def _lateral(ls, cchgp):
+def _lateral(ls):
     """:class:`LateralSettings` of the ``lateral`` section."""
     from gearmodel.lubrication.films import LateralSettings
 
-    if ls.model == "reynolds" and cchgp:
-        raise InputError("lateral.model = reynolds: the face mesh is built for involute pumps "
-                         "(allowed fixed for family cchgp)")
     return LateralSettings(model=ls.model, mesh=ls.mesh, gap=ls.gap_um * UM, axial=ls.axial,
                            pistons=tuple(d * MM for d in ls.pistons_mm), steps=ls.steps,
                            min_film=ls.min_film_um * UM, wedge=ls.wedge)

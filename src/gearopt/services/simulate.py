@@ -225,8 +225,8 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     """Build (or reuse) the table and run.
 
     Returns ``(result, table, geometry_s, sim_s, loads)``: ``loads`` are the
-    :class:`gearmodel.mechanics.gear_loads.GearLoads` of the run (involute pumps whose table
-    has force groups, else ``None``); their summary is ``result.metrics["mechanics"]``.
+    :class:`gearmodel.mechanics.gear_loads.GearLoads` of the run (``None`` for a table without
+    force groups); their summary is ``result.metrics["mechanics"]``.
     """
 
     geometry_seconds = 0.0
@@ -278,16 +278,17 @@ def save_films(path, arrays):
 
 
 def run_loads(prep, table, result):
-    """Loads on the gears of an involute run (with the motion of a micro-motion run), or
-    ``None`` (CCHGP, a table without force groups)."""
-    if prep.family != "involute" or not table.forces:
+    """Loads on the gears of a run (with the motion of a micro-motion run), or ``None`` for a
+    table without force groups (a file written before they existed)."""
+    if not table.forces:
         return None
     from gearmodel.mechanics.gear_loads import gear_loads
 
     # the bearings of the mechanics section, with the gears fixed or moving
     length = (prep.mechanics.geometry(table, prep.leakage.shaft_radius)[1]
               if prep.mechanics is not None else None)
-    loads = gear_loads(table, result.phi, result.pressures, prep.pair, journal_length=length)
+    pair = prep.pair if prep.family == "involute" else None
+    loads = gear_loads(table, result.phi, result.pressures, pair, journal_length=length)
     loads.motion = result.motion
     return loads
 

@@ -196,3 +196,45 @@ def test_face_force_converges_with_the_mesh(helical):
         forces.append(fm.force @ (films.Wn[0] @ p + films.gb) + fm.force0)
     d1, d2 = abs(forces[1] / forces[0] - 1.0), abs(forces[2] / forces[1] - 1.0)
     assert d2 < 0.02 and d2 < d1
+
+
+def test_cchgp_faces_follow_the_sealing_surface():
+    """Ref 3 (CCHGP): the face outline is the chamber model's gear 1 at phi = 0; the rounded
+    tip's wall is the arc within twice the tip clearance; a face's boundary groups take the
+    upper DC of a space while the face's section is before its sealing phase (Table 9) and
+    its lower DC after it; the films conserve mass (the drain closes the reaction fluxes)."""
+    from gearmodel.chambers.cchgp import pair_geometry
+    from gearmodel.chambers.table import cchgp_table
+    from gearmodel.lubrication.films import tip_wall
+
+    z = 8
+    table = cchgp_table(z, np.radians(28.0), 4e-3, 32e-3, np.radians(21.44), n_steps=160,
+                        casing_radius=18.78e-3, opening_angle=np.radians(70.0), outlines=False)
+    ring = face_outline(None, table)
+    g = pair_geometry(z, np.radians(28.0))
+    ref = shapely.Polygon(g.gear1(np.array([0.0]), g.ring)[0] * table.module)
+    # the two outlines are built with different point counts (41 / 101 arc points)
+    assert ref.symmetric_difference(shapely.Polygon(ring)).area < 1e-4 * ref.area
+    wall, half = tip_wall(table, ring)
+    assert half is None
+    assert wall == pytest.approx(2 * table.outer_radius - table.casing_radius, abs=1e-9)
+    props = TabulatedFluid(get_fluid("iso-vg46-table11"), p_max=1000e5)
+    ports = PortSettings(**PortSettings().resolved(table))
+    net = build_network(table, "VT", LeakageSettings(lateral_gap=0.0), ports, None, None)
+    films = LateralFilms(table, net, LateralSettings(model="reynolds", mesh="coarse"), None,
+                         OP, props, 0.6 * table.root_radius)
+    up = table.fractions["up1"]
+    v1, v3 = net.dc_slices["V1"].start, net.dc_slices["V3"].start
+    for i in (0, 7, 33, 101):
+        W = films.face_maps(table.phi[i])
+        for f, (gname, face, _) in enumerate(FACES):
+            if gname != "driver":
+                continue
+            cols = np.argmax(W[f][:z], axis=1)
+            upper = up[i] > 0.0 if face == "top" else up[i] >= 1.0
+            np.testing.assert_array_equal(cols, np.where(upper, v1, v3) + np.arange(z))
+    rng = np.random.default_rng(1)
+    p = 1e5 + 200e5 * rng.random(net.n_states)
+    films.update(0.001, p)
+    Q, qd = films.flows(p[:, None])
+    assert abs(Q.sum() + qd[0]) < 1e-9 * np.abs(Q).sum()

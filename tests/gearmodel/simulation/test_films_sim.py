@@ -61,3 +61,41 @@ def test_a_floating_driver_without_piston_reaches_its_bottom_bushing(helical):
                                             r"[0-9.e-]+ s \(revolution \d+, [0-9.]+ deg\)"):
         simulate(table, OP, pair=pair, lateral=lat,
                  options=SimulationOptions(max_revolutions=3, min_revolutions=1))
+
+
+@pytest.fixture(scope="module")
+def ref3():
+    from gearmodel.chambers.table import cchgp_table
+
+    return cchgp_table(8, np.radians(28.0), 4e-3, 32e-3, np.radians(21.44), n_steps=160,
+                       casing_radius=18.78e-3, opening_angle=np.radians(70.0), outlines=False)
+
+
+@pytest.mark.slow
+def test_cchgp_static_films_push_both_gears_down_by_eq262_apart(ref3):
+    """Must show 3 of issue 11 on a coarse grid (Figure 155): the upper DCs (high pressure) meet
+    the top faces, so both gears' films push them down; the totals differ by about Eq 262;
+    issue 10's Eq 259 on the simulated pressures; mass conservation with the split faces."""
+    from gearmodel.mechanics.gear_loads import gear_loads, mechanics_summary
+
+    lat = LateralSettings(model="reynolds", mesh="coarse", steps=72)
+    res = simulate(ref3, OP, lateral=lat,
+                   options=SimulationOptions(max_revolutions=2, min_revolutions=2))
+    m = res.mass_per_revolution
+    # the vanishing upper DCs take the top faces' film flow until their volume is zero: their
+    # pressure peaks (800 bar) leave 2e-4 of the inlet mass unaccounted on this 160-step grid
+    # (the fixed-gap run 2e-5), against 1e-6 for the involute pump above
+    assert abs(m["inlet"] - m["outlet"] - m["drain"] - m["storage_total"]) < 1e-3 * m["inlet"]
+    s = res.metrics["lateral"]
+    mech = mechanics_summary(gear_loads(ref3, res.phi, res.pressures, None), ref3, OP.delta_p)
+    eq262 = mech["eq262_axial_force_N"]                                   # 1475 N
+    # issue 10, must show 3 for Ref 3: Eq 262 within 5 %, the driven gear's parts cancel
+    assert abs(mech["axial_force_driver_N"]) == pytest.approx(eq262, rel=0.05)
+    assert abs(mech["axial_force_driven_N"]) < 0.1 * abs(mech["axial_force_driver_N"])
+    assert s["axial_external_driver_N"] == pytest.approx(mech["axial_force_driver_N"], rel=1e-6)
+    # both films push down (-z), by a similar amount (Section 6.3.2)
+    fd, fs = s["axial_film_force_driver_N"], s["axial_film_force_driven_N"]
+    assert fd < -0.3 * eq262 and fs < -0.3 * eq262
+    assert fd == pytest.approx(fs, rel=0.2)
+    diff = abs(s["axial_total_driver_N"]) - abs(s["axial_total_driven_N"])
+    assert diff == pytest.approx(eq262, rel=0.15)

@@ -244,19 +244,21 @@ def test_shipped_simulation_files_validate():
     from gearopt.services.simulate import groove_layout
 
     moving = {"ref2-helical-rt-micromotion": (2000, 200), "ref2-helical-breakin": (600, 250)}
-    films = {"ref2-helical-rt-films": ("static", False, (0.0, 0.0)),
-             "ref2-helical-rt-films-dynamic": ("dynamic", True, (8.5e-3, 0.0))}
+    films = {"ref2-helical-rt-films": ("static", False, (0.0, 0.0), "RT"),
+             "ref2-helical-rt-films-dynamic": ("dynamic", True, (8.5e-3, 0.0), "RT"),
+             "ref3-films": ("static", False, (0.0, 0.0), "VT"),
+             "ref3-films-dynamic": ("dynamic", False, (12e-3, 6e-3), "VT")}
     assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving,
                                                                           *films])
-    for name, (axial, micromotion, pistons) in films.items():
-        # issue 11: Ref 2 helical with the Reynolds films
+    for name, (axial, micromotion, pistons, circuit) in films.items():
+        # issue 11: Ref 2 helical and Ref 3 with the Reynolds films
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
         prep = prepare(spec, name, base)
         assert prep.lateral.on and prep.lateral.axial == axial
         assert prep.lateral.gap == pytest.approx(20e-6) and prep.lateral.steps == 90
         assert prep.lateral.pistons == pytest.approx(pistons)
         assert prep.mechanics.micromotion == micromotion
-        assert prep.operating_point.delta_p == pytest.approx(200e5) and prep.circuit == "RT"
+        assert prep.operating_point.delta_p == pytest.approx(200e5) and prep.circuit == circuit
     for name, (speed, dp) in moving.items():
         # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips)
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
