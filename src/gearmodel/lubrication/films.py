@@ -7,12 +7,15 @@ default ``"fixed"`` keeps the fixed-height lateral gap connections LL and DL of 
 Per film step (``steps`` per revolution, at fixed times) the Reynolds equation of every face
 is solved as an affine map (:class:`gearmodel.lubrication.reynolds.FilmMap`) of the
 pressures of its boundary control areas: every outline node takes the pressure of the tooth
-space it borders (the nodes of a tooth tip a linear blend of the two spaces beside it, the tip
-land being the radial gap between them) and the bore nodes the shaft drain, which is the
-inlet volume as for DL. The map carries the film's state of that step: the gap heights of
-Eq 218 from the gear's axial position and the tilt of its axis (the journals, with moving
-gears), the squeeze from their rates, and the density and viscosity of the fluid model at
-the film's pressure field of the step before (one fixed-point pass per step). Between film
+space it borders (for the CCHGP the upper or the lower DC of the space, by where the face's
+section is against the space's sealing phase, :meth:`LateralFilms.face_maps`), the nodes of a
+tooth tip are a wall (the tip faces the casing; the radial gap is the network's RL
+connection, :func:`tip_wall`) and the bore nodes the shaft drain, which is the inlet volume
+as for DL. The map carries the film's state of that step: the gap heights of Eq 218 from the
+gear's axial position and the tilt of its axis (the journals, with moving gears), the squeeze
+from their rates, and the density and viscosity of the fluid model's gas-free liquid at the
+film's pressure field of the step before (one pass per step, the rotation flux's density
+linearised about that field, :meth:`LateralFilms.film_properties`). Between film
 steps the lumped model's right-hand side evaluates the maps at its own chamber pressures, so
 the films' flows, forces and torques follow the pressures continuously and implicitly (the
 BDF integrator sees them in its Jacobian): Section 5.9 solves the films at fixed steps and
@@ -249,6 +252,7 @@ class LateralFilms:
         self.omega = op.omega
         self.maps = None
         self.fields = None
+
         self.record = []
 
     def _node_map(self, name, lower=()):
@@ -342,6 +346,23 @@ class LateralFilms:
         (the driver turns clockwise)."""
         return _rot(self.frame_angle(gear, face, phi)), (-self.omega if gear == 0 else self.omega)
 
+    def film_properties(self, p):
+        """Density [kg/m^3], bulk modulus [Pa] and dynamic viscosity [Pa s] of the film at the
+        nodal pressures ``p`` [Pa]: the gas-free liquid of the fluid model (Eq 269) with its
+        viscosity.
+
+        The films carry no gas (Reynolds, not a cavitation model): at the inlet pressure the
+        fluid model releases air (Table 11: the bulk modulus falls from 1.4e9 Pa to 4e6 Pa at
+        1 bar), and that mixture's ``d rho / d p``, 370 times the liquid's, fed through the
+        rotation flux of a 2 um film, made the film passes diverge (Ref 3, bottom faces).
+        """
+        from gearmodel.fluid.static import liquid_bulk_modulus, liquid_density
+
+        fluid = self.props.fluid
+        rho = np.asarray(liquid_density(fluid, p), dtype=float)
+        _, _, nu = self.props.state(p[None, :])
+        return rho, np.asarray(liquid_bulk_modulus(fluid, p), dtype=float), rho * nu[0]
+
     def update(self, t, p, zpos=(0.0, 0.0), tilt=None):
         """Solve the four films at time ``t`` for node pressures ``p`` (S,), axial positions
         ``zpos`` (2,) [m] and ``tilt`` (2, 4) ``(dtheta_x, dtheta_y, omega_x, omega_y)`` of
@@ -360,14 +381,16 @@ class LateralFilms:
             h = hbar[f] + delta * (tx * X[:, 1] - ty * X[:, 0])
             hdot = delta * (wx * X[:, 1] - wy * X[:, 0])
             gp = self.W_step[f] @ p + self.gb
-            # density and viscosity at the film's field of the step before (first step: the
-            # mean of its boundary pressures)
+            # density and viscosity at the film's field of the step before, within the range
+            # of its boundary pressures (first step: their mean); the rotation flux's density
+            # linearised about it (FilmSolver.solve)
             pf = self.fields[f] if self.fields is not None else np.full(len(pts), gp.mean())
-            rho, _, nu = self.props.state(pf[None, :])
-            rho, mu = rho[0], rho[0] * nu[0]
+            pf = np.clip(pf, gp.min(), gp.max())
+            rho, bulk, mu = self.film_properties(pf)
             if np.min(h) <= 0.0:
                 raise FilmClosed(gname, face, float(np.min(h)))
-            fm = self.solvers[g].solve(h, hdot, rho, mu, om, wedge=self.s.wedge)
+            fm = self.solvers[g].solve(h, hdot, rho, mu, om, wedge=self.s.wedge,
+                                       drho=rho / bulk, p_lin=pf)
             maps.append(fm)
             fields.append(fm.field(gp))
             gaps.append(h)

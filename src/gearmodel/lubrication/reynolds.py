@@ -61,6 +61,12 @@ def _wedge(v, w):
     return w["rh"] * 0.5 * (w["ux"] * grad(v)[0] + w["uy"] * grad(v)[1])
 
 
+@BilinearForm
+def _advection(u, v, w):
+    # (drho/dp) p h (u / 2) . grad(v): the density wedge's dependence on the pressure
+    return w["ah"] * 0.5 * u * (w["ux"] * grad(v)[0] + w["uy"] * grad(v)[1])
+
+
 @LinearForm
 def _source(v, w):
     return w["s"] * v
@@ -188,7 +194,7 @@ class FilmSolver:
     def interpolate(self, nodal):
         return np.asarray(self.basis.interpolate(np.asarray(nodal, dtype=float)))
 
-    def solve(self, h, hdot, rho, mu, omega, wedge=True):
+    def solve(self, h, hdot, rho, mu, omega, wedge=True, drho=None, p_lin=None):
         """Film map of one state.
 
         Parameters
@@ -203,17 +209,37 @@ class FilmSolver:
         wedge : bool
             Include the rotation (Couette) flux of Eq 215; False keeps pressure flow and
             squeeze only (the shear torque keeps the rotation).
+        drho, p_lin : ndarray (N,), optional
+            ``d rho / d p`` [kg/(m^3 Pa)] at the nodes' pressures ``p_lin`` [Pa] at which
+            ``rho`` was taken: the density of the rotation flux is then linearised about them,
+            ``rho(p) = rho + drho (p - p_lin)``, and its pressure part is implicit in the map.
 
         Returns
         -------
         FilmMap
+
+        Notes
+        -----
+        At gaps of a few micrometres the rotation flux outweighs the pressure flow by two
+        orders of magnitude (``6 mu U L / h^2`` against the boundary pressures), and its
+        density term, ``(h/2) u.grad(rho)``, reacts to the film's own pressure with a gain of
+        order ``6 mu U L / (h^2 K)``: taken at the field of the step before (lagged), the
+        passes diverge for a CCHGP face at 2 um (the force swung by +-2 kN from pass to pass).
+        With ``drho`` the term is linearised about that field (one Newton step for the density
+        of the wedge; viscosity and the diffusion coefficient stay lagged), which holds the
+        passes to the lagged coefficients' weak dependence.
         """
         hq, rq, mq = self.interpolate(h), self.interpolate(rho), self.interpolate(mu)
         if np.any(hq <= 0.0):
             raise ValueError("FilmSolver: the gap closes on the face")
         K = asm(_diffusion, self.basis, c=rq * hq ** 3 / (12.0 * mq)).tocsr()
         ux, uy = (-omega * self.yq, omega * self.xq) if wedge else (0.0 * self.yq, 0.0 * self.xq)
-        F0 = (asm(_wedge, self.basis, rh=rq * hq, ux=ux, uy=uy)
+        r_wedge = rq
+        if drho is not None and wedge:
+            aq = self.interpolate(drho)
+            K = K - asm(_advection, self.basis, ah=aq * hq, ux=ux, uy=uy).tocsr()
+            r_wedge = rq - aq * self.interpolate(p_lin)
+        F0 = (asm(_wedge, self.basis, rh=r_wedge * hq, ux=ux, uy=uy)
               - asm(_source, self.basis, s=rq * self.interpolate(hdot)))
         Fw = -asm(_source, self.basis, s=rq)
         I, Bn = self.inodes, self.bnodes

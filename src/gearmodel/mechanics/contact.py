@@ -1,5 +1,6 @@
 """Contact forces of involute spur and helical gear pairs (Section 5.7.3, Eqs 223-239; ERRATA E34,
-E37).
+E37), and of the CCHGP, whose loaded drive-flank contact is an involute segment of the same kind
+(:func:`gearmodel.mechanics.gear_loads.cchgp_contact_geometry`).
 
 Frame (project convention): gear 1 (driver) at the origin turning clockwise, gear 2 (driven) at
 ``(a, 0)`` turning counter-clockwise, outlet on ``y > 0``, inlet on ``y < 0``, z along the axes

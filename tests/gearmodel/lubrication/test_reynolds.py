@@ -105,3 +105,63 @@ def test_shear_force_of_a_pressure_drop_over_a_parallel_annulus(annulus):
     for vec, c0, cw in fm.shear:
         f = vec @ g + c0
         assert abs(f) < 1e-6 * np.pi * MU * 80.0 * RO ** 3 / H0 + 1e-9 * 200e5 * H0 * RO
+
+
+def test_compressible_rotation_flux_converges_to_the_nonlinear_balance():
+    """The rotation flux of a compressible film, rho(p) h u / 2, at a 2 um gap: the passes with
+    its density linearised (drho, p_lin) converge to a field that satisfies the nonlinear
+    mass balance (assembled here with rho(p) in both terms), where the passes with the density
+    lagged by one pass diverge (a gassy oil, K = 2e8 Pa: their loop gain, of order
+    6 mu U L / (h^2 K), is above one here; at K = 1e9 Pa they still converge, by 0.2 a pass)."""
+    from skfem import BilinearForm, LinearForm, asm
+    from skfem.helpers import dot, grad
+
+    ang = 2.0 * np.pi * np.arange(720) / 720
+    mesh = face_mesh(RO * np.column_stack([np.cos(ang), np.sin(ang)]), RI, 2000)
+    nb_o, nb_i = len(mesh.outer), len(mesh.inner)
+    B = np.zeros((nb_o + nb_i, nb_o + 1))
+    B[np.arange(nb_o), np.arange(nb_o)] = 1.0                    # every outer node its own
+    B[nb_o:, nb_o] = 1.0
+    solver = FilmSolver(mesh, B)
+    theta = np.arctan2(*mesh.points[mesh.outer][:, ::-1].T)
+    g = np.append(100e5 + 90e5 * np.cos(theta), 1e5)
+    bulk, h, omega = 2e8, 2e-6, 200.0
+    n = len(mesh.points)
+    hh, mu = np.full(n, h), np.full(n, MU)
+
+    def rho(p):
+        return RHO * np.exp((p - 1e5) / bulk)
+
+    def passes(newton, k):
+        p = np.full(n, g.mean())
+        steps = []
+        for _ in range(k):
+            lin = dict(drho=rho(p) / bulk, p_lin=p) if newton else {}
+            q = solver.solve(hh, 0.0 * hh, rho(p), mu, omega, **lin).field(g)
+            steps.append(np.max(np.abs(q - p)))
+            p = q
+        return p, steps
+
+    p, steps = passes(True, 8)
+    assert steps[-1] < 1e-6 * 1e5                    # converged to 1e-6 bar, quadratically
+    _, lagged = passes(False, 8)
+    assert lagged[-1] > lagged[1] > 1e5              # each pass moves the field further
+    # the nonlinear balance at the interior nodes, assembled independently
+    b = solver.basis
+    rq, hq = b.interpolate(rho(p)), b.interpolate(hh)
+    xq, yq = np.asarray(b.global_coordinates())
+    ux, uy = -omega * yq, omega * xq
+
+    @BilinearForm
+    def diff(u, v, w):
+        return w["c"] * dot(grad(u), grad(v))
+
+    @LinearForm
+    def rot(v, w):
+        return w["rh"] * 0.5 * (w["ux"] * grad(v)[0] + w["uy"] * grad(v)[1])
+
+    K = asm(diff, b, c=rq * hq ** 3 / (12.0 * MU))
+    F = asm(rot, b, rh=rq * hq, ux=ux, uy=uy)
+    interior = np.setdiff1d(np.arange(n), np.concatenate([mesh.outer, mesh.inner]))
+    r = (K @ p - F)[interior]
+    assert np.max(np.abs(r)) < 1e-6 * np.max(np.abs(F[interior]))

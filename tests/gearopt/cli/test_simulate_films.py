@@ -5,14 +5,10 @@ steps, 1 revolution, coarse mesh, 24 film steps)."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
-
-ROOT = Path(__file__).resolve().parents[3]
-SIMULATIONS = ROOT / "campaigns" / "simulations"
 
 
 @pytest.fixture(scope="session")
@@ -86,12 +82,3 @@ def test_bad_lateral_input_names_the_field(tmp_path, gearopt_cli, films_yaml, la
     assert code != 0 and message in stderr, stderr
     assert "Traceback" not in stderr
     assert not (tmp_path / "out").exists()
-
-
-def test_cchgp_films_are_refused(tmp_path, gearopt_cli):
-    d = yaml.safe_load((SIMULATIONS / "ref3.yaml").read_text())
-    d["lateral"] = {"model": "reynolds"}
-    f = tmp_path / "ref3.yaml"
-    f.write_text(yaml.safe_dump(d, sort_keys=False))
-    code, stdout, stderr = gearopt_cli("simulate", str(f), "--out", tmp_path / "out")
-    assert code != 0 and "lateral.model = reynolds" in stderr, stderr
