@@ -356,12 +356,11 @@ class LateralFilms:
         1 bar), and that mixture's ``d rho / d p``, 370 times the liquid's, fed through the
         rotation flux of a 2 um film, made the film passes diverge (Ref 3, bottom faces).
         """
-        from gearmodel.fluid.static import liquid_bulk_modulus, liquid_density
+        from gearmodel.fluid.static import effective_pressure, liquid_state
 
-        fluid = self.props.fluid
-        rho = np.asarray(liquid_density(fluid, p), dtype=float)
+        bulk, rho = liquid_state(self.props.fluid, effective_pressure(p))
         _, _, nu = self.props.state(p[None, :])
-        return rho, np.asarray(liquid_bulk_modulus(fluid, p), dtype=float), rho * nu[0]
+        return rho, bulk, rho * nu[0]
 
     def update(self, t, p, zpos=(0.0, 0.0), tilt=None):
         """Solve the four films at time ``t`` for node pressures ``p`` (S,), axial positions
