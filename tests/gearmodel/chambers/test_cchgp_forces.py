@@ -74,17 +74,39 @@ def test_uniform_pressure_and_eq255(table):
                                atol=1e-12 * np.abs(A[..., 2]).max())
 
 
-def test_split_spaces_add_up_to_the_whole_face(table):
-    """Upper + lower DC of a space = the space's groups over the whole helix window; a space
-    far from its sealing phase is whole in one of them (Table 9)."""
-    A = table.forces["A"]
-    up = table.fractions["up1"]                                   # (n, N)
-    whole = A[:, :, :N] + A[:, :, 2 * N:3 * N]
-    lower_only = (up == 0.0)[:, None, :, None]
-    upper_only = (up == 1.0)[:, None, :, None]
-    assert np.all(np.where(lower_only, A[:, :, :N], 0.0) == 0.0)
-    assert np.all(np.where(upper_only, A[:, :, 2 * N:3 * N], 0.0) == 0.0)
-    assert np.abs(whole).max() > 0
+def test_split_spaces_follow_table9_bounds():
+    """Upper DC of a space: the sections from the top face down to its sealing surface
+    (rotations lo .. s), lower DC the rest (Table 9); checked against a fine quadrature of the
+    transverse groups over those rotations, with the module scaling and dz = (H/Theta) du."""
+    from gearmodel.chambers.cchgp import _seal_image, transverse_chambers
+    from gearmodel.chambers.forces import cchgp_groups
+    from gearmodel.profiles import cchgp
+
+    m, H = REF3["transverse_module_mm"] * 1e-3, REF3["width_mm"] * 1e-3
+    tc = transverse_chambers(N, np.radians(REF3["transverse_pressure_angle_deg"]),
+                             n_steps=STEPS, casing_radius=REF3["casing_radius_mm"]
+                             / REF3["transverse_module_mm"])
+    T = float(cchgp.helix_rotation(H, np.radians(REF3["helix_angle_deg"]), N, m))
+    rg = cchgp_groups(tc, m, H, T)
+    phi, G = rg.transverse.phi, rg.transverse.groups                  # module units
+    grid = np.append(phi, phi[0] + 2 * np.pi)
+
+    def quad(col, a, b):                                               # int s_x du, gear 1
+        x = np.linspace(a, b, 20001)
+        y = np.append(G[:, 0, col, 0], G[0, 0, col, 0])
+        return np.trapezoid(np.interp(np.mod(x - phi[0], 2 * np.pi) + phi[0], grid, y), x)
+
+    split = 0
+    for i in (5, 77, 140, 301):
+        lo, hi = phi[i] - T / 2, phi[i] + T / 2
+        for k in range(N):
+            s = float(np.clip(_seal_image(tc.seal1[k], phi[i]), lo, hi))
+            split += lo < s < hi
+            up, low = (H / T) * m * quad(k, lo, s), (H / T) * m * quad(k, s, hi)
+            scale = H * m * np.abs(G[:, 0, :, 0]).max()
+            assert rg.area[i, 0, k, 0] == pytest.approx(up, abs=1e-6 * scale)
+            assert rg.area[i, 0, 2 * N + k, 0] == pytest.approx(low, abs=1e-6 * scale)
+    assert split >= 4                                  # the sealing surface cut some spaces
 
 
 def test_port_pressures_eq260_virtual_work_and_no_torque_ripple(table):
