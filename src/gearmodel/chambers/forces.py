@@ -587,7 +587,7 @@ def cchgp_groups(chambers, module, width, rotation, max_edge=0.02):
     between the steps, these integrals integrate the interpolant of the groups exactly: the
     two differ by ``O(h^2)`` in the cell that holds the sealing phase.
     """
-    from gearmodel.chambers.cchgp import _seal_image
+    from gearmodel.chambers.cchgp import upper_fraction
     from gearmodel.chambers.interfaces import cchgp_control_labels
 
     T, m, H = float(rotation), float(module), float(width)
@@ -599,10 +599,11 @@ def cchgp_groups(chambers, module, width, rotation, max_edge=0.02):
     scale = np.array([m, m, m * m, m * m, m * m, m ** 3, m ** 3])
     G = tg.groups * scale                                     # (n, 2, 2N + 2, 7), SI per width
     lo, hi = (phi - 0.5 * T)[:, None], (phi + 0.5 * T)[:, None]
-    seal = np.column_stack([_seal_image(np.asarray(chambers.seal1)[None, :], phi[:, None]),
-                            _seal_image(np.asarray(chambers.seal2)[None, :], phi[:, None]),
-                            np.broadcast_to(hi, (n, 2))])     # (n, 2N + 2): in/out unsplit
-    sc = np.clip(seal, lo, hi)
+    # the sealing phase of every space within the helix window (the table's upper fraction
+    # turned back into a rotation); in/out unsplit
+    up = np.column_stack([upper_fraction(phi, chambers.seal1, T),
+                          upper_fraction(phi, chambers.seal2, T), np.ones((n, 2))])
+    sc = lo + T * up                                          # (n, 2N + 2)
     shape = G.shape
     flat = G.reshape(n, -1)
 

@@ -279,12 +279,12 @@ class LateralFilms:
         ``up = 1``)."""
         if not self.split:
             return self.Wf
+        up = [periodic_linear(self.table.phi, self.table.fractions[f"up{g + 1}"],
+                              np.atleast_1d(phi))[0] for g in (0, 1)]
         out = []
         for gname, face, _ in FACES:
             g = 0 if gname == "driver" else 1
-            up = periodic_linear(self.table.phi, self.table.fractions[f"up{g + 1}"],
-                                 np.atleast_1d(phi))[0]
-            lower = up <= 0.0 if face == "top" else up < 1.0
+            lower = up[g] <= 0.0 if face == "top" else up[g] < 1.0
             out.append(self._node_map(("V1", "V2")[g], lower))
         return out
 
@@ -359,8 +359,7 @@ class LateralFilms:
         from gearmodel.fluid.static import effective_pressure, liquid_state
 
         bulk, rho = liquid_state(self.props.fluid, effective_pressure(p))
-        _, _, nu = self.props.state(p[None, :])
-        return rho, bulk, rho * nu[0]
+        return rho, bulk, rho * self.props.kinematic_viscosity(p)
 
     def update(self, t, p, zpos=(0.0, 0.0), tilt=None):
         """Solve the four films at time ``t`` for node pressures ``p`` (S,), axial positions

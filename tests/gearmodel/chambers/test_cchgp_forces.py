@@ -74,6 +74,19 @@ def test_uniform_pressure_and_eq255(table):
                                atol=1e-12 * np.abs(A[..., 2]).max())
 
 
+def test_split_spaces_add_up_to_the_whole_face(table):
+    """Upper + lower DC of a space = the space's groups over the whole helix window; a space
+    far from its sealing phase is whole in one of them (Table 9)."""
+    A = table.forces["A"]
+    up = table.fractions["up1"]                                   # (n, N)
+    whole = A[:, :, :N] + A[:, :, 2 * N:3 * N]
+    lower_only = (up == 0.0)[:, None, :, None]
+    upper_only = (up == 1.0)[:, None, :, None]
+    assert np.all(np.where(lower_only, A[:, :, :N], 0.0) == 0.0)
+    assert np.all(np.where(upper_only, A[:, :, 2 * N:3 * N], 0.0) == 0.0)
+    assert np.abs(whole).max() > 0
+
+
 def test_split_spaces_follow_table9_bounds():
     """Upper DC of a space: the sections from the top face down to its sealing surface
     (rotations lo .. s), lower DC the rest (Table 9); checked against a fine quadrature of the

@@ -5,10 +5,13 @@ steps, 1 revolution, coarse mesh, 24 film steps)."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+
+SIMULATIONS = Path(__file__).resolve().parents[3] / "campaigns" / "simulations"
 
 
 @pytest.fixture(scope="session")
@@ -80,5 +83,18 @@ def test_bad_lateral_input_names_the_field(tmp_path, gearopt_cli, films_yaml, la
     code, stdout, stderr = gearopt_cli("simulate", films_yaml(tmp_path, **lateral), "--out",
                                        tmp_path / "out")
     assert code != 0 and message in stderr, stderr
+    assert "Traceback" not in stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_cchgp_films_input_is_checked(tmp_path, gearopt_cli):
+    """Ref 3 takes the films (issue 11); its lateral section is checked as the involute
+    pumps' (refused before any run, naming the field)."""
+    d = yaml.safe_load((SIMULATIONS / "ref3.yaml").read_text())
+    d["lateral"] = {"model": "reynolds", "gap_um": 0.1}
+    f = tmp_path / "ref3.yaml"
+    f.write_text(yaml.safe_dump(d, sort_keys=False))
+    code, stdout, stderr = gearopt_cli("simulate", str(f), "--out", tmp_path / "out")
+    assert code != 0 and "lateral.gap_um" in stderr, stderr
     assert "Traceback" not in stderr
     assert not (tmp_path / "out").exists()
