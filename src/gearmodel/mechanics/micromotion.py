@@ -18,7 +18,15 @@ of states:
 The chamber geometry, openings and force groups follow the centre distance of the two axes at
 mid-face, blended between tables built at a few centre distances
 (:mod:`gearmodel.mechanics.centre`); below the dual-flank distance (the correction springs
-compressed) they are the dual-flank table's. The contact mode is read from the instantaneous
+compressed) they are the dual-flank table's.
+
+A CCHGP (Section 2.2.1) moves the same way, with three differences: its force groups carry the
+lower DCs ``V3``, ``V4`` (:func:`gearmodel.chambers.forces.cchgp_groups`); its rounded tips
+leak through the modified orifices of Table 8, whose areas ``h w`` and hydraulic diameters
+``2 h`` take each tip's mean sealed gap over the axial sections (:meth:`MicroMotion.orifice_gaps`);
+and its chamber geometry stays at the nominal centre distance, which is the closest the gears
+come (the correction springs of Eq 239 act below it), since the circular-arc profile is
+conjugate at that distance only. The contact mode is read from the instantaneous
 centre distance: dual flank while a correction spring is compressed, single flank otherwise. State layout: ``(x, y)`` [m] of the journals ``driver_bottom, driver_top,
 driven_bottom, driven_top`` (:data:`gearmodel.mechanics.gear_loads.BEARINGS`), each relative to
 its bearing centre.
@@ -154,11 +162,13 @@ class MicroMotion:
     Parameters
     ----------
     table : GeometryTable
-        Involute pump with force groups.
+        Involute pump or CCHGP with force groups.
     net : Network
-        Its network (the radial-leakage gaps ``RL_V1_k``, ``RL_V2_k`` are re-evaluated).
+        Its network (the radial-leakage gaps ``RL_V1_k``, ``RL_V2_k``, or the CCHGP's tip
+        orifices ``RL_V1_k_j``, ``RL_V2_k_j``, are re-evaluated).
     settings : MechanicsSettings
-    pair : GearPair
+    pair : GearPair or None
+        ``None`` for a CCHGP.
     omega : float
         Driver speed [rad/s].
     viscosity : float
@@ -175,9 +185,13 @@ class MicroMotion:
         from gearmodel.chambers.table import tip_sealing
         from gearmodel.network.leakage import tip_land
 
-        if table.family != "involute":
-            raise InputError("mechanics.micromotion: built for involute pumps (spur, helical); "
-                             f"this table is {table.family}")
+        if table.family not in ("involute", "cchgp"):
+            raise InputError("mechanics.micromotion: built for involute pumps (spur, helical) "
+                             f"and the CCHGP; this table is {table.family}")
+        self.cchgp = table.family == "cchgp"
+        if self.cchgp and others:
+            raise InputError("mechanics.center_distances: a CCHGP keeps the chamber geometry "
+                             "of its nominal centre distance (allowed 1)")
         if not table.forces:
             raise InputError("mechanics.micromotion: the geometry table has no force groups "
                              "(rebuild it with this version)")
@@ -205,10 +219,11 @@ class MicroMotion:
             self.casing = CasingProfile.new(table, s.sections)
         nsec = len(self.casing.z) if self.casing is not None else s.sections
         self.z_sec = section_positions(H, nsec)
-        # control-area pressures from the node pressures: V1_k, V2_k, inlet, outlet
-        self.ctrl = np.concatenate([np.arange(net.dc_slices["V1"].start, net.dc_slices["V1"].stop),
-                                    np.arange(net.dc_slices["V2"].start, net.dc_slices["V2"].stop),
-                                    [0, 1]])
+        # control-area pressures from the node pressures in the force groups' order: V1_k,
+        # V2_k (and the CCHGP's V3_k, V4_k), inlet, outlet
+        names = ("V1", "V2", "V3", "V4") if self.cchgp else ("V1", "V2")
+        self.ctrl = np.concatenate([np.arange(net.dc_slices[n].start, net.dc_slices[n].stop)
+                                    for n in names] + [[0, 1]])
         # bearing loads per unit chamber pressure and per unit driven torque, per table
         self._B = self._bearing_map()
         tables = sorted([(table, net), *others], key=lambda tn: tn[0].center_distance)
@@ -235,16 +250,29 @@ class MicroMotion:
             self.blend = CentreBlend([t.center_distance for t, _ in tables],
                                      [n for _, n in tables])
         # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
+        # (involute tip lands), or the rounded tips' orifices (CCHGP: the four upper/lower
+        # parts of every tooth, network.leakage) with the tooth (g N + k) of each
         self.rl = np.zeros((2, z), dtype=int)
-        for g, name in enumerate(("V1", "V2")):
-            for k in range(z):
-                try:
-                    self.rl[g, k] = net.g_names.index(f"RL_{name}_{k}")
-                except ValueError:
-                    raise InputError("mechanics.micromotion: needs the tip-land radial leakage "
-                                     "(leakage.enabled: true, a design with tip lands)") from None
+        self.rl_orifices = self.rl_tooth = None
+        self.h_nominal = nominal
+        try:
+            if self.cchgp:
+                self.rl_orifices = np.array([net.o_names.index(f"RL_{n}_{k}_{j}")
+                                             for n in ("V1", "V2") for k in range(z)
+                                             for j in range(4)])
+                self.rl_tooth = np.repeat(np.arange(2 * z), 4)
+                if not nominal > 0.0:
+                    raise InputError(f"leakage.radial_clearance_um = {nominal * 1e6:g}: allowed "
+                                     "> 0 with mechanics.micromotion for a CCHGP")
+            else:
+                for g, name in enumerate(("V1", "V2")):
+                    for k in range(z):
+                        self.rl[g, k] = net.g_names.index(f"RL_{name}_{k}")
+        except ValueError:
+            raise InputError("mechanics.micromotion: needs the radial leakage at the tips "
+                             "(leakage.enabled: true; an involute design with tip lands)") from None
         tip_len, cos_b = tip_land(table)
-        self.g_factor = H / cos_b / (12.0 * tip_len)
+        self.g_factor = H / cos_b / (12.0 * tip_len) if tip_len > 0.0 else 0.0
         self.c_factor = (1.0 if leakage.couette else 0.0) * 0.5 * self.ra * H / cos_b
         self.phase = table.inputs.get("gear2_phase_rad", 0.0)
         self._twist = table.rotation * (0.5 - self.z_sec / H)
@@ -385,6 +413,25 @@ class MicroMotion:
         m = G.shape[1]
         return G.transpose(1, 0, 2).reshape(m, -1), Cu.transpose(1, 0, 2).reshape(m, -1)
 
+    def orifice_gaps(self, st):
+        """CCHGP tip orifices: the factor on the network's orifice areas and the hydraulic
+        diameters [m] of ``self.rl_orifices``, shape (m, 8 N) each.
+
+        A tip's gap is its mean over the sealed sections, ``h = sum_s(w_s h_s) / sum_s(w_s)``
+        (the nominal clearance where no section seals); the orifice of Table 8 is ``h`` times
+        its sealed width, which the network holds for the nominal clearance ``h_0``, so its
+        area scales by ``h / h_0`` and its hydraulic diameter is ``2 h`` (the network's at
+        ``h = h_0``: a centred gear leaks exactly as the fixed one). A tip on a rigid casing
+        (``h <= 0``) seals."""
+        h = np.maximum(st["gap"], 0.0)                          # (2, m, s, N)
+        w = st["seal"]
+        ws = np.sum(w, axis=2)
+        he = np.where(ws > 0.0, np.sum(w * h, axis=2) / np.where(ws > 0.0, ws, 1.0),
+                      self.h_nominal)                           # (2, m, N)
+        m = he.shape[1]
+        he = he.transpose(1, 0, 2).reshape(m, -1)[:, self.rl_tooth]
+        return he / self.h_nominal, 2.0 * he
+
     def loads(self, st, P):
         """Bearing loads (8, m) [N] by part: ``pressure``, ``contact``, ``correction``,
         ``casing``, and the quantities the outputs report (centre distances, spring forces,
@@ -461,9 +508,12 @@ class MicroMotion:
 
 def dual_flank_distance(pair, table):
     """Dual-flank centre distance [m] of the pair (Eqs 68-70); the table's own where the
-    design has none (its nominal centre distance is then the closest the gears come)."""
+    design has none or ``pair`` is ``None`` (a CCHGP): its nominal centre distance is then the
+    closest the gears come."""
     from gearmodel.meshing.contact import dual_flank_pitch_radius
 
+    if pair is None:                                  # a CCHGP: no dual-flank design
+        return table.center_distance
     rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,
                                             pair.alpha_c)
     if not bool(np.all(exists)):

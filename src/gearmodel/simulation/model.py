@@ -156,7 +156,12 @@ class _Model:
         cols = y.shape[1]
         geo = self.geometry(t, cols) if geometry is None else geometry
         V, dV, A, Dh, G, Cou, R, Rport = geo
-        if motion is not None:
+        if motion is not None and self.mech.cchgp:
+            A, Dh = A.copy(), Dh.copy()
+            ro = self.mech.rl_orifices
+            scale, Dh[:, ro] = self.mech.orifice_gaps(motion)
+            A[:, ro] = A[:, ro] * scale
+        elif motion is not None:
             G, Cou = G.copy(), Cou.copy()
             rl = self.mech.rl.ravel()
             G[:, rl], Cou[:, rl] = self.mech.conductances(motion)

@@ -175,7 +175,7 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
     mech = None
     if mechanics is not None and mechanics.micromotion:
-        if pair is None:
+        if pair is None and table.family != "cchgp":
             raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
         rho, _, nu = props.state(np.array([[op.inlet_pressure]]))
         mu = float(rho[0, 0] * nu[0, 0])             # the drain's film, inlet pressure

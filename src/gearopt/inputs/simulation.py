@@ -65,6 +65,7 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
                                        # wear: record -> casing.npz; profile: a casing.npz
       center_distances: 2              # geometry tables over the centre distances the
                                        # journals allow, blended; 1: the nominal one only
+                                       # (default 2; a CCHGP allows 1 only, its default)
       metal_contact: 0.999             # journal e/C that stops the run (metal contact)
 
 :func:`load_simulation` reads and validates one (unknown keys and values out of range are
@@ -230,7 +231,7 @@ class MechanicsSpec(_Strict):
     casing_stiffness_N_per_mm_um: float = Field(default=14.0, gt=0.0, le=1e4)
     sections: int = Field(default=20, ge=1, le=200)
     casing: CasingSpec = CasingSpec()
-    center_distances: int = Field(default=2, ge=1, le=9)
+    center_distances: int | None = Field(default=None, ge=1, le=9)
     metal_contact: float = Field(default=0.999, ge=0.5, lt=1.0)
 
     @model_validator(mode="after")

@@ -272,11 +272,12 @@ def _mechanics(ms, cchgp, base_dir):
     from gearmodel.mechanics.casing import CasingProfile
     from gearmodel.mechanics.micromotion import MechanicsSettings
 
-    if ms.micromotion and cchgp:
-        raise InputError("mechanics.micromotion: built for involute pumps (allowed false for "
-                         "family cchgp)")
+    n_centre = ms.center_distances if ms.center_distances is not None else (1 if cchgp else 2)
+    if ms.micromotion and cchgp and n_centre != 1:
+        raise InputError(f"mechanics.center_distances = {n_centre}: a CCHGP keeps the chamber "
+                         "geometry of its nominal centre distance (allowed 1)")
     profile = None
-    spec = ms
+    spec = ms.model_copy(update={"center_distances": n_centre})
     if ms.casing.profile:
         path = Path(ms.casing.profile)
         if base_dir is not None and not path.is_absolute():
@@ -285,7 +286,7 @@ def _mechanics(ms, cchgp, base_dir):
             raise InputError(f"mechanics.casing.profile = '{ms.casing.profile}': no such file "
                              "(allowed: a casing.npz written by a wear run)")
         profile = CasingProfile.load(path)
-        spec = ms.model_copy(update={"casing": ms.casing.model_copy(
+        spec = spec.model_copy(update={"casing": ms.casing.model_copy(
             update={"profile": str(path.resolve())})})
     j = ms.journal
     stiff = 1e9                                   # N/(mm um) -> N/m^2
@@ -296,7 +297,7 @@ def _mechanics(ms, cchgp, base_dir):
         casing_stiffness=ms.casing_stiffness_N_per_mm_um * stiff,
         sections=ms.sections if profile is None else len(profile.z),
         wear=ms.casing.wear == "record", casing=profile, metal_contact=ms.metal_contact,
-        center_distances=ms.center_distances)
+        center_distances=n_centre)
     return settings, spec
 
 

@@ -1,19 +1,22 @@
-"""Moving gears: loads as matrices, correction springs, casing contact, tip gaps (issue 10)."""
+"""Moving gears: loads as matrices, correction springs, casing contact, tip gaps (issue 10); the
+CCHGP's split tooth spaces and rounded tips' orifices (Ref 3, Table 4)."""
 
 from __future__ import annotations
 
 import dataclasses
+from importlib import resources
 
 import numpy as np
 import pytest
+import yaml
 
 from gearmodel.chambers.revolution import chamber_areas
-from gearmodel.chambers.table import involute_table_from_chambers
+from gearmodel.chambers.table import cchgp_table, involute_table_from_chambers
 from gearmodel.data.design_files import load_design
 from gearmodel.errors import InputError
 from gearmodel.mechanics.casing import CasingProfile
 from gearmodel.mechanics.gear_loads import BEARINGS, gear_loads
-from gearmodel.mechanics.micromotion import MechanicsSettings, MicroMotion
+from gearmodel.mechanics.micromotion import MechanicsSettings, MicroMotion, dual_flank_distance
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings
 
@@ -67,18 +70,23 @@ def test_pressure_and_contact_loads_are_gear_loads_as_matrices(case):
     # which smooths the jump of a spur pair entering over one step)
     phi = table.phi[rng.integers(0, table.n_steps, 16)]
     P = _nodes(net, rng, phi.size)
-    st = mech.state(phi, np.zeros((8, phi.size)))
-    out = mech.loads(st, P)
-    S = net.n_states
-    z = table.teeth
-    pressures = {"V1": P[3:3 + z].T, "V2": P[3 + z:3 + 2 * z].T, "inlet": P[0], "outlet": P[1]}
+    _assert_loads_are_gear_loads(table, net, mech, pair, phi, P)
+
+
+def _assert_loads_are_gear_loads(table, net, mech, pair, phi, P):
+    """The pressure and contact bearing loads of centred gears at node pressures ``P`` equal
+    :func:`gear_loads` of the same control-area pressures; returns the loads."""
+    out = mech.loads(mech.state(phi, np.zeros((8, phi.size))), P)
+    names = ("V1", "V2", "V3", "V4") if table.family == "cchgp" else ("V1", "V2")
+    pressures = {k: P[net.dc_slices[k]].T for k in names}
+    pressures.update(inlet=P[0], outlet=P[1])
     ref = gear_loads(table, phi, pressures, pair, journal_length=mech.L)
     both = out["pressure"] + out["contact"]
     for b, name in enumerate(BEARINGS):
         scale = np.abs(ref.bearing_loads[name]).max()
         np.testing.assert_allclose(both[2 * b:2 * b + 2].T, ref.bearing_loads[name], rtol=0,
                                    atol=1e-9 * scale)
-    assert S > 0
+    return out
 
 
 def test_dual_flank_springs_take_a_uniform_approach(case):
@@ -203,3 +211,81 @@ def test_micromotion_is_refused_with_fixed_eccentricities():
     with pytest.raises(InputError, match="eccentricity1_um"):
         MicroMotion(table, net, MechanicsSettings(micromotion=True), pair, OMEGA, MU, lk)
     assert dataclasses.is_dataclass(lk)
+
+
+# -- the CCHGP (Ref 3, Table 4): split tooth spaces, rounded tips' orifices -------------
+REF3 = yaml.safe_load((resources.files("gearmodel") / "data" / "designs" / "ref3.yaml").read_text())
+N = REF3["teeth"]
+
+
+@pytest.fixture(scope="module")
+def cchgp():
+    table = cchgp_table(N, np.radians(REF3["transverse_pressure_angle_deg"]),
+                        REF3["transverse_module_mm"] * 1e-3, REF3["width_mm"] * 1e-3,
+                        np.radians(REF3["helix_angle_deg"]), n_steps=160,
+                        casing_radius=REF3["casing_radius_mm"] * 1e-3,
+                        opening_angle=np.radians(REF3["casing_opening_start_deg"]))
+    lk = LeakageSettings()
+    net = build_network(table, "VT", lk)
+    mech = MicroMotion(table, net, MechanicsSettings(micromotion=True, center_distances=1),
+                       None, OMEGA, MU, lk)
+    return table, net, mech
+
+
+def test_cchgp_split_space_loads_are_gear_loads_as_matrices(cchgp):
+    table, net, mech = cchgp
+    rng = np.random.default_rng(7)
+    phi = table.phi[rng.integers(0, table.n_steps, 12)]
+    P = 1e5 + 200e5 * rng.random((net.n_states + 2, phi.size))
+    out = _assert_loads_are_gear_loads(table, net, mech, None, phi, P)
+    sl = net.dc_slices
+    # the lower DCs carry load: with them at the inlet pressure the loads change
+    P2 = P.copy()
+    P2[sl["V3"]] = P2[sl["V4"]] = 1e5
+    assert np.abs(mech.loads(mech.state(phi, np.zeros((8, phi.size))), P2)["pressure"]
+                  - out["pressure"]).max() > 1.0
+
+
+def test_cchgp_centred_tips_leak_through_the_networks_orifices(cchgp):
+    table, net, mech = cchgp
+    st = mech.state(table.phi, np.zeros((8, table.n_steps)))
+    scale, dh = mech.orifice_gaps(st)
+    ro = mech.rl_orifices
+    assert len(ro) == 8 * N
+    np.testing.assert_allclose(scale, 1.0, rtol=1e-12)
+    # the network's modified orifice of Table 8: hydraulic diameter twice the tip gap
+    np.testing.assert_allclose(dh, net.o_dh[:, ro], rtol=1e-12)
+
+
+def test_an_eccentric_cchgp_takes_each_tips_sealed_mean_gap(cchgp):
+    table, net, mech = cchgp
+    c = mech.rc - mech.ra
+    d = 0.6 * c
+    J = np.zeros((8, 1))
+    J[[1, 3]] = -d                # the driver towards the inlet (-y), both journals
+    phi = np.array([0.37])
+    st = mech.state(phi, J, angles=True)
+    scale, dh = mech.orifice_gaps(st)
+    # the exact distance from each section's tip point to the bore, weighted by its seal
+    th = st["theta"][0][0]                                      # (s, N)
+    gap = mech.rc - np.hypot(mech.ra * np.cos(th), mech.ra * np.sin(th) - d)
+    w = st["seal"][0, 0]
+    sealed = w.sum(axis=0) > 0
+    assert sealed.sum() >= 2
+    h = np.where(sealed, (w * gap).sum(axis=0) / np.where(sealed, w.sum(axis=0), 1.0), c)
+    got = dh[0, :4 * N:4] / 2.0                                 # part j = 0 of each tooth
+    np.testing.assert_allclose(got, h, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(scale[0, :4 * N].reshape(N, 4), np.repeat(h / c, 4).reshape(N, 4),
+                               rtol=1e-12)
+    # the tips under the inlet close, those under the outlet open; gear 2 keeps c
+    assert got[sealed].min() < c < got[sealed].max()
+    np.testing.assert_allclose(dh[0, 4 * N:], 2.0 * c, rtol=1e-12)
+
+
+def test_a_cchgp_meets_its_partner_at_the_nominal_centre_distance(cchgp):
+    table, net, mech = cchgp
+    assert dual_flank_distance(None, table) == table.center_distance
+    assert mech.dual_flank == table.center_distance
+    with pytest.raises(InputError, match="mechanics.center_distances: a CCHGP keeps"):
+        MicroMotion(table, net, MechanicsSettings(micromotion=True), None, OMEGA, MU,
+                    LeakageSettings(), others=[(table, net)])

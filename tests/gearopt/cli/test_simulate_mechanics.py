@@ -47,9 +47,9 @@ def test_summary_and_forces_carry_the_motion(moving):
     assert sim["mechanics"]["journal"]["clearance_um"] == 50.0
 
 
-def _sim_yaml(tmp_path, **mechanics):
-    d = yaml.safe_load((SIMULATIONS / "ref2-spur-vt.yaml").read_text())
-    d["geometry"] = {**(d.get("geometry") or {}), "steps": 110}
+def _sim_yaml(tmp_path, base="ref2-spur-vt.yaml", steps=110, **mechanics):
+    d = yaml.safe_load((SIMULATIONS / base).read_text())
+    d["geometry"] = {**(d.get("geometry") or {}), "steps": steps}
     d["mechanics"] = mechanics
     f = tmp_path / "sim.yaml"
     f.write_text(yaml.safe_dump(d, sort_keys=False))
@@ -90,8 +90,9 @@ BAD = {
     "casing-of-another-design": (lambda t: [*RUN[1:2], "--steps", "110", "--micromotion",
                                             "--casing", _other_casing(t)],
                                  ["mechanics.casing.profile", "another design", "teeth = 14 in the file, 11 here"]),
-    "micromotion-on-cchgp": (["ref3", "--micromotion"], ["mechanics.micromotion",
-                                                         "involute pumps"]),
+    "cchgp-centre-tables": (lambda t: [_sim_yaml(t, "ref3.yaml", 160, micromotion=True,
+                                                 center_distances=2)],
+                            ["mechanics.center_distances = 2", "CCHGP", "allowed 1"]),
 }
 
 
@@ -136,3 +137,18 @@ def test_the_report_shows_the_motion_from_the_files(moving):
     rebuild_report(moving)
     page = (moving / "report.html").read_text()
     assert not [t for t in titles if t not in page]
+
+
+def test_a_cchgp_moves_on_its_journals(simulate_run):
+    # Ref 3 (96 steps, one revolution): the delivery pressure on the outlet side pushes
+    # both gears towards the inlet, and the driver's axial load stays Eq 262's
+    run = simulate_run("ref3-mm", "ref3", "--steps", "96", "--max-revolutions", "1",
+                       "--n-jobs", "1", "--micromotion")
+    m = json.loads((run / "summary.json").read_text())["mechanics"]
+    for name, (ex, ey) in m["bearing_eccentricity_mean_um"].items():
+        assert ey < -10.0, name
+    assert m["axial_force_driver_N"] == pytest.approx(-m["eq262_axial_force_N"], rel=0.03)
+    sim = yaml.safe_load((run / "simulation.yaml").read_text())
+    assert sim["mechanics"]["center_distances"] == 1          # the CCHGP's default
+    f = pd.read_parquet(run / "forces.parquet")
+    assert np.all(np.isfinite(f["driver_min_tip_gap_um"]))
