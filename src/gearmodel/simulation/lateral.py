@@ -200,6 +200,7 @@ def lateral_samples(films, t, p, z=None):
         flow into the shaft drain [m^3/s at the inlet density]; ``external``, ``piston`` (n,
         2). Per sample: ``sample_t`` (m,); ``sample_external`` (m, 2) the axial force of the
         radial surfaces and the contact [N]; ``sample_piston`` (m, 2) the balancing pistons';
+        ``sample_piston_dp`` (m,) the pressure across a piston (delivery less inlet) [Pa];
         ``sample_film`` (m, 2) both films of each gear (with floating gears the balance of
         Eq 248: minus the other two); ``sample_z`` (m, 2) [m]. ``fields``: ``(t, [4 nodal
         pressure fields], [4 nodal gap fields], [4 frame angles])`` at :data:`FIELD_PHASES`
@@ -222,6 +223,7 @@ def lateral_samples(films, t, p, z=None):
     else:
         film = -(ext + pis)
     out.update({"sample_t": t, "sample_external": ext.T, "sample_piston": pis.T,
+                "sample_piston_dp": np.asarray(p[1], dtype=float) - films.op.inlet_pressure,
                 "sample_film": film.T, "sample_z": np.asarray(z).T})
     out["fields"] = list(films.snapshots)
     out["center_distance"] = films.table.center_distance
@@ -273,6 +275,14 @@ def lateral_summary(lat, settings):
         # the thrust the axial balance must supply (opposite to the total load)
         out["balance_thrust_driver_N"] = -out["axial_total_driver_N"]
         out["balance_thrust_driven_N"] = -out["axial_total_driven_N"]
+        # the piston at the delivery pressure that supplies it on the mean (Figure 156):
+        # pi d^2 / 4 mean(p_d - p_in) = |thrust|, under the bottom shaft end when the thrust
+        # is up, above the top one when it is down
+        dp = float(np.mean(lat["sample_piston_dp"]))
+        for g in ("driver", "driven"):
+            thrust = abs(out[f"balance_thrust_{g}_N"])
+            out[f"balance_piston_mm_{g}"] = (float(np.sqrt(4.0 * thrust / (np.pi * dp)) * 1e3)
+                                             if dp > 0.0 else None)
     else:
         z = lat["sample_z"]
         out["axial_position_mean_um"] = {"driver": float(np.mean(z[:, 0]) * 1e6),

@@ -172,6 +172,8 @@ LATERAL_ROWS = (
     ("axial_piston_driven_N", "balancing piston, driven [N]"),
     ("balance_thrust_driver_N", "thrust the axial balance must supply, driver [N]"),
     ("balance_thrust_driven_N", "thrust the axial balance must supply, driven [N]"),
+    ("balance_piston_mm_driver", "delivery-pressure piston that supplies it, driver [mm]"),
+    ("balance_piston_mm_driven", "delivery-pressure piston that supplies it, driven [mm]"),
     ("film_torque_loss_Nm", "torque loss of the four films [N m]"),
     ("film_leakage_lpm", "film throughflow [L/min]"),
     ("film_drain_lpm", "film flow into the shaft drains [L/min]"),

@@ -46,6 +46,11 @@ def test_static_films_conserve_mass_and_carry_no_net_thrust(helical):
     # Eq 259: the driven gear's pressure and contact thrusts cancel, the driver's add
     assert abs(s["axial_total_driven_N"]) < 0.01 * abs(s["axial_total_driver_N"])
     assert s["balance_thrust_driver_N"] == pytest.approx(-s["axial_total_driver_N"])
+    # the piston that supplies it: pi d^2 / 4 times the mean delivery pressure above the inlet
+    # (the run's own mean delivery pressure, sampled on the same output grid)
+    dp = (res.metrics["mean_delivery_pressure_bar"] * 1e5 - OP.inlet_pressure)
+    d = s["balance_piston_mm_driver"] * 1e-3
+    assert np.pi * d ** 2 / 4.0 * dp == pytest.approx(s["balance_thrust_driver_N"], rel=1e-3)
     lat_out = res.lateral
     assert lat_out["h_min"].shape == (24, 4) and np.allclose(lat_out["h_min"], 20e-6)
     assert len(lat_out["fields"]) == 4
