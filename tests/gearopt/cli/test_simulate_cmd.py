@@ -243,11 +243,14 @@ def test_shipped_simulation_files_validate():
     from gearopt.inputs.simulation_si import prepare
     from gearopt.services.simulate import groove_layout
 
-    moving = {"ref2-helical-rt-micromotion": (2000, 200), "ref2-helical-breakin": (600, 250)}
+    moving = {"ref2-helical-rt-micromotion": (2000, 200, 19.32e-3),
+              "ref2-helical-breakin": (600, 250, 19.32e-3),
+              "ref3-micromotion": (2000, 200, 18.78e-3)}
     films = {"ref2-helical-rt-films": ("static", False, (0.0, 0.0), "RT"),
              "ref2-helical-rt-films-dynamic": ("dynamic", True, (8.5e-3, 0.0), "RT"),
              "ref3-films": ("static", False, (0.0, 0.0), "VT"),
-             "ref3-films-dynamic": ("dynamic", False, (12e-3, 6e-3), "VT")}
+             "ref3-films-dynamic": ("dynamic", False, (12e-3, 6e-3), "VT"),
+             "ref3-films-balanced": ("dynamic", True, (13.75e-3, 9.69e-3), "VT")}
     assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving,
                                                                           *films])
     for name, (axial, micromotion, pistons, circuit) in films.items():
@@ -259,13 +262,15 @@ def test_shipped_simulation_files_validate():
         assert prep.lateral.pistons == pytest.approx(pistons)
         assert prep.mechanics.micromotion == micromotion
         assert prep.operating_point.delta_p == pytest.approx(200e5) and prep.circuit == circuit
-    for name, (speed, dp) in moving.items():
-        # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips)
+    for name, (speed, dp, casing) in moving.items():
+        # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips); Ref 3
+        # in Table 4's casing, at its nominal centre distance only
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
         prep = prepare(spec, name, base)
         assert prep.mechanics.micromotion and prep.mechanics.clearance == pytest.approx(50e-6)
         assert prep.mechanics.wear == name.endswith("breakin")
-        assert prep.casing_radius == pytest.approx(19.32e-3, rel=1e-12)
+        assert prep.casing_radius == pytest.approx(casing, rel=1e-12)
+        assert prep.mechanics.center_distances == (1 if name.startswith("ref3") else 2)
         assert prep.operating_point.speed_rpm == speed
         assert prep.operating_point.delta_p == pytest.approx(dp * 1e5)
     for name, (design, circuit, grooves, cd) in SHIPPED.items():
