@@ -21,7 +21,21 @@ from gearmodel.errors import SolverError
 from gearmodel.lubrication.films import FACES, FilmClosed
 from gearmodel.mechanics.loads import rigid_body_motion
 
-__all__ = ["BalanceFailed", "balance_failed_error", "film_drain_samples", "film_event", "integrate_with_films", "lateral_samples", "lateral_summary"]
+__all__ = ["BalanceFailed", "CCHGP_FILMS_ON_JOURNALS", "balance_failed_error",
+           "film_drain_samples", "film_event", "integrate_with_films", "lateral_samples",
+           "lateral_summary"]
+
+#: the refusal of CCHGP films on moving journals (``where`` is the input's name). Each face's
+#: boundary nodes keep their DC over a film step; on moving journals, whose tips close the
+#: radial gaps on the casing, a CCHGP part that empties inside a step keeps taking the film's
+#: flow into its floor volume: two Ref 3 runs (13.75 / 9.69 mm pistons, 8 revolutions) lost
+#: 1.5 % and 3 % of a revolution's mass from their seventh revolution on (the journals
+#: kicked from e/C 0.88 to 0.94-0.96)
+CCHGP_FILMS_ON_JOURNALS = (
+    "{where}: lateral.model = reynolds with mechanics.micromotion: true is not available for "
+    "family cchgp (allowed: the films on centred journals, or micro-motion with the fixed "
+    "lateral gaps): a CCHGP part that empties inside a film step on moving journals keeps "
+    "taking the film's flow")
 
 #: film steps whose pressure fields go to ``films.npz`` (fractions of the revolution)
 FIELD_PHASES = (0.0, 0.25, 0.5, 0.75)

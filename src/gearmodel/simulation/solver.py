@@ -64,6 +64,7 @@ from gearmodel.simulation.motion import (
     motion_samples,
 )
 from gearmodel.simulation.lateral import (
+    CCHGP_FILMS_ON_JOURNALS,
     balance_failed_error,
     film_drain_samples,
     film_event,
@@ -175,6 +176,8 @@ def simulate(table, operating_point, fluid="iso-vg46-table11", circuit="VT", lea
     boundary = (op.inlet_pressure, op.outlet_pressure if circuit == "VT" else tank)
     mech = None
     if mechanics is not None and mechanics.micromotion:
+        if films_on and table.family == "cchgp":
+            raise InputError(CCHGP_FILMS_ON_JOURNALS.format(where="simulate"))
         if pair is None and table.family != "cchgp":
             raise InputError("simulate: mechanics.micromotion needs the gear pair (pair=)")
         rho, _, nu = props.state(np.array([[op.inlet_pressure]]))

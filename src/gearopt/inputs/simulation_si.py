@@ -243,6 +243,10 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
         prep.lateral = _lateral(spec.lateral)
     except ValueError as exc:
         raise InputError(f"{where}: {first_line(exc)}") from None
+    if cchgp and prep.lateral.on and prep.mechanics.micromotion:
+        from gearmodel.simulation.lateral import CCHGP_FILMS_ON_JOURNALS
+
+        raise InputError(CCHGP_FILMS_ON_JOURNALS.format(where=where))
     if lk.axial_leakage_area_mm2 is not None:
         if not cchgp:
             raise InputError(f"{where}: leakage.axial_leakage_area_mm2: only for family cchgp "

@@ -250,7 +250,7 @@ def test_shipped_simulation_files_validate():
              "ref2-helical-rt-films-dynamic": ("dynamic", True, (8.5e-3, 0.0), "RT"),
              "ref3-films": ("static", False, (0.0, 0.0), "VT"),
              "ref3-films-dynamic": ("dynamic", False, (12e-3, 6e-3), "VT"),
-             "ref3-films-balanced": ("dynamic", True, (13.75e-3, 9.69e-3), "VT")}
+             "ref3-films-balanced": ("dynamic", False, (13.75e-3, 9.69e-3), "VT")}
     assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving,
                                                                           *films])
     for name, (axial, micromotion, pistons, circuit) in films.items():

@@ -47,10 +47,12 @@ def test_summary_and_forces_carry_the_motion(moving):
     assert sim["mechanics"]["journal"]["clearance_um"] == 50.0
 
 
-def _sim_yaml(tmp_path, base="ref2-spur-vt.yaml", steps=110, **mechanics):
+def _sim_yaml(tmp_path, base="ref2-spur-vt.yaml", steps=110, lateral=None, **mechanics):
     d = yaml.safe_load((SIMULATIONS / base).read_text())
     d["geometry"] = {**(d.get("geometry") or {}), "steps": steps}
     d["mechanics"] = mechanics
+    if lateral is not None:
+        d["lateral"] = lateral
     f = tmp_path / "sim.yaml"
     f.write_text(yaml.safe_dump(d, sort_keys=False))
     return str(f)
@@ -93,6 +95,10 @@ BAD = {
     "cchgp-centre-tables": (lambda t: [_sim_yaml(t, "ref3.yaml", 160, micromotion=True,
                                                  center_distances=2)],
                             ["mechanics.center_distances = 2", "CCHGP", "allowed 1"]),
+    "cchgp-films-on-journals": (lambda t: [_sim_yaml(t, "ref3.yaml", 160,
+                                                     {"model": "reynolds"}, micromotion=True)],
+                                ["lateral.model = reynolds with mechanics.micromotion",
+                                 "family cchgp", "allowed: the films on centred journals"]),
 }
 
 
