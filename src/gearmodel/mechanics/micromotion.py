@@ -252,8 +252,7 @@ class MicroMotion:
         # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
         # (involute tip lands), or the rounded tips' orifices (CCHGP: the four upper/lower
         # parts of every tooth, network.leakage) with the tooth (g N + k) of each
-        self.rl = np.zeros((2, z), dtype=int)
-        self.rl_orifices = self.rl_tooth = None
+        self.rl = self.rl_orifices = self.rl_tooth = None
         self.h_nominal = nominal
         try:
             if self.cchgp:
@@ -265,9 +264,8 @@ class MicroMotion:
                     raise InputError(f"leakage.radial_clearance_um = {nominal * 1e6:g}: allowed "
                                      "> 0 with mechanics.micromotion for a CCHGP")
             else:
-                for g, name in enumerate(("V1", "V2")):
-                    for k in range(z):
-                        self.rl[g, k] = net.g_names.index(f"RL_{name}_{k}")
+                self.rl = np.array([[net.g_names.index(f"RL_{name}_{k}") for k in range(z)]
+                                    for name in ("V1", "V2")])
         except ValueError:
             raise InputError("mechanics.micromotion: needs the radial leakage at the tips "
                              "(leakage.enabled: true; an involute design with tip lands)") from None
