@@ -2,42 +2,45 @@
 driver, opening lengths, port areas, helical and CCHGP chambers, and the SI geometry table that
 feeds the simulator."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "CchgpOpenings": "cchgp",
-    "ChamberGeometry": "placement",
-    "ChamberResult": "results",
-    "DUAL_FLANK_EPS": "placement",
-    "GeometryTable": "table",
-    "HelicalVolumes": "cchgp",
-    "TransverseChambers": "cchgp",
-    "axial_average": "helical",
-    "cchgp_table": "table",
-    "cchgp_table_from_chambers": "table",
-    "chamber_areas": "revolution",
-    "default_casing_radius": "placement",
-    "default_steps": "table",
-    "simulation_steps": "table",
-    "helical_hydraulic_diameters": "table",
-    "helical_result": "helical",
-    "helical_volumes": "cchgp",
-    "helix_rotation_for_contact_ratio": "cchgp",
-    "involute_table": "table",
-    "involute_table_from_chambers": "table",
-    "kinematic_flow": "cchgp",
-    "opening_lengths": "cchgp",
-    "pair_geometry": "cchgp",
-    "relabel_rates": "table",
-    "sealing_phases": "cchgp",
-    "sealing_positions": "cchgp",
-    "tip_sealing": "table",
-    "tooth_dimensions": "table",
-    "transverse_chambers": "cchgp",
-    "upper_fraction": "cchgp",
-    "working_profile_indices": "placement",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.chambers.cchgp import (
+        CchgpOpenings,
+        HelicalVolumes,
+        TransverseChambers,
+        helical_volumes,
+        helix_rotation_for_contact_ratio,
+        kinematic_flow,
+        opening_lengths,
+        pair_geometry,
+        sealing_phases,
+        sealing_positions,
+        transverse_chambers,
+        upper_fraction,
+    )
+    from gearmodel.chambers.helical import axial_average, helical_result
+    from gearmodel.chambers.placement import (
+        ChamberGeometry,
+        default_casing_radius,
+        working_profile_indices,
+    )
+    from gearmodel.chambers.results import ChamberResult
+    from gearmodel.chambers.revolution import chamber_areas
+    from gearmodel.chambers.table import (
+        GeometryTable,
+        cchgp_table,
+        cchgp_table_from_chambers,
+        default_steps,
+        helical_hydraulic_diameters,
+        involute_table,
+        involute_table_from_chambers,
+        relabel_rates,
+        simulation_steps,
+        tip_sealing,
+        tooth_dimensions,
+    )
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -72,7 +72,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gearmodel.chambers.interfaces import control_labels, edge_labels, outline_edges
+from gearmodel.chambers.cchgp import upper_fraction
+from gearmodel.chambers.helical import axial_average
+from gearmodel.chambers.interfaces import (
+    cchgp_control_labels,
+    control_labels,
+    edge_labels,
+    outline_edges,
+)
+from gearmodel.profiles.helical import helix_rotation
 
 __all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "cchgp_groups",
            "edge_groups", "radial_groups", "radial_groups_for_pair", "segment_integrals",
@@ -388,7 +396,7 @@ def radial_groups(transverse, module, width, rotation=0.0):
     module, width : float
         Transverse module and face width ``H`` [m].
     rotation : float
-        Helix rotation ``Theta`` [rad] (Eq 60; :func:`gearmodel.meshing.helical.helix_rotation`);
+        Helix rotation ``Theta`` [rad] (Eq 60; :func:`gearmodel.profiles.helical.helix_rotation`);
         0 for spur gears.
 
     Returns
@@ -452,8 +460,6 @@ def radial_groups(transverse, module, width, rotation=0.0):
         area[..., 1] = H * G[..., 1]
         moment[..., 2] = -H * (G[..., 2] + G[..., 3])
     else:
-        from gearmodel.chambers.helical import axial_average
-
         flat = G.reshape(n, -1)
         W0 = axial_average(flat, phi, T).reshape(G.shape)
         W1 = axial_moment(flat, phi, T).reshape(G.shape)
@@ -472,11 +478,9 @@ def radial_groups_for_pair(pair, result, max_edge=0.02):
     """:func:`radial_groups` of a :class:`gearmodel.GearPair` (``module``, ``width``,
     ``helix_angle``) from its transverse :class:`gearmodel.chambers.results.ChamberResult`.
 
-    The helix rotation is Eq 60 (:func:`gearmodel.meshing.helical.helix_rotation`), as in
+    The helix rotation is Eq 60 (:func:`gearmodel.profiles.helical.helix_rotation`), as in
     :func:`gearmodel.chambers.table.involute_table_from_chambers`.
     """
-    from gearmodel.meshing.helical import helix_rotation
-
     if pair.module is None or pair.width is None:
         raise ValueError("the pair needs 'module' and 'width' for the force groups")
     m, H = float(pair.module), float(pair.width)
@@ -587,9 +591,6 @@ def cchgp_groups(chambers, module, width, rotation, max_edge=0.02):
     between the steps, these integrals integrate the interpolant of the groups exactly: the
     two differ by ``O(h^2)`` in the cell that holds the sealing phase.
     """
-    from gearmodel.chambers.cchgp import upper_fraction
-    from gearmodel.chambers.interfaces import cchgp_control_labels
-
     T, m, H = float(rotation), float(module), float(width)
     if not 0.0 < T < 2.0 * np.pi:
         raise ValueError("helix rotation must be in (0, 2 pi)")

@@ -64,6 +64,42 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     """
     g = geometry or ChamberGeometry.from_pair(pair, center_distance, casing_radius, opening_angle,
                                               n_involute, n_fillet, contact)
+    z = g.teeth
+    phi, psi_all, inwin, psi_list, inv = _pair_phases(g, n_steps, window)
+    ev = _evaluate(g, psi_list, n_jobs)
+    ug = g.undeformed_coords()
+    A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
+    def1, def2, needs_shift = _deformed_flags(g, psi_list, ev, ug, A_u1)
+    _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug)
+    transitions = _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2)
+    n = n_steps
+    area1, area2, d1, d2, top, mid, bot = _dc_arrays(n, z, inwin, inv, def1, def2, ev, A_u1,
+                                                     A_u2)
+    # variable areas and Rule 5 -----------------------------------------------------------
+    pos = np.full((n, z), -1)
+    pos[inwin] = inv
+    tasks, res = _variable_areas(g, phi, psi_all, inwin, pos, ev, d1, d2, ug, n_jobs)
+    scal = np.array([r[0] for r in res])
+    if len(tasks) < n:
+        scal = np.tile(scal, (n // len(tasks), 1))
+    var_in, var_out, fixed_in, fixed_out, total = scal.T
+    hv1, lv1, hv2, lv2, fg, cl = _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res)
+    cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
+    port1, port2 = _port_flags(g, psi_all)
+    return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
+                         fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
+                         transitions, needs_shift, hv1, lv1, hv2, lv2, fg, cl,
+                         cache={"psi": psi_list, "dc1": ev["dc1"], "dc2": ev["dc2"]})
+
+
+def _pair_phases(g, n_steps, window):
+    """Grid angles ``phi`` (n,), pair phases ``psi`` (n, N), the mask of the phases inside the
+    deformable window, the distinct phases in it (sorted) and the index of each masked phase
+    among them.
+
+    The window (default: the lens half angle ``arccos(a / 2 r_a)`` plus 1.5 pitches) runs
+    from ``dc2_mid_phase - window`` to ``window``.
+    """
     z, a, ra = g.teeth, g.center_distance, g.outer_radius
     pitch = 2.0 * np.pi / z
     if window is None:
@@ -76,20 +112,31 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     psi_all = wrap_angle(2.0 * np.pi * num / (n_steps * z))                  # (n, N)
     inwin = (psi_all >= lo) & (psi_all <= hi)
     psi_list, inv = np.unique(psi_all[inwin], return_inverse=True)
-    ev = _evaluate(g, psi_list, n_jobs)
-    ug = g.undeformed_coords()
-    A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
+    return phi, psi_all, inwin, psi_list, inv
+
+
+def _deformed_flags(g, psi_list, ev, ug, A_u):
+    """Deformed flags of DC1 and DC2 at the window's phases (Rule 2, Figure 48) and whether
+    Section 3.2.4 would be needed (a DC deformed although larger than undeformed).
+
+    Raises RuntimeError when a DC is still deformed at an edge of the window.
+    """
     # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
     # and the undeformed shape free of the other gear
-    (crit1, cand1), (crit2, cand2) = _rule2_criterion(g, psi_list, ev, ug, A_u1, both=True)
+    (crit1, cand1), (crit2, cand2) = _rule2_criterion(g, psi_list, ev, ug, A_u, both=True)
     def1 = _transition_mask(psi_list, crit1, 0.0)
     def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
     # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
     needs_shift = bool(np.any(def1 & cand1) or np.any(def2 & cand2))
     if def1[0] or def1[-1] or def2[0] or def2[-1]:
         raise RuntimeError("chamber window too narrow: a DC is still deformed at its edge")
-    _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug)
-    transitions = {
+    return def1, def2, needs_shift
+
+
+def _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2):
+    """``ChamberResult.transitions``: the last deformed grid phases of DC1 and DC2 on either
+    side of their deformed intervals and the bisected Rule 2 switch phases."""
+    return {
         "dc1": (psi_list[~def1 & (psi_list < 0)].max(), psi_list[~def1 & (psi_list > 0)].min()),
         "dc2": (psi_list[~def2 & (psi_list < g.dc2_mid_phase)].max(),
                 psi_list[~def2 & (psi_list > g.dc2_mid_phase)].min()),
@@ -97,7 +144,10 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         "dc2_switch": rule2_switch_phases(g, psi_list, def2, 2, ug, A_u2),
     }
 
-    n = n_steps
+
+def _dc_arrays(n, z, inwin, inv, def1, def2, ev, A_u1, A_u2):
+    """DC areas, deformed flags and the top, mid and bottom segment lengths of every pair at
+    every step (n, N): the window's values where deformed, the undeformed area elsewhere."""
     area1 = np.full((n, z), A_u1)
     area2 = np.full((n, z), A_u2)
     d1 = np.zeros((n, z), dtype=bool)
@@ -110,11 +160,23 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     area1[inwin] = np.where(def1[inv], ev["area1"][inv], A_u1)
     area2[inwin] = np.where(def2[inv], ev["area2"][inv], A_u2)
     top[inwin], mid[inwin], bot[inwin] = ev["top"][inv], ev["mid"][inv], ev["bot"][inv]
+    return area1, area2, d1, d2, top, mid, bot
 
-    # variable areas and Rule 5 -----------------------------------------------------------
-    pos = np.full((n, z), -1)
-    pos[inwin] = inv
-    # the variable/fixed areas repeat every pitch: with N | n only the first n/N steps
+
+def _variable_areas(g, phi, psi_all, inwin, pos, ev, d1, d2, ug, n_jobs):
+    """Variable and fixed areas and the Figure 57 openings of the DCs of each step
+    (:func:`gearmodel.chambers.ports.var_chunk`), over ``n_jobs`` processes.
+
+    They repeat every pitch: with ``N | n`` only the first ``n/N`` steps are computed.
+
+    Returns
+    -------
+    tasks : list
+        Per computed step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...])``.
+    res : list
+        Per computed step the ``var_chunk`` result ``(scalars, openings)``.
+    """
+    n, z = psi_all.shape
     n_var = n // z if n % z == 0 else n
     tasks = []
     for i in range(n_var):
@@ -131,11 +193,15 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         res = [r for o in outs for r in o]
     else:
         res = var_chunk(tasks, ctx)
-    scal = np.array([r[0] for r in res])
-    if n_var < n:
-        scal = np.tile(scal, (n // n_var, 1))
-    var_in, var_out, fixed_in, fixed_out, total = scal.T
-    # openings (Figure 57): per distinct phase from the first n_var steps, then everywhere
+    return tasks, res
+
+
+def _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res):
+    """Segment lengths of Figure 57 (n, N): ``hv1, lv1, hv2, lv2`` (the DCs' boundary open to
+    the outlet and inlet), ``fg`` and ``cl`` (shared with the paired DCs), per distinct phase
+    from the computed steps inside the window and from the addendum arcs outside it
+    (:func:`arc_openings`)."""
+    n, z = psi_all.shape
     per_psi = np.full((psi_list.size, 8), np.nan)
     for (i, _, items), (_, ops) in zip(tasks, res):
         for (_, _, _, k), row in zip(items, ops):
@@ -149,18 +215,18 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     fg = nanmean2(op[..., [4, 6]])
     cl_pairs = np.stack([op[..., 5], np.roll(op[..., 7], 1, axis=1)], axis=-1)
     cl = nanmean2(cl_pairs)
-    cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
+    return hv1, lv1, hv2, lv2, fg, cl
 
-    # port flags from the space-centre angles (opening measured from the line of centres)
+
+def _port_flags(g, psi_all):
+    """Port flags of every space (n, N) from its centre angle, measured from the line of
+    centres: +1 in the outlet opening, -1 in the inlet opening, 0 sealed by the casing."""
     th1 = wrap_angle(-psi_all)                              # gear-1 space centre angle
     th2 = wrap_angle(np.pi + g.phase + psi_all - np.pi)     # gear-2 space angle from the -x axis
     oa = g.opening_angle
     port1 = np.where((th1 > 0) & (th1 <= oa), 1, np.where((th1 < 0) & (th1 >= -oa), -1, 0))
     port2 = np.where((th2 < 0) & (th2 >= -oa), 1, np.where((th2 > 0) & (th2 <= oa), -1, 0))
-    return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
-                         fixed_in, fixed_out, total, cv_sum, A_u1, A_u2, port1, port2,
-                         transitions, needs_shift, hv1, lv1, hv2, lv2, fg, cl,
-                         cache={"psi": psi_list, "dc1": ev["dc1"], "dc2": ev["dc2"]})
+    return port1, port2
 
 
 def _rule2_criterion(g, psi, ev, ug, A_u, both=False):

@@ -23,10 +23,32 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from gearmodel.kinematics.numerical import central_difference
+from gearmodel.chambers.cchgp import (
+    helical_volumes,
+    opening_lengths,
+    transverse_chambers,
+    upper_fraction,
+)
+from gearmodel.chambers.cchgp import kinematic_flow as cchgp_kinematic_flow
+from gearmodel.chambers.forces import cchgp_groups, radial_groups_for_pair
+from gearmodel.chambers.helical import axial_average, helical_result
+from gearmodel.chambers.openings import interval_overlap
+from gearmodel.chambers.placement import default_casing_radius
+from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.hydraulics.openings import (
+    helical_opening_area,
+    helical_opening_perimeter,
+    hydraulic_diameter,
+)
+from gearmodel.kinematics.numerical import central_difference, kinematic_flow
 from gearmodel.numerics import wrap_angle
+from gearmodel.profiles import cchgp as cchgp_profile
+from gearmodel.profiles.helical import helix_rotation
+from gearmodel.profiles.involute import addendum_radius
 
-__all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps", "involute_table", "involute_table_from_chambers", "simulation_steps", "tip_sealing", "tooth_dimensions"]
+__all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps",
+    "helical_hydraulic_diameters", "involute_table", "involute_table_from_chambers",
+    "relabel_rates", "simulation_steps", "tip_angles", "tip_sealing", "tooth_dimensions"]
 
 _FORMAT = 1
 #: the dict-valued fields saved as ``group__key`` arrays (a file without one loads it empty)
@@ -71,8 +93,6 @@ def tip_sealing(centre_angle, half_width, opening_angle):
     ndarray
         In ``[0, 1]``: 1 with the whole land on the sealed arc ``oa <= |theta| <= pi``.
     """
-    from gearmodel.chambers.openings import interval_overlap
-
     th = wrap_angle(np.asarray(centre_angle, dtype=float))
     oa = opening_angle
     if half_width <= 0.0:
@@ -81,6 +101,37 @@ def tip_sealing(centre_angle, half_width, opening_angle):
     lo, hi = th - half_width, th + half_width
     open_ = interval_overlap(lo, hi, -oa, 0.0) + interval_overlap(lo, hi, 0.0, oa)
     return np.clip(1.0 - open_ / (2.0 * half_width), 0.0, 1.0)
+
+
+def tip_angles(phi, teeth, gear2_phase=0.0):
+    """Pump angles [rad] of every tooth tip centre of both gears at the driver angles ``phi``.
+
+    A tip's pump angle is its polar angle from ``+x`` at its own gear centre (gear 1 at the
+    origin, gear 2 on ``+x``; counter-clockwise positive, both gears), as the moving-gear model
+    (:mod:`gearmodel.mechanics.casing`) takes it.
+
+    Parameters
+    ----------
+    phi : array_like
+        Driver rotation of the transverse section [rad] (clockwise positive).
+    teeth : int
+        ``N``; tooth ``k`` is the one between tooth spaces ``k`` and ``k + 1``.
+    gear2_phase : float
+        Phase of gear 2's spaces relative to gear 1's [rad] (the table's ``gear2_phase_rad``).
+
+    Returns
+    -------
+    theta1, theta2 : ndarray, shape ``phi.shape + (N,)``
+        ``theta1 = -psi_k - pi/N`` with ``psi_k = phi + 2 pi k / N`` (gear 1 turns clockwise)
+        and gear 2 the mirror image about the mid-plane ``x = a/2`` of its own sealing angle:
+        ``theta2 = pi + psi_k + phase + pi/N``
+        (:func:`gearmodel.mechanics.casing.sealing_angle`).
+    """
+    z = int(teeth)
+    psi = np.asarray(phi, dtype=float)[..., None] + 2.0 * np.pi * np.arange(z) / z
+    th1 = -psi - np.pi / z
+    th2 = np.pi - (-(psi + gear2_phase) - np.pi / z)
+    return th1, th2
 
 
 def tooth_dimensions(ring, teeth, radius):
@@ -369,8 +420,6 @@ def relabel_rates(area, deformed, h):
 
 def _relabel(transverse, rot, vol):
     """``GeometryTable.relabel`` of an involute pair (helical: face means, Eq 72)."""
-    from gearmodel.chambers.helical import axial_average
-
     g = transverse.geometry
     phi = transverse.phi
     h = 2.0 * np.pi / len(phi)
@@ -454,12 +503,6 @@ def helical_hydraulic_diameters(lengths, phi, rotation, module, width, n_z=17):
     which the partition lengths do not carry; it is neglected, so a side is the open axial
     length (exact for spur gears, where ``D_h = 2 s H / (s + H)``).
     """
-    from gearmodel.hydraulics.openings import (
-        helical_opening_area,
-        helical_opening_perimeter,
-        hydraulic_diameter,
-    )
-
     z = np.linspace(0.0, width, n_z)
     x = phi[:, None, None] + rotation * (0.5 - z[None, None, :] / width)   # (n, 1, nz)
     x = np.broadcast_to(x, (len(phi), lengths.shape[1], n_z))
@@ -500,8 +543,6 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
     outlines : bool
         Store the DC outlines (needed for relief grooves, Eq 191).
     """
-    from gearmodel.chambers.revolution import chamber_areas
-
     if pair.module is None or pair.width is None:
         raise ValueError("the pair needs 'module' and 'width' for a geometry table")
     m = float(pair.module)
@@ -511,9 +552,6 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
         # the default in metres at 15 digits, as a resolved simulation.yaml gives it back, so
         # that a rerun of that file builds the same table bit for bit (an ulp of difference in
         # the casing radius changed the ripple RMS by 4e-5 through the adaptive steps)
-        from gearmodel.chambers.placement import default_casing_radius
-        from gearmodel.profiles.involute import addendum_radius
-
         ra = float(addendum_radius(pair.teeth, pair.profile_shift, pair.addendum))
         casing_radius = float(f"{default_casing_radius(ra) * m:.15g}")
     rc = float(casing_radius) / m
@@ -525,16 +563,11 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
 def involute_table_from_chambers(pair, transverse, outlines=True):
     """:class:`GeometryTable` of an involute pair from its transverse
     :class:`gearmodel.chambers.results.ChamberResult` (helical: integrated over the face, Eqs 71-75)."""
-    from gearmodel.kinematics.numerical import kinematic_flow
-
     m, H = float(pair.module), float(pair.width)
     n = len(transverse.phi)
     result = transverse
     rot = 0.0
     if pair.helix_angle:
-        from gearmodel.chambers.helical import axial_average, helical_result
-        from gearmodel.meshing.helical import helix_rotation
-
         rot = float(helix_rotation(H, pair.helix_angle, pair.teeth, m))
         result = helical_result(transverse, rot)
     flow = kinematic_flow(result)
@@ -556,8 +589,6 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
     if outlines:
         out = {"dc1": _ragged(transverse.dc_polygons(1, result.phi)),
                "dc2": _ragged(transverse.dc_polygons(2, result.phi))}
-    from gearmodel.chambers.forces import radial_groups_for_pair
-
     groups = radial_groups_for_pair(pair, transverse)
     g = transverse.geometry
     inputs = {"design": pair.name, "n_steps": n, "gear2_phase_rad": g.phase,
@@ -598,8 +629,6 @@ def cchgp_table(teeth, pressure_angle, transverse_module, width, helix_angle, n_
     casing_radius : float, optional
         [m].
     """
-    from gearmodel.chambers.cchgp import transverse_chambers
-
     m, z = float(transverse_module), int(teeth)
     n = default_steps(z) if n_steps is None else int(n_steps)
     rc = None if casing_radius is None else float(casing_radius) / m
@@ -613,21 +642,12 @@ def cchgp_table_from_chambers(tc, pressure_angle, transverse_module, width, heli
                               outlines=True):
     """:class:`GeometryTable` of a CCHGP from its transverse chambers
     (:func:`gearmodel.chambers.cchgp.transverse_chambers`)."""
-    from gearmodel.chambers.cchgp import (
-        helical_volumes,
-        kinematic_flow,
-        opening_lengths,
-        upper_fraction,
-    )
-    from gearmodel.chambers.helical import axial_average
-    from gearmodel.profiles import cchgp
-
     m, H, z = float(transverse_module), float(width), tc.teeth
     n = len(tc.phi)
-    rot = float(cchgp.helix_rotation(H, helix_angle, z, m))
+    rot = float(cchgp_profile.helix_rotation(H, helix_angle, z, m))
     vol = helical_volumes(tc, rot)
     op = opening_lengths(tc, rot)
-    flow = kinematic_flow(vol)
+    flow = cchgp_kinematic_flow(vol)
     c = _common(tc.result, m, H)
     c["tip1"] = axial_average(c["tip1"], tc.phi, rot)
     c["tip2"] = axial_average(c["tip2"], tc.phi, rot)
@@ -641,8 +661,6 @@ def cchgp_table_from_chambers(tc, pressure_angle, transverse_module, width, heli
     flags = {"FG3_drive_upper": op.fg3_drive_upper, "CL3_drive_upper": op.cl3_drive_upper}
     fractions = {"up1": upper_fraction(tc.phi, tc.seal1, rot),
                  "up2": upper_fraction(tc.phi, tc.seal2, rot)}
-    from gearmodel.chambers.forces import cchgp_groups
-
     groups = cchgp_groups(tc, m, H, rot)
     h = 2.0 * np.pi / n
     var_in, var_out = vol.var_in * s, vol.var_out * s

@@ -1,23 +1,24 @@
 """Shipped parameter sets as files (reference designs, groove layouts) and their loaders."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "CchgpDesign": "families",
-    "CosineDesign": "families",
-    "DESIGN_KEYS": "design_files",
-    "DesignFile": "design_files",
-    "FAMILIES": "design_files",
-    "FAMILY_MODELS": "families",
-    "check_keys": "validation",
-    "format_validation_error": "validation",
-    "json_ready": "validation",
-    "load_design": "design_files",
-    "parameter_set_names": "design_files",
-    "read_design": "design_files",
-    "read_yaml": "validation",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.data.design_files import (
+        DESIGN_KEYS,
+        FAMILIES,
+        DesignFile,
+        load_design,
+        parameter_set_names,
+        read_design,
+    )
+    from gearmodel.data.families import FAMILY_MODELS, CchgpDesign, CosineDesign
+    from gearmodel.data.validation import (
+        check_keys,
+        format_validation_error,
+        json_ready,
+        read_yaml,
+    )
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -14,12 +14,12 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from gearmodel import GearPair
 from gearmodel.data.validation import (
     check_keys,
     read_yaml,
     validate_model,
 )
+from gearmodel.design.pair import GearPair
 from gearmodel.errors import InputError
 
 FAMILIES = ("involute-asymmetric", "involute-symmetric")

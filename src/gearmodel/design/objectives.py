@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from gearmodel.kinematics.analytic import flow_peak_to_peak, mean_flow
+from gearmodel.meshing.contact import DUAL_FLANK_BACKLASH, backlash, single_flank
 
 #: objective values are capped here, so that designs with no displacement stay finite
 OBJECTIVE_CAP = 1e6
@@ -82,8 +83,6 @@ def robust_of1(outer_radius, pitch_radius, teeth, profile_shift, alpha_d, alpha_
     single flank as soon as backlash appears: its ripple changes character (one contact per
     pitch instead of two) and its mean flow falls with ``r_w^2``. Vectorized over designs.
     """
-    from gearmodel.meshing.contact import DUAL_FLANK_BACKLASH, backlash, single_flank
-
     ra = np.asarray(outer_radius, dtype=float)[:, None]
     rw = np.asarray(pitch_radius, dtype=float)[:, None]
     x = np.asarray(profile_shift, dtype=float)[:, None]

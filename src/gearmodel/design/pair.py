@@ -15,6 +15,7 @@ import numpy as np
 
 from gearmodel.design.constraints import ConstraintSettings
 from gearmodel.design.evaluation import VARIABLES, evaluate, reason_lists
+from gearmodel.errors import InputError
 from gearmodel.kinematics.analytic import (
     flow_peak_to_peak,
     helical_flow_offset,
@@ -24,11 +25,16 @@ from gearmodel.meshing.contact import (
     DUAL_FLANK_BACKLASH,
     backlash,
     contact_ratio,
+    dual_flank_pitch_radius,
     single_flank,
 )
-from gearmodel.meshing.helical import helix_contact_ratio, helix_rotation
+from gearmodel.meshing.helical import helix_contact_ratio
+from gearmodel.numerics import bisect
+from gearmodel.profiles.helical import helix_rotation
+from gearmodel.profiles.involute import addendum_radius
+from gearmodel.profiles.outline import mesh_phase
 
-__all__ = ["GearPair", "evaluate_pairs", "VARIABLES"]
+__all__ = ["DUAL_FLANK_BACKLASH", "GearPair", "VARIABLES", "evaluate_pairs"]
 
 
 
@@ -65,7 +71,6 @@ class GearPair:
         are given, else the dual-flank centre distance ``2 r'_p`` (Eqs 68-70)."""
         if self.center_distance is not None and self.module is not None:
             return float(self.center_distance / self.module)
-        from gearmodel.meshing.contact import dual_flank_pitch_radius
 
         return 2.0 * float(dual_flank_pitch_radius(self.teeth, self.profile_shift, self.alpha_d,
                                                    self.alpha_c)[0])
@@ -114,49 +119,12 @@ def evaluate_pairs(teeth, X, module=None, width=None, center_distance=None, heli
     m, b = col(module, np.nan), col(width, np.nan)
     a_given, beta = col(center_distance, np.nan), col(helix_angle, 0.0)
     beta = np.where(np.isfinite(beta), beta, 0.0)
-
-    keys = ("outer_radius", "root_radius", "base_radius_drive", "base_radius_coast",
-            "r_uc_drive", "r_uc_coast", "g_drive", "g_coast", "pitch_radius_dual_flank",
-            "contact_ratio", "backlash_check", "tip_width", "root_clearance", "mean_flow",
-            "peak_to_peak", "of1", "of2")
-    out = {k: np.empty(n) for k in keys}
     names = settings.names()
-    G = np.empty((n, len(names)))
-    finite = np.empty(n, dtype=bool)
-    for z in np.unique(teeth):
-        idx = np.nonzero(teeth == z)[0]
-        e = evaluate(int(z), X[idx], settings)
-        for k in keys:
-            out[k][idx] = getattr(e, k)
-        G[idx] = e.G
-        finite[idx] = e.finite
-
-    x, ha, hb, ad, ac, rd, rc = X.T
-    ra, rw_dual = out["outer_radius"], out["pitch_radius_dual_flank"]
+    out, G, finite = _design_quantities(teeth, X, settings)
     with np.errstate(all="ignore"):
-        a_mu = np.where(np.isfinite(a_given) & np.isfinite(m), a_given / m, 2.0 * rw_dual)
-        j_mu = backlash(a_mu, teeth, x, ad, ac)
-        j = j_mu * m
-        single = np.isfinite(a_given) & np.isfinite(m) & single_flank(j_mu, m)
-        too_close = np.isfinite(a_given) & np.isfinite(m) & (j < -DUAL_FLANK_BACKLASH)
-        rw_op = np.where(single, a_mu / 2.0, rw_dual)
-        q_op = np.where(single, mean_flow(ra, rw_op, ad, ac, dual_flank=False), out["mean_flow"])
-        ptp_op = np.where(single, flow_peak_to_peak(ad, ac, dual_flank=False), out["peak_to_peak"])
-        off_df = helical_flow_offset(beta, b / m, ad, ac, dual_flank=True)
-        off_sf = helical_flow_offset(beta, b / m, ad, ac, dual_flank=False)
-        q_op = q_op - np.where(beta != 0.0, np.where(single, off_sf, off_df), 0.0)
-        cr_op = contact_ratio(rw_op, out["base_radius_drive"], out["r_uc_drive"], ra, ad)
-        theta = np.where(beta != 0.0, helix_rotation(b, beta, teeth, m), 0.0)
-        cr_helix = helix_contact_ratio(theta, teeth)
-        # single flank: interference, tip and contact-ratio checks at the operating pitch
-        # radius; Eq 68 and BC concern dual-flank contact only (E10)
-        ix = {name: k for k, name in enumerate(names)}
-        G[:, ix["eq299"]] = np.where(single, settings.contact_ratio_min - cr_op, G[:, ix["eq299"]])
-        # (the coast flank does not mesh in single flank, so only r_uc,d bounds the pitch point)
-        G[:, ix["eq300"]] = np.where(single, np.maximum(
-            out["root_radius"] + ra + settings.root_clearance_min,
-            2.0 * out["r_uc_drive"]) - 2.0 * rw_op, G[:, ix["eq300"]])
-        G[:, ix["eq301"]] = np.where(single, rw_op - ra, G[:, ix["eq301"]])
+        op = _operating_quantities(teeth, X, out, m, b, a_given, beta)
+        _single_flank_margins(G, names, settings, out, op)
+    single, too_close = op["single"], op["too_close"]
     applies = np.ones_like(G, dtype=bool)
     for name in ("eq68", "bc"):
         if name in names:
@@ -164,34 +132,119 @@ def evaluate_pairs(teeth, X, module=None, width=None, center_distance=None, heli
     violated = (G > 0.0) & applies
     reasons = reason_lists(names, violated, ~finite, extra=[
         ("center distance below the dual-flank distance (interference)", too_close)])
-    res = dict(
-        teeth=teeth,
-        **{f"{k}_mu": out[k] for k in keys if k not in ("of1", "of2", "contact_ratio",
-                                                         "backlash_check", "mean_flow",
-                                                         "peak_to_peak")},
-        of1=out["of1"], of2=out["of2"],
-        contact_ratio=out["contact_ratio"], backlash_check=out["backlash_check"],
-        mean_flow_mu=out["mean_flow"], peak_to_peak_mu=out["peak_to_peak"],
-        single_flank=single,
-        center_distance=a_mu * m,
-        center_distance_dual_flank=2.0 * rw_dual * m,
-        backlash=j,
-        backlash_mu=j_mu,
-        operating_pitch_radius_mu=rw_op,
-        contact_ratio_operating=cr_op,
-        mean_flow_operating_mu=q_op,
-        non_uniformity_operating=ptp_op / q_op,
-        displacement=2.0 * np.pi * m * m * b * q_op,
-        helix_rotation=theta,
-        helix_contact_ratio=cr_helix,
-        total_contact_ratio=cr_op + cr_helix,
-    )
+    res = _pair_record(teeth, out, op, m, b)
     for k, name in enumerate(names):
         res[name] = G[:, k]
+    ra, rw_op = out["outer_radius"], op["rw_op"]
     res["root_clearance_operating_mu"] = 2.0 * rw_op - out["root_radius"] - ra
     res["feasible"] = ~violated.any(axis=1) & finite & ~too_close
     res["reasons"] = reasons
     return res
+
+
+#: the design-model quantities :func:`evaluate_pairs` takes from each tooth count's evaluation
+_DESIGN_KEYS = ("outer_radius", "root_radius", "base_radius_drive", "base_radius_coast",
+                "r_uc_drive", "r_uc_coast", "g_drive", "g_coast", "pitch_radius_dual_flank",
+                "contact_ratio", "backlash_check", "tip_width", "root_clearance", "mean_flow",
+                "peak_to_peak", "of1", "of2")
+
+
+def _design_quantities(teeth, X, settings):
+    """:func:`gearmodel.design.evaluation.evaluate` of every pair, one call per tooth count.
+
+    Returns
+    -------
+    out : dict of ndarray (n,)
+        The :data:`_DESIGN_KEYS` quantities [module units].
+    G : ndarray (n, C)
+        Constraint values (``> 0`` violated) in the order of ``settings.names()``.
+    finite : ndarray (n,) of bool
+    """
+    n = teeth.size
+    out = {k: np.empty(n) for k in _DESIGN_KEYS}
+    G = np.empty((n, len(settings.names())))
+    finite = np.empty(n, dtype=bool)
+    for z in np.unique(teeth):
+        idx = np.nonzero(teeth == z)[0]
+        e = evaluate(int(z), X[idx], settings)
+        for k in _DESIGN_KEYS:
+            out[k][idx] = getattr(e, k)
+        G[idx] = e.G
+        finite[idx] = e.finite
+    return out, G, finite
+
+
+def _operating_quantities(teeth, X, out, m, b, a_given, beta):
+    """The pairs at their operating centre distance (module units unless stated).
+
+    ``a_mu`` (dual flank where the centre distance or the module is not given), the backlash
+    ``j_mu`` and ``j`` [m] (E8), ``single`` (backlash above the 3 um of Eq 90), ``too_close``
+    (closer than dual flank), the operating pitch radius ``rw_op``, mean flow ``q_op`` less
+    the helical offset (Eqs 102, 126, 157), peak-to-peak ``ptp_op``, contact ratio ``cr_op``
+    (Eq 19 at ``rw_op``), the helix rotation ``theta`` [rad] (Eq 60) and ``cr_helix``
+    (Eq 61), as a dict.
+    """
+    x, ha, hb, ad, ac, rd, rc = X.T
+    ra, rw_dual = out["outer_radius"], out["pitch_radius_dual_flank"]
+    a_mu = np.where(np.isfinite(a_given) & np.isfinite(m), a_given / m, 2.0 * rw_dual)
+    j_mu = backlash(a_mu, teeth, x, ad, ac)
+    j = j_mu * m
+    single = np.isfinite(a_given) & np.isfinite(m) & single_flank(j_mu, m)
+    too_close = np.isfinite(a_given) & np.isfinite(m) & (j < -DUAL_FLANK_BACKLASH)
+    rw_op = np.where(single, a_mu / 2.0, rw_dual)
+    q_op = np.where(single, mean_flow(ra, rw_op, ad, ac, dual_flank=False), out["mean_flow"])
+    ptp_op = np.where(single, flow_peak_to_peak(ad, ac, dual_flank=False), out["peak_to_peak"])
+    off_df = helical_flow_offset(beta, b / m, ad, ac, dual_flank=True)
+    off_sf = helical_flow_offset(beta, b / m, ad, ac, dual_flank=False)
+    q_op = q_op - np.where(beta != 0.0, np.where(single, off_sf, off_df), 0.0)
+    cr_op = contact_ratio(rw_op, out["base_radius_drive"], out["r_uc_drive"], ra, ad)
+    theta = np.where(beta != 0.0, helix_rotation(b, beta, teeth, m), 0.0)
+    cr_helix = helix_contact_ratio(theta, teeth)
+    return dict(a_mu=a_mu, j_mu=j_mu, j=j, single=single, too_close=too_close, rw_op=rw_op,
+                q_op=q_op, ptp_op=ptp_op, cr_op=cr_op, theta=theta, cr_helix=cr_helix)
+
+
+def _single_flank_margins(G, names, settings, out, op):
+    """Replace, in place, the interference, tip and contact-ratio constraints of the
+    single-flank pairs by their values at the operating pitch radius; Eq 68 and BC concern
+    dual-flank contact only (E10)."""
+    single, rw_op, ra = op["single"], op["rw_op"], out["outer_radius"]
+    ix = {name: k for k, name in enumerate(names)}
+    G[:, ix["eq299"]] = np.where(single, settings.contact_ratio_min - op["cr_op"],
+                                 G[:, ix["eq299"]])
+    # (the coast flank does not mesh in single flank, so only r_uc,d bounds the pitch point)
+    G[:, ix["eq300"]] = np.where(single, np.maximum(
+        out["root_radius"] + ra + settings.root_clearance_min,
+        2.0 * out["r_uc_drive"]) - 2.0 * rw_op, G[:, ix["eq300"]])
+    G[:, ix["eq301"]] = np.where(single, rw_op - ra, G[:, ix["eq301"]])
+
+
+def _pair_record(teeth, out, op, m, b):
+    """The result dict of :func:`evaluate_pairs` without the constraints: the design-model
+    quantities (``*_mu``) and the operating ones in SI units."""
+    a_mu, rw_op, q_op = op["a_mu"], op["rw_op"], op["q_op"]
+    return dict(
+        teeth=teeth,
+        **{f"{k}_mu": out[k] for k in _DESIGN_KEYS if k not in ("of1", "of2", "contact_ratio",
+                                                                "backlash_check", "mean_flow",
+                                                                "peak_to_peak")},
+        of1=out["of1"], of2=out["of2"],
+        contact_ratio=out["contact_ratio"], backlash_check=out["backlash_check"],
+        mean_flow_mu=out["mean_flow"], peak_to_peak_mu=out["peak_to_peak"],
+        single_flank=op["single"],
+        center_distance=a_mu * m,
+        center_distance_dual_flank=2.0 * out["pitch_radius_dual_flank"] * m,
+        backlash=op["j"],
+        backlash_mu=op["j_mu"],
+        operating_pitch_radius_mu=rw_op,
+        contact_ratio_operating=op["cr_op"],
+        mean_flow_operating_mu=q_op,
+        non_uniformity_operating=op["ptp_op"] / q_op,
+        displacement=2.0 * np.pi * m * m * b * q_op,
+        helix_rotation=op["theta"],
+        helix_contact_ratio=op["cr_helix"],
+        total_contact_ratio=op["cr_op"] + op["cr_helix"],
+    )
 
 
 def center_distance_range(pair):
@@ -212,9 +265,6 @@ def center_distance_range(pair):
     ``L2`` the approach and recess lengths on the drive line of action at the working angle
     ``arccos(2 r_b/a)``, falls monotonically with ``a``; ``a_max`` is found by bisection.
     """
-    from gearmodel.design.evaluation import evaluate
-    from gearmodel.numerics import bisect
-
     e = evaluate(pair.teeth, pair.variables()[None, :])
     a_min = 2.0 * float(e.pitch_radius_dual_flank[0])
     ra, rbd = float(e.outer_radius[0]), float(e.base_radius_drive[0])
@@ -238,9 +288,6 @@ def check_operating_geometry(pair, center_distance=None, casing_radius=None, whe
     ``casing_radius_mm`` and the allowed range in mm (:func:`center_distance_range`; the
     casing must lie outside the tip circle ``r_a``). Cheap: no chamber model is run.
     """
-    from gearmodel.errors import InputError
-    from gearmodel.profiles.involute import addendum_radius
-
     m = pair.module
     if m is None:
         return
@@ -256,7 +303,6 @@ def check_operating_geometry(pair, center_distance=None, casing_radius=None, whe
             # closer than the dual-flank distance of Eqs 68-70: pairs whose coast flanks
             # cannot mesh as involutes there (Ref 1: r_w < r_b,c) still interlock freely;
             # the outlines decide (one overlap scan over a pitch)
-            from gearmodel.profiles.outline import mesh_phase
 
             _, overlap = mesh_phase(pair.teeth, *pair.variables(), a)
             if overlap > 1e-9 * a * a:

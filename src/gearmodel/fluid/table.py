@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearmodel import fluid as fl
+from gearmodel.fluid import static
+from gearmodel.fluid.parameters import MIN_PRESSURE
 
 __all__ = ["TabulatedFluid"]
 
@@ -23,7 +24,7 @@ def _default_grid(fluid, p_max):
     hi_sat = max(float(getattr(fluid, "gas_saturation_pressure", 1e5)), 1e5)
     # the fluid model blends pressures below 2 MIN_PRESSURE into a floor (its K grows without
     # bound there): the table starts above the blend and holds its end values below
-    low = np.linspace(3.0 * fl.MIN_PRESSURE, 3.0 * hi_sat, 1001)
+    low = np.linspace(3.0 * MIN_PRESSURE, 3.0 * hi_sat, 1001)
     high = np.geomspace(3.0 * hi_sat, p_max, 401)[1:]
     return np.concatenate([low, high])
 
@@ -59,8 +60,8 @@ class TabulatedFluid:
         while grid is None and len(self.p) < max_nodes:
             mid = 0.5 * (self.p[1:] + self.p[:-1])
             L, dL = self.log_density(mid)
-            K_true = fl.bulk_modulus(fluid, mid)
-            bad = ((np.abs(L - np.log(fl.density(fluid, mid))) > tol)
+            K_true = static.bulk_modulus(fluid, mid)
+            bad = ((np.abs(L - np.log(static.density(fluid, mid))) > tol)
                    | (np.abs(1.0 / dL / K_true - 1.0) > tol))
             if not bad.any():
                 break
@@ -69,10 +70,10 @@ class TabulatedFluid:
     def _set(self, p):
         fluid = self.fluid
         self.p = p
-        self.L = np.log(fl.density(fluid, p))
-        self.dL = 1.0 / fl.bulk_modulus(fluid, p)
-        self.nu = fl.kinematic_viscosity(fluid, p)
-        self.gas = fl.gas_volume_fraction(fluid, p)
+        self.L = np.log(static.density(fluid, p))
+        self.dL = 1.0 / static.bulk_modulus(fluid, p)
+        self.nu = static.kinematic_viscosity(fluid, p)
+        self.gas = static.gas_volume_fraction(fluid, p)
 
     def _cell(self, p):
         p = np.clip(np.asarray(p, dtype=float), self.p[0], self.p[-1])

@@ -12,6 +12,7 @@ from gearmodel.grooves.shapes import (
     figure212_layout,
     polygon_groove,
 )
+from gearmodel.profiles.helical import helix_rotation
 
 __all__ = ["get_groove_layout", "groove_layout_names", "layout_from_file", "layout_from_mapping"]
 
@@ -102,8 +103,6 @@ def _base_layout(data, pair):
               "overlap": math.radians(float(data.get("overlap_deg", 0.0)))}
         eta2 = None if eta2 is None else float(eta2)
         if pair.helix_angle:
-            from gearmodel.meshing.helical import helix_rotation
-
             rot = float(helix_rotation(pair.width, pair.helix_angle, pair.teeth, pair.module))
             return helical_section44_layout(pair, rot, eta1, eta2, source=src or
                                             "Section 4.4 placement for helical faces", **kw)

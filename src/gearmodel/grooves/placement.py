@@ -1,5 +1,18 @@
 """Groove placement of Section 4.4 (Eqs 137, 147-148, Figures 81, 87, 102): rectangular grooves
-whose edges switch each tooth space where the porting model assumes, for spur and helical pairs."""
+whose edges switch each tooth space where the porting model assumes, for spur and helical pairs.
+
+Maximum-delivery porting and the porting overlap of :func:`section44_placement`: at
+``eta = 0`` and no overlap the delivery groove reaches a space only through the cusp between
+the two tangent flanks at its delimiting contact, so the lateral opening (the overlap area of
+Eq 191) closes much faster than the contact reaches the edge: Ref 2 spur HG1 is 0.34, 0.054,
+0.005, 0.0006 and 0 mm^2 at 1.5, 0.74, 0.50, 0.25 and 0 deg before the minimum volume, while
+the volume still falls (0.56 mm^3/deg^2 about the minimum). The space is then nearly sealed
+for the last half degree: at 0 bar without leakage it peaks at 94 bar at 100 rpm and the
+outlet flow misses that space's last delivery, a notch that makes the outlet ripple 12-16 %
+larger than the kinematic one at every speed from 100 to 2000 rpm. A porting overlap of 1 deg
+(each groove 0.5 deg longer) keeps it within 1.0-4.7 %, as Figure 189 shows for
+maximum-delivery porting.
+"""
 
 from __future__ import annotations
 
@@ -24,7 +37,8 @@ from gearmodel.meshing.contact import (
 )
 from gearmodel.profiles.involute import addendum_radius, base_radius, root_radius
 
-__all__ = ["GroovePlacement", "section44_layout", "section44_placement"]
+__all__ = ["GroovePlacement", "helical_section44_layout", "section44_layout",
+    "section44_placement"]
 
 
 # ----------------------------------------------------------------------------------------
@@ -164,92 +178,39 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
 
     Notes
     -----
-    See the module docstring for the derivation. ``CR_p`` and ``CR_s`` are evaluated at the
-    operating pitch radius ``a/2`` (``r'_p`` in dual flank) with the working-involute start
+    The edges follow Section 4.4 (Eqs 137, 147-148). ``CR_p`` and ``CR_s`` are evaluated at
+    the operating pitch radius ``a/2`` (``r'_p`` in dual flank) with the working-involute start
     ``r_uc`` (:func:`gearmodel.meshing.contact.contact_ratio`,
     :func:`gearmodel.kinematics.porting.secondary_contact_ratio`); base pitches use the design
     angles (ERRATA E6). Dual flank requires ``|C1 - C2| < 1`` (Eq 148) and the coast sealing
-    of Eq 142.
-
-    At ``eta = 0`` and no overlap the delivery groove reaches a space only through the cusp
-    between the two tangent flanks at its delimiting contact, so the lateral opening (the
-    overlap area of Eq 191) closes much faster than the contact reaches the edge: Ref 2 spur
-    HG1 is 0.34, 0.054, 0.005, 0.0006 and 0 mm^2 at 1.5, 0.74, 0.50, 0.25 and 0 deg before
-    the minimum volume, while the volume still falls (0.56 mm^3/deg^2 about the minimum).
-    The space is then nearly sealed for the last half degree: at 0 bar without leakage it
-    peaks at 94 bar at 100 rpm and the outlet flow misses that space's last delivery, a notch
-    that makes the outlet ripple 12-16 % larger than the kinematic one at every speed from
-    100 to 2000 rpm. A porting overlap of 1 deg (each groove 0.5 deg longer) keeps it within
-    1.0-4.7 %, as Figure 189 shows for maximum-delivery porting.
+    of Eq 142. Why maximum-delivery porting (``eta = 0``) wants an ``overlap``: see the
+    module docstring.
     """
-    eta1 = float(eta)
-    eta2 = eta1 if eta2 is None else float(eta2)
-    for v in (eta1, eta2):
-        if not 0.0 <= v <= 1.0:
-            raise ValueError(f"delivery-reduction ratio {v} outside [0, 1] (Section 4.4)")
-    overlap = float(overlap)
-    if not 0.0 <= overlap < 2.0 * math.pi / float(pair.teeth):
-        raise ValueError(f"overlap = {math.degrees(overlap):g} deg: allowed 0 <= overlap < one "
-                         f"angular pitch ({360.0 / float(pair.teeth):g} deg)")
-    if align not in ("contacts", "pitch"):
-        raise ValueError(f"align = {align!r}: allowed 'contacts' or 'pitch'")
+    eta1, eta2, overlap = _checked_ratios(pair, eta, eta2, overlap, align)
     z = int(pair.teeth)
     m = pair.module
     if center_distance is None:
         center_distance = pair.center_distance_module_units()
     a = float(center_distance)
-    ev = evaluate(z, np.asarray([pair.variables()]))
-    ra = float(addendum_radius(z, pair.profile_shift, pair.addendum))
-    rr = float(root_radius(z, pair.profile_shift, pair.dedendum))
-    rbd, rbc = float(base_radius(z, pair.alpha_d)), float(base_radius(z, pair.alpha_c))
-    ruc_d, ruc_c = float(ev.r_uc_drive[0]), float(ev.r_uc_coast[0])
-    j = float(backlash(a, z, pair.profile_shift, pair.alpha_d, pair.alpha_c))
-    if contact not in ("auto", "dual", "single"):
-        raise ValueError(f"contact = {contact!r}: allowed 'auto', 'dual' or 'single'")
-    single = contact == "single" or (contact == "auto" and bool(single_flank(j, m, eps)))
+    ra, rr, rbd, rbc, ruc_d, ruc_c = _pair_radii(pair, z)
+    single = _single_flank_contact(pair, a, contact, eps)
     rw = 0.5 * a
     awd = float(working_pressure_angle(rw, rbd))
     awc = float(working_pressure_angle(rw, rbc))
-    cd, cc = math.cos(pair.alpha_d), math.cos(pair.alpha_c)
     cr_p = float(contact_ratio(rw, rbd, ruc_d, ra, pair.alpha_d))
     h = 0.5 * a
     if single:
-        cr_s = c2 = float("nan")
         eta2 = eta1
-        c1 = 1.0 + (cr_p - 1.0) * eta1
-        shift = 0.5 * overlap * rbd                                    # contact travel
-        ud = 0.5 * float(base_pitch(pair.alpha_d)) * c1 - shift      # |u| of the upper contact
-        us = 0.5 * float(base_pitch(pair.alpha_d)) * (2.0 - c1) - shift  # u of the lower one
-        e_d = (ud * math.cos(awd),) * 2
-        e_s = (us * math.cos(awd),) * 2
-        dcon = ((h - ud * math.sin(awd), ud * math.cos(awd)),)
-        scon = ((h + us * math.sin(awd), -us * math.cos(awd)),)
+        cr_s, c1, c2, e_d, e_s, dcon, scon = _single_flank_edges(pair, eta1, cr_p, overlap, rbd,
+                                                                 awd, h)
     else:
-        cr_s = float(secondary_contact_ratio(rw, rbc, ruc_c, ra, pair.alpha_c))
-        if not cr_s > cd / (cd + cc):
-            raise ValueError(f"dual flank without coast sealing: CR_s = {cr_s:.4f} <= "
-                             f"{cd / (cd + cc):.4f} (Eq 142); use contact='single'")
-        c1, c2 = (float(v) for v in dual_flank_switch_parameters(
-            pair.alpha_d, pair.alpha_c, cr_p, cr_s, eta1, eta2))
-        if not abs(c1 - c2) < 1.0:
-            raise ValueError(f"|C1 - C2| = {abs(c1 - c2):.3f} >= 1: Eq 147 does not apply")
-        ed = (0.5 * np.pi * cd * c1, 0.5 * np.pi * cc * c2)             # DC1 drive, DC2 coast
-        es = (0.5 * np.pi * cc * (1.0 - c1), 0.5 * np.pi * cd * (1.0 - c2))
-        if overlap:                        # contact travel along each line of action
-            ed = (ed[0] - 0.5 * overlap * rbd, ed[1] - 0.5 * overlap * rbc)
-            es = (es[0] - 0.5 * overlap * rbc, es[1] - 0.5 * overlap * rbd)
-        e_d = (ed[0] * math.cos(awd), ed[1] * math.cos(awc))
-        e_s = (es[0] * math.cos(awc), es[1] * math.cos(awd))
-        dcon = ((h - ed[0] * math.sin(awd), e_d[0]), (h + ed[1] * math.sin(awc), e_d[1]))
-        scon = ((h - es[0] * math.sin(awc), -e_s[0]), (h + es[1] * math.sin(awd), -e_s[1]))
+        cr_s, c1, c2, e_d, e_s, dcon, scon = _dual_flank_edges(pair, eta1, eta2, cr_p, overlap,
+                                                               rw, rbd, rbc, ruc_c, ra, awd, awc,
+                                                               h)
     w = float(a - 2.0 * rr) if width is None else float(width)
     if not w > 0.0:
         raise ValueError("groove width must be positive")
-    if align == "contacts":
-        xd = float(np.mean([p[0] for p in dcon]))
-        xs = float(np.mean([p[0] for p in scon]))
-    else:
-        xd = xs = h
+    xd, xs = _groove_centres(align, dcon, scon, h)
     if outer is None:
         outer = max(math.sqrt(max(ra * ra - h * h, 0.0)), max(*e_d, *e_s) + 0.5 * w)
     return GroovePlacement(
@@ -261,6 +222,107 @@ def section44_placement(pair, eta=0.0, eta2=None, center_distance=None, contact=
         suction_contacts=tuple(tuple(float(c) for c in p) for p in scon),
         delivery_x=(xd - 0.5 * w, xd + 0.5 * w), suction_x=(xs - 0.5 * w, xs + 0.5 * w),
         outer=float(outer), root_radius=rr, outer_radius=ra, overlap=overlap)
+
+
+def _checked_ratios(pair, eta, eta2, overlap, align):
+    """``(eta1, eta2, overlap)`` as floats, refused outside their ranges (Section 4.4)."""
+    eta1 = float(eta)
+    eta2 = eta1 if eta2 is None else float(eta2)
+    for v in (eta1, eta2):
+        if not 0.0 <= v <= 1.0:
+            raise ValueError(f"delivery-reduction ratio {v} outside [0, 1] (Section 4.4)")
+    overlap = float(overlap)
+    if not 0.0 <= overlap < 2.0 * math.pi / float(pair.teeth):
+        raise ValueError(f"overlap = {math.degrees(overlap):g} deg: allowed 0 <= overlap < one "
+                         f"angular pitch ({360.0 / float(pair.teeth):g} deg)")
+    if align not in ("contacts", "pitch"):
+        raise ValueError(f"align = {align!r}: allowed 'contacts' or 'pitch'")
+    return eta1, eta2, overlap
+
+
+def _pair_radii(pair, z):
+    """Outer, root and base radii (drive, coast) and the working-involute starts ``r_uc``
+    (drive, coast) of the pair's gears [module units]."""
+    ev = evaluate(z, np.asarray([pair.variables()]))
+    ra = float(addendum_radius(z, pair.profile_shift, pair.addendum))
+    rr = float(root_radius(z, pair.profile_shift, pair.dedendum))
+    rbd, rbc = float(base_radius(z, pair.alpha_d)), float(base_radius(z, pair.alpha_c))
+    ruc_d, ruc_c = float(ev.r_uc_drive[0]), float(ev.r_uc_coast[0])
+    return ra, rr, rbd, rbc, ruc_d, ruc_c
+
+
+def _single_flank_contact(pair, a, contact, eps):
+    """Whether the grooves serve single-flank contact at the centre distance ``a``: forced by
+    ``contact``, or (``"auto"``) the backlash (ERRATA E8) above ``eps`` (Eq 90)."""
+    j = float(backlash(a, int(pair.teeth), pair.profile_shift, pair.alpha_d, pair.alpha_c))
+    if contact not in ("auto", "dual", "single"):
+        raise ValueError(f"contact = {contact!r}: allowed 'auto', 'dual' or 'single'")
+    return contact == "single" or (contact == "auto" and bool(single_flank(j, pair.module, eps)))
+
+
+def _single_flank_edges(pair, eta1, cr_p, overlap, rbd, awd, h):
+    """Single flank: the Eq 148 parameter ``C1 = 1 + (CR_p - 1) eta`` and the inner edges and
+    switching contacts of the combined space on the drive line of action.
+
+    Returns
+    -------
+    cr_s, c1, c2, e_d, e_s, dcon, scon
+        ``cr_s`` and ``c2`` NaN; edges ``(delivery, suction)`` pairs of the two gear sides;
+        contacts as :class:`GroovePlacement`.
+    """
+    cr_s = c2 = float("nan")
+    c1 = 1.0 + (cr_p - 1.0) * eta1
+    shift = 0.5 * overlap * rbd                                    # contact travel
+    ud = 0.5 * float(base_pitch(pair.alpha_d)) * c1 - shift      # |u| of the upper contact
+    us = 0.5 * float(base_pitch(pair.alpha_d)) * (2.0 - c1) - shift  # u of the lower one
+    e_d = (ud * math.cos(awd),) * 2
+    e_s = (us * math.cos(awd),) * 2
+    dcon = ((h - ud * math.sin(awd), ud * math.cos(awd)),)
+    scon = ((h + us * math.sin(awd), -us * math.cos(awd)),)
+    return cr_s, c1, c2, e_d, e_s, dcon, scon
+
+
+def _dual_flank_edges(pair, eta1, eta2, cr_p, overlap, rw, rbd, rbc, ruc_c, ra, awd, awc, h):
+    """Dual flank: the secondary contact ratio, the switch parameters ``C1``, ``C2`` of
+    Eqs 147-148 and the inner edges and switching contacts of DC1 and DC2.
+
+    Refuses a pair without coast sealing (Eq 142) or with ``|C1 - C2| >= 1``.
+
+    Returns
+    -------
+    cr_s, c1, c2, e_d, e_s, dcon, scon
+        As :func:`_single_flank_edges`, per DC (DC1, DC2).
+    """
+    cd, cc = math.cos(pair.alpha_d), math.cos(pair.alpha_c)
+    cr_s = float(secondary_contact_ratio(rw, rbc, ruc_c, ra, pair.alpha_c))
+    if not cr_s > cd / (cd + cc):
+        raise ValueError(f"dual flank without coast sealing: CR_s = {cr_s:.4f} <= "
+                         f"{cd / (cd + cc):.4f} (Eq 142); use contact='single'")
+    c1, c2 = (float(v) for v in dual_flank_switch_parameters(
+        pair.alpha_d, pair.alpha_c, cr_p, cr_s, eta1, eta2))
+    if not abs(c1 - c2) < 1.0:
+        raise ValueError(f"|C1 - C2| = {abs(c1 - c2):.3f} >= 1: Eq 147 does not apply")
+    ed = (0.5 * np.pi * cd * c1, 0.5 * np.pi * cc * c2)             # DC1 drive, DC2 coast
+    es = (0.5 * np.pi * cc * (1.0 - c1), 0.5 * np.pi * cd * (1.0 - c2))
+    if overlap:                        # contact travel along each line of action
+        ed = (ed[0] - 0.5 * overlap * rbd, ed[1] - 0.5 * overlap * rbc)
+        es = (es[0] - 0.5 * overlap * rbc, es[1] - 0.5 * overlap * rbd)
+    e_d = (ed[0] * math.cos(awd), ed[1] * math.cos(awc))
+    e_s = (es[0] * math.cos(awc), es[1] * math.cos(awd))
+    dcon = ((h - ed[0] * math.sin(awd), e_d[0]), (h + ed[1] * math.sin(awc), e_d[1]))
+    scon = ((h - es[0] * math.sin(awc), -e_s[0]), (h + es[1] * math.sin(awd), -e_s[1]))
+    return cr_s, c1, c2, e_d, e_s, dcon, scon
+
+
+def _groove_centres(align, dcon, scon, h):
+    """``x`` centres of the delivery and suction grooves: the mean ``x`` of their switching
+    contacts (``align="contacts"``) or the pitch point ``h = a/2``."""
+    if align == "contacts":
+        xd = float(np.mean([p[0] for p in dcon]))
+        xs = float(np.mean([p[0] for p in scon]))
+    else:
+        xd = xs = h
+    return xd, xs
 
 
 def section44_layout(pair, eta=0.0, eta2=None, name="", source="Section 4.4 (Eqs 137, 147-148)",

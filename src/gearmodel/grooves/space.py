@@ -61,6 +61,7 @@ import shapely
 from shapely import affinity
 
 from gearmodel.grooves.shapes import GrooveLayout, backflow_sectors, figure212_groove
+from gearmodel.profiles.involute import addendum_radius, root_radius
 
 __all__ = ["GrooveSpace", "delivery_notch", "short_circuit_area", "symmetry_indices"]
 
@@ -172,8 +173,6 @@ class GrooveSpace:
         """The space of an involute :class:`gearmodel.GearPair` (module units): its root and
         addendum radii, tooth count, the casing edge ``opening_angle`` [rad] and the centre
         distance (default the pair's); ``shaft_radius`` in metres."""
-        from gearmodel.profiles.involute import addendum_radius, root_radius
-
         z = int(pair.teeth)
         rf = float(root_radius(z, pair.profile_shift, pair.dedendum))
         ra = float(addendum_radius(z, pair.profile_shift, pair.addendum))

@@ -1,30 +1,35 @@
 """Hydraulic connections (Sections 5.2-5.6): orifices with sonic choking (Eqs 177-179, 187-190),
 laminar gaps (Eq 180) and the opening geometry (Eqs 192-198, Figure 109)."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "CHOKE_SHARPNESS": "orifice",
-    "choked_orifice_flow": "orifice",
-    "discharge_coefficient": "orifice",
-    "conductance_flow": "gap",
-    "couette_flow": "gap",
-    "gap_conductance": "gap",
-    "gap_flow": "gap",
-    "helical_opening_area": "openings",
-    "helical_opening_perimeter": "openings",
-    "hydraulic_diameter": "openings",
-    "orifice_conductance_laminar": "orifice",
-    "orifice_flow": "orifice",
-    "radial_tip_gap": "openings",
-    "section_phase": "openings",
-    "smooth_min": "orifice",
-    "sound_speed": "orifice",
-    "tip_helix_angle": "openings",
-    "tip_leakage_area": "openings",
-    "tip_leakage_area_profile": "openings",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.hydraulics.gap import (
+        conductance_flow,
+        couette_flow,
+        gap_conductance,
+        gap_flow,
+    )
+    from gearmodel.hydraulics.openings import (
+        helical_opening_area,
+        helical_opening_perimeter,
+        hydraulic_diameter,
+        radial_tip_gap,
+        section_phase,
+        tip_helix_angle,
+        tip_leakage_area,
+        tip_leakage_area_profile,
+    )
+    from gearmodel.hydraulics.orifice import (
+        CHOKE_SHARPNESS,
+        choked_orifice_flow,
+        discharge_coefficient,
+        orifice_conductance_laminar,
+        orifice_flow,
+        smooth_min,
+        sound_speed,
+    )
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

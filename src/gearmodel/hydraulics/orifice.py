@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["choked_orifice_flow", "discharge_coefficient", "orifice_conductance_laminar", "orifice_flow", "smooth_min", "sound_speed"]
+__all__ = ["CHOKE_SHARPNESS", "choked_orifice_flow", "discharge_coefficient",
+    "orifice_conductance_laminar", "orifice_flow", "smooth_min", "sound_speed"]
 
 #: Default exponent of the smooth minimum used by :func:`choked_orifice_flow`.
 CHOKE_SHARPNESS = 16.0

@@ -1,33 +1,37 @@
 """Kinematic flow (Chapter 4): analytical flow (Bonacini, dual flank, helical), relief-groove
 porting, numerical flow from the chamber model and ripple metrics."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "FlowResult": "numerical",
-    "Ripple": "ripple",
-    "bonacini_flow": "analytic",
-    "central_difference": "numerical",
-    "contact_half_range": "analytic",
-    "delimiting_point_dual_flank": "porting",
-    "delimiting_point_single_flank": "porting",
-    "displacement": "analytic",
-    "dual_flank_switch_parameters": "porting",
-    "flow_over_pitch": "analytic",
-    "flow_peak_to_peak": "analytic",
-    "groove_flow_over_pitch": "porting",
-    "helical_flow_is_exact": "analytic",
-    "helical_flow_offset": "analytic",
-    "kinematic_flow": "numerical",
-    "mean_flow": "analytic",
-    "mean_flow_single_flank": "porting",
-    "non_uniformity": "analytic",
-    "refined_extremum": "numerical",
-    "ripple": "ripple",
-    "ripple_harmonic": "numerical",
-    "secondary_contact_ratio": "porting",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.kinematics.analytic import (
+        bonacini_flow,
+        contact_half_range,
+        displacement,
+        flow_over_pitch,
+        flow_peak_to_peak,
+        helical_flow_is_exact,
+        helical_flow_offset,
+        mean_flow,
+        non_uniformity,
+    )
+    from gearmodel.kinematics.numerical import (
+        FlowResult,
+        central_difference,
+        kinematic_flow,
+        refined_extremum,
+        ripple_harmonic,
+    )
+    from gearmodel.kinematics.porting import (
+        delimiting_point_dual_flank,
+        delimiting_point_single_flank,
+        dual_flank_switch_parameters,
+        groove_flow_over_pitch,
+        mean_flow_single_flank,
+        secondary_contact_ratio,
+    )
+    from gearmodel.kinematics.ripple import Ripple
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmodel.kinematics.ripple import ripple
 from gearmodel.meshing.contact import DUAL_FLANK_BACKLASH
 
 __all__ = ["FlowResult", "kinematic_flow", "ripple_harmonic", "central_difference", "refined_extremum"]
@@ -159,6 +160,4 @@ def kinematic_flow(result, mode="auto", eps=DUAL_FLANK_BACKLASH):
 
 def ripple_harmonic(q):
     """Dominant ripple harmonic per revolution of a flow sampled over one revolution."""
-    from gearmodel.kinematics.ripple import ripple
-
     return ripple(q).dominant

@@ -12,7 +12,11 @@ from __future__ import annotations
 import numpy as np
 
 from gearmodel.kinematics.analytic import bonacini_flow
-from gearmodel.meshing.contact import base_pitch
+from gearmodel.meshing.contact import (
+    action_to_mate_tip,
+    action_to_working_start,
+    base_pitch,
+)
 
 
 def secondary_contact_ratio(pitch_radius, base_radius_coast, start_radius_coast, outer_radius,
@@ -23,8 +27,6 @@ def secondary_contact_ratio(pitch_radius, base_radius_coast, start_radius_coast,
     ``gamma_c = pi m cos(alpha_c)``. Eq 142, ``CR_s > cos(alpha_d)/(cos(alpha_d) +
     cos(alpha_c))``, is then the backlash check ``BC > 1`` of Eq 25.
     """
-    from gearmodel.meshing.contact import action_to_mate_tip, action_to_working_start
-
     half = np.minimum(action_to_working_start(pitch_radius, base_radius_coast, start_radius_coast),
                       action_to_mate_tip(pitch_radius, base_radius_coast, outer_radius))
     return 2.0 * half / base_pitch(alpha_c)

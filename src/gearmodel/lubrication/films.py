@@ -41,9 +41,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearmodel.errors import InputError
+from gearmodel.fluid.static import effective_pressure, liquid_state
 from gearmodel.lubrication.mesh import face_mesh, triangle_count
 from gearmodel.lubrication.reynolds import FilmSolver
 from gearmodel.mechanics.gear_loads import periodic_linear, unit_contact
+from gearmodel.profiles import cchgp
+from gearmodel.profiles.outline import gear_outline
+from gearmodel.profiles.planar import rotate
 
 __all__ = ["FACES", "LateralFilms", "LateralSettings", "face_outline", "tip_wall"]
 
@@ -119,19 +123,13 @@ class LateralSettings:
 
 def face_outline(pair, table):
     """Transverse outline [m] of gear 1 in its frame at ``phi = 0`` (space 0 centred on +x,
-    tooth ``k`` at ``-(2k + 1) pi / N``, as :func:`gearmodel.mechanics.casing.tip_angles`):
+    tooth ``k`` at ``-(2k + 1) pi / N``, as :func:`gearmodel.chambers.table.tip_angles`):
     the involute design's (``pair``) or, for a CCHGP table, the involute/circular-arc outline
     of :func:`gearmodel.profiles.cchgp.gear_outline` (``pair`` unused)."""
-    from gearmodel.profiles.planar import rotate
-
     if table.family == "cchgp":
-        from gearmodel.profiles import cchgp
-
         z = table.teeth
         ring = cchgp.gear_outline(0.5 * z, z, float(table.inputs["pressure_angle_rad"]))
     elif getattr(pair, "family", "involute") in ("involute", None):
-        from gearmodel.profiles.outline import gear_outline
-
         ring = gear_outline(pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum,
                             pair.alpha_d, pair.alpha_c, pair.rho_d, pair.rho_c)
     else:
@@ -356,8 +354,6 @@ class LateralFilms:
         1 bar), and that mixture's ``d rho / d p``, 370 times the liquid's, fed through the
         rotation flux of a 2 um film, made the film passes diverge (Ref 3, bottom faces).
         """
-        from gearmodel.fluid.static import effective_pressure, liquid_state
-
         bulk, rho = liquid_state(self.props.fluid, effective_pressure(p))
         return rho, bulk, rho * self.props.kinematic_viscosity(p)
 

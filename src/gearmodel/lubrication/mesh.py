@@ -27,6 +27,8 @@ from scipy.spatial import Delaunay
 
 from gearmodel.errors import InputError
 
+__all__ = ["MESH_SIZES", "FaceMesh", "face_mesh", "triangle_count"]
+
 #: named mesh sizes of the YAML (``lateral.mesh``): target triangle counts
 MESH_SIZES = {"coarse": 600, "medium": 2400, "fine": 9600}
 MIN_TRIANGLES, MAX_TRIANGLES = 100, 200_000

@@ -44,6 +44,8 @@ from scipy.sparse.linalg import splu
 from skfem import Basis, BilinearForm, ElementTriP1, LinearForm, MeshTri, asm
 from skfem.helpers import dot, grad
 
+__all__ = ["FilmMap", "FilmSolver"]
+
 
 @BilinearForm
 def _diffusion(u, v, w):

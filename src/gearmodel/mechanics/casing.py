@@ -1,5 +1,6 @@
-"""Tooth tips in the casing bore of moving gears: tip angles, axial sections and the worn casing
-of a break-in (Sections 5.6, 5.8.4; Figures 109, 131). The gaps themselves are taken in
+"""Tooth tips in the casing bore of moving gears: sealing angles, axial sections and the worn
+casing of a break-in (Sections 5.6, 5.8.4; Figures 109, 131). The tip angles are
+:func:`gearmodel.chambers.table.tip_angles`; the gaps themselves are taken in
 :meth:`gearmodel.mechanics.micromotion.MicroMotion.state`.
 
 Frame: the pump frame of :mod:`gearmodel.mechanics.gear_loads`, each gear's bore centred at
@@ -17,39 +18,13 @@ import numpy as np
 
 from gearmodel.errors import InputError
 
-__all__ = ["CasingProfile", "sealing_angle", "section_positions", "tip_angles"]
+__all__ = ["CasingProfile", "sealing_angle", "section_positions"]
 
 
 def section_positions(face_width, n_sections):
     """Axial positions [m] of ``n_sections`` equal slices of the face (their midpoints)."""
     n = int(n_sections)
     return (np.arange(n) + 0.5) * float(face_width) / n
-
-
-def tip_angles(phi, teeth, gear2_phase=0.0):
-    """Pump angles [rad] of every tooth tip centre of both gears at the driver angles ``phi``.
-
-    Parameters
-    ----------
-    phi : array_like
-        Driver rotation of the transverse section [rad] (clockwise positive).
-    teeth : int
-        ``N``; tooth ``k`` is the one between tooth spaces ``k`` and ``k + 1``.
-    gear2_phase : float
-        Phase of gear 2's spaces relative to gear 1's [rad] (the table's ``gear2_phase_rad``).
-
-    Returns
-    -------
-    theta1, theta2 : ndarray, shape ``phi.shape + (N,)``
-        ``theta1 = -psi_k - pi/N`` with ``psi_k = phi + 2 pi k / N`` (gear 1 turns clockwise)
-        and gear 2 the mirror image about the mid-plane ``x = a/2`` of its own sealing angle:
-        ``theta2 = pi + psi_k + phase + pi/N`` (:func:`sealing_angle`).
-    """
-    z = int(teeth)
-    psi = np.asarray(phi, dtype=float)[..., None] + 2.0 * np.pi * np.arange(z) / z
-    th1 = -psi - np.pi / z
-    th2 = np.pi - (-(psi + gear2_phase) - np.pi / z)
-    return th1, th2
 
 
 def sealing_angle(theta, gear):

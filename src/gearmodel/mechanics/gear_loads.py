@@ -18,8 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmodel.design.evaluation import evaluate
 from gearmodel.mechanics.contact import contact_force, contact_lines
 from gearmodel.mechanics.loads import bearing_loads
+from gearmodel.meshing.contact import base_pitch, contact_ratio
+from gearmodel.profiles.involute import tooth_thickness_angle
 
 __all__ = [
     "BEARINGS",
@@ -162,9 +165,6 @@ def unit_contact(table, pair, phi):
     if table.family == "cchgp":
         rb, length, delta = cchgp_contact_geometry(table)
     else:
-        from gearmodel.design.evaluation import evaluate
-        from gearmodel.meshing.contact import base_pitch, contact_ratio
-
         m = table.module
         e = evaluate(pair.teeth, pair.variables()[None, :])
         rb = float(e.base_radius_drive[0]) * m
@@ -210,8 +210,6 @@ def cchgp_contact_geometry(table):
 def mesh_delta_pair(pair, center_distance):
     """:func:`mesh_delta` from the design itself (driver angle [rad] at which a drive-flank
     contact crosses the pitch point on mid-face), at the operating centre distance [m]."""
-    from gearmodel.meshing.contact import tooth_thickness_angle
-
     rw = 0.5 * center_distance / pair.module
     t_w = float(tooth_thickness_angle(rw, pair.teeth, pair.profile_shift, pair.alpha_d,
                                       pair.alpha_c))

@@ -38,14 +38,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearmodel.chambers.table import tip_angles, tip_sealing
 from gearmodel.errors import InputError
 from gearmodel.mechanics.bearings import journal_velocity
-from gearmodel.mechanics.casing import (
-    CasingProfile,
-    sealing_angle,
-    section_positions,
-    tip_angles,
-)
+from gearmodel.mechanics.casing import CasingProfile, sealing_angle, section_positions
+from gearmodel.mechanics.centre import CentreBlend
 from gearmodel.mechanics.contact import (
     DEFAULT_SINGLE_STIFFNESS,
     correction_force,
@@ -53,6 +50,8 @@ from gearmodel.mechanics.contact import (
 )
 from gearmodel.mechanics.gear_loads import BEARINGS, unit_contact
 from gearmodel.mechanics.loads import bearing_loads
+from gearmodel.meshing.contact import dual_flank_pitch_radius
+from gearmodel.network.leakage import tip_land
 
 __all__ = ["JOURNAL_STATES", "MechanicsSettings", "MicroMotion"]
 
@@ -156,6 +155,22 @@ def _lerp_weights(phi, n):
     return i0, (i0 + 1) % n, x - np.floor(x)
 
 
+def _check_inputs(table, leakage, others):
+    """Refuse a table, leakage model or set of tables the moving-gear model cannot take."""
+    if table.family not in ("involute", "cchgp"):
+        raise InputError("mechanics.micromotion: built for involute pumps (spur, helical) "
+                         f"and the CCHGP; this table is {table.family}")
+    if table.family == "cchgp" and others:
+        raise InputError("mechanics.center_distances: a CCHGP keeps the chamber geometry "
+                         "of its nominal centre distance (allowed 1)")
+    if not table.forces:
+        raise InputError("mechanics.micromotion: the geometry table has no force groups "
+                         "(rebuild it with this version)")
+    if any(tuple(e) != (0.0, 0.0) for e in (leakage.eccentricity1, leakage.eccentricity2)):
+        raise InputError("leakage.eccentricity1_um / eccentricity2_um: not allowed with "
+                         "mechanics.micromotion (the gear positions are states)")
+
+
 class MicroMotion:
     """The moving-gear sub-model of one pump and operating point (module docstring).
 
@@ -182,27 +197,25 @@ class MicroMotion:
     """
 
     def __init__(self, table, net, settings, pair, omega, viscosity, leakage, others=()):
-        from gearmodel.chambers.table import tip_sealing
-        from gearmodel.network.leakage import tip_land
-
-        if table.family not in ("involute", "cchgp"):
-            raise InputError("mechanics.micromotion: built for involute pumps (spur, helical) "
-                             f"and the CCHGP; this table is {table.family}")
+        _check_inputs(table, leakage, others)
         self.cchgp = table.family == "cchgp"
-        if self.cchgp and others:
-            raise InputError("mechanics.center_distances: a CCHGP keeps the chamber geometry "
-                             "of its nominal centre distance (allowed 1)")
-        if not table.forces:
-            raise InputError("mechanics.micromotion: the geometry table has no force groups "
-                             "(rebuild it with this version)")
-        if any(tuple(e) != (0.0, 0.0) for e in (leakage.eccentricity1, leakage.eccentricity2)):
-            raise InputError("leakage.eccentricity1_um / eccentricity2_um: not allowed with "
-                             "mechanics.micromotion (the gear positions are states)")
         s = settings
         self.settings, self.table, self.omega, self.mu = s, table, float(omega), float(viscosity)
+        nominal, nsec = self._init_dimensions(table, s, pair, leakage)
+        self._init_loads(table, net, pair, others)
+        self._init_tip_leakage(table, net, leakage, nominal)
+        self._init_tip_sealing(table)
+        self.k_mesh = s.mesh_stiffness
+        self.k_sec = s.casing_stiffness * table.width / nsec
+        self.rigid = not s.wear
+
+    def _init_dimensions(self, table, s, pair, leakage):
+        """Journals (``R``, ``L``, ``C``), face width, centre distance (refused below dual
+        flank), tip and bore radii, the casing and the axial sections; returns the nominal
+        tip clearance [m] and the number of sections."""
         self.R, self.L = s.geometry(table, leakage.shaft_radius)
         self.C = s.clearance
-        H, z = table.width, table.teeth
+        H = table.width
         self.H, self.ljb, self.a = H, 0.5 * self.L, table.center_distance
         self.dual_flank = dual_flank_distance(pair, table)
         if self.a < self.dual_flank * (1.0 - 1e-9):
@@ -219,6 +232,12 @@ class MicroMotion:
             self.casing = CasingProfile.new(table, s.sections)
         nsec = len(self.casing.z) if self.casing is not None else s.sections
         self.z_sec = section_positions(H, nsec)
+        return nominal, nsec
+
+    def _init_loads(self, table, net, pair, others):
+        """Bearing loads (Eq 245) per unit chamber pressure and per unit driven torque of the
+        table and of the ``others`` (one array over the centre distances, with their
+        :class:`gearmodel.mechanics.centre.CentreBlend`)."""
         # control-area pressures from the node pressures in the force groups' order: V1_k,
         # V2_k (and the CCHGP's V3_k, V4_k), inlet, outlet
         names = ("V1", "V2", "V3", "V4") if self.cchgp else ("V1", "V2")
@@ -245,13 +264,16 @@ class MicroMotion:
                                       np.stack(tq), np.stack(lc)], axis=2)
         self.blend = None
         if others:
-            from gearmodel.mechanics.centre import CentreBlend
-
             self.blend = CentreBlend([t.center_distance for t, _ in tables],
                                      [n for _, n in tables])
+
+    def _init_tip_leakage(self, table, net, leakage, nominal):
+        """The network's radial-leakage connections this model re-evaluates and their factors
+        (Table 6: ``H / (12 L cos(beta_a))`` and the Couette term)."""
         # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
         # (involute tip lands), or the rounded tips' orifices (CCHGP: the four upper/lower
         # parts of every tooth, network.leakage) with the tooth (g N + k) of each
+        z, H = table.teeth, table.width
         self.rl = self.rl_orifices = self.rl_tooth = None
         self.h_nominal = nominal
         try:
@@ -272,6 +294,12 @@ class MicroMotion:
         tip_len, cos_b = tip_land(table)
         self.g_factor = H / cos_b / (12.0 * tip_len) if tip_len > 0.0 else 0.0
         self.c_factor = (1.0 if leakage.couette else 0.0) * 0.5 * self.ra * H / cos_b
+
+    def _init_tip_sealing(self, table):
+        """Tip directions (for the angle-addition formulas of :meth:`state`), the axis map of
+        the sections, faces and mid-face, and the sealed fraction of every tip land per grid
+        step, gear, section and tooth (n, 2, s, N)."""
+        z, H = table.teeth, table.width
         self.phase = table.inputs.get("gear2_phase_rad", 0.0)
         self._twist = table.rotation * (0.5 - self.z_sec / H)
         b = (2.0 * np.arange(z) + 1.0) * np.pi / z
@@ -286,9 +314,6 @@ class MicroMotion:
                                      table.opening_angle) for g, th in enumerate((th1, th2))],
                         axis=1)
         self._seal = np.where(seal > 1e-9, seal, 0.0)
-        self.k_mesh = s.mesh_stiffness
-        self.k_sec = s.casing_stiffness * H / nsec
-        self.rigid = not s.wear
 
     # ------------------------------------------------------------------------------------
     def _bearing_map(self):
@@ -353,7 +378,7 @@ class MicroMotion:
         angles ``theta`` (two arrays (m, s, N)) for the outputs.
 
         The tip directions come from the section angles by the angle-addition formulas
-        (:func:`gearmodel.mechanics.casing.tip_angles`: ``theta1 = -(phi_z + b_k)``,
+        (:func:`gearmodel.chambers.table.tip_angles`: ``theta1 = -(phi_z + b_k)``,
         ``theta2 = pi + phi_z + phase + b_k`` with ``b_k = (2 k + 1) pi / N``), the sealed
         fractions by linear interpolation of their grid values (exact on the grid).
 
@@ -508,8 +533,6 @@ def dual_flank_distance(pair, table):
     """Dual-flank centre distance [m] of the pair (Eqs 68-70); the table's own where the
     design has none or ``pair`` is ``None`` (a CCHGP): its nominal centre distance is then the
     closest the gears come."""
-    from gearmodel.meshing.contact import dual_flank_pitch_radius
-
     if pair is None:                                  # a CCHGP: no dual-flank design
         return table.center_distance
     rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,

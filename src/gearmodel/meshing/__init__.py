@@ -1,30 +1,31 @@
 """Meshing of a gear pair (Section 2.4): dual-flank pitch radius, contact ratio, backlash, tip
 width, and the helical conversions."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "action_to_mate_tip": "contact",
-    "action_to_working_start": "contact",
-    "backlash": "contact",
-    "backlash_check": "contact",
-    "backlash_interval_half": "contact",
-    "base_pitch": "contact",
-    "contact_ratio": "contact",
-    "dual_flank_pitch_radius": "contact",
-    "helix_angle_for_rotation": "helical",
-    "helix_contact_ratio": "helical",
-    "helix_rotation": "helical",
-    "normal_module": "helical",
-    "normal_pressure_angle": "helical",
-    "tip_width": "contact",
-    "tooth_thickness_angle": "contact",
-    "transverse_module": "helical",
-    "transverse_pressure_angle": "helical",
-    "transverse_profile_shift": "helical",
-    "working_pressure_angle": "contact",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.meshing.contact import (
+        action_to_mate_tip,
+        action_to_working_start,
+        backlash,
+        backlash_check,
+        backlash_interval_half,
+        base_pitch,
+        contact_ratio,
+        dual_flank_pitch_radius,
+        tip_width,
+        working_pressure_angle,
+    )
+    from gearmodel.meshing.helical import (
+        helix_angle_for_rotation,
+        helix_contact_ratio,
+        normal_module,
+        normal_pressure_angle,
+        transverse_module,
+        transverse_pressure_angle,
+        transverse_profile_shift,
+    )
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearmodel.profiles.involute import inv, inv_of_radius
+from gearmodel.profiles.involute import inv, inv_of_radius, tooth_thickness_angle
 
 _NEWTON_STEPS = 12
 
@@ -131,19 +131,6 @@ def backlash_check(pitch_radius, base_radius_coast, start_radius_coast, outer_ra
     half = np.minimum(action_to_working_start(pitch_radius, base_radius_coast, start_radius_coast),
                       action_to_mate_tip(pitch_radius, base_radius_coast, outer_radius))
     return half / backlash_interval_half(alpha_d, alpha_c)
-
-
-def tooth_thickness_angle(radius, teeth, profile_shift, alpha_d, alpha_c):
-    """Angular tooth thickness at ``radius`` [rad] (Eq 67, first line).
-
-    ``t/r = (pi + 2x(tan(alpha_d) + tan(alpha_c)))/N - (inv(alpha_r,c) - inv(alpha_c))
-    - (inv(alpha_r,d) - inv(alpha_d))``, with ``alpha_r,f = arccos(r_bf / r)``.
-    """
-    z = np.asarray(teeth, dtype=float)
-    rp = z / 2.0
-    return ((np.pi + 2.0 * profile_shift * (np.tan(alpha_d) + np.tan(alpha_c))) / z
-            - (inv_of_radius(radius, rp * np.cos(alpha_c)) - inv(alpha_c))
-            - (inv_of_radius(radius, rp * np.cos(alpha_d)) - inv(alpha_d)))
 
 
 def tip_width(outer_radius, teeth, profile_shift, alpha_d, alpha_c):

@@ -1,4 +1,6 @@
-"""Helical involute gears: normal/transverse conversions and helix rotation (Section 2.4)."""
+"""Helical involute gears: normal/transverse conversions, the helix contact ratio and the helix
+angle of a given rotation (Section 2.4; the rotation itself, Eq 60, is
+:func:`gearmodel.profiles.helical.helix_rotation`)."""
 
 from __future__ import annotations
 
@@ -28,16 +30,6 @@ def normal_module(transverse_module, helix_angle):
 def transverse_profile_shift(normal_shift, helix_angle):
     """``x_t = x_n cos(beta_p)`` (Eq 63; the offset ``e`` is invariant, E28: m_m is m_n)."""
     return normal_shift * np.cos(helix_angle)
-
-
-def helix_rotation(width, helix_angle, teeth, transverse_module):
-    """Total helix rotation ``Theta = 2 pi H tan(beta_p) / (N m_t pi)`` [rad] (Eq 60).
-
-    Notes
-    -----
-    Eq 60 writes ``m_r``; it is the transverse module ``m_t`` (ERRATA E28).
-    """
-    return 2.0 * width * np.tan(helix_angle) / (teeth * transverse_module)
 
 
 def helix_contact_ratio(rotation, teeth):

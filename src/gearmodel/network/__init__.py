@@ -1,18 +1,18 @@
 """The lumped-parameter network (Tables 5-8): nodes, connections and one builder per connection
 family."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-#: public names of the sub-modules, imported on first use (no import cycles)
-_EXPORTS = {
-    "LeakageSettings": "settings",
-    "Network": "network",
-    "PortSettings": "settings",
-    "build_network": "builder",
-    "cchgp_openings": "openings",
-    "groove_connections": "openings",
-    "involute_openings": "openings",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.network.builder import build_network
+    from gearmodel.network.network import Network
+    from gearmodel.network.openings import (
+        cchgp_openings,
+        groove_connections,
+        involute_openings,
+    )
+    from gearmodel.network.settings import LeakageSettings, PortSettings
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

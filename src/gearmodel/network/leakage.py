@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearmodel.chambers.table import tip_angles
 from gearmodel.errors import InputError
 from gearmodel.hydraulics.gap import couette_flow, gap_conductance
 from gearmodel.hydraulics.openings import (
     radial_tip_gap,
     tip_helix_angle,
 )
-from gearmodel.mechanics.casing import tip_angles
 
 
 def _tip_angles(table):

@@ -33,11 +33,13 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
-from gearmodel.meshing.helical import helix_rotation
+from gearmodel.profiles.helical import helix_rotation
 from gearmodel.profiles.involute import base_radius, inv_of_radius, involute_base_angle
 from gearmodel.profiles.rack import cutter_outline
 
-__all__ = ["CutGear", "cut_gear", "cut_involute_gear", "flank_points", "generating_range", "helical_sections", "involute_deviation", "profile_deviation", "thickness_angle", "undercut_radius_from_cut"]
+__all__ = ["CutGear", "RACK_PITCH", "cut_gear", "cut_involute_gear", "flank_points",
+    "generating_range", "helical_sections", "involute_deviation", "profile_deviation",
+    "thickness_angle", "undercut_radius_from_cut"]
 
 RACK_PITCH = np.pi           # rack pitch [module units]
 
@@ -374,7 +376,7 @@ def thickness_angle(cut, radii, n_circle=4000):
     segments) is intersected with the gear; the angle spanned by the piece nearest to
     ``psi = 0`` (an asymmetric tooth is off the centreline near its tip) is the tooth
     thickness angle (compare Eq 67,
-    :func:`gearmodel.meshing.contact.tooth_thickness_angle`).
+    :func:`gearmodel.profiles.involute.tooth_thickness_angle`).
     """
     half = np.pi / cut.teeth
     out = []

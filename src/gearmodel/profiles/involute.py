@@ -1,4 +1,5 @@
-"""Circle-involute relations of the rack-generated gear (Section 2.1.1, Eqs 1-5).
+"""Circle-involute relations of the rack-generated gear (Section 2.1.1, Eqs 1-5) and its
+angular tooth thickness (Eq 67).
 
 All lengths are in module units (the dissertation's normalisation, Table 13) unless a
 function says otherwise; angles are in radians.
@@ -70,6 +71,19 @@ def involute_polar_angle(radius, teeth, profile_shift, pressure_angle):
     """Polar angle of the flank point at ``radius`` measured from the tooth centreline [rad]."""
     rb = base_radius(teeth, pressure_angle)
     return involute_base_angle(teeth, profile_shift, pressure_angle) - inv_of_radius(radius, rb)
+
+
+def tooth_thickness_angle(radius, teeth, profile_shift, alpha_d, alpha_c):
+    """Angular tooth thickness at ``radius`` [rad] (Eq 67, first line).
+
+    ``t/r = (pi + 2x(tan(alpha_d) + tan(alpha_c)))/N - (inv(alpha_r,c) - inv(alpha_c))
+    - (inv(alpha_r,d) - inv(alpha_d))``, with ``alpha_r,f = arccos(r_bf / r)``.
+    """
+    z = np.asarray(teeth, dtype=float)
+    rp = z / 2.0
+    return ((np.pi + 2.0 * profile_shift * (np.tan(alpha_d) + np.tan(alpha_c))) / z
+            - (inv_of_radius(radius, rp * np.cos(alpha_c)) - inv(alpha_c))
+            - (inv_of_radius(radius, rp * np.cos(alpha_d)) - inv(alpha_d)))
 
 
 def involute_points(teeth, profile_shift, pressure_angle, radii):

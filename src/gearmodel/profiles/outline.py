@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearmodel.meshing.contact import tooth_thickness_angle
 from gearmodel.numerics import BISECT_STEPS, bisect
 from gearmodel.profiles.fillet import fillet_polar
 from gearmodel.profiles.involute import (
@@ -34,12 +33,14 @@ from gearmodel.profiles.involute import (
     base_radius,
     involute_polar_angle,
     root_radius,
+    tooth_thickness_angle,
 )
 from gearmodel.profiles.planar import repeat_teeth, rotate
 from gearmodel.profiles.rack import fillet_center
 from gearmodel.profiles.undercut import undercut_radius
 
-__all__ = ["tooth_outline", "gear_outline", "pair_outline", "mesh_phase", "overlap_area"]
+__all__ = ["gear_outline", "interlock_phase", "mesh_phase", "overlap_area", "pair_outline",
+    "tooth_outline"]
 
 _LAM_MIN = 1e-6          # as in gearmodel.profiles.undercut: keeps cot(lam) finite for alpha = 0
 

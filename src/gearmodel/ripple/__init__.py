@@ -4,39 +4,49 @@
 (:mod:`.spectrum`) and the decomposition of simulated ripple (:mod:`.decomposition`, Eqs
 289-290)."""
 
+from typing import TYPE_CHECKING
+
 from gearmodel._exports import lazy_exports
 
-_EXPORTS = {
-    "Chain": "circuit",
-    "capacitance": "circuit",
-    "orifice_resistance": "circuit",
-    "rc_impedance": "circuit",
-    "rc_response": "circuit",
-    "cosine_series": "spectrum",
-    "filtered": "spectrum",
-    "resample_periodic": "spectrum",
-    "synthesize": "spectrum",
-    "align_to": "kinematic",
-    "delivered_flow": "kinematic",
-    "delivered_ripple": "kinematic",
-    "groove_kinematic_flow": "kinematic",
-    "population_delivered_ripple": "kinematic",
-    "effective_resistance": "pressurization",
-    "normalized_matrix": "pressurization",
-    "opening_onsets": "pressurization",
-    "orifice_pressurization": "pressurization",
-    "pitch_periodic": "pressurization",
-    "periodic_flow": "pressurization",
-    "phase_delay": "pressurization",
-    "pump_pressurization_flow": "pressurization",
-    "single_dc_flow": "pressurization",
-    "single_dc_modes": "pressurization",
-    "single_dc_pressures": "pressurization",
-    "time_constants": "pressurization",
-    "fit_pressurization": "decomposition",
-    "numerical_impedance": "decomposition",
-    "superposition_error": "decomposition",
-}
+if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports)
+    from gearmodel.ripple.circuit import (
+        Chain,
+        capacitance,
+        orifice_resistance,
+        rc_impedance,
+        rc_response,
+    )
+    from gearmodel.ripple.decomposition import (
+        fit_pressurization,
+        numerical_impedance,
+        superposition_error,
+    )
+    from gearmodel.ripple.kinematic import (
+        align_to,
+        delivered_flow,
+        delivered_ripple,
+        groove_kinematic_flow,
+        population_delivered_ripple,
+    )
+    from gearmodel.ripple.pressurization import (
+        effective_resistance,
+        normalized_matrix,
+        opening_onsets,
+        orifice_pressurization,
+        periodic_flow,
+        phase_delay,
+        pitch_periodic,
+        pump_pressurization_flow,
+        single_dc_flow,
+        single_dc_modes,
+        single_dc_pressures,
+        time_constants,
+    )
+    from gearmodel.ripple.spectrum import (
+        cosine_series,
+        filtered,
+        resample_periodic,
+        synthesize,
+    )
 
-__all__ = sorted(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

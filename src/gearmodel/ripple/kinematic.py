@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearmodel.chambers.helical import axial_average
+from gearmodel.kinematics.analytic import flow_over_pitch
+from gearmodel.kinematics.porting import groove_flow_over_pitch
 from gearmodel.ripple.circuit import rc_impedance
 from gearmodel.ripple.spectrum import filtered
 
@@ -91,8 +94,6 @@ def population_delivered_ripple(outer_radius, pitch_radius, alpha_d, alpha_c, te
         vectorized call for the population (the campaign objective "delivered kinematic
         ripple under load R, C").
     """
-    from gearmodel.kinematics.analytic import flow_over_pitch
-
     col = (lambda v: np.asarray(v, dtype=float).reshape(-1, 1))
     _, f = flow_over_pitch(col(outer_radius), col(pitch_radius), col(alpha_d), col(alpha_c),
                            int(teeth), dual_flank=dual_flank, n=int(n))
@@ -141,9 +142,6 @@ def groove_kinematic_flow(placement, outer_radius, teeth, alpha_d, alpha_c, modu
     Eq 128 with the delimiting point ``u`` of Eq 147 (dual flank) or Eq 137 (single flank):
     ``Q = m^2 b omega (r_a^2 - r_w^2 - u^2)`` in module units (Bonacini), ``r_w = a/2``.
     """
-    from gearmodel.chambers.helical import axial_average
-    from gearmodel.kinematics.porting import groove_flow_over_pitch
-
     z = int(teeth)
     per = max(int(np.ceil(n / z)), 8)
     dual = placement.contact == "dual"

@@ -56,18 +56,66 @@ def sealed_arc_pressures(net, p_low, p_high, omega, viscosity, bulk_modulus, den
     arc is constant, so no compression term enters.
     """
     n, S = net.volume.shape
-    IN, OUT, LINE = 0, 1, 2
+    dc, port_p = _port_pressures(net, p_low, p_high)
+    h = (2.0 * np.pi / n) / omega
+    up, dn, g_all, q_all = _space_connections(net, dc, p_low, p_high, omega, viscosity,
+                                              density, cq)
+    o_up, o_dn = np.asarray(net.o_up, dtype=int), np.asarray(net.o_dn, dtype=int)
+    # an orifice from a space to a port side opens the space to that port
+    to_port = np.isfinite(port_p[o_dn]) & (o_up < S)
+    from_port = np.isfinite(port_p[o_up]) & (o_dn < S)
+    p = np.full(S + 2, p_low)
+    p[[_OUT, _LINE, S + 1]] = p_high                       # the outlet side and its source
+    out = np.zeros((n, S))
+    for rev in range(int(revolutions)):
+        for i in range(n):
+            fixed, value = _held_nodes(net.o_area[i] > 0.0, dc, port_p, o_up, o_dn, to_port,
+                                       from_port)
+            value = np.where(fixed & np.isnan(value), p, value)
+            free = np.flatnonzero(~fixed)
+            if free.size:
+                p[free] = _implicit_euler_step(p, fixed, free, value, g_all[i], q_all[i], up,
+                                               dn, net.volume[i, free] / bulk_modulus, h)
+            p[fixed] = value[fixed]
+            if rev == int(revolutions) - 1:
+                out[i] = p[:S]
+    return out
+
+
+#: node indices of the inlet, outlet and line volumes (the sources follow the S states)
+_IN, _OUT, _LINE = 0, 1, 2
+
+
+def _port_pressures(net, p_low, p_high):
+    """The mask of the space nodes (S,) and the pressure each of the S + 2 nodes is held at
+    when open to a port side (S + 2,): ``p_low`` for the inlet and its source, ``p_high`` for
+    the outlet, the line and the outlet source, NaN for a node without a port."""
+    S = net.volume.shape[1]
     src_in, src_out = S, S + 1
     dc = np.zeros(S, dtype=bool)
     for sl in net.dc_slices.values():
         dc[sl] = True
-    # the pressure each node is held at when open to a port side (NaN: no port)
     port_p = np.full(S + 2, np.nan)
-    port_p[[IN, src_in]] = p_low
-    port_p[[OUT, LINE, src_out]] = p_high
-    h = (2.0 * np.pi / n) / omega
-    # connections among the nodes: the gaps (laminar, Eq 180) and the orifices joining two
-    # spaces (backflow grooves, mesh openings) at their secant conductance
+    port_p[[_IN, src_in]] = p_low
+    port_p[[_OUT, _LINE, src_out]] = p_high
+    return dc, port_p
+
+
+def _space_connections(net, dc, p_low, p_high, omega, viscosity, density, cq):
+    """Connections among the nodes: the gaps (laminar, Eq 180) and the orifices joining two
+    spaces (backflow grooves, mesh openings) at their secant conductance at
+    ``p_high - p_low``.
+
+    Returns
+    -------
+    up, dn : ndarray of int
+        Upstream and downstream node of each connection.
+    g_all : ndarray (n, C)
+        Conductances [m^3/(s Pa)].
+    q_all : ndarray (n, C)
+        Couette flows [m^3/s] from ``up`` to ``dn`` (zero for the orifices).
+    """
+    n, S = net.volume.shape
     dp_ref = max(p_high - p_low, 1.0)
     o_up, o_dn = np.asarray(net.o_up, dtype=int), np.asarray(net.o_dn, dtype=int)
     between = (o_up < S) & (o_dn < S)
@@ -78,43 +126,40 @@ def sealed_arc_pressures(net, p_low, p_high, omega, viscosity, bulk_modulus, den
                             cq * net.o_area[:, between] * np.sqrt(2.0 / (density * dp_ref))],
                            axis=1)
     q_all = np.concatenate([net.g_couette * omega, np.zeros((n, int(between.sum())))], axis=1)
-    # an orifice from a space to a port side opens the space to that port
-    to_port = np.isfinite(port_p[o_dn]) & (o_up < S)
-    from_port = np.isfinite(port_p[o_up]) & (o_dn < S)
-    p = np.full(S + 2, p_low)
-    p[[OUT, LINE, src_out]] = p_high
-    out = np.zeros((n, S))
-    for rev in range(int(revolutions)):
-        for i in range(n):
-            fixed = ~np.concatenate([dc, [False, False]])
-            value = port_p.copy()
-            a = net.o_area[i] > 0.0
-            for cond, node, other in ((a & to_port, o_up, o_dn), (a & from_port, o_dn, o_up)):
-                for k in np.flatnonzero(cond):
-                    nd = node[k]
-                    if dc[nd] and not fixed[nd]:
-                        fixed[nd] = True
-                        value[nd] = port_p[other[k]]
-            value = np.where(fixed & np.isnan(value), p, value)
-            free = np.flatnonzero(~fixed)
-            if free.size:
-                # the conductance matrix of every node (Laplacian) in one call
-                L = np.zeros((S + 2, S + 2))
-                g = g_all[i]
-                np.add.at(L, (up, up), g)
-                np.add.at(L, (dn, dn), g)
-                np.add.at(L, (up, dn), -g)
-                np.add.at(L, (dn, up), -g)
-                # Couette flow q from up to down: a source out of up, into down
-                src = np.zeros(S + 2)
-                np.add.at(src, up, -q_all[i])
-                np.add.at(src, dn, q_all[i])
-                fx = np.flatnonzero(fixed)
-                cap = net.volume[i, free] / bulk_modulus
-                M = np.diag(cap / h) + L[np.ix_(free, free)]
-                rhs = cap / h * p[free] - L[np.ix_(free, fx)] @ value[fx] + src[free]
-                p[free] = np.linalg.solve(M, rhs)
-            p[fixed] = value[fixed]
-            if rev == int(revolutions) - 1:
-                out[i] = p[:S]
-    return out
+    return up, dn, g_all, q_all
+
+
+def _held_nodes(open_, dc, port_p, o_up, o_dn, to_port, from_port):
+    """Nodes held at a pressure at one step, and the pressures: every node that is not a
+    space, and each space an open orifice (``open_``) joins to a port side, at that side's
+    pressure (NaN for a node without a port pressure)."""
+    fixed = ~np.concatenate([dc, [False, False]])
+    value = port_p.copy()
+    for cond, node, other in ((open_ & to_port, o_up, o_dn), (open_ & from_port, o_dn, o_up)):
+        for k in np.flatnonzero(cond):
+            nd = node[k]
+            if dc[nd] and not fixed[nd]:
+                fixed[nd] = True
+                value[nd] = port_p[other[k]]
+    return fixed, value
+
+
+def _implicit_euler_step(p, fixed, free, value, g, q, up, dn, cap, h):
+    """Pressures of the free nodes after one implicit Euler step ``h`` of
+    ``cap dp/dt = -L p + src`` with the held nodes at ``value``: ``L`` the conductance matrix
+    (Laplacian) of the connections ``g`` and ``src`` their Couette flows ``q``."""
+    S2 = p.size
+    # the conductance matrix of every node (Laplacian) in one call
+    L = np.zeros((S2, S2))
+    np.add.at(L, (up, up), g)
+    np.add.at(L, (dn, dn), g)
+    np.add.at(L, (up, dn), -g)
+    np.add.at(L, (dn, up), -g)
+    # Couette flow q from up to down: a source out of up, into down
+    src = np.zeros(S2)
+    np.add.at(src, up, -q)
+    np.add.at(src, dn, q)
+    fx = np.flatnonzero(fixed)
+    M = np.diag(cap / h) + L[np.ix_(free, free)]
+    rhs = cap / h * p[free] - L[np.ix_(free, fx)] @ value[fx] + src[free]
+    return np.linalg.solve(M, rhs)

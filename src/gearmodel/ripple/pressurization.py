@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearmodel.chambers.openings import _space_arc_angles
+
 __all__ = [
     "effective_resistance",
     "normalized_matrix",
@@ -206,8 +208,6 @@ def phase_delay(geometry):
     without its definition; this one gives 9.3375 deg. Symmetric gears in dual-flank
     contact give half a pitch.
     """
-    from gearmodel.chambers.openings import _space_arc_angles
-
     lo, hi = _space_arc_angles(geometry)
     pitch = 2.0 * np.pi / geometry.teeth
     return float(np.mod(-(lo + hi) - geometry.phase, pitch))

@@ -7,8 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearmodel import fluid as fl
-from gearmodel import hydraulics as con
+from gearmodel.fluid.cavitation import (
+    cavitation_rates,
+    equilibrium_fractions,
+    mixture_bulk_modulus_dynamic,
+    mixture_density_dynamic,
+)
+from gearmodel.hydraulics.gap import conductance_flow
+from gearmodel.hydraulics.orifice import choked_orifice_flow, orifice_flow
 from gearmodel.numerics import wrap_angle
 from gearmodel.units import BAR
 
@@ -77,7 +83,7 @@ class _Model:
         # pressure by 1e-7 K, 140 Pa in the liquid and below 1 Pa where gas is released
         self.mass_step = 1e-7 * self.rho_ref * np.mean(net.volume, axis=0)[:S]
         if self.dynamic:
-            fv, fg = fl.equilibrium_fractions(raw, self.boundary)
+            fv, fg = equilibrium_fractions(raw, self.boundary)
             self.boundary_fractions = (np.asarray(fv, dtype=float), np.asarray(fg, dtype=float))
         self.n_fractions = 2 * S if self.dynamic else 0
         # the journal positions follow the pressures and fractions (8 states with micro-motion)
@@ -179,13 +185,13 @@ class _Model:
         if o.choking:
             c = np.sqrt(K_n / rho_n) if self._sound is None else np.vstack(
                 [self._sound, np.sqrt(K_n[self.S:] / rho_n[self.S:])])
-            q_o = con.choked_orifice_flow(pu, pd, area, rho_m, Dh.T, nu, c[n.o_up], c[n.o_dn],
-                                          cq_max=o.cq_max, lambda_crit=o.lambda_crit)
+            q_o = choked_orifice_flow(pu, pd, area, rho_m, Dh.T, nu, c[n.o_up], c[n.o_dn],
+                                      cq_max=o.cq_max, lambda_crit=o.lambda_crit)
         else:
-            q_o = con.orifice_flow(pu, pd, area, rho_m, Dh.T, nu, cq_max=o.cq_max,
-                                   lambda_crit=o.lambda_crit)
+            q_o = orifice_flow(pu, pd, area, rho_m, Dh.T, nu, cq_max=o.cq_max,
+                               lambda_crit=o.lambda_crit)
         rho_g = rho_c[no:]
-        q_g = con.conductance_flow(gu, gd, G.T, Cou.T * self.op.omega, rho_g * nu_c[no:])
+        q_g = conductance_flow(gu, gd, G.T, Cou.T * self.op.omega, rho_g * nu_c[no:])
         self._node_state = (rho_n, K_n)
         self._relabel = (R, Rport)
         return V, dV, P, q_o, rho_m * q_o, q_g, rho_g * q_g
@@ -228,11 +234,11 @@ class _Model:
     def _dynamic_state(self, p, fv, fg):
         """Eq 184 density and bulk modulus of the nodes, and d rho / d f_v, d rho / d f_g."""
         raw = self.raw
-        rho = fl.mixture_density_dynamic(raw, p, fv, fg)
-        K = fl.mixture_bulk_modulus_dynamic(raw, p, fv, fg)
+        rho = mixture_density_dynamic(raw, p, fv, fg)
+        K = mixture_bulk_modulus_dynamic(raw, p, fv, fg)
         eps = 1e-7
-        drv = (fl.mixture_density_dynamic(raw, p, fv + eps, fg) - rho) / eps
-        drg = (fl.mixture_density_dynamic(raw, p, fv, fg + eps) - rho) / eps
+        drv = (mixture_density_dynamic(raw, p, fv + eps, fg) - rho) / eps
+        drg = (mixture_density_dynamic(raw, p, fv, fg + eps) - rho) / eps
         return rho, K, drv, drg
 
     #: right-hand-side evaluations left in this revolution (:attr:`SimulationOptions.max_evaluations`;
@@ -312,7 +318,7 @@ class _Model:
                 flux.append(self.Bo @ (m_o * up_o) + (self.Bg @ (m_g * up_g) if len(n.g_up)
                                                       else 0.0))
             M = rho * V.T
-            rv, rg = fl.cavitation_rates(self.raw, p, fv, fg)
+            rv, rg = cavitation_rates(self.raw, p, fv, fg)
             dfv = (flux[0] - fv * mdot) / M + rv
             dfg = (flux[1] - fg * mdot) / M + rg
             dp = K / rho * ((mdot - rho * self.op.omega * dV.T) / V.T - drv * dfv - drg * dfg)

@@ -67,7 +67,7 @@ def test_transverse_area_reaches_zero_and_conserves(transverse):
     wrap = lambda x: (x + np.pi) % (2 * np.pi) - np.pi
     assert np.allclose(wrap(tc.seal1 + 2 * np.pi * k / N), 0.0, atol=1e-12)
     assert np.allclose(wrap(tc.seal2 + 2 * np.pi * k / N + np.pi / N), 0.0, atol=1e-12)
-    # Rule 5 (issue criterion 1e-6; measured 2e-15 since deformed DCs end at their undeformed
+    # Rule 5 (acceptance criterion 1e-6; measured 2e-15 since deformed DCs end at their undeformed
     # neighbours, 2.7e-6 before)
     assert r.conservation_error < 1e-6
 

@@ -1,6 +1,7 @@
 """Regression fixture of the chamber model: the Ref 2 spur geometry table at 110 steps.
 
-Written by the code before the issue-9 restructuring (``tests/gearmodel/fixtures``);
+Written by the code before the split into one sub-package per pipeline stage
+(``tests/gearmodel/fixtures``);
 regenerate deliberately with ``GEAROPT_UPDATE_GOLDEN=1`` and say why in the commit.
 """
 

@@ -11,7 +11,7 @@ from gearmodel.chambers.revolution import chamber_areas
 from gearmodel.data.design_files import load_design
 from gearmodel.design.pair import evaluate_pairs
 from gearmodel.kinematics.numerical import kinematic_flow
-from gearmodel.meshing.helical import helix_rotation
+from gearmodel.profiles.helical import helix_rotation
 
 
 def test_axial_average_of_a_sine_is_exact():
@@ -51,7 +51,7 @@ def test_ref2_helical_mean_flow_follows_eq157(ref2, deg):
     f = kinematic_flow(helical_result(r, theta))
     cc = f.mean * 2 * np.pi * p.module ** 2 * p.width * 1e6
     # Section 4.5: Eq 157 is exact while CR_p - CR_helix >= 0.5 (Eq 161; to about 15 deg for
-    # Ref 2) and a close estimate beyond it (Figure 90); the issue asks for 1 % at 15 deg
+    # Ref 2) and a close estimate beyond it (Figure 90); the acceptance is 1 % at 15 deg
     assert cc == pytest.approx(_eq157(p, beta), rel=1e-3 if deg <= 15 else 1e-2)
     if deg == 15.0:
         assert cc == pytest.approx(21.40, abs=5e-3)          # Table 3, Ref 2 helical

@@ -17,7 +17,7 @@ from gearmodel.chambers.table import (
     tooth_dimensions,
 )
 from gearmodel.data.design_files import load_design
-from gearmodel.meshing.contact import tooth_thickness_angle
+from gearmodel.profiles.involute import tooth_thickness_angle
 
 RC_REF2 = 19.36 / 2.89          # Ref 2 casing radius [module units]
 
@@ -129,7 +129,7 @@ def test_tip_sealing_fraction():
 
 def test_tooth_thickness_from_the_outline():
     """The tooth thickness on the operating pitch circle taken from the outline equals the
-    involute closed form (Eq 67 type, `meshing.tooth_thickness_angle`) to the outline
+    involute closed form (Eq 67 type, `profiles.involute.tooth_thickness_angle`) to the outline
     resolution (150 points per involute: 1e-5 module units)."""
     p = load_design("ref2-spur")
     r = chamber_areas(p, n_steps=110, casing_radius=RC_REF2)

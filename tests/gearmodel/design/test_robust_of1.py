@@ -1,5 +1,5 @@
-"""Robust OF1 over the centre-distance tolerance (issue 12) against the closed forms of the
-kinematic flow: dual flank at the nominal distance (Eqs 126-127), single flank with the
+"""Robust OF1 over the centre-distance tolerance (the design studies) against the closed forms of
+the kinematic flow: dual flank at the nominal distance (Eqs 126-127), single flank with the
 operating pitch radius a/2 beyond it (Eqs 99, 102-104)."""
 
 from __future__ import annotations

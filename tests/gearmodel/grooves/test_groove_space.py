@@ -1,4 +1,4 @@
-"""The groove design space of Section 8.3 (issue 12): the shipped Section 4.4 layouts are points
+"""The groove design space of Section 8.3: the shipped Section 4.4 layouts are points
 of it, its bounds follow from the geometry, and the short-circuit and symmetry measures match
 closed forms."""
 

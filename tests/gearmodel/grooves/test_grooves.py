@@ -543,7 +543,7 @@ def test_layout_mapping_refuses_a_bad_backflow_groove():
 def test_a_section44_file_on_a_helical_pair_gets_the_helical_plates():
     """The file kind ``section4.4`` builds the same plates as the simulator's ``section4.4``
     keyword (Figure 102): a spur layout on a helical pump would join a space to both ports."""
-    from gearmodel.meshing.helical import helix_rotation
+    from gearmodel.profiles.helical import helix_rotation
 
     p = load_design("ref2-helical")
     rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))

@@ -31,7 +31,8 @@ from gearmodel.hydraulics import (
     tip_leakage_area,
     tip_leakage_area_profile,
 )
-from gearmodel.meshing.helical import helix_contact_ratio, helix_rotation
+from gearmodel.meshing.helical import helix_contact_ratio
+from gearmodel.profiles.helical import helix_rotation
 
 RHO, NU = 850.0, 4.6e-5
 A, DH = 2.0e-6, 1.0e-3          # a 2 mm^2 opening with a 1 mm hydraulic diameter
@@ -331,7 +332,8 @@ def test_tip_area_spur_and_helical():
 
 def test_tip_helix_angle_matches_gear_geometry():
     # independent: tan(beta_a) = tan(beta_p) r_a / r_p for a helix of constant lead,
-    # with Theta from Eq 60 and CR_helix from Eq 61 (gearmodel.meshing.helical)
+    # with Theta from Eq 60 (gearmodel.profiles.helical) and CR_helix from Eq 61
+    # (gearmodel.meshing.helical)
     n, mt, beta_p, height = 12, 2.89e-3, np.radians(21.44), 20e-3
     rp, ra = n * mt / 2, n * mt / 2 + 1.1 * mt
     cr = helix_contact_ratio(helix_rotation(height, beta_p, n, mt), n)

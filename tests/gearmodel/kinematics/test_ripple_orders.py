@@ -10,7 +10,7 @@ from gearmodel.kinematics.ripple import fundamental_order, ripple
 
 def test_fundamental_is_the_period_not_the_largest_harmonic():
     # a dual-flank Ref 2 flow at pressure: 2N = 22 repeats per revolution, but the
-    # pressurization spikes make the 44th harmonic 2.4 times the 22nd (issue 9)
+    # pressurization spikes make the 44th harmonic 2.4 times the 22nd
     th = np.linspace(0.0, 2.0 * np.pi, 4400, endpoint=False)
     q = 20.0 + 0.5 * np.sin(22 * th) + 1.2 * np.sin(44 * th) + 0.3 * np.cos(66 * th)
     r = ripple(q)

@@ -1,4 +1,4 @@
-"""The four lateral films of a pump (issue 11): face meshes, control-area assignment, mass
+"""The four lateral films of a pump (Section 5.9): face meshes, control-area assignment, mass
 conservation, the fixed-gap formula as a limiting case, and the settings' errors."""
 
 from __future__ import annotations
@@ -10,15 +10,19 @@ import pytest
 import shapely
 
 from gearmodel.chambers.revolution import chamber_areas
-from gearmodel.chambers.table import involute_table_from_chambers
+from gearmodel.chambers.table import involute_table_from_chambers, tip_angles
 from gearmodel.data.design_files import load_design
 from gearmodel.errors import InputError
 from gearmodel.fluid import get_fluid
 from gearmodel.fluid.table import TabulatedFluid
-from gearmodel.lubrication.films import FACES, LateralFilms, LateralSettings, face_outline
+from gearmodel.lubrication.films import (
+    FACES,
+    LateralFilms,
+    LateralSettings,
+    face_outline,
+)
 from gearmodel.lubrication.mesh import FaceMesh, face_mesh
 from gearmodel.lubrication.reynolds import FilmSolver
-from gearmodel.mechanics.casing import tip_angles
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings, PortSettings
 from gearmodel.simulation.model import _initial_pressures

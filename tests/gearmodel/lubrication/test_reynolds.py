@@ -1,6 +1,6 @@
-"""The lateral-film solver against closed forms (issue 11, Must show 1): the annulus with fixed
-pressures (log profile), the squeeze-film annulus load and the moment of a rotating face against
-a tilted one."""
+"""The lateral-film solver (Section 5.9) against closed forms: the annulus with fixed pressures
+(log profile), the squeeze-film annulus load and the moment of a rotating face against a tilted
+one."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Geometry tables at several centre distances, blended at the journals' one (issue 10)."""
+"""Geometry tables at several centre distances, blended at the journals' one (the micro-motion
+model, :mod:`gearmodel.mechanics.centre`)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Loads on the gears from chamber pressures: force groups + contact + bearings (issue 10)."""
+"""Loads on the gears from chamber pressures: force groups + contact + bearings
+(Sections 5.7.1-5.7.3, 6.1)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""Moving gears: loads as matrices, correction springs, casing contact, tip gaps (issue 10); the
-CCHGP's split tooth spaces and rounded tips' orifices (Ref 3, Table 4)."""
+"""Moving gears (the micro-motion model, Sections 5.7-5.8): loads as matrices, correction springs,
+casing contact, tip gaps; the CCHGP's split tooth spaces and rounded tips' orifices (Ref 3,
+Table 4)."""
 
 from __future__ import annotations
 

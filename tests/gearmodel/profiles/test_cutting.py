@@ -1,6 +1,6 @@
 """Numerical gear generator (gearmodel.profiles.cutting, Sections 2.3-2.4) against the analytic model.
 
-Acceptance (the issue): Gear 1 of Table 18 (z = 14, m = 2.5 mm, x = 0, h_a = 3.0 mm,
+Acceptance: Gear 1 of Table 18 (z = 14, m = 2.5 mm, x = 0, h_a = 3.0 mm,
 h_b = 3.15 mm, alpha = 20/20 deg, rho = 0.4 mm, ERRATA E16) cut with 400 steps matches the
 analytic involute + fillet profile within 1 um (0.0004 module units at m = 2.5 mm) on the
 working flank, and its r_uc is within 2 um (0.0008) of gearmodel.profiles.undercut.undercut_radius.
@@ -21,7 +21,7 @@ Discretisation tolerances (module units):
 
 Every check compares with an independent number: the involute of Eq 2 (gearmodel.profiles.involute),
 the analytic outline (gearmodel.profiles.outline), r_uc of Eq 18 (gearmodel.profiles.undercut), the tooth
-thickness of Eq 67 (gearmodel.meshing.contact), the radii of Table 13 (E3) and the printed helix
+thickness of Eq 67 (gearmodel.profiles.involute), the radii of Table 13 (E3) and the printed helix
 rotation of Ref 2 helical (28.976 deg over 30 mm, Table 3 / E18).
 """
 
@@ -31,7 +31,6 @@ import pytest
 from shapely.geometry import Polygon
 
 from gearmodel.data.design_files import load_design
-from gearmodel.meshing.contact import tooth_thickness_angle
 from gearmodel.profiles.cutting import (
     cut_gear,
     cut_involute_gear,
@@ -42,7 +41,12 @@ from gearmodel.profiles.cutting import (
     thickness_angle,
     undercut_radius_from_cut,
 )
-from gearmodel.profiles.involute import addendum_radius, base_radius, root_radius
+from gearmodel.profiles.involute import (
+    addendum_radius,
+    base_radius,
+    root_radius,
+    tooth_thickness_angle,
+)
 from gearmodel.profiles.outline import gear_outline, tooth_outline
 from gearmodel.profiles.undercut import undercut_radius
 

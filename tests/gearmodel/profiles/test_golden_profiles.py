@@ -1,7 +1,8 @@
 """Regression fixtures of the profile generators (FreeCAD-style golden files).
 
-The fixtures in ``tests/gearmodel/fixtures`` were written by the code before the issue-9
-restructuring; a change of any profile shows here first. Regenerate them deliberately with
+The fixtures in ``tests/gearmodel/fixtures`` were written by the code before the split into one
+sub-package per pipeline stage; a change of any profile shows here first. Regenerate them
+deliberately with
 ``GEAROPT_UPDATE_GOLDEN=1 python -m pytest tests/gearmodel/profiles/test_golden_profiles.py``
 and say why in the commit.
 """

@@ -3,20 +3,17 @@
 Reference designs: Gear 1 of Table 18 (z = 14, m = 2.5 mm: h_a = 3.0 mm, h_b = 3.15 mm,
 alpha = 20/20 deg, rho = 0.4 mm, ERRATA E16) and the asymmetric z = 12 row of Table 15. The
 checks compare the polygons with independent quantities: the root and outer radii of Table 13
-(E3), the tip width of Eq 28 (E9) from gearmodel.meshing.contact, the tooth thickness of Eq 67 and the
-dual-flank centre distance of Eq 68 (gearmodel.meshing.contact).
+(E3), the tip width of Eq 28 (E9) from gearmodel.meshing.contact, the tooth thickness of Eq 67
+(gearmodel.profiles.involute) and the dual-flank centre distance of Eq 68
+(gearmodel.meshing.contact).
 """
 
 import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-from gearmodel.meshing.contact import (
-    dual_flank_pitch_radius,
-    tip_width,
-    tooth_thickness_angle,
-)
-from gearmodel.profiles.involute import addendum_radius, root_radius
+from gearmodel.meshing.contact import dual_flank_pitch_radius, tip_width
+from gearmodel.profiles.involute import addendum_radius, root_radius, tooth_thickness_angle
 from gearmodel.profiles.outline import (
     gear_outline,
     mesh_phase,

@@ -1,6 +1,6 @@
-"""The simulator with the Reynolds films (issue 11): mass conservation with the films in the
+"""The simulator with the Reynolds films (Section 5.9): mass conservation with the films in the
 network, the axial static loads against Eq 259, and a floating driver without a piston that
-reaches its bottom bushing as a failed balance with its time (must show 4's second case)."""
+reaches its bottom bushing as a failed balance with its time."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from gearmodel.chambers.revolution import chamber_areas
 from gearmodel.chambers.table import involute_table_from_chambers
 from gearmodel.data.design_files import load_design
 from gearmodel.lubrication.films import LateralSettings
+from gearmodel.simulation.inputs import Conditions, Physics, Pump
 from gearmodel.simulation.lateral import BalanceFailed
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.simulation.solver import simulate
@@ -30,8 +31,8 @@ def helical():
 def test_static_films_conserve_mass_and_carry_no_net_thrust(helical):
     pair, table = helical
     lat = LateralSettings(model="reynolds", mesh="coarse", steps=24)
-    res = simulate(table, OP, pair=pair, lateral=lat,
-                   options=SimulationOptions(max_revolutions=2, min_revolutions=2))
+    res = simulate(Pump(table, pair=pair), Conditions(OP), Physics(lateral=lat),
+                   SimulationOptions(max_revolutions=2, min_revolutions=2))
     m = res.mass_per_revolution
     # the films' drain leaves the pump like DL's: inlet = outlet + drain + storage
     assert m["drain"] > 0.0
@@ -64,8 +65,8 @@ def test_a_floating_driver_without_piston_reaches_its_bottom_bushing(helical):
                           min_film=10e-6)
     with pytest.raises(BalanceFailed, match=r"driver gear reached its bottom bushing .* at t = "
                                             r"[0-9.e-]+ s \(revolution \d+, [0-9.]+ deg\)"):
-        simulate(table, OP, pair=pair, lateral=lat,
-                 options=SimulationOptions(max_revolutions=3, min_revolutions=1))
+        simulate(Pump(table, pair=pair), Conditions(OP), Physics(lateral=lat),
+                 SimulationOptions(max_revolutions=3, min_revolutions=1))
 
 
 @pytest.fixture(scope="module")
@@ -78,14 +79,14 @@ def ref3():
 
 @pytest.mark.slow
 def test_cchgp_static_films_push_both_gears_down_by_eq262_apart(ref3):
-    """Must show 3 of issue 11 on a coarse grid (Figure 155): the upper DCs (high pressure) meet
+    """Figure 155 on a coarse grid: the upper DCs (high pressure) meet
     the top faces, so both gears' films push them down; the totals differ by about Eq 262;
-    issue 10's Eq 259 on the simulated pressures; mass conservation with the split faces."""
+    the gear loads' Eq 259 on the simulated pressures; mass conservation with the split faces."""
     from gearmodel.mechanics.gear_loads import gear_loads, mechanics_summary
 
     lat = LateralSettings(model="reynolds", mesh="coarse", steps=72)
-    res = simulate(ref3, OP, lateral=lat,
-                   options=SimulationOptions(max_revolutions=2, min_revolutions=2))
+    res = simulate(Pump(ref3), Conditions(OP), Physics(lateral=lat),
+                   SimulationOptions(max_revolutions=2, min_revolutions=2))
     m = res.mass_per_revolution
     # the vanishing upper DCs take the top faces' film flow until their volume is zero: their
     # pressure peaks (800 bar) leave 2e-4 of the inlet mass unaccounted on this 160-step grid
@@ -94,7 +95,7 @@ def test_cchgp_static_films_push_both_gears_down_by_eq262_apart(ref3):
     s = res.metrics["lateral"]
     mech = mechanics_summary(gear_loads(ref3, res.phi, res.pressures, None), ref3, OP.delta_p)
     eq262 = mech["eq262_axial_force_N"]                                   # 1475 N
-    # issue 10, must show 3 for Ref 3: Eq 262 within 5 %, the driven gear's parts cancel
+    # the axial force of Ref 3: Eq 262 within 5 %, the driven gear's parts cancel
     assert abs(mech["axial_force_driver_N"]) == pytest.approx(eq262, rel=0.05)
     assert abs(mech["axial_force_driven_N"]) < 0.1 * abs(mech["axial_force_driver_N"])
     assert s["axial_external_driver_N"] == pytest.approx(mech["axial_force_driver_N"], rel=1e-6)

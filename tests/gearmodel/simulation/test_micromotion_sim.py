@@ -1,5 +1,5 @@
-"""The simulator on moving gears (issue 10, must show 5 and 8): the journals integrated with the
-pressures, the metal-contact stop, and the direction of every effect on Ref 2 helical."""
+"""The simulator on moving gears (the micro-motion model, Sections 5.7-5.8): the journals integrated
+with the pressures, the metal-contact stop, and the direction of every effect on Ref 2 helical."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from gearmodel.data.design_files import load_design
 from gearmodel.errors import InputError, SolverError
 from gearmodel.mechanics.micromotion import MechanicsSettings
 from gearmodel.network.settings import LeakageSettings
+from gearmodel.simulation.inputs import Conditions, Physics, Pump
 from gearmodel.simulation.motion import motion_summary
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.simulation.solver import simulate
@@ -34,8 +35,9 @@ def test_a_journal_on_its_wall_stops_the_run_with_the_time():
                                           r"\(eccentricity ratio 0.90\d+ >= mechanics.metal_contact"
                                           r" = 0.9: metal contact\) at t = [0-9.e-]+ s "
                                           r"\(revolution 1, [0-9.]+ deg\)"):
-        simulate(table, op, mechanics=MechanicsSettings(micromotion=True, metal_contact=0.9),
-                 pair=pair, options=SimulationOptions(max_revolutions=1, min_revolutions=1))
+        simulate(Pump(table, pair=pair), Conditions(op),
+                 Physics(mechanics=MechanicsSettings(micromotion=True, metal_contact=0.9)),
+                 SimulationOptions(max_revolutions=1, min_revolutions=1))
 
 
 def test_micromotion_needs_the_pair_and_refuses_a_journal_outside_its_clearance():
@@ -43,23 +45,26 @@ def test_micromotion_needs_the_pair_and_refuses_a_journal_outside_its_clearance(
     op = OperatingPoint.from_delta_p(2000.0, 100.0)
     mech = MechanicsSettings(micromotion=True)
     with pytest.raises(InputError, match="needs the gear pair"):
-        simulate(table, op, mechanics=mech)
+        simulate(Pump(table), Conditions(op), Physics(mechanics=mech))
     S = 3 + 2 * table.teeth
     warm = np.concatenate([np.full(S, 1e5), np.full(8, 60e-6)])
     with pytest.raises(InputError, match="outside the bearing clearance 50 um"):
-        simulate(table, op, mechanics=mech, pair=pair, initial_state=warm)
+        simulate(Pump(table, pair=pair), Conditions(op), Physics(mechanics=mech),
+                 initial_state=warm)
 
 
 @pytest.mark.slow
 def test_ref2_helical_moves_towards_the_inlet_and_seals_better():
-    """Must show 5 on a coarse grid (286 steps): the full-grid run is the closing note's."""
+    """On a coarse grid (286 steps); the full-grid run is the closing note's."""
     pair, table = _table("ref2-helical", 286)
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
     opt = SimulationOptions(max_revolutions=3, min_revolutions=3)
     lk = LeakageSettings(lateral_gap=20e-6)
-    fixed = simulate(table, op, circuit="RT", leakage=lk, options=opt)
-    moving = simulate(table, op, circuit="RT", leakage=lk, options=opt, pair=pair,
-                      mechanics=MechanicsSettings(micromotion=True, clearance=50e-6))
+    fixed = simulate(Pump(table), Conditions(op, circuit="RT"), Physics(leakage=lk), opt)
+    moving = simulate(Pump(table, pair=pair), Conditions(op, circuit="RT"),
+                      Physics(leakage=lk,
+                              mechanics=MechanicsSettings(micromotion=True, clearance=50e-6)),
+                      opt)
     s = motion_summary(moving.motion)
     ecc = s["bearing_eccentricity_mean_um"]
     # all four journals towards the inlet (-y) by most of the 50 um clearance
@@ -97,9 +102,12 @@ def test_geometry_follows_the_centre_distance_with_backlash():
     nominal = tables[1]
     op = OperatingPoint.from_delta_p(2000.0, 100.0)
     opt = SimulationOptions(max_revolutions=1, min_revolutions=1)
-    res = simulate(nominal, op, options=opt, pair=pair, leakage=LeakageSettings(),
-                   mechanics=MechanicsSettings(micromotion=True),
-                   center_tables=[(tables[0], None), (tables[2], None)])
+    res = simulate(Pump(nominal, pair=pair,
+                        center_tables=[(tables[0], None), (tables[2], None)]),
+                   Conditions(op),
+                   Physics(leakage=LeakageSettings(),
+                           mechanics=MechanicsSettings(micromotion=True)),
+                   opt)
     cd = res.motion["center_distance"]
     assert 31.79e-3 < cd.min() < cd.max() < 31.95e-3
     assert not res.motion["dual_flank"].any()

@@ -18,6 +18,7 @@ from gearmodel import grooves as gr
 from gearmodel.chambers.table import cchgp_table, involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.network.settings import LeakageSettings
+from gearmodel.simulation.inputs import Conditions, Physics, Pump
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.simulation.solver import simulate
 
@@ -47,7 +48,8 @@ def kinematic_runs(dual, single):
     """Delta p = 0, no leakage, a fluid 700 times stiffer than oil (K = 1e12 Pa)."""
     stiff = fl.Fluid.stiff(bulk_modulus=1e12)
     op = OperatingPoint.from_delta_p(2000.0, 0.0)
-    return {name: simulate(t, op, fluid=stiff, grooves=g, leakage=NO_LEAK)
+    return {name: simulate(Pump(t, grooves=g), Conditions(op, fluid=stiff),
+                           Physics(leakage=NO_LEAK))
             for name, (_, t, g) in (("dual", dual), ("single", single))}
 
 
@@ -55,7 +57,7 @@ def kinematic_runs(dual, single):
 @pytest.mark.parametrize("case", ["dual", "single"])
 @pytest.mark.xdist_group("simulation-kinematic")
 def test_stiff_pressure_free_flow_is_the_kinematic_flow(kinematic_runs, case):
-    """Must show 1 (the logic of Figure 189): with no pressure difference, no leakage and a
+    """The logic of Figure 189: with no pressure difference, no leakage and a
     stiff fluid the outlet flow is the numerical kinematic flow of the chamber model: RMS
     difference <= 1 % of its peak-to-peak, means within 0.1 %. The residual is the
     compression of the trapped volumes at the groove switches (2.1 % at K = 1e11, 0.37 % at
@@ -93,8 +95,9 @@ def loaded(dual):
     for key, dp, leak, f in (("200", 200.0, None, "iso-vg46-table11"),
                              ("100-liquid", 100.0, NO_LEAK, LIQUID),
                              ("200-liquid", 200.0, NO_LEAK, LIQUID)):
-        out[key] = simulate(t, OperatingPoint.from_delta_p(2000.0, dp), fluid=f, grooves=g,
-                            leakage=leak, options=TIGHT)
+        out[key] = simulate(Pump(t, grooves=g),
+                            Conditions(OperatingPoint.from_delta_p(2000.0, dp), fluid=f),
+                            Physics(leakage=leak), TIGHT)
     return out
 
 
@@ -107,7 +110,7 @@ def coarse():
 @pytest.mark.slow
 @pytest.mark.xdist_group("simulation-loaded")
 def test_mass_balance_over_a_periodic_cycle(loaded):
-    """Must show 2: mean inlet mass flow = mean outlet + drained mass flow within 0.1 %
+    """Mean inlet mass flow = mean outlet + drained mass flow within 0.1 %
     (Eq 176 in its mass-conserving form; the tabulated fluid keeps K = rho dp/drho)."""
     for r in loaded.values():
         assert r.metrics["periodic"]
@@ -118,7 +121,7 @@ def test_mass_balance_over_a_periodic_cycle(loaded):
 @pytest.mark.slow
 @pytest.mark.xdist_group("simulation-loaded")
 def test_delivery_deficit_is_the_compression_flow(loaded, dual):
-    """Must show 3 (Eq 270): with the leakage off the delivery deficit grows with the pressure
+    """Eq 270: with the leakage off the delivery deficit grows with the pressure
     as the flow that compresses the tooth spaces, Q = n V dp / K.
 
     Measured (gas-free liquid, K = 1.5e9 Pa): deficit 0.784 % at 100 bar and 1.484 % at
@@ -146,11 +149,11 @@ def test_delivery_deficit_is_the_compression_flow(loaded, dual):
 
 @pytest.mark.slow
 def test_efficiency_falls_with_pressure_and_rises_with_speed(coarse):
-    """Must show 6: at fixed gaps the volumetric efficiency is lower at 200 bar than at 100 bar
+    """At fixed gaps the volumetric efficiency is lower at 200 bar than at 100 bar
     (2000 rpm), and lower at 1000 rpm than at 2000 rpm (200 bar): the same gaps leak about the
     same flow over a smaller delivery."""
     _, t, g = coarse
-    eta = {(n, dp): simulate(t, OperatingPoint.from_delta_p(n, dp), grooves=g)
+    eta = {(n, dp): simulate(Pump(t, grooves=g), Conditions(OperatingPoint.from_delta_p(n, dp)))
            .metrics["volumetric_efficiency"] for n, dp in ((2000.0, 100.0), (2000.0, 200.0),
                                                            (1000.0, 200.0))}
     assert eta[2000.0, 100.0] > eta[2000.0, 200.0] > eta[1000.0, 200.0]
@@ -158,12 +161,12 @@ def test_efficiency_falls_with_pressure_and_rises_with_speed(coarse):
 
 @pytest.mark.slow
 def test_restriction_termination_against_volume_termination(coarse):
-    """Must show 4 (Figure 181): in RT the line volume and restriction make the pressure ripple
+    """Figure 181: in RT the line volume and restriction make the pressure ripple
     larger and the flow ripple smaller than in VT, at the same mean pressure."""
     _, t, g = coarse
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
-    vt = simulate(t, op, grooves=g)
-    rt = simulate(t, op, circuit="RT", grooves=g)
+    vt = simulate(Pump(t, grooves=g), Conditions(op))
+    rt = simulate(Pump(t, grooves=g), Conditions(op, circuit="RT"))
     assert rt.metrics["mean_delivery_pressure_bar"] == pytest.approx(201.0, rel=0.01)
     assert rt.metrics["pressure_ripple_p2p_bar"] > vt.metrics["pressure_ripple_p2p_bar"]
     assert rt.metrics["flow_ripple_p2p_lpm"] < vt.metrics["flow_ripple_p2p_lpm"]
@@ -181,13 +184,13 @@ def ref3(design_data):
 
 @pytest.mark.slow
 def test_cchgp_pressure_peak_upper_minimum_lower(ref3):
-    """Must show 5 (Figure 147): at 2000 rpm / 200 bar the chamber-pressure peak (above the
+    """Figure 147: at 2000 rpm / 200 bar the chamber-pressure peak (above the
     delivery pressure) occurs only in the upper DCs and the dip below the inlet pressure only
     in the lower DCs."""
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
     # the emptied chamber parts converge slowly; the pressure pattern is there after a few
     # revolutions (6 on the 160-step grid)
-    r = simulate(ref3, op, options=SimulationOptions(max_revolutions=6))
+    r = simulate(Pump(ref3), Conditions(op), options=SimulationOptions(max_revolutions=6))
     up = np.concatenate([r.pressures["V1"], r.pressures["V2"]], axis=1)
     lo = np.concatenate([r.pressures["V3"], r.pressures["V4"]], axis=1)
     assert up.max() > lo.max()
@@ -197,39 +200,41 @@ def test_cchgp_pressure_peak_upper_minimum_lower(ref3):
 
 @pytest.mark.slow
 def test_cchgp_vl_ripple_at_zero_pressure(ref3):
-    """Must show 5 (Figure 149): at zero pressure difference a zero VL area gives the nearly
+    """Figure 149: at zero pressure difference a zero VL area gives the nearly
     constant kinematic flow of CR_helix = 1 and a positive VL area (1 mm^2) a flow ripple."""
     op = OperatingPoint.from_delta_p(2000.0, 0.0)
     stiff = fl.Fluid.stiff(bulk_modulus=1e11)
-    closed = simulate(ref3, op, fluid=stiff, leakage=NO_LEAK, vl_area=0.0)
+    closed = simulate(Pump(ref3, vl_area=0.0), Conditions(op, fluid=stiff),
+                      Physics(leakage=NO_LEAK))
     # measured 0.016 L/min p2p closed, 1.63 L/min open (of 37.76 L/min); the open case settles
     # slowly (the sealed parts exchange fluid only through VL), its ripple is there by rev 6
-    open_ = simulate(ref3, op, fluid=stiff, leakage=NO_LEAK, vl_area=1e-6,
-                     options=SimulationOptions(max_revolutions=6))
+    open_ = simulate(Pump(ref3, vl_area=1e-6), Conditions(op, fluid=stiff),
+                     Physics(leakage=NO_LEAK), SimulationOptions(max_revolutions=6))
     mean = closed.metrics["mean_outlet_flow_lpm"]
     assert closed.metrics["flow_ripple_p2p_lpm"] < 0.01 * mean
     assert open_.metrics["flow_ripple_p2p_lpm"] > 5.0 * closed.metrics["flow_ripple_p2p_lpm"]
 
 
 def test_bad_operating_points_are_named():
-    """Must show 7: negative speed, RT without a pressure rise and a missing geometry table
+    """Negative speed, RT without a pressure rise and a missing geometry table
     are refused with the field and the allowed range."""
     with pytest.raises(ValueError, match=r"operating_point\.speed_rpm = -5.*allowed > 0"):
         OperatingPoint(-5.0, 2e7)
     with pytest.raises(ValueError, match="delta_p_bar"):
         OperatingPoint.from_delta_p(2000.0, -1.0)
     with pytest.raises(ValueError, match="no geometry table"):
-        simulate(None, OperatingPoint.from_delta_p(2000.0, 10.0))
+        simulate(None, Conditions(OperatingPoint.from_delta_p(2000.0, 10.0)))
     with pytest.raises(ValueError, match=r"options\.method = 'Euler'"):
         SimulationOptions(method="Euler")
 
 
 @pytest.mark.slow
 def test_rt_needs_a_pressure_rise(coarse):
-    """Must show 7: the RT circuit with the outlet not above the inlet has no restriction."""
+    """The RT circuit with the outlet not above the inlet has no restriction."""
     _, t, g = coarse
     with pytest.raises(ValueError, match=r"outlet_pressure.*allowed: outlet > inlet"):
-        simulate(t, OperatingPoint.from_delta_p(2000.0, 0.0), circuit="RT", grooves=g)
+        simulate(Pump(t, grooves=g), Conditions(OperatingPoint.from_delta_p(2000.0, 0.0),
+                                                circuit="RT"))
 
 
 @pytest.mark.slow
@@ -241,8 +246,8 @@ def test_dynamic_cavitation_matches_static_away_from_suction(coarse):
     mass balance holds in both (9e-4 at the default tolerances)."""
     _, t, g = coarse
     op = OperatingPoint.from_delta_p(2000.0, 100.0)
-    res = {cav: simulate(t, op, grooves=g, options=SimulationOptions(cavitation=cav,
-                                                                     max_revolutions=8))
+    res = {cav: simulate(Pump(t, grooves=g), Conditions(op),
+                         options=SimulationOptions(cavitation=cav, max_revolutions=8))
            for cav in ("static", "dynamic")}
     a, b = res["static"], res["dynamic"]
     assert b.metrics["volumetric_efficiency"] == pytest.approx(
@@ -294,28 +299,29 @@ def test_port_pressure_drop_carries_the_kinematic_flow():
 
 
 @pytest.fixture(scope="module")
-def issue14_pair():
-    """Issue 14: Ref 2 spur dual flank (default casing), Section 4.4 maximum-delivery grooves,
-    Table 11 fluid, no leakage, 1000 rpm / 0 bar at N and 2N steps: the 726/1452 pair of the
-    issue's table (at 440/880 the trapped-space peak of the switch, 178 / 190 bar, is not yet
+def step_count_pair():
+    """Grid convergence: Ref 2 spur dual flank (default casing), Section 4.4 maximum-delivery
+    grooves, Table 11 fluid, no leakage, 1000 rpm / 0 bar at N and 2N steps: the 726/1452 pair
+    (at 440/880 the trapped-space peak of the switch, 178 / 190 bar, is not yet
     resolved on the coarser grid)."""
     p = load_design("ref2-spur")
     out = {}
     for n in (726, 1452):
         t = involute_table(p, n_steps=n, n_jobs=2)
         g = gr.lateral_openings(t, gr.section44_layout(p, eta=0.0)).as_dict(p.module)
-        out[n] = simulate(t, OperatingPoint.from_delta_p(1000.0, 0.0), grooves=g,
-                          leakage=NO_LEAK)
+        out[n] = simulate(Pump(t, grooves=g),
+                          Conditions(OperatingPoint.from_delta_p(1000.0, 0.0)),
+                          Physics(leakage=NO_LEAK))
     return out
 
 
 @pytest.mark.slow
-def test_summary_metrics_converge_with_the_step_count(issue14_pair):
-    """Issue 14, must show 1: the summary metrics at N and 2N steps within 5 % (eta_v within
+def test_summary_metrics_converge_with_the_step_count(step_count_pair):
+    """The summary metrics at N and 2N steps within 5 % (eta_v within
     0.2 %), periodic within 10 revolutions with the mass balance within 0.1 %. Before the
     tolerance fix (a 200 Pa pressure tolerance against the 1 kPa port pressure drop of 0 bar)
     the 726/1452-step pair gave flow ripple 31.5 / 54.7 L/min and eta_v 0.9891 / 0.9776."""
-    a, b = (issue14_pair[n].metrics for n in (726, 1452))
+    a, b = (step_count_pair[n].metrics for n in (726, 1452))
     assert b["volumetric_efficiency"] == pytest.approx(a["volumetric_efficiency"], rel=2e-3)
     for k in ("flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
               "max_chamber_pressure_bar", "min_chamber_pressure_bar"):
@@ -335,17 +341,17 @@ def shipped_like():
     out = {}
     p = load_design("ref2-helical")
     t = involute_table(p, n_steps=440, casing_radius=CASING_REF2, n_jobs=2)
-    from gearmodel.meshing.helical import helix_rotation
+    from gearmodel.profiles.helical import helix_rotation
     rot = float(helix_rotation(p.width, p.helix_angle, p.teeth, p.module))
     g = gr.lateral_openings(t, gr.helical_section44_layout(p, rot, eta=0.0)).as_dict(p.module)
     op = OperatingPoint.from_delta_p(2000.0, 200.0)
-    out["helical-vt"] = simulate(t, op, grooves=g)
+    out["helical-vt"] = simulate(Pump(t, grooves=g), Conditions(op))
     _, t, g = _ref2(32.01e-3)
-    out["single"] = simulate(t, op, grooves=g)
-    out["single-pressure-form"] = simulate(t, op, grooves=g,
+    out["single"] = simulate(Pump(t, grooves=g), Conditions(op))
+    out["single-pressure-form"] = simulate(Pump(t, grooves=g), Conditions(op),
                                            options=SimulationOptions(states="pressure"))
     _, t, g = _ref2(31.79e-3)
-    out["dual-rt"] = simulate(t, op, circuit="RT", grooves=g)
+    out["dual-rt"] = simulate(Pump(t, grooves=g), Conditions(op, circuit="RT"))
     return out
 
 
@@ -353,7 +359,7 @@ def shipped_like():
 @pytest.mark.parametrize("case", ["helical-vt", "single", "dual-rt"])
 @pytest.mark.xdist_group("simulation-shipped")
 def test_periodic_state_and_mass_balance_helical_and_single_flank(shipped_like, case):
-    """Issue 14, must show 3: a periodic state within 10 revolutions with the mass balance
+    """A periodic state within 10 revolutions with the mass balance
     within 0.1 % (was 4.6 % for Ref 2 helical VT, 1.3 % single flank, 5.8 % helical RT in 27
     revolutions). The excess node masses as states conserve the mass in the pump to the
     integration error of rho_ref V(t): measured 1e-8 to 2e-5 (RT), so the bound here is 1e-4
@@ -410,7 +416,7 @@ def test_a_revolution_over_its_evaluation_budget_fails_with_the_key():
     t = involute_table(load_design("ref2-spur"), n_steps=48, n_jobs=1)
     with pytest.raises(SolverError, match=r"revolution 1 took more than "
                                           r"solver\.max_evaluations = 300 ODE evaluations"):
-        simulate(t, OperatingPoint.from_delta_p(2000.0, 50.0),
+        simulate(Pump(t), Conditions(OperatingPoint.from_delta_p(2000.0, 50.0)),
                  options=SimulationOptions(max_evaluations=300))
     with pytest.raises(ValueError, match=r"options\.max_evaluations = 5: allowed an integer >= 100"):
         SimulationOptions(max_evaluations=5)

@@ -1,4 +1,4 @@
-"""A warm start (``initial_state``, issue 12): the solver restarted from a run's
+"""A warm start (``initial_state``): the solver restarted from a run's
 ``final_state`` continues that run. The geometry is periodic in the revolution, so one
 revolution from the state after the first equals the second revolution of a two-revolution
 run, to the integration tolerance."""
@@ -12,6 +12,7 @@ from gearmodel import grooves as gr
 from gearmodel.chambers.table import involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.errors import InputError
+from gearmodel.simulation.inputs import Conditions, Pump
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.simulation.solver import simulate
 
@@ -28,7 +29,8 @@ def case():
 def _run(case, revs, initial_state=None):
     t, g, op = case
     opt = SimulationOptions(max_revolutions=revs, min_revolutions=revs)
-    return simulate(t, op, grooves=g, options=opt, initial_state=initial_state)
+    return simulate(Pump(t, grooves=g), Conditions(op), options=opt,
+                    initial_state=initial_state)
 
 
 @pytest.mark.slow
