@@ -1,5 +1,5 @@
 """Seconds per revolution of the full coupled model: pressures, forces, journal bearings and the
-four Reynolds lateral films on floating gears (issue 11, must show 6), against the same pump on
+four Reynolds lateral films on floating gears, against the same pump on
 the same core with fixed lateral gaps.
 
 python benchmarks/bench_films.py [SIM.yaml] [--revolutions 2] [--steps N] [--mesh medium]
@@ -72,7 +72,7 @@ def main():
               f"revolution, eta_v {res.metrics['volumetric_efficiency']:.4f}{extra}")
     r = rates["Reynolds films"]
     print(f"ratio films / fixed gaps: {r / rates['fixed lateral gaps']:.2f}")
-    print(f"full coupled model: {r:.1f} s per revolution (issue 11: at most 60 s; "
+    print(f"full coupled model: {r:.1f} s per revolution (goal: at most 60 s; "
           f"{3600.0 / r:.0f} times the seed's one revolution per hour)")
 
 

@@ -1,4 +1,4 @@
-"""Seconds per groove-campaign candidate (issue 12, must show 3) against a cold ``gearopt
+"""Seconds per groove-campaign candidate against a cold ``gearopt
 simulate`` of the same case.
 
 python benchmarks/bench_grooves.py [CAMPAIGN.yaml] [--candidates 2]
@@ -21,7 +21,7 @@ from gearopt.campaign.grooves import preparations, with_steps
 from gearopt.inputs.campaign import load_campaign
 from gearopt.inputs.grooves import simulation_path
 from gearopt.services import grooves as sg
-from gearopt.services.simulate import build_table, groove_layout
+from gearopt.services.simulate import build_table
 
 
 def main():
@@ -33,7 +33,7 @@ def main():
     base, points = preparations(c, simulation_path(c, args.campaign))
     from gearmodel.grooves.space import GrooveSpace
 
-    layout0 = groove_layout(base)
+    layout0 = base.layout
     # cold: table + simulation from the default field, as `gearopt simulate` runs it
     t0 = time.perf_counter()
     full = build_table(base)

@@ -1,5 +1,5 @@
 """Seconds per revolution of the simulator with and without micro-motion on the same case and
-core (issue 10, must show 7).
+core.
 
 python benchmarks/bench_micromotion.py [SIM.yaml] [--revolutions 2] [--steps N]
 
@@ -37,7 +37,7 @@ def main():
         print(f"{name}: {revs} revolutions in {seconds:.1f} s, {rates[name]:.2f} s per "
               f"revolution, eta_v {res.metrics['volumetric_efficiency']:.4f}")
     print(f"ratio micro-motion / fixed gears: {rates['micro-motion'] / rates['fixed gears']:.2f} "
-          "(issue 10: at most 2)")
+          "(goal: at most 2)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Cost of the ripple-source model (issue 13, must show 5) against a full simulation.
+"""Cost of the ripple-source model against a full simulation.
 
 python benchmarks/bench_ripple.py [SIM.yaml] [--revolutions 1]
 

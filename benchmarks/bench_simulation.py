@@ -1,4 +1,4 @@
-"""Seconds per simulated revolution of the lumped simulator (issue 4, must show 8).
+"""Seconds per simulated revolution of the lumped simulator.
 
 python benchmarks/bench_simulation.py [--design ref2-helical|ref2-spur] [--steps N]
     [--revolutions 12] [--baseline] [--forms] [--fixes]
@@ -12,7 +12,7 @@ run). The geometry table is built first and timed separately.
 ``--baseline`` also runs the same simulation with the fluid model evaluated directly at every
 right-hand side (no property table, pressures as states) and prints the ratio: the baseline in
 the same process. ``--forms`` runs it with the pressures as the states as well and prints the
-cost of the default mass form (excess node masses as states, issue 14) against it.
+cost of the default mass form (excess node masses as states) against it.
 ``--fixes`` runs it once more without the issue-14 treatment of the openings inside a cell
 (the Rule 2 switch steps of ``switch_cells`` and the onset/closing laws of ``opening_ramps``;
 the openings are then the monotone cubic of the grid alone) and prints what they cost; with
@@ -31,6 +31,7 @@ from gearmodel.data.design_files import load_design
 from gearmodel.network import builder as nb
 from gearmodel.network import network as nw
 from gearmodel.simulation import solver as sim
+from gearmodel.simulation.inputs import Conditions, Pump
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 
 
@@ -55,7 +56,7 @@ def run(table, grooves, revolutions, label, states="mass"):
     opts = SimulationOptions(max_revolutions=revolutions, min_revolutions=revolutions,
                              states=states)
     t = time.perf_counter()
-    r = sim.simulate(table, op, circuit="RT", grooves=grooves, options=opts)
+    r = sim.simulate(Pump(table, grooves=grooves), Conditions(op, circuit="RT"), options=opts)
     s = (time.perf_counter() - t) / revolutions
     m = r.metrics
     print(f"{label:>10}: {s:7.2f} s/rev  eta_v {m['volumetric_efficiency']:.4f}  "

@@ -1,12 +1,13 @@
-"""gearopt: optimisation campaigns over :mod:`gearmodel` designs (Section 8.1.3).
+"""gearopt: optimisation campaigns over :mod:`gearmodel` designs (Section 8.1.3 of [1]).
 
-Pipeline: :mod:`gearopt.inputs` (campaign, design and simulation files) ->
-:mod:`gearopt.problems` (one pymoo problem per tooth count) -> :mod:`gearopt.search`
-(Sobol feasibility search, island seeding, NSGA-II islands, MCDM, Pareto fronts) ->
-:mod:`gearopt.campaign` (the runner, run folders, resume, loky/Dask execution) ->
-:mod:`gearopt.reports`. :mod:`gearopt.services` holds the workflows shared by
-:mod:`gearopt.api` (the Python entry point; its names are re-exported here lazily so that
-the command line starts fast) and :mod:`gearopt.cli`.
+Layers, bottom to top: :mod:`gearopt.storage` (atomic writes, run store, records, loky/Dask
+execution, progress) -> :mod:`gearopt.problems` (one pymoo problem per tooth count) ->
+:mod:`gearopt.search` (Sobol feasibility search, island seeding, NSGA-II islands, MCDM, Pareto
+fronts) -> :mod:`gearopt.inputs` (campaign, design and simulation files) ->
+:mod:`gearopt.reports` -> :mod:`gearopt.services` (the workflows shared by the API and the
+CLI) -> :mod:`gearopt.campaign` (the campaign drivers) -> :mod:`gearopt.api` (the Python entry
+point; its names are re-exported here lazily so that the command line starts fast) ->
+:mod:`gearopt.cli`.
 """
 
 __version__ = "0.1.0"

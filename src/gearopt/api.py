@@ -10,19 +10,43 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+from gearmodel import GearPair
 from gearmodel.data.design_files import load_design, parameter_set_names
+from gearopt.campaign.grooves import run_groove_campaign
 from gearopt.campaign.runner import run_campaign
+from gearopt.errors import InputError
 from gearopt.inputs.batch import evaluate_csv as evaluate_designs
 from gearopt.inputs.campaign import Campaign, load_campaign
-from gearopt.inputs.design import evaluate_any, evaluate_design
+from gearopt.inputs.design import evaluate_any, evaluate_design, pair_mapping
+from gearopt.inputs.simulation import SimulationFile, validate
+from gearopt.inputs.simulation_si import load_table, prepare, resolved_dict
+from gearopt.reports.campaign import build_report as _build
+from gearopt.services.curves import ensure_curves
+from gearopt.services.opmap import run_map
+from gearopt.services.ripple import run_ripple, write_ripple_folder
+from gearopt.services.simulate import (
+    apply_overrides,
+    check_out,
+    prepare_input,
+    read_input,
+    simulate_prepared,
+)
+from gearopt.services.verify import verify_run
+
+#: the files of a kinematic campaign's run folder that its report reads
+RUN_FILES = ("campaign.yaml", "pareto.csv", "selected.csv", "evaluations.parquet")
 
 
 def build_report(run_dir):
-    """Rebuild ``run_dir/report.html`` from the files of a finished run (an older run without
-    ``curves.parquet`` gets it first)."""
-    from gearopt.reports.campaign import build_report as _build
-    from gearopt.services.curves import ensure_curves
-
+    """Rebuild ``run_dir/report.html`` from the files of a finished kinematic campaign run (an
+    older run without ``curves.parquet`` gets it first); a folder that is not such a run is
+    refused and nothing in it is written."""
+    run_dir = Path(run_dir)
+    for name in RUN_FILES:
+        if not (run_dir / name).is_file():
+            raise InputError(f"{run_dir}: not a run folder ({name} missing)")
     ensure_curves(run_dir)
     return _build(run_dir)
 
@@ -47,9 +71,6 @@ class SimulationRun(tuple):
 
 def _design_value(design):
     """A design name, path or mapping for a simulation file (a GearPair becomes a mapping)."""
-    from gearmodel import GearPair
-    from gearopt.inputs.design import pair_mapping
-
     if not isinstance(design, GearPair):
         return design
     if design.module is None or design.width is None:
@@ -76,13 +97,13 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
         Keys of the ``leakage`` (micrometres), ``ports`` (cm^3, mm^2) and ``solver`` sections
         of a simulation file (``leakage=False`` is ``{"enabled": False}``).
     mechanics : dict, optional
-        Keys of the ``mechanics`` section (issue 10): ``{"micromotion": True, "journal":
+        Keys of the ``mechanics`` section: ``{"micromotion": True, "journal":
         {"clearance_um": 50}, "casing": {"wear": "record"}}`` moves the gears on their
         journals; ``result.metrics["mechanics"]`` then carries the eccentricities, tip gaps
         and contact fractions, ``result.motion`` the per-sample state and, after a wear run,
         ``result.casing`` the worn bore (``CasingProfile.save`` writes a ``casing.npz``).
     lateral : dict, optional
-        Keys of the ``lateral`` section (issue 11): ``{"model": "reynolds", "axial":
+        Keys of the ``lateral`` section: ``{"model": "reynolds", "axial":
         "dynamic", "pistons_mm": [12, 6]}`` replaces the fixed lateral gaps by the four
         Reynolds films; ``result.metrics["lateral"]`` then carries the axial loads, the
         thinnest films, the torque loss and the film leakage, ``result.lateral`` the
@@ -109,12 +130,6 @@ def simulate_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, i
     gearopt.errors.InputError
         For bad input (one line naming the key and the allowed range).
     """
-    from pathlib import Path
-
-    from gearopt.inputs.simulation import SimulationFile, validate
-    from gearopt.inputs.simulation_si import load_table, prepare, resolved_dict
-    from gearopt.services.simulate import apply_overrides, read_input, simulate_prepared
-
     base = None
     if isinstance(design, SimulationFile):
         data, where = design.model_dump(), "simulation"
@@ -173,11 +188,6 @@ def ripple_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, gro
     harmonics : dict of ndarray
         Per harmonic of the pitch frequency: amplitudes [L/min], phases [deg], load impedance.
     """
-    from pathlib import Path
-
-    from gearopt.services.ripple import run_ripple, write_ripple_folder
-    from gearopt.services.simulate import check_out, prepare_input
-
     folder = check_out(out) if out is not None else None
     values = {"speed_rpm": speed_rpm, "delta_p_bar": delta_p_bar, "circuit": circuit,
               "grooves": grooves, "steps": steps}
@@ -196,9 +206,6 @@ def map_design(design, speeds_rpm, pressures_bar, out, *, circuit=None, steps=No
     folder of the same grid). Returns ``(frame, info)``: ``map.csv`` and ``map.json``."""
     from types import SimpleNamespace
 
-    from gearopt.services.opmap import run_map
-    from gearopt.services.simulate import prepare_input
-
     prep = prepare_input(design, {"circuit": circuit, "steps": steps, "grooves": grooves})
     execution = (SimpleNamespace(backend="dask", scheduler=scheduler, workers=n_jobs)
                  if scheduler else None)
@@ -211,8 +218,6 @@ def verify_campaign(run_dir, operating_points=((2000.0, 200.0, "VT"),), *, front
                     steps=None, n_jobs=2, out=None):
     """Simulate the picks of a kinematic run (what ``gearopt verify`` runs); returns the
     ``verified.csv`` frame (one row per design and operating point ``(rpm, bar, circuit)``)."""
-    from gearopt.services.verify import verify_run
-
     sizing = ({"module_mm": module_mm, "width_mm": width_mm} if module_mm is not None else
               {"displacement_cc": displacement_cc, "width_modules": width_modules})
     return verify_run(run_dir, list(operating_points), front=front, sizing=sizing, steps=steps,
@@ -224,12 +229,8 @@ def run_grooves(campaign, *, out_dir=None, n_jobs=None, verbose=True, resume=Non
     relief grooves of a fixed design optimised by the simulator (Section 8.3). ``campaign``
     is the campaign file's path (its ``simulation`` is read relative to it). Returns the run
     folder (``selected.csv``, ``evaluations.parquet``, ``report.html``, ...)."""
-    from gearopt.campaign.grooves import run_groove_campaign
-
     c = load_campaign(campaign)
     if getattr(c, "problem", None) != "grooves":
-        from gearopt.errors import InputError
-
         raise InputError(f"{campaign}: problem = kinematic: run_grooves needs "
                          "'problem: grooves' (run_campaign runs kinematic campaigns)")
     return run_groove_campaign(c, campaign, out_dir=out_dir, n_jobs=n_jobs, verbose=verbose,

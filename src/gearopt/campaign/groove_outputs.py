@@ -7,9 +7,12 @@ import math
 
 import numpy as np
 
-from gearopt.campaign.atomic import atomic_path
-from gearopt.campaign.store import write_json
+from gearmodel.chambers.placement import ChamberGeometry
+from gearmodel.grooves.space import symmetry_indices
+from gearopt.search.mcdm import select
 from gearopt.services import grooves as sg
+from gearopt.storage.atomic import atomic_path
+from gearopt.storage.store import write_json
 
 
 def bounds_mm(space, m_mm):
@@ -75,7 +78,6 @@ def pick(front, campaign):
     """Row indices of the front to re-simulate: the MCDM pick, then the best of objective 1."""
     if front.empty:
         return []
-    from gearopt.search.mcdm import select
 
     keys = [f"objective_{o.key}" for o in campaign.objectives]
     sense = np.array([-1.0 if o.sense == "max" else 1.0 for o in campaign.objectives])
@@ -93,8 +95,6 @@ def write_selected(run_dir, front, picks, final, base_full, base_search, space, 
                    campaign, scorer):
     """``selected.csv`` and the summary numbers of ``meta.json``."""
     import pandas as pd
-
-    from gearmodel.grooves.space import symmetry_indices
 
     sym0 = symmetry_indices(layout0, space.center_distance)
     rows = []
@@ -157,8 +157,6 @@ def write_drawing(run_dir, base, space, layout0, front, picks):
     """Gear outlines at the mesh and the groove polygons of the baseline and the selected
     layouts (mm), for the report's Figure 213 view."""
     import shapely
-
-    from gearmodel.chambers.placement import ChamberGeometry
 
     m_mm = base.pair.module * 1e3
     geo = ChamberGeometry.from_pair(base.pair, center_distance=space.center_distance)

@@ -1,4 +1,4 @@
-"""Groove campaigns (``problem: grooves``, issue 12): the relief grooves of a fixed design
+"""Groove campaigns (``problem: grooves``): the relief grooves of a fixed design
 optimised by the simulator (Section 8.3), with the guarantees of the kinematic campaigns.
 
 Pipeline
@@ -29,6 +29,7 @@ columns, symmetry indices), ``meta.json``, ``drawing.json`` and ``report.html``.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import sys
@@ -37,12 +38,25 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmodel.data.validation import json_ready
+from gearmodel.grooves.placement import section44_layout
+from gearmodel.grooves.space import GrooveSpace
+from gearmodel.units import BAR
+from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.campaign import groove_outputs as go
-from gearopt.campaign.atomic import atomic_path, new_run_dir, write_text
-from gearopt.campaign.store import config_hash, flat_diff, read_json, write_json
 from gearopt.errors import InputError
-from gearopt.inputs.grooves import constraint_bound, parse_constraint
+from gearopt.inputs.grooves import constraint_bound, parse_constraint, simulation_path
+from gearopt.reports.grooves import build_groove_report
 from gearopt.services import grooves as sg
+from gearopt.services.simulate import (
+    prepare_input,
+    run_errors,
+    table_in,
+    variant,
+)
+from gearopt.storage.atomic import atomic_path, new_run_dir, write_text
+from gearopt.storage.execution import executor
+from gearopt.storage.store import config_hash, flat_diff, read_json, write_json
 
 #: constraint value of a failed simulation (any positive value makes it infeasible)
 FAILED = 1.0e3
@@ -57,8 +71,6 @@ UNSIMULATED = 1.0e9
 def preparations(campaign, sim_path):
     """``(base, points)``: the simulation file's :class:`Prepared` and one per operating point
     (the file's own point when the campaign gives none)."""
-    from gearopt.services.simulate import prepare_input, variant
-
     try:
         base = prepare_input(sim_path)
     except (ValueError, TypeError) as exc:
@@ -95,8 +107,6 @@ def _weights(campaign, n):
 
 def _tables(run_dir, base, steps, n_jobs):
     """The search and full geometry tables, built once and kept in the run folder."""
-    from gearopt.services.simulate import table_in
-
     full = table_in(run_dir / "geometry-full.npz", base, n_jobs, "full geometry")
     if not steps or steps == base.steps:
         return full, full
@@ -105,8 +115,6 @@ def _tables(run_dir, base, steps, n_jobs):
 
 
 def with_steps(prep, steps):
-    from gearopt.services.simulate import variant
-
     if steps is None or steps == prep.steps:
         return prep
     return variant(prep.spec.model_dump(), prep.where, None, geometry={"steps": steps})
@@ -119,9 +127,6 @@ def _simulate_layout(path, preps, table, layout, series=None, key=None):
     """A layout simulated (cold start, the preparations' solver options) at every operating
     point, kept in ``path`` with the final states; a record there of the same ``key`` is
     reused. ``series``: the prefix of the per-point time series files (``None``: none)."""
-    from gearmodel.data.validation import json_ready
-    from gearopt.services.simulate import run_errors
-
     rec = sg.read_record(path)
     if rec is not None and rec.get("key") == key:
         return rec
@@ -147,9 +152,6 @@ def _simulate_layout(path, preps, table, layout, series=None, key=None):
 def _write_series(path, res):
     """Outlet flow and the pressure of gear 1's tooth space 0 over the revolution."""
     import pandas as pd
-
-    from gearmodel.units import BAR
-    from gearmodel.units import LPM_PER_M3S as LPM
 
     frame = pd.DataFrame({"phi_deg": np.degrees(res.phi), "outlet_flow_lpm": res.outlet_flow * LPM,
                           "tooth_space_pressure_bar": res.pressures["V1"][:, 0] / BAR})
@@ -267,17 +269,12 @@ def run_groove_campaign(campaign, campaign_path=None, out_dir=None, n_jobs=None,
     """Run a groove campaign (or resume the run folder ``resume``); returns the run folder
     (see the module docstring). The workers are reached first: an unreachable scheduler
     leaves no run folder."""
-    from gearopt.campaign.execution import executor
-
     n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
     with executor(campaign.execution, n_jobs) as map_tasks:
         return _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks)
 
 
 def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
-    from gearopt.inputs.grooves import simulation_path
-    from gearopt.services.simulate import groove_layout
-
     try:
         sim = simulation_path(campaign, campaign_path)
     except ValueError as exc:
@@ -286,6 +283,60 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     resolved["simulation_input"] = None
     base, points = preparations(campaign, sim)
     resolved["simulation_input"] = base.spec.model_dump(mode="json")
+    run_dir = _run_folder(campaign, resolved, out_dir, resume)
+    t_start = time.perf_counter()
+    say = (lambda s: print(s, file=sys.stderr, flush=True)) if verbose else (lambda s: None)
+
+    setup = _setup(campaign, run_dir, base, points, n_jobs, say)
+    sc_limit = next((c for k, op, _, _, c in map(parse_constraint, campaign.constraints)
+                     if k == "short_circuit_mm2"), 1e-3)
+    base_search, base_full = _baseline(run_dir, points, setup, map_tasks, say)
+    ctx = sg.GrooveContext(space=setup.space, points=setup.search_points, table=setup.search,
+                           check_table=setup.full,
+                           warm=[np.array(s) for s in base_search["states"]]
+                           if campaign.search.warm_start else None,
+                           module_mm=setup.module_mm, short_circuit_limit=sc_limit)
+    scorer = _Scorer(campaign, base_search["points"], _weights(campaign, len(points)))
+    cache = _read_cache(run_dir)
+    reused = len(cache)
+    progress = _Progress(campaign, say)
+    X0, screened = _first_population(campaign, base, setup, ctx, reused, say)
+    order = _search(campaign, setup.space, scorer, ctx, X0, cache, run_dir, map_tasks,
+                    progress, points)
+    search_seconds = time.perf_counter() - progress.start
+
+    frame = go.write_log(run_dir, order, cache, setup.space, scorer, points)
+    front = frame[frame["on_front"]].reset_index(drop=True)
+    with atomic_path(run_dir / "front.csv") as tmp:
+        front.to_csv(tmp, index=False)
+    picks, final = _final(run_dir, front, campaign, setup, map_tasks, say)
+    selected = go.write_selected(run_dir, front, picks, final, base_full, base_search,
+                                 setup.space, setup.layout0, campaign, scorer)
+    info = {"name": campaign.name, "simulation": sim, "run_dir": str(run_dir),
+            **_space_meta(setup), "evaluated": len(order),
+            "simulated_now": progress.simulated, "cache_reused": reused,
+            "screened": screened, "feasible": int(frame["feasible"].sum()),
+            "front": len(front), "search_seconds": search_seconds,
+            "seconds_per_simulated_candidate": go.per_candidate(cache, order),
+            "baseline_search_seconds": float(sum(base_search.get("seconds", []))),
+            "baseline_full_seconds": float(sum(base_full.get("seconds", []))),
+            "total_seconds": time.perf_counter() - t_start,
+            "constraints": list(campaign.constraints),
+            "objectives": [o.key for o in campaign.objectives], "n_jobs": n_jobs,
+            "warnings": list(base.warnings) + _rt_warning(points, campaign.search)}
+    if not picks:
+        info["warnings"].append("no feasible layout found: selected.csv holds no row; widen "
+                                "the space or relax the constraints")
+    info.update(selected)
+    write_json(run_dir / "meta.json", info)
+    go.write_drawing(run_dir, base, setup.space, setup.layout0, front, picks)
+    write_text(run_dir / "report.html", build_groove_report(run_dir))
+    return run_dir
+
+
+def _run_folder(campaign, resolved, out_dir, resume):
+    """The run folder: ``resume`` checked to hold this campaign, or a new one with its
+    ``config.json`` and ``campaign.yaml``."""
     digest = config_hash(resolved)
     if resume is not None:
         run_dir = Path(resume)
@@ -296,21 +347,38 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
         if old.get("hash") != digest:
             diff = flat_diff(old.get("resolved", {}), json.loads(json.dumps(resolved)))
             raise InputError(f"resume: {run_dir} holds another campaign ({'; '.join(diff[:3])})")
-    else:
-        run_dir = new_run_dir(Path(out_dir or campaign.output), campaign.name)
-        write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
-        import yaml
+        return run_dir
+    run_dir = new_run_dir(Path(out_dir or campaign.output), campaign.name)
+    write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
+    import yaml
 
-        write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
-    t_start = time.perf_counter()
-    say = (lambda s: print(s, file=sys.stderr, flush=True)) if verbose else (lambda s: None)
+    write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
+    return run_dir
 
+
+@dataclasses.dataclass
+class _Setup:
+    """What the search runs on: the search and full geometry tables, the baseline layout
+    (and its decision vector ``x_base``, ``exact`` when the space holds it exactly), the
+    groove space and the operating points on each grid."""
+
+    search: object
+    full: object
+    layout0: object
+    space: object
+    x_base: object
+    exact: bool
+    search_points: list
+    full_points: list
+    module_mm: float
+
+
+def _setup(campaign, run_dir, base, points, n_jobs, say):
+    """The tables (built once, kept in the run folder), the baseline layout and the groove
+    space around it (:class:`_Setup`)."""
     search, full = _tables(run_dir, base, campaign.search.steps, n_jobs)
     say(f"geometry: search grid {search.n_steps} steps, full grid {full.n_steps} steps")
-    layout0 = groove_layout(base)
-    from gearmodel.grooves.space import GrooveSpace
-
-    m_mm = base.pair.module * 1e3
+    layout0 = base.layout
     space = GrooveSpace.for_pair(base.pair, search.opening_angle,
                                  center_distance=search.center_distance / base.pair.module,
                                  shaft_radius=base.leakage.shaft_radius,
@@ -325,16 +393,31 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     search_points = [sg.search_options(with_steps(p, search.n_steps), campaign.search)
                      for p in points]
     full_points = [with_steps(p, full.n_steps) for p in points]
-    sc_limit = next((c for k, op, _, _, c in map(parse_constraint, campaign.constraints)
-                     if k == "short_circuit_mm2"), 1e-3)
+    return _Setup(search=search, full=full, layout0=layout0, space=space, x_base=x_base,
+                  exact=exact, search_points=search_points, full_points=full_points,
+                  module_mm=base.pair.module * 1e3)
 
-    # baseline on both grids (in parallel: one task per grid)
+
+def _space_meta(setup):
+    """The ``meta.json`` entries of the groove space and the grids."""
+    m_mm, space = setup.module_mm, setup.space
+    return {"variables": list(space.names), "bounds_mm": go.bounds_mm(space, m_mm),
+            "window_mm": [v * m_mm for v in space.window], "baseline_point_exact": setup.exact,
+            "search_steps": int(setup.search.n_steps), "full_steps": int(setup.full.n_steps)}
+
+
+def _baseline(run_dir, points, setup, map_tasks, say):
+    """The baseline layout simulated on both grids (in parallel: one task per grid);
+    ``(search-grid record, full-grid record)``. A baseline that cannot be simulated is an
+    :class:`InputError`."""
+    search, full, layout0 = setup.search, setup.full, setup.layout0
     t0 = time.perf_counter()
     grid_preps = [with_steps(p, search.n_steps) for p in points]
     jobs = [(run_dir / "baseline" / "search.json", grid_preps, search, layout0,
              "baseline" if full is search else None)]
     if full is not search:
-        jobs.append((run_dir / "baseline" / "full.json", full_points, full, layout0, "baseline"))
+        jobs.append((run_dir / "baseline" / "full.json", setup.full_points, full, layout0,
+                     "baseline"))
     done = list(map_tasks(_simulate_layout, jobs))
     base_search = done[0]
     base_full = done[1] if len(done) > 1 else base_search
@@ -343,46 +426,60 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
                          f"{base_search['reason']}")
     say(f"baseline simulated in {time.perf_counter() - t0:.0f} s "
         f"({', '.join(f'{k}={v:.4g}' for k, v in base_search['points'][0].items() if k in ('flow_ripple_rms_lpm', 'max_chamber_pressure_bar') and v is not None)})")
-    ctx = sg.GrooveContext(space=space, points=search_points, table=search, check_table=full,
-                           warm=[np.array(s) for s in base_search["states"]]
-                           if campaign.search.warm_start else None,
-                           module_mm=m_mm, short_circuit_limit=sc_limit)
-    scorer = _Scorer(campaign, base_search["points"], _weights(campaign, len(points)))
+    return base_search, base_full
 
+
+def _read_cache(run_dir):
+    """The candidate records already in the run folder's ``cache``, by key."""
     cache = {}
     for f in sorted((run_dir / "cache").glob("*.json")):
         rec = sg.read_record(f)
         if rec is not None:
             cache[rec["key"]] = rec
-    reused = len(cache)
-    order = []               # keys in order of first evaluation
-    n_total = (campaign.search.initial + 1 + len(campaign.search.seed_etas)
-               + 3 * (campaign.variables.notch or campaign.variables.backflow)
-               + campaign.search.pop_size * campaign.search.generations)
-    clock = {"n": 0, "t": time.perf_counter(), "simulated": 0, "before": 0}
+    return cache
 
-    def progress(rec):
-        clock["n"] += 1
-        clock["simulated"] += 1
-        el = time.perf_counter() - clock["t"]
-        done = clock["before"] + clock["n"]
-        eta = el / clock["simulated"] * max(n_total - done, 0)
+
+class _Progress:
+    """Says each finished candidate with an estimate of the time left; ``simulated`` counts
+    the simulations of this run, ``start`` is when the search began."""
+
+    def __init__(self, campaign, say):
+        s, v = campaign.search, campaign.variables
+        self.total = (s.initial + 1 + len(s.seed_etas) + 3 * (v.notch or v.backflow)
+                      + s.pop_size * s.generations)
+        self.key = campaign.objectives[0].key
+        self.say = say
+        self.start = time.perf_counter()
+        self.simulated = 0
+        self.before = 0          # candidates done before this batch (cached ones included)
+        self.n = 0               # candidates of this batch done
+
+    def batch(self, before):
+        """A new batch after ``before`` candidates."""
+        self.before, self.n = before, 0
+
+    def __call__(self, rec):
+        self.n += 1
+        self.simulated += 1
+        el = time.perf_counter() - self.start
+        done = self.before + self.n
+        eta = el / self.simulated * max(self.total - done, 0)
         pt = rec["points"][0] if rec.get("points") else {}
-        val = pt.get(campaign.objectives[0].key)
-        say(f"[{done}/{n_total}] {rec['stage']} g{rec['generation']} "
-            f"{rec['status']}{' ' + rec['reason'][:60] if rec['reason'] else ''}"
-            f"{f' {campaign.objectives[0].key}={val:.4g}' if val is not None else ''} "
-            f"({rec['seconds']:.0f} s, ETA {_fmt(eta)})")
+        val = pt.get(self.key)
+        self.say(f"[{done}/{self.total}] {rec['stage']} g{rec['generation']} "
+                 f"{rec['status']}{' ' + rec['reason'][:60] if rec['reason'] else ''}"
+                 f"{f' {self.key}={val:.4g}' if val is not None else ''} "
+                 f"({rec['seconds']:.0f} s, ETA {_fmt(eta)})")
 
-    def log(recs):
-        for r in recs:
-            if r["key"] not in order:
-                order.append(r["key"])
 
+def _first_population(campaign, base, setup, ctx, reused, say):
+    """The seeds (the baseline, Section 4.4 layouts, the baseline with its added features)
+    before the buildable Sobol points; ``(X0, screened)``."""
+    space, x_base = setup.space, setup.x_base
     X0, screened = _screen(space, ctx, campaign.search.initial, campaign.search.screen,
                            campaign.seed)
-    seeds = ([x_base] if x_base is not None else []) + _section44_seeds(base, space, layout0,
-                                                                        campaign.search.seed_etas)
+    seeds = ([x_base] if x_base is not None else []) + _section44_seeds(
+        base, space, setup.layout0, campaign.search.seed_etas)
     seeds += _feature_seeds(space, x_base)
     if seeds:
         X0 = np.vstack([np.array(seeds), X0]) if len(X0) else np.array(seeds)
@@ -392,6 +489,12 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     say(f"Sobol: {len(X0) - len(seeds)} buildable of {screened} screened, {len(seeds)} "
         f"seeds (the baseline first, Section 4.4 layouts, the baseline with its added "
         f"features); {reused} cached records")
+    return X0, screened
+
+
+def _search(campaign, space, scorer, ctx, X0, cache, run_dir, map_tasks, progress, points):
+    """NSGA-II (pymoo ask-and-tell) from ``X0``, the log rewritten after every generation;
+    returns the candidate keys in order of first evaluation."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.problem import Problem
@@ -407,6 +510,7 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
                       eliminate_duplicates=True)
     algorithm.setup(problem, termination=("n_gen", campaign.search.generations + 1),
                     seed=campaign.seed, verbose=False)
+    order = []               # keys in order of first evaluation
     gen = 0
     while algorithm.has_next():
         pop = algorithm.ask()
@@ -414,64 +518,39 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
         stage = "sobol" if gen == 0 else "nsga2"
         # cached candidates of this batch count as done (a resumed run says so first)
         hits = len({k for k in map(sg.candidate_key, X) if k in cache and k not in order})
-        clock["before"], clock["n"] = len(order) + hits, 0
+        progress.batch(len(order) + hits)
         recs = _evaluate(X, stage, gen, ctx, cache, run_dir, map_tasks, progress)
-        log(recs)
+        for r in recs:
+            if r["key"] not in order:
+                order.append(r["key"])
         static = StaticProblem(problem, F=np.array([scorer.F(r) for r in recs]),
                                G=np.array([scorer.G(r) for r in recs]))
         Evaluator().eval(static, pop)
         algorithm.tell(infills=pop)
         go.write_log(run_dir, order, cache, space, scorer, points)
         gen += 1
-    search_seconds = time.perf_counter() - clock["t"]
+    return order
 
-    frame = go.write_log(run_dir, order, cache, space, scorer, points)
-    front = frame[frame["on_front"]].reset_index(drop=True)
-    with atomic_path(run_dir / "front.csv") as tmp:
-        front.to_csv(tmp, index=False)
+
+def _final(run_dir, front, campaign, setup, map_tasks, say):
+    """The MCDM picks on the front re-simulated on the full grid from a cold start;
+    ``(picks, records)``."""
     picks = go.pick(front, campaign)
     final = []
     if picks:
         t0 = time.perf_counter()
-        tasks = [(run_dir / "final" / f"selected-{j}.json", full_points, full,
-                  space.layout(np.array(front.loc[i, "_x"]), name=f"selected-{j}"),
+        tasks = [(run_dir / "final" / f"selected-{j}.json", setup.full_points, setup.full,
+                  setup.space.layout(np.array(front.loc[i, "_x"]), name=f"selected-{j}"),
                   f"selected-{j}", front.loc[i, "key"]) for j, i in enumerate(picks)]
         final = list(map_tasks(_simulate_layout, tasks))
         say(f"selected layout(s) re-simulated on the full grid in "
             f"{time.perf_counter() - t0:.0f} s")
-    selected = go.write_selected(run_dir, front, picks, final, base_full, base_search, space,
-                                 layout0, campaign, scorer)
-    info = {"name": campaign.name, "simulation": sim, "run_dir": str(run_dir),
-            "variables": list(space.names), "bounds_mm": go.bounds_mm(space, m_mm),
-            "window_mm": [v * m_mm for v in space.window], "baseline_point_exact": exact,
-            "search_steps": int(search.n_steps), "full_steps": int(full.n_steps),
-            "evaluated": len(order), "simulated_now": clock["simulated"], "cache_reused": reused,
-            "screened": screened, "feasible": int(frame["feasible"].sum()),
-            "front": len(front), "search_seconds": search_seconds,
-            "seconds_per_simulated_candidate": go.per_candidate(cache, order),
-            "baseline_search_seconds": float(sum(base_search.get("seconds", []))),
-            "baseline_full_seconds": float(sum(base_full.get("seconds", []))),
-            "total_seconds": time.perf_counter() - t_start,
-            "constraints": list(campaign.constraints),
-            "objectives": [o.key for o in campaign.objectives], "n_jobs": n_jobs,
-            "warnings": list(base.warnings) + _rt_warning(points, campaign.search)}
-    if not picks:
-        info["warnings"].append("no feasible layout found: selected.csv holds no row; widen "
-                                "the space or relax the constraints")
-    info.update(selected)
-    write_json(run_dir / "meta.json", info)
-    go.write_drawing(run_dir, base, space, layout0, front, picks)
-    from gearopt.reports.grooves import build_groove_report
-
-    write_text(run_dir / "report.html", build_groove_report(run_dir))
-    return run_dir
+    return picks, final
 
 
 def _section44_seeds(base, space, layout0, etas):
     """Decision vectors of the Section 4.4 layouts at the delivery-reduction ratios ``etas``
     (the baseline's contact mode and alignment; spur layouts only)."""
-    from gearmodel.grooves.placement import section44_layout
-
     p = layout0.parameters
     if base.pair.helix_angle or "contact" not in p:
         return []

@@ -1,9 +1,9 @@
 """Run a campaign: Sobol chunks, then NSGA-II islands, for every problem, then the outputs.
 
 A campaign has one problem per ``(tip_width_min, teeth)`` case. The work is a flat list of
-tasks run through :mod:`gearopt.campaign.execution` (local processes or Dask): first the Sobol chunks
+tasks run through :mod:`gearopt.storage.execution` (local processes or Dask): first the Sobol chunks
 of all cases, then the islands of all cases. Every result is streamed into the run folder
-(:mod:`gearopt.campaign.store`) as it arrives, so an interrupted run resumes where it stopped
+(:mod:`gearopt.storage.store`) as it arrives, so an interrupted run resumes where it stopped
 (``resume=RUN_DIR``) and ends with the same files as an uninterrupted one.
 
 Files of a finished run, written atomically:
@@ -32,13 +32,10 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import yaml
 
+from gearmodel.design.constraints import EXPLICIT, explicit_margins
 from gearmodel.design.evaluation import USER_VARIABLES
-from gearopt.campaign import store
-from gearopt.campaign.atomic import atomic_path, new_run_dir, write_text
-from gearopt.campaign.execution import executor
-from gearopt.campaign.progress import CampaignProgress
-from gearopt.campaign.records import decision_matrix, evaluation_records
 from gearopt.errors import InputError
+from gearopt.reports.campaign import build_report
 from gearopt.search.islands import (
     CaseSpec,
     IslandConfig,
@@ -49,7 +46,13 @@ from gearopt.search.islands import (
 from gearopt.search.mcdm import select
 from gearopt.search.pareto import hypervolume_2d, pareto_mask
 from gearopt.search.seeding import initial_population, island_pools
-from gearopt.search.sobol import CHUNK, MAX_DRAW_FACTOR, evaluate_chunk
+from gearopt.search.sobol import CHUNK, MAX_DRAW_FACTOR, evaluate_chunk, sobol_points
+from gearopt.services.curves import write_curves
+from gearopt.storage import store
+from gearopt.storage.atomic import atomic_path, new_run_dir, write_text
+from gearopt.storage.execution import executor
+from gearopt.storage.progress import CampaignProgress
+from gearopt.storage.records import decision_matrix, evaluation_records
 
 #: a constraint counts as active at a design when its margin is within this distance of
 #: zero (module units; about 1/1000 of a module). Eq 302's margin is ``|g| - eps`` with
@@ -344,9 +347,6 @@ class _LogWriter:
 
 def _explicit_blockers(problem):
     """Explicit constraints that reject every design of a sample of the box."""
-    from gearmodel.design.constraints import EXPLICIT, explicit_margins
-    from gearopt.search.sobol import sobol_points
-
     X = problem.xl + (problem.xu - problem.xl) * sobol_points(problem.n_var, 0, 0, 4096)
     G = explicit_margins(problem.teeth, *problem.space.to_model(X).T)
     always = [n for n, col in zip(EXPLICIT, G.T) if np.all(col > 0)]
@@ -391,7 +391,7 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
                               **{k: df[k] for k in user}, "tip_width_min": c.tip_width_min})
         front["active_constraints"] = [";".join(active_constraints(names, g, eps)) for g in G]
         if "of1_nominal" in df.columns:
-            # robust OF1 (issue 12): the nominal value and the contact-mode change beside it,
+            # robust OF1: the nominal value and the contact-mode change beside it,
             # and the nominal front of the same evaluations for the report
             front["of1_nominal"] = df["of1_nominal"].to_numpy()
             front["mode_change"] = df["mode_change"].to_numpy().astype(bool)
@@ -490,9 +490,6 @@ def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True,
         return run_dir
     _outputs(run_dir, campaign, cases, refs, versions, time.perf_counter() - t0)
     if report:
-        from gearopt.reports.campaign import build_report
-        from gearopt.services.curves import write_curves
-
         write_curves(run_dir)
         build_report(run_dir)
     return run_dir

@@ -1,4 +1,6 @@
-"""The ``gearopt`` command: argparse and printing only, one module per command."""
+"""The ``gearopt`` command, one module per command: its argparse parser, the checks of its
+options and the printing; the work is done by :mod:`gearopt.services` and the campaign
+drivers."""
 
 
 def main(argv=None):

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 
-from gearopt.services.geometry import run_geometry
-
 
 def add_parser(subparsers):
     p = subparsers.add_parser("geometry", help="displacement-chamber geometry and kinematic flow")
@@ -21,6 +19,8 @@ def add_parser(subparsers):
 
 def run(args):
     """Run ``gearopt geometry``: the chamber model into a new folder; prints summary.json."""
+    from gearopt.services.geometry import run_geometry
+
     summary = run_geometry(args.design, args.out, steps=args.steps,
                            center_distance_mm=args.center_distance_mm,
                            casing_radius_mm=args.casing_radius_mm, n_jobs=args.n_jobs)

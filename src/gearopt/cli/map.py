@@ -1,5 +1,5 @@
 """``gearopt map DESIGN_OR_SIM_YAML --speeds A:B:N --pressures A:B:N --out DIR``: an operating
-map (issue 12), the simulator over a grid of speeds and pressure rises.
+map, the simulator over a grid of speeds and pressure rises.
 
 Every point is kept in ``points/`` as it finishes; ``--resume DIR`` continues a killed map
 without re-running its finished points. Writes ``map.csv``, ``map.json``, ``geometry.npz`` and

@@ -3,13 +3,7 @@
 from __future__ import annotations
 
 from gearopt.errors import InputError
-from gearopt.services.profile import (
-    DEFAULT_STEPS,
-    GENERATORS,
-    MIN_STEPS,
-    PARTS,
-    write_profile,
-)
+from gearopt.inputs.profile import DEFAULT_STEPS, GENERATORS, MIN_STEPS, PARTS
 
 
 def add_parser(subparsers):
@@ -39,6 +33,8 @@ def run(args):
     ``overwrite`` (argparse Namespace).
     """
     import sys
+
+    from gearopt.services.profile import write_profile
 
     generator = getattr(args, "generator", "analytic") or "analytic"
     steps = getattr(args, "steps", DEFAULT_STEPS)

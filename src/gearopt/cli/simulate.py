@@ -20,22 +20,11 @@ Wiring (cli.py): ``simulate_cmd.add_parser(sub)``; the parser sets ``func=run``.
 from __future__ import annotations
 
 import json
+import math
 import sys
-
-import numpy as np
 
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.errors import InputError
-from gearopt.services.simulate import (
-    OVERRIDES,
-    apply_overrides,
-    check_out,
-    read_input,
-    run_warnings,
-    simulate_prepared,
-    summary_record,
-    write_folder,
-)
 
 
 def add_parser(subparsers):
@@ -82,48 +71,13 @@ def add_parser(subparsers):
     return p
 
 
-def _flag(opt):
-    return "--" + ("no-leakage" if opt == "no_leakage" else opt.replace("_", "-"))
-
-
-def validate_with_flags(data, where, values):
-    """:class:`SimulationFile` of ``data``; a bad value set by an option names the option."""
-    from pydantic import ValidationError
-
-    from gearmodel.data.validation import check_keys, format_validation_error
-    from gearopt.inputs.simulation import SimulationFile
-
-    check_keys(data, where)
-    try:
-        return SimulationFile(**data)
-    except ValidationError as err:
-        loc = tuple(str(p) for p in err.errors()[0].get("loc", ()))
-        for opt, value in values.items():
-            path = OVERRIDES.get(opt, ("leakage", "enabled") if opt == "no_leakage" else None)
-            if value is not None and path == loc:
-                where = f"{where}: {_flag(opt)} {value}"
-                break
-        raise InputError(format_validation_error(err, where, SimulationFile)) from None
-
-
 def prepare_from_args(args):
     """``(Prepared, table or None)`` from the parsed command line."""
-    from gearopt.inputs.simulation_si import load_table, prepare
+    from gearopt.services.simulate import OVERRIDES, prepare_with_options
 
-    data, where, base = read_input(args.design)
     values = {k: getattr(args, k, None) for k in OVERRIDES}
-    if values.get("casing"):
-        from pathlib import Path
-
-        values["casing"] = str(Path(values["casing"]).resolve())   # relative to the shell
-    if getattr(args, "no_leakage", False):
-        values["no_leakage"] = False
-    data = apply_overrides(data, values)
-    spec = validate_with_flags(data, where, values)
-    table = None
-    if getattr(args, "geometry", None):
-        table = load_table(args.geometry, "--geometry")
-    return prepare(spec, where, base, geometry_table=table), table
+    values["no_leakage"] = getattr(args, "no_leakage", False)
+    return prepare_with_options(args.design, values, getattr(args, "geometry", None))
 
 
 # ----------------------------------------------------------------------------------------
@@ -164,7 +118,7 @@ class _Progress:
         if not self.enabled:
             return
         change = entry.get("pressure_change", float("inf"))
-        info = (f"change {change:.2e}  " if np.isfinite(change) else "") + \
+        info = (f"change {change:.2e}  " if math.isfinite(change) else "") + \
             f"Q {entry['mean_outlet_flow'] * LPM:.3f} L/min"
         self._p.update(self._task, completed=entry["revolution"], info=info)
 
@@ -177,6 +131,13 @@ class _Progress:
 def run(args):
     """Run ``gearopt simulate``; returns the exit status (0)."""
     from gearopt.inputs.simulation_si import resolved_dict
+    from gearopt.services.simulate import (
+        check_out,
+        run_warnings,
+        simulate_prepared,
+        summary_record,
+        write_folder,
+    )
 
     out = check_out(args.out)
     n_jobs = getattr(args, "n_jobs", 1) or 1

@@ -1,4 +1,4 @@
-"""``gearopt verify RUN_DIR [options]``: simulate the picks of a kinematic campaign (issue 12).
+"""``gearopt verify RUN_DIR [options]``: simulate the picks of a kinematic campaign.
 
 The selected designs (or the global front with ``--front``) of a ``gearopt run`` folder are
 sized to a common displacement, given Section 4.4 grooves and simulated at the operating

@@ -1,1 +1,2 @@
-"""Input files at the unit edge: design, campaign and simulation schemas, SI resolution, batches."""
+"""Input files and options at the unit edge: design, campaign (kinematic and groove), batch,
+simulation and profile inputs, their schemas and their SI resolution."""

@@ -10,7 +10,7 @@ import pyarrow.csv as pacsv
 
 from gearmodel import ConstraintSettings, evaluate_pairs
 from gearmodel.data.design_files import DESIGN_KEYS, FAMILIES
-from gearopt.campaign.atomic import atomic_path
+from gearopt.storage.atomic import atomic_path
 from gearopt.errors import InputError
 from gearopt.inputs.design import output_record
 

@@ -23,7 +23,7 @@ import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from gearmodel import ConstraintSettings
 from gearmodel.data.validation import (
@@ -31,14 +31,13 @@ from gearmodel.data.validation import (
     read_yaml,
     validate_model,
 )
+from gearmodel.errors import InputError
+from gearopt.inputs.common import CampaignBase, Strict
+from gearopt.inputs.grooves import GrooveCampaign
 from gearopt.problems.space import TABLE14_BOUNDS, DesignSpace
 from gearopt.search.mcdm import METHODS
 
 __all__ = ["METHODS", "Campaign", "load_campaign"]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 #: allowed range of each variable bound (module units, degrees)
@@ -61,14 +60,8 @@ def _check_bound(value, info):
     return value
 
 
-def check_jobs(v, info=None):
-    """``n_jobs``: a positive number of processes, or -1 for all cores."""
-    if v == 0:
-        raise ValueError("must be a positive number of processes, or -1 for all cores")
-    return v
 
-
-class Bounds(_Strict):
+class Bounds(Strict):
     x: tuple[float, float] | None = None
     ha: tuple[float, float] | None = None
     hb: tuple[float, float] | None = None
@@ -90,7 +83,7 @@ class Bounds(_Strict):
         return out
 
 
-class Constraints(_Strict):
+class Constraints(Strict):
     #: one value, or a list for a sweep (Figure 202): one problem per (value, tooth count)
     tip_width_min: float | list[float] = 0.0
     root_clearance_min: float = Field(default=0.0, ge=0.0, le=2.0)
@@ -120,11 +113,11 @@ class Constraints(_Strict):
         return ConstraintSettings(**d)
 
 
-class Sobol(_Strict):
+class Sobol(Strict):
     n_designs: int = Field(default=1 << 17, ge=16, le=1 << 24)
 
 
-class Nsga2(_Strict):
+class Nsga2(Strict):
     pop_size: int = Field(default=100, ge=4, le=10000)
     #: generations per island
     generations: int = Field(default=150, ge=0, le=100000)
@@ -135,31 +128,10 @@ class Nsga2(_Strict):
     mutation_eta: float = Field(default=10.0, gt=0.0, le=100.0)
 
 
-class Mcdm(_Strict):
-    method: Literal["linear", "pseudo-weights", "asf"] = "linear"
-    weights: tuple[float, float] = (0.5, 0.5)
-
-    @field_validator("weights")
-    @classmethod
-    def _weights(cls, w):
-        if not all(math.isfinite(x) for x in w) or min(w) < 0 or sum(w) <= 0:
-            raise ValueError(f"weights must be two finite numbers >= 0 with a positive sum, got {list(w)}")
-        return w
 
 
-class Execution(_Strict):
-    """How tasks run; does not change results (not part of the config hash)."""
-
-    backend: Literal["loky", "dask"] = "loky"
-    #: "local" starts a Dask LocalCluster; otherwise the address of a running scheduler
-    scheduler: str = Field(default="local", pattern=r"^(local|tcp://[^\s]+:\d+)$")
-    workers: int = Field(default=2, ge=1, le=1024)
-    #: pymoo state of every island is saved every this many generations
-    checkpoint_every: int = Field(default=25, ge=1, le=100000)
-
-
-class Robust(_Strict):
-    """Robustness to the centre-distance tolerance of the built pump (issue 12): OF1 is the
+class Robust(Strict):
+    """Robustness to the centre-distance tolerance of the built pump: OF1 is the
     worst case over ``[a_dual_flank, a_dual_flank + tolerance]``
     (:func:`gearmodel.design.objectives.robust_of1`)."""
 
@@ -170,10 +142,9 @@ class Robust(_Strict):
     samples: int = Field(default=5, ge=2, le=65)
 
 
-class Campaign(_Strict):
-    """A campaign: one optimisation problem per tooth count."""
+class Campaign(CampaignBase):
+    """A kinematic campaign: one optimisation problem per tooth count."""
 
-    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
     family: Literal["involute-asymmetric", "involute-symmetric", "cosine"] = "involute-asymmetric"
     #: a list of tooth counts or a range ``{from: 12, to: 19}``
     teeth: list[int]
@@ -181,12 +152,6 @@ class Campaign(_Strict):
     constraints: Constraints = Constraints()
     sobol: Sobol = Sobol()
     nsga2: Nsga2 = Nsga2()
-    mcdm: Mcdm = Mcdm()
-    seed: int = Field(default=1, ge=0, le=2**63 - 1)
-    n_jobs: int = Field(default=1, ge=-1, le=256)
-    execution: Execution = Execution()
-    output: str = "runs"
-    description: str = ""
     robust: Robust | None = None
 
     @model_validator(mode="after")
@@ -226,8 +191,6 @@ class Campaign(_Strict):
             raise ValueError("tooth counts must not repeat")
         return v
 
-    _n_jobs = field_validator("n_jobs")(check_jobs)
-
     @property
     def tooth_counts(self):
         return list(self.teeth)
@@ -257,15 +220,11 @@ def load_campaign(path):
     grooves optimised by the simulator); without ``problem`` (or ``problem: kinematic``) a
     kinematic :class:`Campaign`.
     """
-    from gearmodel.errors import InputError
-
     data = read_yaml(path, "campaign")
     where = str(Path(path))
     check_keys(data, where)
     problem = data.get("problem", "kinematic")
     if problem == "grooves":
-        from gearopt.inputs.grooves import GrooveCampaign
-
         return validate_model(GrooveCampaign, data, where)
     if problem != "kinematic":
         raise InputError(f"{where}: problem = {problem!r}: allowed 'kinematic' (the default) "

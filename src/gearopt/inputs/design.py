@@ -15,6 +15,7 @@ import numpy as np
 
 from gearmodel import ConstraintSettings, evaluate_pairs
 from gearmodel.data.design_files import load_design, read_design
+from gearmodel.data.families import FAMILY_MODELS
 from gearmodel.data.validation import (
     json_ready,
     validate_model,
@@ -41,8 +42,6 @@ def pair_mapping(pair):
 
 def evaluate_any(name_or_path):
     """Metrics of a design of any family (involute, cosine, cchgp) as a JSON-ready dict."""
-    from gearmodel.data.families import FAMILY_MODELS
-
     data, where = read_design(name_or_path)
     model = FAMILY_MODELS.get(data.get("family"))
     if model is None:

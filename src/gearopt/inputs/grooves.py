@@ -1,4 +1,4 @@
-"""Groove campaign files (``problem: grooves``, issue 12): relief grooves optimised by the
+"""Groove campaign files (``problem: grooves``): relief grooves optimised by the
 simulator (Section 8.3).
 
 Example (every key but ``name``, ``problem`` and ``simulation`` has a default)::
@@ -34,9 +34,10 @@ import re
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
-from gearopt.inputs.campaign import Execution, Mcdm, check_jobs
+from gearmodel.data.design_files import parameter_set_names
+from gearopt.inputs.common import CampaignBase, Strict
 
 __all__ = ["SUMMARY_KEYS", "GrooveCampaign", "parse_constraint"]
 
@@ -51,10 +52,6 @@ GEOMETRIC_KEYS = ("short_circuit_mm2",)
 _CONSTRAINT = re.compile(
     r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(>=|<=)\s*(?:(baseline)\s*(?:([+\-*])\s*([0-9.eE+\-]+))?"
     r"|([+\-]?[0-9.eE+\-]+))\s*$")
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
 
 
 def parse_constraint(text):
@@ -92,7 +89,7 @@ def constraint_bound(parsed, baseline_value):
             "*": baseline_value * value}[sym]
 
 
-class OperatingPoint(_Strict):
+class OperatingPoint(Strict):
     speed_rpm: float = Field(gt=0.0, le=20000.0)
     delta_p_bar: float = Field(ge=0.0, le=1000.0)
     circuit: Literal["VT", "RT"] | None = None
@@ -100,7 +97,7 @@ class OperatingPoint(_Strict):
     weight: float = Field(default=1.0, gt=0.0, le=1e6)
 
 
-class Variables(_Strict):
+class Variables(Strict):
     symmetry: Literal["free", "mirror", "point"] = "free"
     faces: Literal["same", "separate"] = "same"
     backflow: bool = False
@@ -108,7 +105,7 @@ class Variables(_Strict):
     notch: bool = False
 
 
-class Objective(_Strict):
+class Objective(Strict):
     key: str
     sense: Literal["min", "max"] = "min"
 
@@ -120,7 +117,7 @@ class Objective(_Strict):
         return v
 
 
-class Search(_Strict):
+class Search(Strict):
     #: Sobol candidates with a buildable, short-circuit-free geometry simulated first
     initial: int = Field(default=12, ge=2, le=10000)
     #: Sobol points screened (geometry only) to find them
@@ -158,18 +155,16 @@ class Search(_Strict):
         return self
 
 
-class Final(_Strict):
+class Final(Strict):
     #: selected layouts re-simulated at full resolution (the MCDM pick first, then the
     #: front's best of the first objective)
     count: int = Field(default=1, ge=1, le=20)
 
 
-class GrooveCampaign(_Strict):
+class GrooveCampaign(CampaignBase):
     """A groove campaign: one fixed design, the groove variables, simulated objectives."""
 
-    name: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
     problem: Literal["grooves"]
-    description: str = ""
     #: a simulation YAML (relative to the campaign file) or a shipped design name
     simulation: str
     operating_points: list[OperatingPoint] = []
@@ -183,11 +178,8 @@ class GrooveCampaign(_Strict):
                                    validate_default=True)
     search: Search = Search()
     final: Final = Final()
-    mcdm: Mcdm = Mcdm()
+    #: pymoo seeds NumPy's legacy generator, which takes 32 bits
     seed: int = Field(default=1, ge=0, le=2**32 - 1)
-    n_jobs: int = Field(default=2, ge=-1, le=256)
-    execution: Execution = Execution()
-    output: str = "runs"
 
     @field_validator("objectives", mode="before")
     @classmethod
@@ -216,8 +208,6 @@ class GrooveCampaign(_Strict):
             v = list(v) + ["short_circuit_mm2 <= 0.001"]
         return v
 
-    _n_jobs = field_validator("n_jobs")(check_jobs)
-
     @model_validator(mode="after")
     def _mcdm(self):
         if len(self.objectives) != 2 and self.mcdm.weights != (0.5, 0.5):
@@ -234,8 +224,6 @@ class GrooveCampaign(_Strict):
 def simulation_path(campaign, campaign_path):
     """The simulation input of a campaign: a shipped design name, or a path resolved against
     the campaign file's folder."""
-    from gearmodel.data.design_files import parameter_set_names
-
     s = campaign.simulation
     if s in parameter_set_names():
         return s

@@ -94,6 +94,8 @@ from gearmodel.data.validation import (
     validate_model,
 )
 from gearmodel.fluid.parameters import FLUIDS
+from gearmodel.grooves.layouts import groove_layout_names
+from gearmodel.lubrication.mesh import MAX_TRIANGLES, MIN_TRIANGLES
 from gearopt.errors import InputError
 
 __all__ = ["SimulationFile", "groove_choices", "is_simulation_data", "load_simulation", "validate"]
@@ -106,8 +108,6 @@ FLUID_NAMES = tuple(FLUIDS)
 
 def groove_choices():
     """Allowed values of ``grooves``: ``none``, ``section4.4`` and the shipped layouts."""
-    from gearmodel.grooves.layouts import groove_layout_names
-
     return GROOVE_KEYWORDS + tuple(groove_layout_names())
 
 
@@ -269,8 +269,6 @@ class LateralSpec(_Strict):
     @field_validator("mesh")
     @classmethod
     def _mesh(cls, v):
-        from gearmodel.lubrication.mesh import MAX_TRIANGLES, MIN_TRIANGLES
-
         if isinstance(v, int) and not MIN_TRIANGLES <= v <= MAX_TRIANGLES:
             raise ValueError(f"lateral.mesh = {v}: allowed coarse, medium, fine or a triangle "
                              f"count in [{MIN_TRIANGLES}, {MAX_TRIANGLES}]")

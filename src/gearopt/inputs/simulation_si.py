@@ -11,13 +11,27 @@ import dataclasses
 import math
 import zipfile
 from pathlib import Path
+from typing import NamedTuple
 
-from gearmodel.data.design_files import read_design
+from gearmodel.chambers.table import GeometryTable, simulation_steps
+from gearmodel.data.design_files import DesignFile, parameter_set_names, read_design
+from gearmodel.data.families import CchgpDesign
 from gearmodel.data.validation import (
     check_keys,
     validate_model,
 )
 from gearmodel.design.pair import check_operating_geometry
+from gearmodel.grooves.layouts import get_groove_layout, layout_from_file
+from gearmodel.grooves.placement import helical_section44_layout, section44_layout
+from gearmodel.lubrication.films import LateralSettings
+from gearmodel.mechanics.casing import CasingProfile
+from gearmodel.mechanics.micromotion import MechanicsSettings
+from gearmodel.meshing.contact import dual_flank_pitch_radius
+from gearmodel.network.settings import LeakageSettings, PortSettings
+from gearmodel.profiles import cchgp as cchgp_profile
+from gearmodel.profiles.helical import helix_rotation
+from gearmodel.simulation.lateral import CCHGP_FILMS_ON_JOURNALS
+from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.units import BAR, MM, UM
 from gearopt.errors import InputError
 from gearopt.inputs.simulation import (
@@ -63,6 +77,9 @@ class Prepared:
     lateral: object = None
     #: notes for the user (e.g. a shipped groove layout rebuilt for another design)
     warnings: list = dataclasses.field(default_factory=list)
+    #: the relief grooves (:class:`gearmodel.grooves.shapes.GrooveLayout`), built once for
+    #: ``pair``; None for a CCHGP or ``grooves: none``
+    layout: object = None
 
     @property
     def grooves(self):
@@ -83,8 +100,6 @@ def _design_mapping(design, base_dir, where):
         data = dict(design)
         check_keys(data, f"{where}: design")
         return data, f"{where}: design"
-    from gearmodel.data.design_files import parameter_set_names
-
     text = str(design)
     if text not in parameter_set_names() and base_dir is not None and not Path(text).is_absolute():
         cand = Path(base_dir) / text
@@ -94,8 +109,6 @@ def _design_mapping(design, base_dir, where):
 
 
 def _involute_pair(data, where):
-    from gearmodel.data.design_files import DesignFile
-
     if data.get("family") in ("cosine",):
         raise InputError(f"{where}: family 'cosine' has no chamber model for the simulator "
                          "(allowed families: involute-asymmetric, involute-symmetric, cchgp)")
@@ -103,8 +116,6 @@ def _involute_pair(data, where):
 
 
 def _cchgp_design(data, where):
-    from gearmodel.data.families import CchgpDesign
-
     return validate_model(CchgpDesign, data, where)
 
 
@@ -115,94 +126,152 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
     ``spec.geometry.file`` give a saved table; its steps, centre distance, casing radius and
     opening angle are then used (explicit different values are an error).
     """
-    from gearmodel.chambers.table import simulation_steps
-    from gearmodel.network.settings import LeakageSettings, PortSettings
-    from gearmodel.simulation.options import OperatingPoint, SimulationOptions
-
     data, dwhere = _design_mapping(spec.design, base_dir, where)
     cchgp = data.get("family") == "cchgp"
-    g = spec.geometry
     prep = Prepared(spec=spec, where=where, family="cchgp" if cchgp else "involute",
                     design_name="", teeth=0)
-    if cchgp:
-        d = _cchgp_design(data, dwhere)
-        prep.cchgp, prep.teeth, prep.design_name = d, d.teeth, d.name or str(spec.design)
-        if g.center_distance_mm is not None:
-            raise InputError(f"{where}: geometry.center_distance_mm: not available for family "
-                             "cchgp (the pitch centre distance m_t N is used; open the axial "
-                             "leakage with leakage.axial_leakage_area_mm2)")
-        if spec.grooves not in (None, "none"):
-            raise InputError(f"{where}: grooves: '{spec.grooves}': the cchgp family takes no "
-                             "relief grooves (allowed: none)")
-        grooves = "none"
-        module_mm = d.transverse_module_mm
-        cd = to_si(d.transverse_module_mm * d.teeth, MM)
-        rc = (g.casing_radius_mm if g.casing_radius_mm is not None else d.casing_radius_mm)
-        oa = (g.opening_angle_deg if g.opening_angle_deg is not None
-              else d.casing_opening_start_deg if d.casing_opening_start_deg is not None else 60.0)
-        gap_default = (d.axial_gap_each_side_mm * 1e3 if d.axial_gap_each_side_mm is not None
-                       else 20.0)
-        ra_mm = d.addendum_radius_mm
-        if ra_mm is None:
-            from gearmodel.profiles import cchgp as cchgp_profile
+    geo = (_cchgp_geometry(prep, data, dwhere) if cchgp
+           else _involute_geometry(prep, data, dwhere, base_dir))
+    _set_geometry(prep, geo, data.get("family", "involute"), base_dir, geometry_table)
+    gap_um, mech_spec = _set_settings(prep, geo.gap_um, base_dir)
+    _set_axial_leakage(prep, spec.leakage)
+    prep.spec = _resolved_spec(prep, data, geo.grooves, gap_um, mech_spec)
+    prep.layout = _groove_layout(prep)
+    return prep
 
-            ra_mm = float(cchgp_profile.tip_radius(module_mm * d.teeth / 2.0, d.teeth,
-                                                   math.radians(d.transverse_pressure_angle_deg)))
-        if rc is not None and not rc > ra_mm:
-            raise InputError(f"{where}: geometry.casing_radius_mm = {rc:g}: allowed above the "
-                             f"tip radius {ra_mm:g} mm")
-    else:
-        pair = _involute_pair(data, dwhere)
-        if pair.module is None or pair.width is None:
-            raise InputError(f"{dwhere}: the simulator needs 'module_mm' and 'width_mm'")
-        module_mm = pair.module * 1e3
-        if g.center_distance_mm is not None:
-            pair = dataclasses.replace(pair, center_distance=to_si(g.center_distance_mm, MM))
-        prep.pair, prep.teeth = pair, pair.teeth
-        prep.design_name = pair.name or str(spec.design)
-        grooves = spec.grooves or "section4.4"
-        if grooves.lower().endswith((".yaml", ".yml")):
-            gp = Path(grooves)
-            if base_dir is not None and not gp.is_absolute():
-                gp = Path(base_dir) / gp
-            if not gp.is_file():
-                raise InputError(f"{where}: grooves: groove-layout file '{grooves}' not found "
-                                 f"(allowed: {', '.join(groove_choices())}, or a .yaml file)")
-            grooves = str(gp.resolve())   # absolute, so that simulation.yaml reruns anywhere
-            from gearmodel.grooves.layouts import layout_from_file
 
-            try:                          # refused before any work, not after the chambers
-                layout_from_file(grooves, pair)
-            except (ValueError, TypeError) as exc:
-                raise InputError(f"{where}: grooves: '{spec.grooves}': {first_line(exc)}") from None
-        if pair.center_distance is None:
-            # the chamber model's default: the dual-flank centre distance (Eq 68)
-            from gearmodel.meshing.contact import dual_flank_pitch_radius
+class _Geometry(NamedTuple):
+    """What the design gives :func:`prepare`: the ``grooves`` value of ``simulation.yaml``,
+    the module [mm], the centre distance [m], the casing radius [mm] and opening angle [deg]
+    (given or the design's; the radius may be None) and the default lateral gap [um]."""
 
-            rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,
-                                                    pair.alpha_c)
-            if not bool(exists):
-                raise InputError(f"{dwhere}: the pair has no dual-flank centre distance (Eq 68); "
-                                 "give center_distance_mm")
-            pair = dataclasses.replace(pair, center_distance=2.0 * float(rw) * pair.module)
-            prep.pair = pair
-        cd = pair.center_distance
-        rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
-                                      else 60.0)
-        gap_default = 20.0
-        # refuse a centre distance or casing the gears cannot run in before any work
-        check_operating_geometry(pair, pair.center_distance, to_si(rc, MM), where=f"{where}: geometry")
-    z = prep.teeth
+    grooves: str
+    module_mm: float
+    center_distance: float
+    casing_radius_mm: float | None
+    opening_angle_deg: float
+    gap_um: float
+
+
+def _cchgp_geometry(prep, data, dwhere):
+    """Set the CCHGP design of ``prep``; its :class:`_Geometry` (no grooves, the pitch centre
+    distance, the casing of the design file unless the geometry section gives one)."""
+    spec, where, g = prep.spec, prep.where, prep.spec.geometry
+    d = _cchgp_design(data, dwhere)
+    prep.cchgp, prep.teeth, prep.design_name = d, d.teeth, d.name or str(spec.design)
+    if g.center_distance_mm is not None:
+        raise InputError(f"{where}: geometry.center_distance_mm: not available for family "
+                         "cchgp (the pitch centre distance m_t N is used; open the axial "
+                         "leakage with leakage.axial_leakage_area_mm2)")
+    if spec.grooves not in (None, "none"):
+        raise InputError(f"{where}: grooves: '{spec.grooves}': the cchgp family takes no "
+                         "relief grooves (allowed: none)")
+    rc = (g.casing_radius_mm if g.casing_radius_mm is not None else d.casing_radius_mm)
+    oa = (g.opening_angle_deg if g.opening_angle_deg is not None
+          else d.casing_opening_start_deg if d.casing_opening_start_deg is not None else 60.0)
+    gap_default = (d.axial_gap_each_side_mm * 1e3 if d.axial_gap_each_side_mm is not None
+                   else 20.0)
+    ra_mm = d.addendum_radius_mm
+    if ra_mm is None:
+        ra_mm = float(cchgp_profile.tip_radius(d.transverse_module_mm * d.teeth / 2.0, d.teeth,
+                                               math.radians(d.transverse_pressure_angle_deg)))
+    if rc is not None and not rc > ra_mm:
+        raise InputError(f"{where}: geometry.casing_radius_mm = {rc:g}: allowed above the "
+                         f"tip radius {ra_mm:g} mm")
+    return _Geometry("none", d.transverse_module_mm, to_si(d.transverse_module_mm * d.teeth, MM),
+                     rc, oa, gap_default)
+
+
+def _involute_geometry(prep, data, dwhere, base_dir):
+    """Set the involute pair of ``prep`` (at the given, else the dual-flank centre distance,
+    checked to run in its casing); its :class:`_Geometry`."""
+    spec, where, g = prep.spec, prep.where, prep.spec.geometry
+    pair = _involute_pair(data, dwhere)
+    if pair.module is None or pair.width is None:
+        raise InputError(f"{dwhere}: the simulator needs 'module_mm' and 'width_mm'")
+    module_mm = pair.module * 1e3
+    if g.center_distance_mm is not None:
+        pair = dataclasses.replace(pair, center_distance=to_si(g.center_distance_mm, MM))
+    prep.pair, prep.teeth = pair, pair.teeth
+    prep.design_name = pair.name or str(spec.design)
+    grooves = _involute_grooves(spec.grooves, pair, where, base_dir)
+    pair = prep.pair = _with_center_distance(pair, dwhere)
+    rc, oa = g.casing_radius_mm, (g.opening_angle_deg if g.opening_angle_deg is not None
+                                  else 60.0)
+    # refuse a centre distance or casing the gears cannot run in before any work
+    check_operating_geometry(pair, pair.center_distance, to_si(rc, MM), where=f"{where}: geometry")
+    return _Geometry(grooves, module_mm, pair.center_distance, rc, oa, 20.0)
+
+
+def _involute_grooves(grooves, pair, where, base_dir):
+    """The ``grooves`` value of an involute simulation (default ``section4.4``); a
+    groove-layout file is made absolute (so that ``simulation.yaml`` reruns anywhere). Its
+    layout is built once, by :func:`_groove_layout`."""
+    grooves = grooves or "section4.4"
+    if not grooves.lower().endswith((".yaml", ".yml")):
+        return grooves
+    gp = Path(grooves)
+    if base_dir is not None and not gp.is_absolute():
+        gp = Path(base_dir) / gp
+    if not gp.is_file():
+        raise InputError(f"{where}: grooves: groove-layout file '{grooves}' not found "
+                         f"(allowed: {', '.join(groove_choices())}, or a .yaml file)")
+    return str(gp.resolve())
+
+
+def _groove_layout(prep):
+    """The relief-groove layout of ``prep.grooves`` for its operating pair (None for a CCHGP or
+    ``none``), built here once, before any work, so that a bad layout file or a layout that
+    cannot be placed on the pair is refused in one line."""
+    name, pair = prep.grooves, prep.pair
+    if prep.family == "cchgp" or name in (None, "none"):
+        return None
+    try:
+        if name == "section4.4":
+            if pair.helix_angle:
+                # helical faces need different plates (Figure 102): see the layout docstring
+                rot = float(helix_rotation(pair.width, pair.helix_angle, pair.teeth, pair.module))
+                return helical_section44_layout(pair, rot, eta=0.0, name="section4.4")
+            return section44_layout(pair, eta=0.0, name="section4.4")
+        if name.lower().endswith((".yaml", ".yml")):
+            layout = layout_from_file(name, pair)
+        else:
+            layout = get_groove_layout(name, pair)
+    except (ValueError, KeyError, TypeError) as exc:
+        raise InputError(f"{prep.where}: grooves: '{name}': {first_line(exc)}") from None
+    made_for = layout.parameters.get("design")
+    if made_for and made_for != pair.name:
+        prep.warnings.append(f"groove layout '{name}' was made for '{made_for}'; it is rebuilt "
+                             f"by the same rule for '{prep.design_name}'")
+    return layout
+
+
+def _with_center_distance(pair, dwhere):
+    """``pair`` with its centre distance, by default the chamber model's: the dual-flank
+    centre distance (Eq 68)."""
+    if pair.center_distance is not None:
+        return pair
+    rw, exists, _ = dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d,
+                                            pair.alpha_c)
+    if not bool(exists):
+        raise InputError(f"{dwhere}: the pair has no dual-flank centre distance (Eq 68); "
+                         "give center_distance_mm")
+    return dataclasses.replace(pair, center_distance=2.0 * float(rw) * pair.module)
+
+
+def _set_geometry(prep, geo, family, base_dir, geometry_table):
+    """Set the steps, centre distance, casing radius and opening angle of ``prep``; a saved
+    table (``geometry_table`` or ``geometry.file``) fixes them."""
+    g, z, where = prep.spec.geometry, prep.teeth, prep.where
     steps = g.steps
     if steps is not None and steps % (2 * z):
         raise InputError(f"{where}: geometry.steps = {steps}: must be a multiple of 2N = {2 * z} "
                          f"(allowed: {MIN_STEPS} .. 100000 in multiples of {2 * z}, e.g. "
-                         f"{simulation_steps(z, data.get('family', 'involute'))})")
-    prep.steps = simulation_steps(z, data.get("family", "involute")) if steps is None else int(steps)
-    prep.center_distance = cd
-    prep.casing_radius = to_si(rc, MM)
-    prep.opening_angle = math.radians(oa)
-    # a saved table fixes the geometry
+                         f"{simulation_steps(z, family)})")
+    prep.steps = simulation_steps(z, family) if steps is None else int(steps)
+    prep.center_distance = geo.center_distance
+    prep.casing_radius = to_si(geo.casing_radius_mm, MM)
+    prep.opening_angle = math.radians(geo.opening_angle_deg)
     gfile = g.file
     if geometry_table is None and gfile is not None:
         p = Path(gfile)
@@ -211,71 +280,95 @@ def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
         prep.geometry_file = p
         geometry_table = load_table(p, "geometry.file")
     if geometry_table is not None:
-        _adopt_table(prep, geometry_table, g, module_mm)
-    # leakage, ports, solver, operating point
+        _adopt_table(prep, geometry_table, g, geo.module_mm)
+
+
+def _set_settings(prep, gap_default, base_dir):
+    """Set the operating point, leakage, ports, solver options, mechanics and lateral films
+    of ``prep``; ``(lateral gap [um], mechanics section as resolved)``."""
+    spec, cchgp = prep.spec, prep.family == "cchgp"
     lk = spec.leakage
     gap_um = lk.lateral_gap_um if lk.lateral_gap_um is not None else gap_default
     try:
         prep.operating_point = OperatingPoint.from_delta_p(
             spec.operating_point.speed_rpm, spec.operating_point.delta_p_bar,
             spec.operating_point.inlet_bar)
-        prep.leakage = LeakageSettings(
-            enabled=lk.enabled, radial_clearance=to_si(lk.radial_clearance_um, UM),
-            lateral_gap=to_si(gap_um, UM), shaft_radius=to_si(lk.shaft_radius_mm, MM),
-            eccentricity1=tuple(to_si(x, UM) for x in lk.eccentricity1_um),
-            eccentricity2=tuple(to_si(x, UM) for x in lk.eccentricity2_um),
-            journal_drain=lk.journal_drain, couette=lk.couette)
-        pt = spec.ports
-        cc = mm2 = 1e-6
-        prep.ports = PortSettings(
-            inlet_volume=to_si(pt.inlet_volume_cm3, cc), outlet_volume=to_si(pt.outlet_volume_cm3, cc),
-            inlet_area=to_si(pt.inlet_area_mm2, mm2), outlet_area=to_si(pt.outlet_area_mm2, mm2),
-            line_volume=to_si(pt.line_volume_cm3, cc))
-        s = spec.solver
-        prep.options = SimulationOptions(
-            cq_max=s.cq_max, lambda_crit=s.lambda_crit, choking=s.choking, method=s.method,
-            rtol=s.rtol, atol=to_si(s.atol_bar, BAR), max_revolutions=s.max_revolutions,
-            min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
-            samples_per_revolution=s.samples_per_revolution,
-            restriction_iterations=s.restriction_iterations, states=s.states,
-            max_evaluations=s.max_evaluations)
+        prep.leakage = _leakage(lk, gap_um)
+        prep.ports = _ports(spec.ports)
+        prep.options = _options(spec.solver)
         prep.mechanics, mech_spec = _mechanics(spec.mechanics, cchgp, base_dir)
         prep.lateral = _lateral(spec.lateral)
     except ValueError as exc:
-        raise InputError(f"{where}: {first_line(exc)}") from None
+        raise InputError(f"{prep.where}: {first_line(exc)}") from None
     if cchgp and prep.lateral.on and prep.mechanics.micromotion:
-        from gearmodel.simulation.lateral import CCHGP_FILMS_ON_JOURNALS
+        raise InputError(CCHGP_FILMS_ON_JOURNALS.format(where=prep.where))
+    return gap_um, mech_spec
 
-        raise InputError(CCHGP_FILMS_ON_JOURNALS.format(where=where))
-    if lk.axial_leakage_area_mm2 is not None:
-        if not cchgp:
-            raise InputError(f"{where}: leakage.axial_leakage_area_mm2: only for family cchgp "
-                             "(allowed: null for involute pumps)")
-        v = lk.axial_leakage_area_mm2
-        vals = v if isinstance(v, list) else [v]
-        prep.vl_area = (tuple(to_si(a, 1e-6) for a in vals) if len(vals) > 1
-                        else to_si(vals[0], 1e-6))
-    # the fully resolved spec (what simulation.yaml holds)
+
+def _leakage(lk, gap_um):
+    """:class:`LeakageSettings` of the ``leakage`` section with the lateral gap ``gap_um``."""
+    return LeakageSettings(
+        enabled=lk.enabled, radial_clearance=to_si(lk.radial_clearance_um, UM),
+        lateral_gap=to_si(gap_um, UM), shaft_radius=to_si(lk.shaft_radius_mm, MM),
+        eccentricity1=tuple(to_si(x, UM) for x in lk.eccentricity1_um),
+        eccentricity2=tuple(to_si(x, UM) for x in lk.eccentricity2_um),
+        journal_drain=lk.journal_drain, couette=lk.couette)
+
+
+def _ports(pt):
+    """:class:`PortSettings` of the ``ports`` section."""
+    cc = mm2 = 1e-6
+    return PortSettings(
+        inlet_volume=to_si(pt.inlet_volume_cm3, cc), outlet_volume=to_si(pt.outlet_volume_cm3, cc),
+        inlet_area=to_si(pt.inlet_area_mm2, mm2), outlet_area=to_si(pt.outlet_area_mm2, mm2),
+        line_volume=to_si(pt.line_volume_cm3, cc))
+
+
+def _options(s):
+    """:class:`SimulationOptions` of the ``solver`` section."""
+    return SimulationOptions(
+        cq_max=s.cq_max, lambda_crit=s.lambda_crit, choking=s.choking, method=s.method,
+        rtol=s.rtol, atol=to_si(s.atol_bar, BAR), max_revolutions=s.max_revolutions,
+        min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
+        samples_per_revolution=s.samples_per_revolution,
+        restriction_iterations=s.restriction_iterations, states=s.states,
+        max_evaluations=s.max_evaluations)
+
+
+def _set_axial_leakage(prep, lk):
+    """Set the axial leakage area of a CCHGP (``leakage.axial_leakage_area_mm2``) [m^2]."""
+    if lk.axial_leakage_area_mm2 is None:
+        return
+    if prep.family != "cchgp":
+        raise InputError(f"{prep.where}: leakage.axial_leakage_area_mm2: only for family cchgp "
+                         "(allowed: null for involute pumps)")
+    v = lk.axial_leakage_area_mm2
+    vals = v if isinstance(v, list) else [v]
+    prep.vl_area = (tuple(to_si(a, 1e-6) for a in vals) if len(vals) > 1
+                    else to_si(vals[0], 1e-6))
+
+
+def _resolved_spec(prep, data, grooves, gap_um, mech_spec):
+    """The fully resolved spec (what ``simulation.yaml`` holds): the design inline, every
+    default filled in."""
+    spec = prep.spec
     geo = {"steps": prep.steps,
-           "center_distance_mm": None if cchgp else _round(prep.center_distance / MM),
+           "center_distance_mm": (None if prep.family == "cchgp"
+                                  else _round(prep.center_distance / MM)),
            "casing_radius_mm": None if prep.casing_radius is None else _round(prep.casing_radius / MM),
            "opening_angle_deg": _round(math.degrees(prep.opening_angle)), "file": None}
     inline = {k: v for k, v in data.items()}
-    prep.spec = spec.model_copy(update={
+    return spec.model_copy(update={
         "design": inline, "grooves": grooves,
         "name": spec.name or prep.design_name,
         "geometry": GeometrySpec(**geo),
-        "leakage": lk.model_copy(update={"lateral_gap_um": gap_um}),
+        "leakage": spec.leakage.model_copy(update={"lateral_gap_um": gap_um}),
         "mechanics": mech_spec})
-    return prep
 
 
 def _mechanics(ms, cchgp, base_dir):
     """``(MechanicsSettings, spec with the casing file's absolute path)`` of the ``mechanics``
     section."""
-    from gearmodel.mechanics.casing import CasingProfile
-    from gearmodel.mechanics.micromotion import MechanicsSettings
-
     n_centre = ms.center_distances if ms.center_distances is not None else (1 if cchgp else 2)
     if ms.micromotion and cchgp and n_centre != 1:
         raise InputError(f"mechanics.center_distances = {n_centre}: a CCHGP keeps the chamber "
@@ -307,8 +400,6 @@ def _mechanics(ms, cchgp, base_dir):
 
 def _lateral(ls):
     """:class:`LateralSettings` of the ``lateral`` section."""
-    from gearmodel.lubrication.films import LateralSettings
-
     return LateralSettings(model=ls.model, mesh=ls.mesh, gap=ls.gap_um * UM, axial=ls.axial,
                            pistons=tuple(d * MM for d in ls.pistons_mm), steps=ls.steps,
                            min_film=ls.min_film_um * UM, wedge=ls.wedge)
@@ -330,8 +421,6 @@ def first_line(exc):
 
 def load_table(path, what="--geometry"):
     """A saved :class:`GeometryTable`; a missing or unreadable file is an :class:`InputError`."""
-    from gearmodel.chambers.table import GeometryTable
-
     p = Path(path)
     if not p.is_file():
         raise InputError(f"{what} {p}: geometry file not found (a geometry.npz written by "

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from pymoo.core.problem import Problem
 
+from gearmodel.design.objectives import OBJECTIVE_CAP
+from gearmodel.profiles import cosine
 from gearopt.problems.space import DesignSpace
 
 __all__ = ["CosinePumpProblem"]
@@ -47,9 +49,6 @@ class CosinePumpProblem(Problem):
         return self.NAMES
 
     def evaluate_model(self, X):
-        from gearmodel.design.objectives import OBJECTIVE_CAP
-        from gearmodel.profiles import cosine
-
         beta = np.atleast_2d(X)[:, 0]
         z = self.teeth
         G = np.column_stack([cosine.beta_lower_bound() - beta,
@@ -76,8 +75,6 @@ class CosinePumpProblem(Problem):
         out["F"], out["G"] = e.F, e.G
 
     def summary(self, X):
-        from gearmodel.profiles import cosine
-
         e = self.evaluate_model(X)
         beta = np.atleast_2d(X)[:, 0]
         return {"tip_radius": e.tip_radius,

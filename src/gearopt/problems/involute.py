@@ -6,6 +6,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from gearmodel import ConstraintSettings, evaluate
+from gearmodel.design.objectives import robust_of1
 from gearopt.problems.space import DesignSpace
 
 __all__ = ["InvolutePumpProblem"]
@@ -17,7 +18,7 @@ class InvolutePumpProblem(Problem):
 
     def __init__(self, teeth, space=None, settings=None, robust=()):
         #: ``(tolerance [m], module [m], samples)``: OF1 is the worst case over the centre
-        #: distances from dual flank to dual flank + tolerance (issue 12)
+        #: distances from dual flank to dual flank + tolerance
         self.robust = tuple(robust or ())
         self.teeth = int(teeth)
         self.space = space or DesignSpace.create()
@@ -35,8 +36,6 @@ class InvolutePumpProblem(Problem):
         return evaluate(self.teeth, self.space.to_model(X), self.settings)
 
     def _robust_of1(self, e):
-        from gearmodel.design.objectives import robust_of1
-
         tol, module, samples = self.robust
         worst, single = robust_of1(e.outer_radius, e.pitch_radius_dual_flank, self.teeth,
                                    e.X[:, 0], e.X[:, 3], e.X[:, 4], tol, module, samples)

@@ -13,6 +13,7 @@ __all__ = ["DesignSpace", "TABLE14_BOUNDS"]
 
 #: Table 14 bounds (module units; pressure angles in degrees at this edge)
 from gearmodel.design.evaluation import USER_VARIABLES
+from gearmodel.profiles import cosine
 
 TABLE14_BOUNDS = {
     "x": (-1.0, 2.0),
@@ -27,6 +28,10 @@ ASYMMETRIC_VARS = USER_VARIABLES
 SYMMETRIC_VARS = tuple(v for v in USER_VARIABLES if v not in ("alpha_c_deg", "rho_c"))
 COSINE_VARS = ("beta",)
 INVOLUTE_FAMILIES = ("involute-asymmetric", "involute-symmetric")
+
+
+#: the families a design space is built for
+FAMILIES = (*INVOLUTE_FAMILIES, "cosine")
 
 
 @dataclass(frozen=True)
@@ -44,10 +49,10 @@ class DesignSpace:
     @classmethod
     def create(cls, family="involute-asymmetric", bounds=None, teeth=None):
         """The space of ``family``; the cosine family's default ``beta`` bounds are Eqs 57 and
-        49 for ``teeth`` (Section 8.2)."""
+        49 for ``teeth`` (Section 8.2). An unknown family is refused (``ValueError``)."""
+        if family not in FAMILIES:
+            raise ValueError(f"family = {family!r}: allowed {', '.join(FAMILIES)}")
         if family == "cosine":
-            from gearmodel.profiles import cosine
-
             b = {"beta": (cosine.beta_lower_bound(), float(cosine.beta_upper_bound(teeth)))}
             b.update({k: v for k, v in (bounds or {}).items() if k in COSINE_VARS and v})
             return cls(family, (("beta", tuple(map(float, b["beta"]))),))

@@ -1,1 +1,3 @@
-"""HTML reports (plotly, one self-contained file): campaign, geometry and simulation reports."""
+"""HTML reports (plotly, one self-contained file each) read from results: the campaign report,
+the geometry, simulation (with its mechanics and lateral-film views), ripple, operating-map and
+groove-campaign reports, and their shared HTML helpers."""

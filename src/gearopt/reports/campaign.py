@@ -35,11 +35,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from gearopt.campaign.atomic import write_text
 from gearopt.reports.campaign_data import (
     campaign_teeth,
     load_curves,
     load_run,
+    ranking,
     valid_designs,
 )
 from gearopt.reports.campaign_designs import (
@@ -59,7 +59,8 @@ from gearopt.reports.campaign_fronts import (
     fig_selected,
     tip_widths,
 )
-from gearopt.reports.html import CSS, esc, render
+from gearopt.reports.html import CSS, TEMPLATE, color, esc, render
+from gearopt.storage.atomic import write_text
 
 __all__ = ["build_report", "REPORT_NAME", "FIGURE_IDS"]
 
@@ -104,123 +105,14 @@ def _page(run_dir):
     campaign, ev, pareto, selected, conv, notes = load_run(run_dir)
     family = str(campaign.get("family") or "involute-asymmetric")
     name = str(campaign.get("name") or run_dir.name)
-    teeth = campaign_teeth(campaign)
-    for df in (ev, pareto, selected):
-        if "teeth" in df.columns:
-            teeth += [int(z) for z in df["teeth"].dropna().unique()]
-    teeth = sorted(set(teeth))
+    teeth = _all_teeth(campaign, (ev, pareto, selected))
     designs = valid_designs(selected)
     curves = load_curves(run_dir, notes)
-    feasible_teeth = set()
-    if {"teeth", "feasible"}.issubset(ev.columns):
-        feasible_teeth = set(int(z) for z in ev.loc[ev["feasible"], "teeth"].unique())
-    chosen = set(int(v) for v in designs["teeth"]) if "teeth" in designs.columns else set()
-    missing = [z for z in teeth if z not in chosen]
-    missing_msgs = []
-    for z in missing:
-        why = ("no feasible design was found" if (ev.empty or z not in feasible_teeth)
-               else "no design was selected")
-        missing_msgs.append(f"z = {z}: {why}.")
-
-    sections = []  # (title, text, figure or None, div id, empty message)
-    sections.append((
-        "(a) Pareto fronts",
-        "Non-dominated designs of each tooth count in the objective plane, flow non-uniformity "
-        "OF1 = δ/Q_mean (Eq 303, in %) against pump volume per displacement OF2 (Eq 306), with "
-        "the global front over all tooth counts (dashed) and the designs chosen by the MCDM "
-        "(stars); compare Figure 202 of the dissertation.",
-        _safe(fig_pareto, notes, pareto, selected, teeth), FIGURE_IDS[0],
-        "No Pareto front is available."))
-    cloud = _safe(fig_cloud, notes, ev, pareto, teeth)
-    cloud_fig = cloud[0] if cloud else None
-    sections.append((
-        "(b) Feasible Sobol designs",
-        "The feasible designs of the Sobol start sample and the Pareto front of the same tooth "
-        "count (choose the tooth count in the menu at the top right); compare Figure 203.",
-        cloud_fig, FIGURE_IDS[1], "No feasible Sobol design is available."))
-    sections.append((
-        "(c) Selected designs",
-        "One design per tooth count, chosen on its Pareto front by the MCDM method named in the "
-        "table. Lengths are in module units (multiply by the module), pressure angles in "
-        "degrees, OF1 in %. CR is the profile contact ratio (Eq 19), BC the backlash check "
-        "(Eq 25); 'active constraints' are those at their bound.",
-        _safe(fig_selected, notes, designs), FIGURE_IDS[2], "No selected design is available."))
-    if campaign.get("family") == "cosine" and "beta" in selected.columns:
-        sections.append((
-            "(d) Gear pairs",
-            "Each selected cosine-rack gear (Eqs 42-47) meshing with its identical mate; the "
-            "tooth count and beta = A/m are given above each pair; lengths in module units.",
-            _safe(fig_pairs_cosine, notes, curves, notes), FIGURE_IDS[3],
-            "No selected design to draw."))
-        sections.append((
-            "(e) Kinematic flow",
-            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
-            "Q/(m² b ω) = r_a² − r_p² − u² (Eq 307) with u the distance from the pitch point "
-            "to the nearest contact point on the meshing curve.",
-            _safe(fig_flow_cosine, notes, curves, notes), FIGURE_IDS[4],
-            "No selected design to evaluate."))
-    else:
-        sections.append((
-            "(d) Gear pairs",
-            "Each selected gear meshing with its identical mate at the dual-flank (zero-backlash) "
-            "centre distance a = 2 r'_p (Eqs 68-70), drawn from the generated profile: rack-cut "
-            "root fillets, involutes from the undercut radius r_uc to the tip; compare Figure 201. "
-            "Blue: gear 1 (driving), orange: gear 2; dashed: the dual-flank pitch circles; lengths "
-            "in module units. Zoom in on the mesh to see the contact on both flanks.",
-            _safe(fig_pairs, notes, curves, notes), FIGURE_IDS[3], "No selected design to draw."))
-        sections.append((
-            "(e) Kinematic flow",
-            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
-            "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
-            "the coast and the drive flank in dual-flank operation; compare Figure 75.",
-            _safe(fig_flow, notes, curves, notes), FIGURE_IDS[4], "No selected design to evaluate."))
-
-    tws = tip_widths(pareto, selected)
-    sweep_note = (" In this tip-width sweep each (TW, z) problem has its own curve." if len(tws) > 1 else "")
-    sections.append((
-        "(f) Convergence",
-        "Hypervolume of the feasible non-dominated set per NSGA-II generation, with the "
-        "objectives divided by each problem's reference point so that all tooth counts share "
-        "one axis. Thick lines: all islands of a problem pooled; the single islands are thin "
-        "and hidden (click their legend entries)." + sweep_note,
-        _safe(fig_convergence, notes, conv, teeth, tws, notes), FIGURE_IDS[5],
-        "No convergence history is available (convergence.csv)."))
-    sections.append((
-        "(g) Front designs in parallel coordinates",
-        "Every design on the per-tooth-count Pareto fronts as one line through its tooth count, "
-        "design variables (module units, degrees) and objectives, coloured by tooth count; drag "
-        "along an axis to filter.",
-        _safe(fig_parcoords, notes, pareto, teeth, tws), FIGURE_IDS[6],
-        "No Pareto front is available."))
-    sections.append((
-        "(h) Binding constraints on the front",
-        "For each tooth count, the share of its front designs on which each constraint is at "
-        "its bound (Section 8.1.3 observes that the optima sit on the contact-ratio bound "
-        "Eq 299 and the tip-width bound Eq 298). Hover over a cell for the constraint.",
-        _safe(fig_active, notes, pareto, teeth, tws, notes), FIGURE_IDS[7],
-        "No binding-constraint information is available."))
-    method, weights = campaign_mcdm(campaign, notes)
-    sections.append((
-        "(i) MCDM pick against the weights",
-        f"The design the MCDM method '{method}' picks on each tooth count's front as the weight "
-        "of OF1 goes from 0 to 1 in 21 steps (weights (w, 1 − w); w = 1 picks the OF1 minimum, "
-        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. Choose "
-        "one tooth count in the menu to zoom in on its front.",
-        _safe(fig_mcdm, notes, pareto, teeth, tws, method, weights), FIGURE_IDS[8],
-        "No Pareto front is available."))
-
-    parts = []
-    first = True
-    for title, text, fig, div_id, empty in sections:
-        parts.append(f"<h2>{esc(title)}</h2>\n<p>{esc(text)}</p>")
-        if title.startswith("(b)") or title.startswith("(c)") or title.startswith("(d)"):
-            parts.extend(f"<p class='note'>{esc(m)}</p>" for m in missing_msgs)
-        if fig is None:
-            parts.append(f"<p class='note'>{esc(empty)}</p>")
-            continue
-        parts.append(f"<div class='figure'>{render(fig, div_id, first)}</div>")
-        first = False
-
+    missing_msgs = _missing_messages(ev, designs, teeth)
+    sections = (_front_sections(ev, pareto, selected, designs, teeth, notes)
+                + _design_sections(campaign, selected, curves, notes)
+                + _search_sections(campaign, pareto, selected, conv, teeth, notes))
+    parts, first = _section_parts(sections, missing_msgs)
     parts.extend(_robust_section(pareto, teeth, notes, first))
     parts.extend(_verified_sections(run_dir, notes))
     stamp = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
@@ -248,12 +140,152 @@ Tooth counts: {esc(", ".join(str(z) for z in teeth) or "none")}.</p>
 """
 
 
-def _robust_section(pareto, teeth, notes, first):
-    """With a robust OF1 (issue 12): the robust front of each tooth count beside the nominal
-    front of the same evaluations, and how many front designs change contact mode."""
-    import plotly.graph_objects as go
+def _all_teeth(campaign, frames):
+    """The sorted tooth counts of the campaign and of the ``frames`` (evaluations, fronts,
+    selected designs)."""
+    teeth = campaign_teeth(campaign)
+    for df in frames:
+        if "teeth" in df.columns:
+            teeth += [int(z) for z in df["teeth"].dropna().unique()]
+    return sorted(set(teeth))
 
-    from gearopt.reports.html import TEMPLATE, color
+
+def _missing_messages(ev, designs, teeth):
+    """A note per tooth count without a selected design, saying why."""
+    feasible_teeth = set()
+    if {"teeth", "feasible"}.issubset(ev.columns):
+        feasible_teeth = set(int(z) for z in ev.loc[ev["feasible"], "teeth"].unique())
+    chosen = set(int(v) for v in designs["teeth"]) if "teeth" in designs.columns else set()
+    missing = [z for z in teeth if z not in chosen]
+    missing_msgs = []
+    for z in missing:
+        why = ("no feasible design was found" if (ev.empty or z not in feasible_teeth)
+               else "no design was selected")
+        missing_msgs.append(f"z = {z}: {why}.")
+    return missing_msgs
+
+
+# a section of the page: (title, text, figure or None, div id, empty message)
+def _front_sections(ev, pareto, selected, designs, teeth, notes):
+    """Sections (a) to (c): the Pareto fronts, the feasible Sobol designs and the selected
+    designs."""
+    sections = [(
+        "(a) Pareto fronts",
+        "Non-dominated designs of each tooth count in the objective plane, flow non-uniformity "
+        "OF1 = δ/Q_mean (Eq 303, in %) against pump volume per displacement OF2 (Eq 306), with "
+        "the global front over all tooth counts (dashed) and the designs chosen by the MCDM "
+        "(stars); compare Figure 202 of the dissertation.",
+        _safe(fig_pareto, notes, pareto, selected, teeth), FIGURE_IDS[0],
+        "No Pareto front is available.")]
+    cloud = _safe(fig_cloud, notes, ev, pareto, teeth)
+    cloud_fig = cloud[0] if cloud else None
+    sections.append((
+        "(b) Feasible Sobol designs",
+        "The feasible designs of the Sobol start sample and the Pareto front of the same tooth "
+        "count (choose the tooth count in the menu at the top right); compare Figure 203.",
+        cloud_fig, FIGURE_IDS[1], "No feasible Sobol design is available."))
+    sections.append((
+        "(c) Selected designs",
+        "One design per tooth count, chosen on its Pareto front by the MCDM method named in the "
+        "table. Lengths are in module units (multiply by the module), pressure angles in "
+        "degrees, OF1 in %. CR is the profile contact ratio (Eq 19), BC the backlash check "
+        "(Eq 25); 'active constraints' are those at their bound.",
+        _safe(fig_selected, notes, designs), FIGURE_IDS[2], "No selected design is available."))
+    return sections
+
+
+def _design_sections(campaign, selected, curves, notes):
+    """Sections (d) and (e): the selected gear pairs and their kinematic flow (cosine-rack or
+    involute)."""
+    if campaign.get("family") == "cosine" and "beta" in selected.columns:
+        return [(
+            "(d) Gear pairs",
+            "Each selected cosine-rack gear (Eqs 42-47) meshing with its identical mate; the "
+            "tooth count and beta = A/m are given above each pair; lengths in module units.",
+            _safe(fig_pairs_cosine, notes, curves, notes), FIGURE_IDS[3],
+            "No selected design to draw."), (
+            "(e) Kinematic flow",
+            "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+            "Q/(m² b ω) = r_a² − r_p² − u² (Eq 307) with u the distance from the pitch point "
+            "to the nearest contact point on the meshing curve.",
+            _safe(fig_flow_cosine, notes, curves, notes), FIGURE_IDS[4],
+            "No selected design to evaluate.")]
+    return [(
+        "(d) Gear pairs",
+        "Each selected gear meshing with its identical mate at the dual-flank (zero-backlash) "
+        "centre distance a = 2 r'_p (Eqs 68-70), drawn from the generated profile: rack-cut "
+        "root fillets, involutes from the undercut radius r_uc to the tip; compare Figure 201. "
+        "Blue: gear 1 (driving), orange: gear 2; dashed: the dual-flank pitch circles; lengths "
+        "in module units. Zoom in on the mesh to see the contact on both flanks.",
+        _safe(fig_pairs, notes, curves, notes), FIGURE_IDS[3], "No selected design to draw."), (
+        "(e) Kinematic flow",
+        "Instantaneous kinematic flow of each selected pair over one angular pitch, "
+        "Q/(m² b ω) = r_a² − r'_p² − u² (Eq 125), with the contact point u alternating between "
+        "the coast and the drive flank in dual-flank operation; compare Figure 75.",
+        _safe(fig_flow, notes, curves, notes), FIGURE_IDS[4], "No selected design to evaluate.")]
+
+
+def _search_sections(campaign, pareto, selected, conv, teeth, notes):
+    """Sections (f) to (i): the convergence, the front designs in parallel coordinates, the
+    binding constraints and the MCDM pick against the weights."""
+    tws = tip_widths(pareto, selected)
+    sweep_note = (" In this tip-width sweep each (TW, z) problem has its own curve." if len(tws) > 1 else "")
+    sections = [(
+        "(f) Convergence",
+        "Hypervolume of the feasible non-dominated set per NSGA-II generation, with the "
+        "objectives divided by each problem's reference point so that all tooth counts share "
+        "one axis. Thick lines: all islands of a problem pooled; the single islands are thin "
+        "and hidden (click their legend entries)." + sweep_note,
+        _safe(fig_convergence, notes, conv, teeth, tws, notes), FIGURE_IDS[5],
+        "No convergence history is available (convergence.csv).")]
+    sections.append((
+        "(g) Front designs in parallel coordinates",
+        "Every design on the per-tooth-count Pareto fronts as one line through its tooth count, "
+        "design variables (module units, degrees) and objectives, coloured by tooth count; drag "
+        "along an axis to filter.",
+        _safe(fig_parcoords, notes, pareto, teeth, tws), FIGURE_IDS[6],
+        "No Pareto front is available."))
+    sections.append((
+        "(h) Binding constraints on the front",
+        "For each tooth count, the share of its front designs on which each constraint is at "
+        "its bound (Section 8.1.3 observes that the optima sit on the contact-ratio bound "
+        "Eq 299 and the tip-width bound Eq 298). Hover over a cell for the constraint.",
+        _safe(fig_active, notes, pareto, teeth, tws, notes), FIGURE_IDS[7],
+        "No binding-constraint information is available."))
+    method, weights = campaign_mcdm(campaign, notes)
+    sections.append((
+        "(i) MCDM pick against the weights",
+        f"The design the MCDM method '{method}' picks on each tooth count's front as the weight "
+        "of OF1 goes from 0 to 1 in 21 steps (weights (w, 1 − w); w = 1 picks the OF1 minimum, "
+        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. Choose "
+        "one tooth count in the menu to zoom in on its front.",
+        _safe(fig_mcdm, notes, pareto, teeth, tws, method, weights), FIGURE_IDS[8],
+        "No Pareto front is available."))
+    return sections
+
+
+def _section_parts(sections, missing_msgs):
+    """The HTML of the sections (the notes on missing tooth counts under (b) to (d)) and
+    whether the page still needs plotly.js (no figure drawn yet)."""
+    parts = []
+    first = True
+    for title, text, fig, div_id, empty in sections:
+        parts.append(f"<h2>{esc(title)}</h2>\n<p>{esc(text)}</p>")
+        if title.startswith("(b)") or title.startswith("(c)") or title.startswith("(d)"):
+            parts.extend(f"<p class='note'>{esc(m)}</p>" for m in missing_msgs)
+        if fig is None:
+            parts.append(f"<p class='note'>{esc(empty)}</p>")
+            continue
+        parts.append(f"<div class='figure'>{render(fig, div_id, first)}</div>")
+        first = False
+    return parts, first
+
+
+def _robust_section(pareto, teeth, notes, first):
+    """With a robust OF1 (the worst case over the centre-distance tolerance band): the robust
+    front of each tooth count beside the nominal front of the same evaluations, and how many
+    front designs change contact mode."""
+    import plotly.graph_objects as go
 
     if "front" not in pareto.columns or not (pareto["front"].astype(str) == "nominal").any():
         return []
@@ -286,10 +318,6 @@ def _robust_section(pareto, teeth, notes, first):
 def _verified_sections(run_dir, notes):
     """A section per ``verified*.csv`` of ``gearopt verify``: the kinematic picks ranked by
     their simulated flow-ripple RMS at each operating point."""
-    import pandas as pd
-
-    from gearopt.services.verify import ranking
-
     out = []
     for path in sorted(run_dir.glob("verified*.csv")):
         try:

@@ -121,3 +121,18 @@ def load_curves(run_dir, notes):
                      "(gearopt report RUN_DIR writes it).")
         return None
     return _read_table(path, notes, pd.read_parquet)
+
+
+def ranking(frame):
+    """The verified rows ranked per operating point by the simulated flow-ripple RMS (1 best),
+    beside the kinematic rank by OF1; failed rows last."""
+    if frame.empty:
+        return frame
+    out = frame.copy()
+    keys = ["speed_rpm", "delta_p_bar", "circuit"]
+    ok = out["status"] == "ok"
+    out["simulated_rank"] = np.nan
+    out.loc[ok, "simulated_rank"] = out[ok].groupby(keys)["flow_ripple_rms_lpm"].rank()
+    if "of1" in out.columns:
+        out["kinematic_rank"] = out.groupby(keys)["of1"].rank()
+    return out.sort_values(keys + ["simulated_rank"]).reset_index(drop=True)

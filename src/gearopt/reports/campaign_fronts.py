@@ -8,7 +8,9 @@ import math
 import numpy as np
 import pandas as pd
 
+from gearmodel.design.constraints import DESCRIPTIONS, EXPLICIT, IMPLICIT
 from gearopt.reports.html import TEMPLATE, color, is_finite, is_missing
+from gearopt.search.mcdm import METHODS, select
 
 __all__ = ["mcdm_sweep", "active_fractions"]
 # --------------------------------------------------------------------------------------
@@ -340,8 +342,6 @@ def active_fractions(pareto, teeth=None, tws=None):
         Fractions and counts (index: group label, columns: constraint names in the order of
         :mod:`gearmodel.design.constraints`, then unknown names) and the front size per group.
     """
-    from gearmodel.design.constraints import EXPLICIT, IMPLICIT
-
     front = _teeth_front(pareto)
     if "active_constraints" not in front.columns:
         raise KeyError("active_constraints")
@@ -366,8 +366,6 @@ def active_fractions(pareto, teeth=None, tws=None):
 
 def fig_active(pareto, teeth, tws, notes):
     import plotly.graph_objects as go
-
-    from gearmodel.design.constraints import DESCRIPTIONS
 
     front = _teeth_front(pareto)
     if front.empty:
@@ -405,8 +403,6 @@ def mcdm_sweep(F, method="linear", n=21):
     Returns ``(w, index)``: ``n`` weights and the row of ``F`` that
     :func:`gearopt.search.mcdm.select` picks with weights ``(w, 1 - w)``.
     """
-    from gearopt.search.mcdm import select
-
     F = np.atleast_2d(np.asarray(F, dtype=float))
     w = np.linspace(0.0, 1.0, int(n))
     idx = np.array([select(F, method, (wi, 1.0 - wi)).index for wi in w], dtype=int)
@@ -414,8 +410,6 @@ def mcdm_sweep(F, method="linear", n=21):
 
 
 def campaign_mcdm(campaign, notes):
-    from gearopt.search.mcdm import METHODS
-
     m = campaign.get("mcdm") if isinstance(campaign.get("mcdm"), dict) else {}
     method = str(m.get("method") or "linear")
     if method not in METHODS:
@@ -436,8 +430,6 @@ def campaign_mcdm(campaign, notes):
 def fig_mcdm(pareto, teeth, tws, method, weights):
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
-
-    from gearopt.search.mcdm import select
 
     front = _teeth_front(pareto)
     if front.empty:

@@ -1,4 +1,4 @@
-"""The lateral-film views of a simulation report (issue 11; Figures 153-155, 157): read from
+"""The lateral-film views of a simulation report (Figures 153-155, 157): read from
 ``films.npz`` (the arrays of :func:`gearopt.services.simulate.films_arrays`), nothing
 recomputed. The nodal fields are drawn on a regular grid by linear interpolation inside the
 face mesh's own triangles (display only)."""

@@ -1,4 +1,4 @@
-"""The HTML report of a groove campaign (issue 12): the front with the baseline, the groove
+"""The HTML report of a groove campaign: the front with the baseline, the groove
 drawings over the gear outlines (Figure 213), and the outlet flow and tooth-space pressure of
 the baseline against the selected layout. It reads the run folder only."""
 

@@ -1,5 +1,6 @@
-"""The mechanics views of a simulation report (issue 10; Figures 131, 135b, 136, 137, 152): read
-from ``forces.parquet`` (and a wear run's casing profile), nothing recomputed."""
+"""The mechanics views of a simulation report (the loads on the gears and, with moving gears,
+their micro-motion; Figures 131, 135b, 136, 137, 152): read from ``forces.parquet`` (and a wear
+run's casing profile), nothing recomputed."""
 
 from __future__ import annotations
 
@@ -21,12 +22,23 @@ def mechanics_figures(forces, summary, casing=None):
         ``theta_deg`` and ``depth_um`` (label -> array) of a worn casing
         (:func:`casing_views`).
     """
-    import plotly.graph_objects as go
-    from plotly.subplots import make_subplots
-
     deg = forces["phi_deg"].to_numpy()
-    figs = []
-    # axial force components (Figure 137)
+    mech = summary.get("mechanics") or {}
+    figs = [_axial_forces(forces, deg, mech), _tilting_moments(forces, deg),
+            _bearing_loads(forces, deg)]
+    if "bearing_driver_top_ex_um" not in forces.columns:
+        return figs
+    figs += [_journal_orbits(forces, mech), _micro_motion(forces, deg, mech),
+             _tip_gaps(forces)]
+    if casing is not None:
+        figs.append(_casing_wear(casing))
+    return figs
+
+
+def _axial_forces(forces, deg, mech):
+    """The axial force components of both gears (Figure 137)."""
+    import plotly.graph_objects as go
+
     fig = go.Figure()
     for gear in ("driver", "driven"):
         for part in ("pressure", "contact"):
@@ -35,14 +47,20 @@ def mechanics_figures(forces, summary, casing=None):
         total = forces[f"{gear}_Fz_pressure_N"] + forces[f"{gear}_Fz_contact_N"]
         fig.add_trace(go.Scatter(x=deg, y=total, mode="lines", name=f"{gear}: total",
                                  line={"width": 3}))
-    eq262 = (summary.get("mechanics") or {}).get("eq262_axial_force_N")
+    eq262 = mech.get("eq262_axial_force_N")
     if eq262:
         fig.add_trace(go.Scatter(x=[deg[0], deg[-1]], y=[eq262, eq262], mode="lines",
                                  name="Eq 262 (driver, magnitude)", line={"dash": "dot"}))
     fig.update_layout(title="Axial forces on the gears: pressure and contact parts (Figure 137)",
                       xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="force [N]")
-    figs.append(fig)
-    # tilting moments (Figure 152)
+    return fig
+
+
+def _tilting_moments(forces, deg):
+    """The tilting moments from pressure and contact of both gears (Figure 152)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
     fig = make_subplots(rows=1, cols=2, subplot_titles=("driver", "driven"))
     for c, gear in enumerate(("driver", "driven")):
         for axis in "xy":
@@ -52,7 +70,14 @@ def mechanics_figures(forces, summary, casing=None):
         fig.update_xaxes(title_text="shaft angle of gear 1 [deg]", row=1, col=c + 1)
     fig.update_yaxes(title_text="moment about the gear centre [N m]", row=1, col=1)
     fig.update_layout(title="Tilting moments from pressure and contact (Figure 152)", height=420)
-    figs.append(fig)
+    return fig
+
+
+def _bearing_loads(forces, deg):
+    """The load magnitude of each bearing (with the mesh springs and the casing when the
+    gears move)."""
+    import plotly.graph_objects as go
+
     total = "_total" if "bearing_driver_top_Fx_total_N" in forces.columns else ""
     fig = go.Figure()
     for name in BEARINGS:
@@ -61,11 +86,15 @@ def mechanics_figures(forces, summary, casing=None):
     fig.update_layout(title="Bearing loads" + (" (pressure, contact, mesh correction and casing)"
                                                if total else " (pressure and contact)"),
                       xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="load [N]")
-    figs.append(fig)
-    if "bearing_driver_top_ex_um" not in forces.columns:
-        return figs
-    # journal orbits in their clearance circles (Figure 136)
-    clearance = (summary.get("mechanics") or {}).get("journal_clearance_um")
+    return fig
+
+
+def _journal_orbits(forces, mech):
+    """The journal orbits in their clearance circles (Figure 136)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    clearance = mech.get("journal_clearance_um")
     fig = make_subplots(rows=1, cols=2, subplot_titles=("driver", "driven"))
     for c, gear in enumerate(("driver", "driven")):
         for face in ("bottom", "top"):
@@ -84,7 +113,15 @@ def mechanics_figures(forces, summary, casing=None):
         fig.update_yaxes(title_text="y (towards the outlet) [um]", row=1, col=c + 1)
     fig.update_layout(title="Journal orbits in the bearings (Figure 136; top and bottom differ: "
                             "tilt)", height=480)
-    figs.append(fig)
+    return fig
+
+
+def _micro_motion(forces, deg, mech):
+    """The journal eccentricities and the centre distance against the dual-flank distance
+    over the revolution."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
     fig = make_subplots(rows=2, cols=1, vertical_spacing=0.14,
                         subplot_titles=("journal eccentricities [um]", "centre distance - "
                                         "dual-flank distance [um] (below 0: the mesh springs "
@@ -94,7 +131,6 @@ def mechanics_figures(forces, summary, casing=None):
             fig.add_trace(go.Scatter(x=deg, y=forces[f"bearing_{name}_e{axis}_um"],
                                      mode="lines", name=f"{name.replace('_', ' ')} {axis}"),
                           row=1, col=1)
-    mech = summary.get("mechanics") or {}
     dual, ref = mech.get("center_distance_mean_mm"), mech.get("dual_flank_distance_mm")
     for face in ("bottom", "top"):
         cd = forces[f"center_distance_{face}_mm"].to_numpy()
@@ -104,8 +140,13 @@ def mechanics_figures(forces, summary, casing=None):
     fig.update_xaxes(title_text="shaft angle of gear 1 [deg]", row=2, col=1)
     fig.update_layout(title="Micro-motion over the revolution" + (
         f" (mean centre distance {dual:.5f} mm)" if dual else ""), height=700)
-    figs.append(fig)
-    # the radial gap around the casing (Figure 135b)
+    return fig
+
+
+def _tip_gaps(forces):
+    """The radial gap of one tooth tip of each gear around the casing (Figure 135b)."""
+    import plotly.graph_objects as go
+
     fig = go.Figure()
     for gear in ("driver", "driven") if "driver_tip0_gap_um" in forces.columns else ():
         th = forces[f"{gear}_tip0_theta_deg"].to_numpy()
@@ -118,16 +159,20 @@ def mechanics_figures(forces, summary, casing=None):
                             "only, 270 deg is the inlet side; below 0: into a rigid casing)",
                       xaxis_title="tip angle at the gear centre, from +x [deg]",
                       yaxis_title="gap [um]")
-    figs.append(fig)
-    if casing is not None:
-        fig = go.Figure()
-        for label, depth in casing["depth_um"].items():
-            fig.add_trace(go.Scatter(x=casing["theta_deg"], y=depth, mode="lines", name=label))
-        fig.update_layout(title="Casing wear after the break-in (Figure 131): depth of the bore "
-                                "at three axial sections",
-                          xaxis_title="bore angle from +x [deg]", yaxis_title="wear depth [um]")
-        figs.append(fig)
-    return figs
+    return fig
+
+
+def _casing_wear(casing):
+    """The wear depth of the bores after a break-in (Figure 131)."""
+    import plotly.graph_objects as go
+
+    fig = go.Figure()
+    for label, depth in casing["depth_um"].items():
+        fig.add_trace(go.Scatter(x=casing["theta_deg"], y=depth, mode="lines", name=label))
+    fig.update_layout(title="Casing wear after the break-in (Figure 131): depth of the bore "
+                            "at three axial sections",
+                      xaxis_title="bore angle from +x [deg]", yaxis_title="wear depth [um]")
+    return fig
 
 
 def casing_views(casing):

@@ -62,74 +62,113 @@ def build_ripple_report(frame, harmonics, summary, study_series=None):
     study_series : dict, optional
         Per configuration ``{"s2_vt": array, "s2_rt": array}`` [m^3/s] of the impedance study.
     """
-    import plotly.graph_objects as go
-    from plotly.subplots import make_subplots
-
     z = int(summary.get("teeth", 1))
     deg = frame["phi_deg"].to_numpy()
     window = deg < 2.0 * 360.0 / z                      # two pitches
-    figs = []
+    figs = [("Superposition", _superposition_figure(frame, window)),
+            ("Kinematic source", _source_figure(frame, window, summary))]
+    if "s2_linear_lpm" in frame.columns:
+        figs.append(("Pressurization", _pressurization_figure(frame, window)))
+    curves = summary.get("figure195")
+    if curves:
+        figs.append(("Single DC", _single_dc_figure(curves)))
+    figs.append(("Harmonics", _harmonics_figure(harmonics)))
+    imp = summary.get("impedance")
+    if imp and study_series:
+        figs.append(("C1-C4", _configurations_figure(study_series, deg, window)))
+        figs.append(("Impedance", _impedance_figure(imp)))
+    return _page(figs, harmonics, summary)
 
-    def line(fig, col, name, dash=None, width=2, row=None, i=0):
-        if col not in frame.columns:
-            return
-        y = frame[col].to_numpy()
-        kw = {"row": row, "col": 1} if row else {}
-        fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window], name=name,
-                                 mode="lines", line={"dash": dash, "width": width,
-                                                     "color": color(i)}), **kw)
+
+def _line(fig, frame, window, col, name, dash=None, width=2, i=0):
+    """The ripple (mean removed) of column ``col`` over the ``window`` (two pitches), if the
+    frame has it."""
+    import plotly.graph_objects as go
+
+    if col not in frame.columns:
+        return
+    deg = frame["phi_deg"].to_numpy()
+    y = frame[col].to_numpy()
+    fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window], name=name,
+                             mode="lines", line={"dash": dash, "width": width,
+                                                 "color": color(i)}))
+
+
+def _superposition_figure(frame, window):
+    """S1 + S2 against the simulation (Figures 186, 196)."""
+    import plotly.graph_objects as go
 
     fig = go.Figure()
-    line(fig, "simulated_lpm", "full simulation", width=3, i=3)
-    line(fig, "total_lpm", "S1 + S2 (model)", i=0)
-    line(fig, "s1_lpm", "S1 kinematic, delivered", "dash", i=2)
-    line(fig, "s2_lpm", "S2 pressurization", "dash", i=1)
-    line(fig, "simulated_s1_lpm", "S1 simulated (dp = 0)", "dot", i=4)
-    line(fig, "simulated_s2_lpm", "S2 simulated (full - S1)", "dot", i=5)
+    _line(fig, frame, window, "simulated_lpm", "full simulation", width=3, i=3)
+    _line(fig, frame, window, "total_lpm", "S1 + S2 (model)", i=0)
+    _line(fig, frame, window, "s1_lpm", "S1 kinematic, delivered", "dash", i=2)
+    _line(fig, frame, window, "s2_lpm", "S2 pressurization", "dash", i=1)
+    _line(fig, frame, window, "simulated_s1_lpm", "S1 simulated (dp = 0)", "dot", i=4)
+    _line(fig, frame, window, "simulated_s2_lpm", "S2 simulated (full - S1)", "dot", i=5)
     fig.update_layout(title="Delivered flow ripple: S1 + S2 against the simulation "
                             "(Figures 186, 196), means removed",
                       xaxis_title="shaft angle of gear 1 [deg]",
                       yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=480)
-    figs.append(("Superposition", fig))
+    return fig
+
+
+def _source_figure(frame, window, summary):
+    """The kinematic source and what its load delivers (Figure 191, Eq 279)."""
+    import plotly.graph_objects as go
 
     fig = go.Figure()
-    line(fig, "s1_source_lpm", "kinematic source (no load)", "dash", i=0)
-    line(fig, "s1_lpm", f"delivered through the {summary.get('circuit')} load", i=1)
+    _line(fig, frame, window, "s1_source_lpm", "kinematic source (no load)", "dash", i=0)
+    _line(fig, frame, window, "s1_lpm", f"delivered through the {summary.get('circuit')} load",
+          i=1)
     fig.update_layout(title="The kinematic source and its load (Figure 191, Eq 279)",
                       xaxis_title="shaft angle of gear 1 [deg]",
                       yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=420)
-    figs.append(("Kinematic source", fig))
+    return fig
 
-    if "s2_linear_lpm" in frame.columns:
-        fig = go.Figure()
-        line(fig, "s2_orifice_lpm", "orifice pressurization through the opening", i=1)
-        line(fig, "s2_linear_lpm", "linear single DC (Eqs 282-285, R1 from the opening)",
-             "dash", i=0)
-        line(fig, "s2_fitted_lpm", "linear single DC, R1 fitted", "dot", i=2)
-        line(fig, "simulated_s2_lpm", "simulated S2", width=3, i=3)
-        fig.update_layout(title="Pressurization ripple S2 of both gears (Eqs 287-288)",
-                          xaxis_title="shaft angle of gear 1 [deg]",
-                          yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=420)
-        figs.append(("Pressurization", fig))
 
-    curves = summary.get("figure195")
-    if curves:
-        fig = make_subplots(rows=1, cols=2, subplot_titles=(
-            "Q2 R2 / dp, C = 0.1 (Figure 195a)", "this pump's single DC"))
-        t = np.asarray(curves["t"])
-        for i, (lab, q) in enumerate(curves["q2"].items()):
-            fig.add_trace(go.Scatter(x=t, y=q, name=f"R = {lab}", mode="lines",
-                                     line={"color": color(i)}), row=1, col=1)
-        own = curves.get("own")
-        if own:
-            fig.add_trace(go.Scatter(x=own["t"], y=own["p1"], name="p1*", mode="lines",
-                                     line={"color": color(5)}), row=1, col=2)
-            fig.add_trace(go.Scatter(x=own["t"], y=own["p2"], name="p2*", mode="lines",
-                                     line={"color": color(6)}), row=1, col=2)
-        fig.update_xaxes(title_text="t / (R1 C1)")
-        fig.update_layout(title="Single-DC pressurization (Eqs 282-285)", template=TEMPLATE,
-                          height=420)
-        figs.append(("Single DC", fig))
+def _pressurization_figure(frame, window):
+    """The pressurization ripple S2 of both gears by each model (Eqs 287-288)."""
+    import plotly.graph_objects as go
+
+    fig = go.Figure()
+    _line(fig, frame, window, "s2_orifice_lpm", "orifice pressurization through the opening",
+          i=1)
+    _line(fig, frame, window, "s2_linear_lpm",
+          "linear single DC (Eqs 282-285, R1 from the opening)", "dash", i=0)
+    _line(fig, frame, window, "s2_fitted_lpm", "linear single DC, R1 fitted", "dot", i=2)
+    _line(fig, frame, window, "simulated_s2_lpm", "simulated S2", width=3, i=3)
+    fig.update_layout(title="Pressurization ripple S2 of both gears (Eqs 287-288)",
+                      xaxis_title="shaft angle of gear 1 [deg]",
+                      yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=420)
+    return fig
+
+
+def _single_dc_figure(curves):
+    """The single-DC pressurization curves of Figure 195a and of this pump (Eqs 282-285)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    fig = make_subplots(rows=1, cols=2, subplot_titles=(
+        "Q2 R2 / dp, C = 0.1 (Figure 195a)", "this pump's single DC"))
+    t = np.asarray(curves["t"])
+    for i, (lab, q) in enumerate(curves["q2"].items()):
+        fig.add_trace(go.Scatter(x=t, y=q, name=f"R = {lab}", mode="lines",
+                                 line={"color": color(i)}), row=1, col=1)
+    own = curves.get("own")
+    if own:
+        fig.add_trace(go.Scatter(x=own["t"], y=own["p1"], name="p1*", mode="lines",
+                                 line={"color": color(5)}), row=1, col=2)
+        fig.add_trace(go.Scatter(x=own["t"], y=own["p2"], name="p2*", mode="lines",
+                                 line={"color": color(6)}), row=1, col=2)
+    fig.update_xaxes(title_text="t / (R1 C1)")
+    fig.update_layout(title="Single-DC pressurization (Eqs 282-285)", template=TEMPLATE,
+                      height=420)
+    return fig
+
+
+def _harmonics_figure(harmonics):
+    """The harmonic amplitudes of S1, S2, their sum and the simulation."""
+    import plotly.graph_objects as go
 
     fig = go.Figure()
     orders = harmonics["order_per_rev"].to_numpy()
@@ -142,47 +181,62 @@ def build_ripple_report(frame, harmonics, summary, study_series=None):
     fig.update_layout(title="Harmonic amplitudes (orders per revolution)", barmode="group",
                       xaxis_title="order per revolution", yaxis_title="amplitude [L/min]",
                       template=TEMPLATE, height=420)
-    figs.append(("Harmonics", fig))
+    return fig
 
-    imp = summary.get("impedance")
-    if imp and study_series:
-        fig = make_subplots(rows=2, cols=1, shared_xaxes=True,
-                            subplot_titles=("VT (Figure 197)", "RT (Figure 198)"))
-        for i, (lab, d) in enumerate(study_series.items()):
-            for r, key in ((1, "s2_vt"), (2, "s2_rt")):
-                if key in d:
-                    y = np.asarray(d[key]) * 6e4
-                    fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window],
-                                             name=f"{lab} {key[-2:].upper()}", mode="lines",
-                                             line={"color": color(i)}, showlegend=(r == 1)),
-                                  row=r, col=1)
-        fig.update_yaxes(title_text="S2 [L/min]")
-        fig.update_xaxes(title_text="shaft angle of gear 1 [deg]", row=2, col=1)
-        fig.update_layout(title="Pressurization ripple of C1-C4 (Section 7.3.2)",
-                          template=TEMPLATE, height=640)
-        figs.append(("C1-C4", fig))
-        fig = make_subplots(rows=1, cols=2, subplot_titles=("|Z|", "arg Z [deg]"))
-        ords = imp["orders_per_rev"]
-        for i, (lab, rec) in enumerate(imp["configurations"].items()):
-            if "impedance_mag" not in rec:
-                continue
-            fig.add_trace(go.Scatter(x=ords, y=rec["impedance_mag"], name=lab, mode="lines+markers",
-                                     line={"color": color(i)}), row=1, col=1)
-            fig.add_trace(go.Scatter(x=ords, y=rec["impedance_phase_deg"], name=lab,
-                                     mode="lines+markers", line={"color": color(i)},
-                                     showlegend=False), row=1, col=2)
-        if imp.get("s1_impedance_mag"):
-            fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_mag"], name="S1",
-                                     mode="lines", line={"dash": "dash", "color": "#000"}),
-                          row=1, col=1)
-            fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_phase_deg"], name="S1",
-                                     mode="lines", line={"dash": "dash", "color": "#000"},
-                                     showlegend=False), row=1, col=2)
-        fig.update_xaxes(title_text="order per revolution")
-        fig.update_layout(title="Numerical impedance Z = Q_VT / Q_RT of S2 (Figure 199, Eq 290)",
-                          template=TEMPLATE, height=440)
-        figs.append(("Impedance", fig))
 
+def _configurations_figure(study_series, deg, window):
+    """S2 of the configurations C1-C4 of the impedance study, VT over RT (Section 7.3.2)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    fig = make_subplots(rows=2, cols=1, shared_xaxes=True,
+                        subplot_titles=("VT (Figure 197)", "RT (Figure 198)"))
+    for i, (lab, d) in enumerate(study_series.items()):
+        for r, key in ((1, "s2_vt"), (2, "s2_rt")):
+            if key in d:
+                y = np.asarray(d[key]) * 6e4
+                fig.add_trace(go.Scatter(x=deg[window], y=(y - y.mean())[window],
+                                         name=f"{lab} {key[-2:].upper()}", mode="lines",
+                                         line={"color": color(i)}, showlegend=(r == 1)),
+                              row=r, col=1)
+    fig.update_yaxes(title_text="S2 [L/min]")
+    fig.update_xaxes(title_text="shaft angle of gear 1 [deg]", row=2, col=1)
+    fig.update_layout(title="Pressurization ripple of C1-C4 (Section 7.3.2)",
+                      template=TEMPLATE, height=640)
+    return fig
+
+
+def _impedance_figure(imp):
+    """The numerical impedance of S2 of each configuration (Figure 199, Eq 290)."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
+    fig = make_subplots(rows=1, cols=2, subplot_titles=("|Z|", "arg Z [deg]"))
+    ords = imp["orders_per_rev"]
+    for i, (lab, rec) in enumerate(imp["configurations"].items()):
+        if "impedance_mag" not in rec:
+            continue
+        fig.add_trace(go.Scatter(x=ords, y=rec["impedance_mag"], name=lab, mode="lines+markers",
+                                 line={"color": color(i)}), row=1, col=1)
+        fig.add_trace(go.Scatter(x=ords, y=rec["impedance_phase_deg"], name=lab,
+                                 mode="lines+markers", line={"color": color(i)},
+                                 showlegend=False), row=1, col=2)
+    if imp.get("s1_impedance_mag"):
+        fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_mag"], name="S1",
+                                 mode="lines", line={"dash": "dash", "color": "#000"}),
+                      row=1, col=1)
+        fig.add_trace(go.Scatter(x=ords, y=imp["s1_impedance_phase_deg"], name="S1",
+                                 mode="lines", line={"dash": "dash", "color": "#000"},
+                                 showlegend=False), row=1, col=2)
+    fig.update_xaxes(title_text="order per revolution")
+    fig.update_layout(title="Numerical impedance Z = Q_VT / Q_RT of S2 (Figure 199, Eq 290)",
+                      template=TEMPLATE, height=440)
+    return fig
+
+
+def _page(figs, harmonics, summary):
+    """The HTML page of the ``(section name, figure)`` list, the summary table, the harmonics
+    and ``summary.json``."""
     body = []
     for k, (name, fig) in enumerate(figs):
         body.append(f"<h2>{esc(name)}</h2><div class='figure'>{render(fig, f'fig{k}', k == 0)}</div>")

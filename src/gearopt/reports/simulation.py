@@ -20,8 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmodel.kinematics.ripple import ripple
+from gearmodel.mechanics.casing import CasingProfile
 from gearmodel.units import BAR
 from gearmodel.units import LPM_PER_M3S as LPM
+from gearopt.reports.films import film_figures, film_rows, load_films
+from gearopt.reports.mechanics import casing_views, mechanics_figures, motion_rows
+from gearopt.storage.atomic import write_text
 
 #: rows of the summary table: key, label, format
 SUMMARY_ROWS = (
@@ -81,8 +86,6 @@ BUDGET_ROWS = (
 def spectrum(x):
     """Amplitudes of the harmonics ``1 .. n/2`` of one revolution of uniform samples
     (:func:`gearmodel.kinematics.ripple.ripple`): returns ``(orders, A)``."""
-    from gearmodel.kinematics.ripple import ripple
-
     x = np.asarray(x, dtype=float)
     if x.size < 2:
         return np.zeros(0, dtype=int), np.zeros(0)
@@ -124,15 +127,48 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
         ``films.npz`` of a run with the Reynolds films: adds the film pressure and gap maps,
         the axial force components and the axial motion (:mod:`gearopt.reports.films`).
     """
-    import plotly.graph_objects as go
     import plotly.io as pio
-    from plotly.subplots import make_subplots
 
+    figs = _figures(frame, summary, history)
+    if forces is not None:
+        figs.extend(mechanics_figures(forces, summary, casing))
+    if films is not None:
+        figs.extend(film_figures(films, summary))
+    body = []
+    for i, f in enumerate(figs):
+        f.update_layout(template="plotly_white")
+        body.append(pio.to_html(f, include_plotlyjs=(i == 0), full_html=False))
+    rows = _summary_rows(summary)
+    inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
+    title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
+                        f"{_num(summary.get('speed_rpm'))} rpm, "
+                        f"{_num(summary.get('delta_p_bar'))} bar")
+    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt simulation"
+            f"</title><style>body{{font-family:sans-serif;margin:1.5em}}td{{padding:2px 12px}}"
+            f"tr:nth-child(even){{background:#f3f3f3}}</style></head><body>"
+            f"<h1>Lumped-parameter simulation (Chapter 5)</h1><h2>{title}</h2>"
+            f"<table>{''.join(rows)}</table>{''.join(body)}"
+            f"<h3>Inputs (simulation.yaml)</h3><pre>{inputs}</pre></body></html>")
+
+
+def _figures(frame, summary, history):
+    """The figures every simulation has: chamber pressures, outlet flow, pressure ripple,
+    spectra and the convergence history."""
     deg = np.degrees(frame["phi_rad"].to_numpy())
-    family = summary.get("family", "involute")
-    figs = []
+    q = frame["outlet_flow_m3s"].to_numpy() * LPM
+    ports = [("p_outlet_pa", "pump outlet volume")]
+    if "p_line_pa" in frame.columns:
+        ports.append(("p_line_pa", "delivery line (RT)"))
+    return [_pressure_figure(frame, deg, summary.get("family", "involute")),
+            _flow_figure(frame, deg, q), _ripple_figure(frame, deg, ports),
+            _spectra_figure(frame, q, ports, int(summary.get("teeth") or 1)),
+            _history_figure(history, summary)]
 
-    # 1. chamber pressures of one tooth space
+
+def _pressure_figure(frame, deg, family):
+    """The chamber pressures of one tooth space of each gear over one revolution."""
+    import plotly.graph_objects as go
+
     fig = go.Figure()
     for lab, col in _chambers(frame, family):
         fig.add_trace(go.Scatter(x=deg, y=frame[col] / BAR, name=lab, mode="lines"))
@@ -144,10 +180,13 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
                                             if family == "cchgp" else " (Figures 135, 141)"),
                       xaxis_title="shaft angle of gear 1 [deg]",
                       yaxis_title="pressure [bar abs]")
-    figs.append(fig)
+    return fig
 
-    # 2. outlet flow and the kinematic flow
-    q = frame["outlet_flow_m3s"].to_numpy() * LPM
+
+def _flow_figure(frame, deg, q):
+    """The outlet flow ``q`` [L/min] with the kinematic flow and both means."""
+    import plotly.graph_objects as go
+
     qk = frame["kinematic_flow_m3s"].to_numpy() * LPM
     fig = go.Figure()
     fig.add_trace(go.Scatter(x=deg, y=q, name="outlet flow (simulated)", mode="lines"))
@@ -158,12 +197,13 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
                                  line={"dash": "dot", "width": 1}))
     fig.update_layout(title="Outlet flow with the kinematic flow (Figures 139-140, 148)",
                       xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="flow [L/min]")
-    figs.append(fig)
+    return fig
 
-    # 3. pressure ripple
-    ports = [("p_outlet_pa", "pump outlet volume")]
-    if "p_line_pa" in frame.columns:
-        ports.append(("p_line_pa", "delivery line (RT)"))
+
+def _ripple_figure(frame, deg, ports):
+    """The pressure ripple about its mean of each ``(column, label)`` of ``ports``."""
+    import plotly.graph_objects as go
+
     fig = go.Figure()
     for col, lab in ports:
         p = frame[col].to_numpy() / BAR
@@ -171,10 +211,14 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
                                  name=f"{lab} (mean {p.mean():.4g} bar abs)"))
     fig.update_layout(title="Delivery pressure ripple about its mean",
                       xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="ripple [bar]")
-    figs.append(fig)
+    return fig
 
-    # 4. spectra
-    teeth = int(summary.get("teeth") or 1)
+
+def _spectra_figure(frame, q, ports, teeth):
+    """The amplitude spectra of the flow and pressure ripple, up to order ``12 teeth``."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
     kmax = 12 * teeth
     fig = make_subplots(rows=2, cols=1, vertical_spacing=0.15,
                         subplot_titles=("Outlet flow ripple", "Delivery pressure ripple"))
@@ -190,9 +234,14 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
     fig.update_yaxes(title_text="amplitude [bar]", row=2, col=1)
     fig.update_layout(title="Amplitude spectra of the ripple (harmonic order per revolution)",
                       height=650, barmode="group")
-    figs.append(fig)
+    return fig
 
-    # 5. convergence history
+
+def _history_figure(history, summary):
+    """The convergence history: the cycle-to-cycle change and the mean outlet flow."""
+    import plotly.graph_objects as go
+    from plotly.subplots import make_subplots
+
     revs = [h["revolution"] for h in history]
     fig = make_subplots(rows=1, cols=2, subplot_titles=(
         "cycle-to-cycle change of the chamber pressures (relative)", "mean outlet flow [L/min]"))
@@ -208,20 +257,16 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
     fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=1)
     fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=2)
     fig.update_layout(title="Convergence to the periodic steady state", height=420)
-    figs.append(fig)
+    return fig
 
-    if forces is not None:
-        from gearopt.reports.mechanics import mechanics_figures
 
-        figs.extend(mechanics_figures(forces, summary, casing))
-    if films is not None:
-        from gearopt.reports.films import film_figures
+def _row(label, text):
+    return f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>"
 
-        figs.extend(film_figures(films, summary))
-    body = []
-    for i, f in enumerate(figs):
-        f.update_layout(template="plotly_white")
-        body.append(pio.to_html(f, include_plotlyjs=(i == 0), full_html=False))
+
+def _summary_rows(summary):
+    """The rows of the summary table: the summary keys, the deficit budget, the mechanics
+    and the films."""
     rows = []
     for key, label, fmt in SUMMARY_ROWS:
         if key not in summary:
@@ -231,7 +276,7 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
             text = "-" if v is None else fmt.format(v)
         except (TypeError, ValueError):
             text = str(v)
-        rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
+        rows.append(_row(label, text))
     budget = summary.get("deficit_budget")
     if isinstance(budget, dict):
         # the per-revolution deficit budget (simulation.deficit_budget), % of kinematic flow
@@ -241,35 +286,27 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
                             f"<td>{100.0 * budget[key]:.4g} %</td></tr>")
     mech = summary.get("mechanics")
     if isinstance(mech, dict):
-        for key, label in MECHANICS_ROWS:
-            v = mech.get(key)
-            if v is not None:
-                text = (", ".join(f"{x:.5g}" for x in v) if isinstance(v, list) else f"{v:.5g}")
-                rows.append(f"<tr><td>{html.escape(label)}</td><td>{html.escape(text)}</td></tr>")
-        for name, f in (mech.get("bearing_load_max_N") or {}).items():
-            label = f"peak bearing load {name} from pressure and contact (x, y) [N]"
-            rows.append(f"<tr><td>{html.escape(label)}</td>"
-                        f"<td>{f[0]:.5g}, {f[1]:.5g}</td></tr>")
-        from gearopt.reports.mechanics import motion_rows
-
-        rows.extend(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>"
-                    for a, b in motion_rows(mech))
+        rows.extend(_mechanics_rows(mech))
     lat = summary.get("lateral")
     if isinstance(lat, dict):
-        from gearopt.reports.films import film_rows
+        rows.extend(_row(a, b) for a, b in film_rows(lat))
+    return rows
 
-        rows.extend(f"<tr><td>{html.escape(a)}</td><td>{html.escape(b)}</td></tr>"
-                    for a, b in film_rows(lat))
-    inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
-    title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
-                        f"{_num(summary.get('speed_rpm'))} rpm, "
-                        f"{_num(summary.get('delta_p_bar'))} bar")
-    return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt simulation"
-            f"</title><style>body{{font-family:sans-serif;margin:1.5em}}td{{padding:2px 12px}}"
-            f"tr:nth-child(even){{background:#f3f3f3}}</style></head><body>"
-            f"<h1>Lumped-parameter simulation (Chapter 5)</h1><h2>{title}</h2>"
-            f"<table>{''.join(rows)}</table>{''.join(body)}"
-            f"<h3>Inputs (simulation.yaml)</h3><pre>{inputs}</pre></body></html>")
+
+def _mechanics_rows(mech):
+    """The rows of the ``mechanics`` block: loads, peak bearing loads and the motion."""
+    rows = []
+    for key, label in MECHANICS_ROWS:
+        v = mech.get(key)
+        if v is not None:
+            text = (", ".join(f"{x:.5g}" for x in v) if isinstance(v, list) else f"{v:.5g}")
+            rows.append(_row(label, text))
+    for name, f in (mech.get("bearing_load_max_N") or {}).items():
+        label = f"peak bearing load {name} from pressure and contact (x, y) [N]"
+        rows.append(f"<tr><td>{html.escape(label)}</td>"
+                    f"<td>{f[0]:.5g}, {f[1]:.5g}</td></tr>")
+    rows.extend(_row(a, b) for a, b in motion_rows(mech))
+    return rows
 
 
 def _num(v):
@@ -281,23 +318,16 @@ def rebuild_report(folder):
     ``history.csv``; returns the path."""
     import pandas as pd
 
-    from gearopt.campaign.atomic import write_text
-
     folder = Path(folder)
     frame = pd.read_parquet(folder / "timeseries.parquet")
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     history = pd.read_csv(folder / "history.csv").to_dict("records")
     forces = casing = films = None
     if (folder / "films.npz").exists():
-        from gearopt.reports.films import load_films
-
         films = load_films(folder / "films.npz")
     if (folder / "forces.parquet").exists():
         forces = pd.read_parquet(folder / "forces.parquet")
     if (folder / "casing.npz").exists():
-        from gearmodel.mechanics.casing import CasingProfile
-        from gearopt.reports.mechanics import casing_views
-
         casing = casing_views(CasingProfile.load(folder / "casing.npz"))
     return write_text(folder / "report.html", build_report(frame, summary, history, forces,
                                                            casing, films))

@@ -22,8 +22,8 @@ from pymoo.operators.mutation.pm import PM
 from pymoo.termination import get_termination
 
 from gearmodel import ConstraintSettings
-from gearopt.campaign import store
-from gearopt.campaign.records import evaluation_records
+from gearopt.storage import store
+from gearopt.storage.records import evaluation_records
 from gearopt.problems.registry import make_problem
 from gearopt.search.pareto import hypervolume_2d
 from gearopt.search.seeding import evaluated_population

@@ -17,7 +17,14 @@ from pathlib import Path
 
 import numpy as np
 
-from gearopt.campaign.atomic import atomic_path
+from gearmodel import GearPair
+from gearmodel.meshing.contact import dual_flank_pitch_radius
+from gearmodel.profiles import cosine
+from gearmodel.profiles.involute import addendum_radius
+from gearmodel.profiles.outline import pair_outline
+from gearopt.reports.campaign_data import valid_designs
+from gearopt.services.geometry import analytic_flow
+from gearopt.storage.atomic import atomic_path
 
 CURVES_NAME = "curves.parquet"
 _COLUMNS = ("teeth", "curve", "x", "y", "center_distance", "pitch_radius", "outer_radius",
@@ -25,12 +32,6 @@ _COLUMNS = ("teeth", "curve", "x", "y", "center_distance", "pitch_radius", "oute
 
 
 def _involute_curves(row):
-    from gearmodel import GearPair
-    from gearmodel.meshing.contact import dual_flank_pitch_radius
-    from gearmodel.profiles.involute import addendum_radius
-    from gearmodel.profiles.outline import pair_outline
-    from gearopt.services.geometry import analytic_flow
-
     z = int(row["teeth"])
     x, ha, hb = float(row["x"]), float(row["ha"]), float(row["hb"])
     ad, ac = math.radians(float(row["alpha_d_deg"])), math.radians(float(row["alpha_c_deg"]))
@@ -47,8 +48,6 @@ def _involute_curves(row):
 
 
 def _cosine_curves(row):
-    from gearmodel.profiles import cosine
-
     z, beta = int(row["teeth"]), float(row["beta"])
     g = cosine.gear_points(z, beta)
     c, s = np.cos(np.pi + np.pi / z), np.sin(np.pi + np.pi / z)
@@ -89,8 +88,6 @@ def design_curves(selected):
 def write_curves(run_dir):
     """Compute the curves of ``run_dir/selected.csv`` and write ``curves.parquet`` atomically."""
     import pandas as pd
-
-    from gearopt.reports.campaign_data import valid_designs
 
     run_dir = Path(run_dir)
     selected = pd.read_csv(run_dir / "selected.csv")

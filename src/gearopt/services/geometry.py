@@ -15,9 +15,33 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmodel.chambers.cchgp import helical_volumes, transverse_chambers
+from gearmodel.chambers.cchgp import kinematic_flow as cchgp_kinematic_flow
+from gearmodel.chambers.helical import helical_result
+from gearmodel.chambers.revolution import chamber_areas
+from gearmodel.chambers.table import (
+    GeometryTable,
+    cchgp_table_from_chambers,
+    involute_table_from_chambers,
+)
+from gearmodel.data.design_files import load_design, read_design
+from gearmodel.data.families import CchgpDesign
 from gearmodel.data.validation import validate_model
-from gearopt.campaign.atomic import atomic_path, write_text
+from gearmodel.design.pair import check_operating_geometry
+from gearmodel.kinematics.analytic import (
+    flow_over_pitch,
+    flow_peak_to_peak,
+    helical_flow_offset,
+    mean_flow,
+)
+from gearmodel.kinematics.numerical import kinematic_flow
+from gearmodel.kinematics.ripple import ripple
+from gearmodel.meshing.contact import dual_flank_pitch_radius
+from gearmodel.profiles import cchgp
+from gearmodel.profiles.involute import addendum_radius
 from gearopt.errors import InputError
+from gearopt.reports.geometry import chamber_snapshots, geometry_page
+from gearopt.storage.atomic import atomic_path, write_text
 
 MIN_STEPS = 60
 
@@ -29,15 +53,6 @@ def analytic_flow(pair, a_mu, single, n=2000):
     ``a_mu`` is the operating centre distance [module units]; ``single`` the contact mode
     (:attr:`gearmodel.chambers.placement.ChamberGeometry.contact_mode`): the single-flank
     flow turns about ``a/2``, the dual-flank one about the dual-flank pitch radius."""
-    from gearmodel.kinematics.analytic import (
-        flow_over_pitch,
-        flow_peak_to_peak,
-        helical_flow_offset,
-        mean_flow,
-    )
-    from gearmodel.meshing.contact import dual_flank_pitch_radius
-    from gearmodel.profiles.involute import addendum_radius
-
     ra = float(addendum_radius(pair.teeth, pair.profile_shift, pair.addendum))
     rw = a_mu / 2.0 if single else float(
         dual_flank_pitch_radius(pair.teeth, pair.profile_shift, pair.alpha_d, pair.alpha_c)[0])
@@ -55,8 +70,6 @@ def flow_summary(flow, mean_analytical, ptp_analytical, scale, steps, seconds, c
     ``flow`` is normalised (a :class:`gearmodel.kinematics.numerical.FlowResult`), the analytical
     mean and peak-to-peak use the same normalisation, ``scale`` converts to cc/rev.
     """
-    from gearmodel.kinematics.ripple import ripple
-
     rp = ripple(flow.q_out)
     return {
         "mean_flow_numerical": flow.mean * scale, "mean_flow_analytical": mean_analytical * scale,
@@ -94,8 +107,6 @@ def load_geometry(path):
     arrays of the :class:`gearmodel.chambers.table.GeometryTable` under ``V1`` .. ``CL`` and
     the inputs. ``GeometryTable.load(path)`` gives the table itself (the simulator input).
     """
-    from gearmodel.chambers.table import GeometryTable
-
     table = GeometryTable.load(path)
     data = {"phi": table.phi, **table.extras, **table.volumes, **table.openings,
             "var_in": table.var_in, "var_out": table.var_out,
@@ -106,15 +117,6 @@ def load_geometry(path):
 def run_cchgp(design, data, where, out, steps, n_jobs):
     """Ref 3-type pumps: transverse chambers, sealing surfaces and the four-chamber flow."""
 
-    from gearmodel.chambers.cchgp import (
-        helical_volumes,
-        kinematic_flow,
-        transverse_chambers,
-    )
-    from gearmodel.chambers.table import cchgp_table_from_chambers
-    from gearmodel.data.families import CchgpDesign
-    from gearmodel.profiles import cchgp
-
     d = validate_model(CchgpDesign, data, where)
     N, mt, H = d.teeth, d.transverse_module_mm, d.width_mm
     alpha, beta = np.radians(d.transverse_pressure_angle_deg), np.radians(d.helix_angle_deg)
@@ -122,7 +124,7 @@ def run_cchgp(design, data, where, out, steps, n_jobs):
     tc = transverse_chambers(N, alpha, n_steps=steps, n_jobs=n_jobs)
     rot = float(cchgp.helix_rotation(H, beta, N, mt))
     vol = helical_volumes(tc, rot)
-    flow = kinematic_flow(vol)
+    flow = cchgp_kinematic_flow(vol)
     seconds = time.perf_counter() - t0
     cr = float(cchgp.helix_contact_ratio(H, beta, mt))
     qa = float(cchgp.mean_flow(N, mt, alpha, H))              # mm^3/rad, untruncated tip (E19)
@@ -152,14 +154,6 @@ def run_geometry(design, out, steps=1000, center_distance_mm=None, casing_radius
     and (involute pumps) ``geometry.html``. Bad input raises :class:`InputError` before any
     work is done.
     """
-    from gearmodel.chambers.helical import helical_result
-    from gearmodel.chambers.revolution import chamber_areas
-    from gearmodel.chambers.table import involute_table_from_chambers
-    from gearmodel.data.design_files import load_design, read_design
-    from gearmodel.design.pair import check_operating_geometry
-    from gearmodel.kinematics.numerical import kinematic_flow
-    from gearopt.reports.geometry import chamber_snapshots, geometry_page
-
     out = Path(out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise InputError(f"geometry: --out '{out}' exists and is not empty (earlier results are "

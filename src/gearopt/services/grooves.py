@@ -1,4 +1,4 @@
-"""One groove candidate, simulated (issue 12, Section 8.3): the layout of a decision vector, its
+"""One groove candidate, simulated (Section 8.3): the layout of a decision vector, its
 openings on the prebuilt geometry table (Eq 191, the only thing the grooves change), the
 geometric checks that need no simulation, and the simulator at every operating point.
 
@@ -18,6 +18,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from gearmodel.data.validation import json_ready
+from gearmodel.grooves.openings import backflow_openings, lateral_openings
+from gearmodel.grooves.space import short_circuit_area
+from gearmodel.simulation.inputs import Conditions, Physics, Pump
+from gearmodel.simulation.solver import simulate
+from gearopt.services.simulate import run_errors, run_loads
+from gearopt.storage.atomic import write_text
 
 #: summary keys kept per operating point in every record
 RECORD_KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "flow_ripple_p2p_lpm",
@@ -68,8 +76,6 @@ def user_variables(space, x, module_mm):
 def openings_of(table, layout):
     """Groove openings [m^2] of a layout on a table (``HG1 LG1 HG2 LG2`` and, with backflow
     grooves, ``HS1 HS2``)."""
-    from gearmodel.grooves.openings import backflow_openings, lateral_openings
-
     out = lateral_openings(table, layout).as_dict(table.module)
     if not (layout.backflow_top.is_empty and layout.backflow_bottom.is_empty):
         hs = backflow_openings(table, layout)
@@ -80,8 +86,6 @@ def openings_of(table, layout):
 def short_circuit_mm2(table, layout):
     """Largest simultaneous opening of a tooth space to both grooves [mm^2], over both gears
     (:func:`gearmodel.grooves.space.short_circuit_area`) on ``table``'s grid."""
-    from gearmodel.grooves.space import short_circuit_area
-
     o = openings_of(table, layout)
     return 1e6 * max(short_circuit_area(o["HG1"], o["LG1"]),
                      short_circuit_area(o["HG2"], o["LG2"]))
@@ -95,14 +99,12 @@ def geometry_checks(ctx, layout, x):
 
 def simulate_point(prep, table, openings, initial_state=None):
     """Metrics and the final state of one simulation with the given openings."""
-    from gearmodel.simulation.solver import simulate
-
-    res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
-                   leakage=prep.leakage, ports=prep.ports, grooves=openings,
-                   options=prep.options, vl_area=prep.vl_area, initial_state=initial_state)
+    res = simulate(Pump(table, grooves=openings, vl_area=prep.vl_area),
+                   Conditions(prep.operating_point, circuit=prep.circuit, fluid=prep.fluid,
+                              ports=prep.ports),
+                   Physics(leakage=prep.leakage), prep.options, initial_state=initial_state)
     m = dict(res.metrics)
     torque = None
-    from gearopt.services.simulate import run_loads
 
     loads = run_loads(prep, table, res)
     if loads is not None:
@@ -117,10 +119,6 @@ def point_record(metrics):
 
 def evaluate_candidate(ctx, x, path, stage, generation):
     """Simulate one candidate at every operating point and write its record to ``path``."""
-    from gearmodel.data.validation import json_ready
-    from gearopt.campaign.atomic import write_text
-    from gearopt.services.simulate import run_errors
-
     t0 = time.perf_counter()
     x = np.asarray(x, dtype=float)
     rec = {"key": candidate_key(x), "x": x.tolist(), "stage": stage, "generation": generation,

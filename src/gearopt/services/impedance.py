@@ -1,7 +1,7 @@
 """The numerical impedance study of Section 7.3.3 (``gearopt ripple --impedance``): the
 pressurization ripple S2 of the four configurations of Section 7.3.2 in the VT and the RT
 circuit, ``Z_k = Q_VT,k / Q_RT,k`` per harmonic (Eq 290), against the S1 impedance of the
-linearized load (:mod:`gearopt.services.ripple`)."""
+linearized load (:mod:`gearopt.services.ripple_circuit`)."""
 
 from __future__ import annotations
 
@@ -10,16 +10,20 @@ import time
 
 import numpy as np
 
+from gearmodel.data.validation import read_yaml
+from gearmodel.kinematics.ripple import ripple
+from gearmodel.ripple import numerical_impedance
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.errors import InputError
-from gearopt.services.ripple import (
-    _brief,
-    _simulated,
+from gearopt.services.ripple_circuit import (
+    brief_metrics,
     circuit_elements,
     kinematic_solution,
     load_chain,
+    simulated_outlet_flow,
 )
 from gearopt.services.simulate import variant
+from gearopt.storage.atomic import write_text
 
 #: the four configurations of Section 7.3.2: (label, backflow groove, leakage overrides)
 CONFIGURATIONS = (
@@ -54,9 +58,6 @@ def impedance_study(prep, table, out_dir, n_jobs=1):
     import yaml
     from joblib import Parallel, delayed
 
-    from gearmodel.ripple import numerical_impedance
-    from gearopt.campaign.atomic import write_text
-
     if prep.family != "involute":
         raise InputError("ripple --impedance: the C1-C4 configurations need an involute pump "
                          "(relief and backflow grooves)")
@@ -81,7 +82,7 @@ def impedance_study(prep, table, out_dir, n_jobs=1):
             jobs.append((label, circuit, dp, variant(data, prep.where, base, circuit=circuit,
                                                      grooves=grooves, leakage=leak,
                                                      operating_point=op)))
-    runs = Parallel(n_jobs=n_jobs)(delayed(_simulated)(p, table, n) for *_, p in jobs)
+    runs = Parallel(n_jobs=n_jobs)(delayed(simulated_outlet_flow)(p, table, n) for *_, p in jobs)
     omega = prep.operating_point.omega
     orders = _study_orders(runs, table.teeth)
     configs = {}
@@ -89,7 +90,7 @@ def impedance_study(prep, table, out_dir, n_jobs=1):
     for c, (label, _, _) in enumerate(CONFIGURATIONS):
         (_, _, _, p_vt), (_, _, _, p_rt), (_, _, _, p_0) = jobs[3 * c:3 * c + 3]
         (q_vt, m_vt), (q_rt, m_rt), (q_0, m_0) = runs[3 * c:3 * c + 3]
-        rec = {"vt": _brief(m_vt), "rt": _brief(m_rt), "kinematic": _brief(m_0)}
+        rec = {"vt": brief_metrics(m_vt), "rt": brief_metrics(m_rt), "kinematic": brief_metrics(m_0)}
         if q_vt is None or q_rt is None or q_0 is None:
             configs[label] = {**rec, "failed": "a simulation failed"}
             continue
@@ -117,8 +118,6 @@ def _study_orders(runs, teeth):
     """The first three harmonics of the ripple: multiples of its fundamental (2N for
     symmetric dual-flank gears, whose two pressurizations are half a pitch apart and cancel
     at the odd multiples of N), from the first configuration's VT S2."""
-    from gearmodel.kinematics.ripple import ripple
-
     for c in range(0, len(runs), 3):
         (q_vt, _), _, (q_0, _) = runs[c:c + 3]
         if q_vt is not None and q_0 is not None:
@@ -129,8 +128,6 @@ def _study_orders(runs, teeth):
 
 
 def _layout_mapping(path):
-    from gearmodel.data.validation import read_yaml
-
     data = read_yaml(path, "groove layout")
     if not isinstance(data, dict):
         raise InputError(f"grooves: {path}: a layout mapping is needed")

@@ -1,4 +1,4 @@
-"""Operating maps (issue 12): a design or simulation file simulated over a grid of speeds and
+"""Operating maps: a design or simulation file simulated over a grid of speeds and
 pressure rises, as pump catalogues show them. Shared by ``gearopt map`` and
 :func:`gearopt.api.map_design`.
 
@@ -19,7 +19,18 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmodel.data.validation import json_ready
 from gearopt.errors import InputError
+from gearopt.reports.opmap import build_map_report
+from gearopt.services.simulate import (
+    check_out,
+    run_errors,
+    simulate_prepared,
+    table_in,
+    variant,
+)
+from gearopt.storage.atomic import atomic_path, write_text
+from gearopt.storage.execution import executor
 
 #: the summary keys of every row of map.csv (then the mechanics keys)
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
@@ -57,18 +68,12 @@ def parse_grid(text, option, low, high):
 
 
 def _point_prep(prep, speed, dp):
-    from gearopt.services.simulate import variant
-
     return variant(prep.spec.model_dump(), prep.where, None,
                    operating_point={"speed_rpm": speed, "delta_p_bar": dp})
 
 
 def _run_point(prep, table, speed, dp, path):
     """Simulate one point and write its record (never raises for a failed simulation)."""
-    from gearmodel.data.validation import json_ready
-    from gearopt.campaign.atomic import write_text
-    from gearopt.services.simulate import run_errors, simulate_prepared
-
     t0 = time.perf_counter()
     rec = {"speed_rpm": speed, "delta_p_bar": dp, "circuit": prep.circuit}
     try:
@@ -106,10 +111,6 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
     input: its finished points are kept and only the others run.
     """
     import pandas as pd
-
-    from gearopt.campaign.atomic import atomic_path, write_text
-    from gearopt.campaign.execution import executor
-    from gearopt.services.simulate import check_out, table_in
 
     out = Path(out)
     spec = map_spec(prep, speeds, pressures)
@@ -158,7 +159,6 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
             "total_seconds": time.perf_counter() - t0, "n_jobs": n_jobs}
     with atomic_path(out / "map.csv") as tmp:
         frame.to_csv(tmp, index=False)
-    from gearopt.reports.opmap import build_map_report
 
     write_text(out / "report.html", build_map_report(frame, info))
     write_text(out / "map.json", json.dumps(info, indent=2))

@@ -17,15 +17,15 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmodel.data.design_files import load_design, read_design
+from gearmodel.data.families import FAMILY_MODELS
 from gearmodel.data.validation import validate_model
-from gearopt.campaign.atomic import atomic_path
+from gearmodel.profiles import cchgp, cosine
+from gearmodel.profiles.cutting import cut_involute_gear
+from gearmodel.profiles.outline import gear_outline, tooth_outline
 from gearopt.errors import InputError
-
-GENERATORS = ("analytic", "cutting")
-PARTS = ("gear", "tooth")
-EXTENSIONS = (".csv", ".dxf")
-MIN_STEPS = 10
-DEFAULT_STEPS = 400
+from gearopt.inputs.profile import DEFAULT_STEPS, EXTENSIONS, GENERATORS, MIN_STEPS, PARTS
+from gearopt.storage.atomic import atomic_path
 
 
 def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
@@ -45,15 +45,11 @@ def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
     args = (pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum, pair.alpha_d,
             pair.alpha_c, pair.rho_d, pair.rho_c)
     if generator == "analytic":
-        from gearmodel.profiles.outline import gear_outline, tooth_outline
-
         if part == "gear":
             pts = gear_outline(*args, n_involute=80, n_fillet=60)
         else:
             pts = tooth_outline(*args, n_involute=80, n_fillet=60)
     else:
-        from gearmodel.profiles.cutting import cut_involute_gear
-
         cut = cut_involute_gear(*args, steps=steps)
         pts = np.asarray(cut.gear.exterior.coords) if part == "gear" else cut.tooth
     closed = part == "gear"
@@ -63,19 +59,13 @@ def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
 def family_outline_mm(data, where):
     """Closed gear outline in mm of a cosine-rack or CCHGP design file."""
 
-    from gearmodel.data.families import FAMILY_MODELS
-
     model = FAMILY_MODELS[data["family"]]
     d = validate_model(model, data, where)
     if d.family == "cosine":
-        from gearmodel.profiles import cosine
-
         if d.module_mm is None:
             raise InputError("profile: the design has no 'module_mm'; an outline in mm needs it")
         pts = np.asarray(cosine.gear_points(d.teeth, d.beta)) * d.module_mm
     else:
-        from gearmodel.profiles import cchgp
-
         R = d.transverse_module_mm * d.teeth / 2.0
         pts = np.asarray(cchgp.gear_outline(R, d.teeth, np.radians(d.transverse_pressure_angle_deg)))
     if not np.allclose(pts[0], pts[-1]):
@@ -129,8 +119,6 @@ def write_profile(design, out, generator="analytic", steps=DEFAULT_STEPS, part="
                   overwrite=False):
     """Write the outline of ``design`` in mm to ``out`` (.csv or .dxf, chosen by the
     extension); returns ``(path, points, closed)``. Bad input raises :class:`InputError`."""
-    from gearmodel.data.design_files import load_design, read_design
-
     steps = DEFAULT_STEPS if steps is None else steps
     path, ext = check_out(out, overwrite)
     if int(steps) < MIN_STEPS:

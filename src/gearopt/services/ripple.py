@@ -19,10 +19,46 @@ import time
 
 import numpy as np
 
+from gearmodel.chambers.placement import ChamberGeometry
+from gearmodel.data.validation import json_ready
+from gearmodel.fluid.parameters import get_fluid
+from gearmodel.fluid.static import dynamic_viscosity
+from gearmodel.network.builder import build_network
+from gearmodel.profiles.involute import addendum_radius
+from gearmodel.ripple import (
+    align_to,
+    cosine_series,
+    delivered_flow,
+    effective_resistance,
+    filtered,
+    fit_pressurization,
+    groove_kinematic_flow,
+    orifice_pressurization,
+    phase_delay,
+    pitch_periodic,
+    pump_pressurization_flow,
+    resample_periodic,
+    single_dc_pressures,
+    superposition_error,
+    time_constants,
+)
+from gearmodel.ripple.prepressure import sealed_arc_pressures
 from gearmodel.units import BAR
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.errors import InputError
-from gearopt.services.simulate import variant
+from gearopt.reports.ripple import build_ripple_report
+from gearopt.services.impedance import impedance_study
+from gearopt.services.ripple_circuit import (
+    brief_metrics,
+    circuit_elements,
+    kinematic_prep,
+    kinematic_solution,
+    load_chain,
+    pressurization_chain,
+    simulated_outlet_flow,
+)
+from gearopt.services.simulate import build_table, groove_openings
+from gearopt.storage.atomic import atomic_path, write_text
 
 #: harmonics of the pitch frequency reported (orders N, 2N, ... per revolution)
 HARMONICS = 12
@@ -32,62 +68,6 @@ HARMONICS = 12
 # ----------------------------------------------------------------------------------------
 # the linearized circuit
 # ----------------------------------------------------------------------------------------
-def _fluid_state(prep):
-    from gearmodel.fluid.parameters import get_fluid
-    from gearmodel.fluid.static import bulk_modulus, density
-
-    f = get_fluid(prep.fluid)
-    op = prep.operating_point
-    rho_hi, rho_lo = float(density(f, op.outlet_pressure)), float(density(f, op.inlet_pressure))
-    return f, rho_hi, rho_lo, float(bulk_modulus(f, op.outlet_pressure))
-
-
-def circuit_elements(prep, table):
-    """The linearized load and the single-DC elements of ``prep`` (SI), as a dict."""
-    from gearmodel.network.settings import PortSettings
-    from gearmodel.ripple import capacitance, orifice_resistance
-
-    op = prep.operating_point
-    _, rho, rho_lo, K = _fluid_state(prep)
-    pr = (prep.ports or PortSettings()).resolved(table)
-    q = table.displacement * op.speed_rpm / 60.0
-    cq = prep.options.cq_max
-    v_out = pr["outlet_volume"] + table.fixed_out + float(np.mean(table.var_out))
-    el = {"mean_flow": q, "density": rho, "bulk_modulus": K, "cq": cq,
-          "C_o": float(capacitance(v_out, K)),
-          "R_p": float(orifice_resistance(rho, q, pr["outlet_area"], cq))}
-    if prep.circuit == "RT":
-        el["C_l"] = float(capacitance(pr["line_volume"], K))
-        el["R_r"] = 2.0 * op.delta_p / q           # Eq 274 of the orifice sized for q at dp
-    # the space: its sealed volume, compressed from p_low to p_high (secant capacitance, so
-    # that C1 dp is the mass the pressurization carries at the fluid model's densities)
-    v_ts = max(float(np.max(v)) for k, v in table.volumes.items() if k.startswith("V"))
-    dp = op.delta_p
-    el["V_ts"] = v_ts
-    el["C1"] = v_ts * (rho - rho_lo) / (rho * dp) if dp > 0.0 else float(capacitance(v_ts, K))
-    return el
-
-
-def load_chain(el):
-    """The load seen by the kinematic source: a :class:`gearmodel.ripple.Chain` whose node 0
-    is the outlet volume and whose connection 0 is the outlet port."""
-    from gearmodel.ripple import Chain
-
-    if "C_l" in el:
-        return Chain((el["C_o"], el["C_l"]), (el["R_p"], el["R_r"]))
-    return Chain((el["C_o"],), (el["R_p"],))
-
-
-def pressurization_chain(el, r1):
-    """The single-DC circuit (Figure 194) with the load behind the outlet volume: node 0 the
-    space, node 1 the outlet volume, connection 1 the outlet port."""
-    from gearmodel.ripple import Chain
-
-    if "C_l" in el:
-        return Chain((el["C1"], el["C_o"], el["C_l"]), (r1, el["R_p"], el["R_r"]))
-    return Chain((el["C1"], el["C_o"]), (r1, el["R_p"]))
-
-
 # ----------------------------------------------------------------------------------------
 # sources
 # ----------------------------------------------------------------------------------------
@@ -95,8 +75,6 @@ def _high_openings(prep, table):
     """The groove openings of the network (``{}`` without grooves) and, per gear, the opening
     [m^2] (n, N) of every space towards high pressure: its radial passage HV, the delivery
     groove HG and the backflow groove HS to its leading neighbour."""
-    from gearopt.services.simulate import groove_openings
-
     g = groove_openings(prep, table) or {}
     out = [g]
     for gear in (1, 2):
@@ -152,17 +130,13 @@ def _lead_series(lead, back, h, c1, dp, density, cq):
 
 def kinematic_source(prep, table, n):
     """S1 source [m^3/s] on ``n`` uniform angles of one revolution, and what it is."""
-    from gearmodel.ripple import align_to, groove_kinematic_flow, resample_periodic
-    from gearopt.services.simulate import groove_layout
-
     omega = prep.operating_point.omega
     ref = resample_periodic(table.phi, table.kinematic_flow * omega, n)
-    layout = groove_layout(prep) if prep.family == "involute" else None
+    layout = prep.layout
     pl = (layout.parameters.get("placement") if layout is not None else None)
     if pl is None:
         return ref, "chamber model (Section 4.1, connected porting)"
     p = prep.pair
-    from gearmodel.profiles.involute import addendum_radius
 
     ra = float(addendum_radius(p.teeth, p.profile_shift, p.addendum))
     # a helical space is switched whole by the lateral plates at its mid-section's phase:
@@ -183,8 +157,6 @@ def pressurization(prep, table, el, r1=None, shift=0.0, pre=None):
     pulse through the opening, and the linear closed form (Eqs 282-285) with ``R1`` from the
     opening (or the given one, shifted by ``shift`` [s]); ``pre`` reuses the pre-pressures of
     an earlier call (:func:`prepressures`)."""
-    from gearmodel.ripple import effective_resistance, orifice_pressurization
-
     op = prep.operating_point
     omega = op.omega
     h = (table.phi[1] - table.phi[0]) / omega
@@ -233,11 +205,6 @@ def prepressures(prep, table, el, onset_samples, grooves=None):
     of the sealed casing arc (:func:`gearmodel.ripple.prepressure.sealed_arc_pressures`)."""
     if not prep.leakage.enabled:
         return [0.0, 0.0]
-    from gearmodel.fluid.parameters import get_fluid
-    from gearmodel.fluid.static import dynamic_viscosity
-    from gearmodel.network.builder import build_network
-    from gearmodel.ripple.prepressure import sealed_arc_pressures
-    from gearopt.services.simulate import groove_openings
 
     op = prep.operating_point
     net = build_network(table, prep.circuit, prep.leakage, prep.ports,
@@ -257,8 +224,6 @@ def prepressures(prep, table, el, onset_samples, grooves=None):
 def s2_flow(t, teeth, omega, pz, form, transfer):
     """S2 [m^3/s] at ``t``: ``orifice`` (the pulses of both gears, one every pitch, through
     the load) or ``linear`` (the closed form of Eqs 282-288)."""
-    from gearmodel.ripple import filtered, pitch_periodic, pump_pressurization_flow
-
     if "rates" not in pz:
         return np.zeros_like(t)
     if form == "linear":
@@ -284,8 +249,6 @@ S2_FORMS = ("orifice", "linear")
 
 
 def _harmonics(series, keys, orders):
-    from gearmodel.ripple import cosine_series
-
     out = {}
     for key in keys:
         _, amp, ph = cosine_series(series[key])
@@ -304,15 +267,11 @@ def estimate(prep, table=None, s2_form="orifice"):
     ``orifice`` (each space pressurized through its opening by Eq 273, the load linear) or
     ``linear`` (Eqs 282-285 with the effective ``R1`` of the opening).
     """
-    from gearmodel.ripple import delivered_flow, phase_delay
-
     if s2_form not in S2_FORMS:
         raise InputError(f"ripple: s2 = {s2_form!r}: allowed {', '.join(S2_FORMS)}")
     t0 = time.perf_counter()
     if table is None:
         import dataclasses
-
-        from gearopt.services.simulate import build_table
 
         prep = dataclasses.replace(prep, steps=quick_steps(prep.teeth, prep.family))
         # one process: starting a pool costs about what the few hundred steps do
@@ -355,8 +314,6 @@ def estimate(prep, table=None, s2_form="orifice"):
                               if prep.leakage.enabled else "sealed spaces (leakage off)"),
     }
     if prep.family == "involute":
-        from gearmodel.chambers.placement import ChamberGeometry
-
         g = ChamberGeometry.from_pair(prep.pair, table.center_distance / table.module,
                                       table.casing_radius / table.module, table.opening_angle)
         summary["phase_delay_geometry_deg"] = math.degrees(phase_delay(g))
@@ -392,8 +349,6 @@ def figure195_curves(el, r1, c_ratio=0.1, r_ratios=(1.0, 5.0, 15.0, 50.0)):
     """Normalized single-DC solutions (Eqs 282-283): ``p2* = Q2 R2 / dp`` against
     ``t* = t / (R1 C1)`` for ``C = 0.1`` and several ``R`` (Figure 195a), and ``p1*``, ``p2*``
     of this pump's space with its effective ``R1``."""
-    from gearmodel.ripple import single_dc_pressures
-
     t = np.linspace(0.0, 8.0, 161)
     out = {"t": t.tolist(), "q2": {}}
     for r in r_ratios:
@@ -409,8 +364,6 @@ def figure195_curves(el, r1, c_ratio=0.1, r_ratios=(1.0, 5.0, 15.0, 50.0)):
 def _tau_pair(el, r1):
     """``tau1, tau2`` [s] of Eq 285 for the space and the outlet volume (``C2 = C_o``,
     ``R2 = R_p``)."""
-    from gearmodel.ripple import time_constants
-
     t1, t2 = time_constants(el["C1"] / el["C_o"], r1 / el["R_p"])
     return float(t1) * r1 * el["C1"], float(t2) * r1 * el["C1"]
 
@@ -418,48 +371,11 @@ def _tau_pair(el, r1):
 # ----------------------------------------------------------------------------------------
 # simulations beside the model
 # ----------------------------------------------------------------------------------------
-def _simulated(prep, table, n):
-    """Outlet flow [m^3/s] of a run of ``prep`` resampled on ``n`` uniform angles, and its
-    metrics; never raises for a failed run (``None`` and the reason)."""
-    from gearmodel.ripple import resample_periodic
-    from gearopt.services.simulate import execute, run_errors
-
-    try:
-        res, seconds = execute(prep, table)
-    except run_errors() as exc:
-        return None, {"failed": str(exc).splitlines()[0]}
-    m = dict(res.metrics)
-    m["simulation_seconds"] = seconds
-    return resample_periodic(res.phi, res.outlet_flow, n), m
-
-
-def kinematic_prep(prep):
-    """The kinematic circuit of ``prep`` (Figure 185, middle): the same pump at ``dp = 0`` in
-    the VT circuit (an RT restriction cannot be sized at ``dp = 0``)."""
-    return variant(prep.spec.model_dump(), prep.where, None, circuit="VT",
-                   operating_point={"delta_p_bar": 0.0})
-
-
-def kinematic_solution(q0, prep, p0, table):
-    """S1 of the simulator: the ``dp = 0`` VT outlet flow ``q0`` of :func:`kinematic_prep`,
-    for an RT circuit passed through the RT load over the VT one (``H_RT / H_VT`` per
-    harmonic)."""
-    from gearmodel.ripple import filtered
-
-    if q0 is None or prep.circuit == "VT":
-        return q0
-    vt, rt = load_chain(circuit_elements(p0, table)), load_chain(circuit_elements(prep, table))
-    k = np.arange(1, len(q0) // 2 + 1) * prep.operating_point.omega
-    return filtered(q0, rt.transfer(k, 0, 0) / vt.transfer(k, 0, 0))
-
-
 def validate_against_simulation(prep, table, summary, series, harm, n_jobs=1):
     """Run the full simulation and its ``dp = 0`` kinematic solution on ``table`` (in parallel
     with ``n_jobs`` > 1); add the decomposition (S2 = full - S1), the fitted ``R1`` and the
     superposition errors."""
     from joblib import Parallel, delayed
-
-    from gearmodel.ripple import fit_pressurization, superposition_error
 
     n = len(series["t_s"])
     op = prep.operating_point
@@ -469,9 +385,9 @@ def validate_against_simulation(prep, table, summary, series, harm, n_jobs=1):
     transfer = (lambda w: load.transfer(w, 0, 0))
     p0 = kinematic_prep(prep)
     (full, m_full), (q0, m_kin) = Parallel(n_jobs=min(int(n_jobs), 2))(
-        delayed(_simulated)(p, table, n) for p in (prep, p0))
+        delayed(simulated_outlet_flow)(p, table, n) for p in (prep, p0))
     s1_sim = kinematic_solution(q0, prep, p0, table)
-    out = {"simulation": _brief(m_full), "kinematic_simulation": _brief(m_kin)}
+    out = {"simulation": brief_metrics(m_full), "kinematic_simulation": brief_metrics(m_kin)}
     if full is None or s1_sim is None:
         out["validation_failed"] = m_full.get("failed") or m_kin.get("failed")
         return out
@@ -511,12 +427,6 @@ def validate_against_simulation(prep, table, summary, series, harm, n_jobs=1):
     return out
 
 
-def _brief(m):
-    keys = ("failed", "volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm",
-            "max_chamber_pressure_bar", "revolutions", "simulation_seconds")
-    return {k: m[k] for k in keys if k in m}
-
-
 # ----------------------------------------------------------------------------------------
 # the workflow
 # ----------------------------------------------------------------------------------------
@@ -528,8 +438,6 @@ def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=Non
     alone runs the chamber model at :func:`quick_steps`; ``validate`` and ``impedance`` build
     the simulator's table once and use it for the model and every run.
     """
-    from gearopt.services.simulate import build_table
-
     if prep.family != "involute":
         raise InputError(f"ripple: {prep.design_name} is a CCHGP design; the ripple-source "
                          "model is built for involute pumps (a CCHGP tooth space is two DCs "
@@ -554,8 +462,6 @@ def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=Non
         if out is None:
             raise InputError("ripple: --impedance needs --out")
         out.mkdir(parents=True, exist_ok=True)
-        from gearopt.services.impedance import impedance_study
-
         study = impedance_study(prep, table, out, n_jobs=n_jobs)
         summary["impedance"] = {k: v for k, v in study.items() if k != "configurations"}
         summary["impedance"]["configurations"] = {
@@ -571,10 +477,6 @@ def write_ripple_folder(out, summary, series, harm, study=None):
     import json
 
     import pandas as pd
-
-    from gearmodel.data.validation import json_ready
-    from gearopt.campaign.atomic import atomic_path, write_text
-    from gearopt.reports.ripple import build_ripple_report
 
     frame = pd.DataFrame({k: v for k, v in series.items()})
     for k in list(frame.columns):

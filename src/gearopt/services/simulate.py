@@ -12,12 +12,33 @@ import time
 from pathlib import Path
 
 import numpy as np
+from pydantic import ValidationError
 
+from gearmodel.chambers import table as gt
+from gearmodel.data.design_files import parameter_set_names
+from gearmodel.data.validation import (
+    check_keys,
+    format_validation_error,
+    json_ready,
+    read_yaml,
+)
+from gearmodel.errors import GearModelError
+from gearmodel.grooves.openings import backflow_openings, lateral_openings
+from gearmodel.lubrication.films import FACES
+from gearmodel.mechanics.centre import centre_distances
+from gearmodel.mechanics.gear_loads import gear_loads, mechanics_summary
+from gearmodel.mechanics.micromotion import dual_flank_distance
+from gearmodel.simulation.inputs import Conditions, Physics, Pump
+from gearmodel.simulation.motion import motion_summary
+from gearmodel.simulation.solver import fluid_table_limit, simulate
 from gearmodel.units import BAR, MM
 from gearmodel.units import LPM_PER_M3S as LPM
-from gearopt.campaign.atomic import atomic_path, write_text
 from gearopt.errors import InputError
-from gearopt.inputs.simulation_si import first_line, to_si
+from gearopt.inputs.simulation import SimulationFile, is_simulation_data, validate
+from gearopt.inputs.simulation_si import first_line, load_table, prepare, to_si
+from gearopt.reports.mechanics import casing_views
+from gearopt.reports.simulation import build_report
+from gearopt.storage.atomic import atomic_path, write_text
 
 
 def run_errors():
@@ -25,8 +46,6 @@ def run_errors():
     failure with a reason (inside a map, a verification or a study), not a crash: input
     refused by the simulator, a failed integration, a chamber geometry shapely cannot build."""
     from shapely.errors import ShapelyError
-
-    from gearmodel.errors import GearModelError
 
     return (GearModelError, InputError, ValueError, FloatingPointError, np.linalg.LinAlgError,
             ShapelyError)
@@ -56,10 +75,6 @@ OVERRIDES = {
 def read_input(target):
     """``(data, where, base_dir)``: the simulation mapping of a design name, design YAML or
     simulation YAML (before validation)."""
-    from gearmodel.data.design_files import parameter_set_names
-    from gearmodel.data.validation import read_yaml
-    from gearopt.inputs.simulation import is_simulation_data
-
     text = str(target)
     if text in parameter_set_names():
         return {"design": text}, text, None
@@ -76,9 +91,6 @@ def read_input(target):
 def prepare_input(target, values=None):
     """A :class:`Prepared` of a design name, design YAML or simulation YAML with the
     command-line ``values`` (as ``gearopt simulate``'s options) applied."""
-    from gearopt.inputs.simulation import validate
-    from gearopt.inputs.simulation_si import prepare
-
     data, where, base = read_input(target)
     data = apply_overrides(data, dict(values or {}))
     return prepare(validate(data, where), where, base)
@@ -87,9 +99,6 @@ def prepare_input(target, values=None):
 def variant(data, where, base, **sections):
     """A :class:`Prepared` of the simulation mapping ``data`` with top-level keys or whole
     sections merged in (``operating_point={...}``, ``circuit="VT"``, ``leakage={...}``)."""
-    from gearopt.inputs.simulation import validate
-    from gearopt.inputs.simulation_si import prepare
-
     d = copy.deepcopy(data)
     for key, value in sections.items():
         if isinstance(value, dict):
@@ -97,6 +106,42 @@ def variant(data, where, base, **sections):
         else:
             d[key] = value
     return prepare(validate(d, where), where, base)
+
+
+def option_flag(opt):
+    """The command-line flag of an override (``delta_p_bar`` -> ``--delta-p-bar``)."""
+    return "--" + ("no-leakage" if opt == "no_leakage" else opt.replace("_", "-"))
+
+
+def validate_with_options(data, where, values):
+    """:class:`SimulationFile` of ``data``; a bad value set by an option names the option."""
+    check_keys(data, where)
+    try:
+        return SimulationFile(**data)
+    except ValidationError as err:
+        loc = tuple(str(p) for p in err.errors()[0].get("loc", ()))
+        for opt, value in values.items():
+            path = OVERRIDES.get(opt, ("leakage", "enabled") if opt == "no_leakage" else None)
+            if value is not None and path == loc:
+                where = f"{where}: {option_flag(opt)} {value}"
+                break
+        raise InputError(format_validation_error(err, where, SimulationFile)) from None
+
+
+def prepare_with_options(target, values, geometry=None):
+    """``(Prepared, table or None)`` of a design name, design YAML or simulation YAML with
+    ``gearopt simulate``'s option ``values`` (option name -> value or None) applied; a saved
+    ``geometry`` table (a ``geometry.npz`` path) is loaded and checked against the design."""
+    data, where, base = read_input(target)
+    values = dict(values)
+    if values.get("casing"):
+        values["casing"] = str(Path(values["casing"]).resolve())   # relative to the shell
+    if values.pop("no_leakage", False):
+        values["no_leakage"] = False
+    data = apply_overrides(data, values)
+    spec = validate_with_options(data, where, values)
+    table = load_table(geometry, "--geometry") if geometry else None
+    return prepare(spec, where, base, geometry_table=table), table
 
 
 def apply_overrides(data, values):
@@ -156,8 +201,6 @@ def history_frame(history):
 
 def summary_record(prep, table, result, resolved, geometry_seconds, seconds, reused):
     """The ``summary.json`` record: the design and inputs, every metric of the run."""
-    from gearmodel.data.validation import json_ready
-
     head = {"design": prep.design_name, "family": prep.family, "circuit": prep.circuit,
             "fluid": prep.fluid, "grooves": resolved["grooves"], "teeth": int(table.teeth),
             "steps": int(table.n_steps), "displacement_cc_rev": table.displacement * 1e6,
@@ -183,13 +226,10 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     """Write every file of a simulation folder (atomically); ``forces.parquet`` with ``loads``."""
     import yaml
 
-    from gearopt.reports.simulation import build_report
-
     frame = frame_with_units(result)
     hist = history_frame(result.history)
     forces = forces_frame(loads) if loads is not None else None
     casing = getattr(result, "casing", None)
-    from gearopt.reports.mechanics import casing_views
 
     lateral = getattr(result, "lateral", None)
     films = films_arrays(lateral) if lateral is not None else None
@@ -240,12 +280,8 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     result, seconds = execute(prep, table, progress=progress)
     loads = run_loads(prep, table, result)
     if loads is not None:
-        from gearmodel.mechanics.gear_loads import mechanics_summary
-
         block = mechanics_summary(loads, table, prep.operating_point.delta_p)
         if result.motion is not None:
-            from gearmodel.simulation.motion import motion_summary
-
             block.update(motion_summary(result.motion))
         result.metrics["mechanics"] = block
     return result, table, geometry_seconds, seconds, loads
@@ -259,8 +295,6 @@ def films_arrays(lateral):
     (``field_t``, ``fields``, ``gaps``: (k, 4, N); ``frame_angles`` (k, 4) [rad] turn each
     mesh into the pump frame about its gear's centre, ``center_distance`` [m]), and the per-film-step and per-sample
     outputs."""
-    from gearmodel.lubrication.films import FACES
-
     arrays = {k: np.asarray(v) for k, v in lateral.items() if k != "fields"}
     snaps = lateral["fields"]
     arrays["field_t"] = np.array([s[0] for s in snaps])
@@ -282,7 +316,6 @@ def run_loads(prep, table, result):
     table without force groups (a file written before they existed)."""
     if not table.forces:
         return None
-    from gearmodel.mechanics.gear_loads import gear_loads
 
     # the bearings of the mechanics section, with the gears fixed or moving
     length = (prep.mechanics.geometry(table, prep.leakage.shaft_radius)[1]
@@ -344,7 +377,6 @@ def run_warnings(prep, result):
                      f" the last ones {last}): raise --max-revolutions if it still falls")
     op = prep.operating_point
     top = m.get("max_chamber_pressure_bar")
-    from gearmodel.simulation.solver import fluid_table_limit
 
     limit = fluid_table_limit(op) / BAR
     if top is not None and np.isfinite(top) and top > limit:
@@ -369,8 +401,6 @@ def run_warnings(prep, result):
 # ----------------------------------------------------------------------------------------
 def build_table(prep, n_jobs=1):
     """The :class:`GeometryTable` of a prepared simulation (the chamber model, Chapter 3)."""
-    from gearmodel.chambers import table as gt
-
     if prep.family == "cchgp":
         d = prep.cchgp
         table = gt.cchgp_table(d.teeth, math.radians(d.transverse_pressure_angle_deg),
@@ -390,8 +420,6 @@ def build_table(prep, n_jobs=1):
 def table_in(path, prep, n_jobs=1, what="geometry"):
     """The table saved at ``path`` (a run folder's), or :func:`build_table` of ``prep`` saved
     there atomically; a chamber model that fails is an :class:`InputError`."""
-    from gearopt.inputs.simulation_si import load_table
-
     path = Path(path)
     if path.is_file():
         return load_table(path, what)
@@ -404,45 +432,11 @@ def table_in(path, prep, n_jobs=1, what="geometry"):
     return table
 
 
-def groove_layout(prep):
-    """The :class:`gearmodel.grooves.shapes.GrooveLayout` of ``prep.grooves`` (None for ``none``)."""
-    from gearmodel import grooves as gv
-
-    name = prep.grooves
-    if prep.family == "cchgp" or name in (None, "none"):
-        return None
-    try:
-        if name == "section4.4":
-            if prep.pair.helix_angle:
-                # helical faces need different plates (Figure 102): see the layout docstring
-                from gearmodel.meshing.helical import helix_rotation
-
-                rot = float(helix_rotation(prep.pair.width, prep.pair.helix_angle,
-                                           prep.pair.teeth, prep.pair.module))
-                return gv.helical_section44_layout(prep.pair, rot, eta=0.0, name="section4.4")
-            return gv.section44_layout(prep.pair, eta=0.0, name="section4.4")
-        if name.lower().endswith((".yaml", ".yml")):
-            layout = gv.layout_from_file(name, prep.pair)
-        else:
-            layout = gv.get_groove_layout(name, prep.pair)
-    except (ValueError, KeyError, TypeError) as exc:
-        raise InputError(f"{prep.where}: grooves: '{name}': {first_line(exc)}") from None
-    made_for = layout.parameters.get("design")
-    if made_for and made_for != prep.pair.name:
-        note = (f"groove layout '{name}' was made for '{made_for}'; it is rebuilt by the same "
-                f"rule for '{prep.design_name}'")
-        if note not in prep.warnings:
-            prep.warnings.append(note)
-    return layout
-
-
 def groove_openings(prep, table, layout=None):
     """Relief-groove openings ``HG1, LG1, HG2, LG2`` [m^2] on the table's grid (and ``HS1``,
     ``HS2`` of a layout with backflow grooves), or None; of ``prep``'s layout unless one is
     given."""
-    from gearmodel.grooves.openings import backflow_openings, lateral_openings
-
-    layout = groove_layout(prep) if layout is None else layout
+    layout = prep.layout if layout is None else layout
     if layout is None:
         return None
     out = lateral_openings(table, layout).as_dict(table.module)
@@ -459,12 +453,10 @@ def center_tables(prep, table, n_jobs=1):
     mech = prep.mechanics
     if mech is None or not mech.micromotion or mech.center_distances < 2:
         return []
-    from gearmodel.mechanics.centre import centre_distances
-    from gearmodel.mechanics.micromotion import dual_flank_distance
 
     a0 = table.center_distance
     # the grooves are cut in the bushings: the same layout faces the moved gears
-    layout = groove_layout(prep)
+    layout = prep.layout
     out = []
     for a in centre_distances(a0, dual_flank_distance(prep.pair, table), mech.clearance,
                               mech.center_distances):
@@ -486,17 +478,17 @@ def execute(prep, table, progress=None):
     are prefixed with the input's name; any other exception (a
     :class:`gearmodel.errors.SolverError` of a failed integration) propagates unchanged.
     """
-    from gearmodel.simulation.solver import simulate
-
     grooves = groove_openings(prep, table)
     others = center_tables(prep, table)
     t0 = time.perf_counter()
     try:
-        res = simulate(table, prep.operating_point, fluid=prep.fluid, circuit=prep.circuit,
-                       leakage=prep.leakage, ports=prep.ports, grooves=grooves,
-                       options=prep.options, vl_area=prep.vl_area, progress=progress,
-                       mechanics=prep.mechanics, pair=prep.pair, center_tables=others,
-                       lateral=prep.lateral)
+        res = simulate(Pump(table, grooves=grooves, pair=prep.pair, center_tables=others,
+                            vl_area=prep.vl_area),
+                       Conditions(prep.operating_point, circuit=prep.circuit,
+                                  fluid=prep.fluid, ports=prep.ports),
+                       Physics(leakage=prep.leakage, mechanics=prep.mechanics,
+                               lateral=prep.lateral),
+                       prep.options, progress=progress)
     except InputError as exc:
         raise InputError(f"{prep.where}: {first_line(exc)}") from None
     return res, time.perf_counter() - t0

@@ -1,4 +1,4 @@
-"""Simulated checks of the picks of a kinematic campaign (issue 12): ``gearopt verify``.
+"""Simulated checks of the picks of a kinematic campaign: ``gearopt verify``.
 
 The selected designs of a run folder (or its global Pareto front) are sized to a common
 displacement (or a given module and width), placed at their dual-flank centre distance with the
@@ -18,8 +18,21 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from gearmodel import GearPair, evaluate
+from gearmodel.data.validation import read_yaml
 from gearopt.errors import InputError
+from gearopt.inputs.design import pair_mapping
+from gearopt.inputs.simulation import validate
+from gearopt.reports.campaign import build_report
 from gearopt.services.opmap import KEYS, MECHANICS
+from gearopt.services.simulate import (
+    build_table,
+    run_errors,
+    simulate_prepared,
+    variant,
+)
+from gearopt.storage.atomic import atomic_path
+from gearopt.storage.execution import executor
 
 #: the columns of verified.csv after the design and operating point
 VERIFIED_KEYS = ("volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm",
@@ -30,8 +43,6 @@ VERIFIED_KEYS = ("volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rm
 def load_picks(run_dir, front=False):
     """``(family, designs)``: the selected designs (``selected.csv``) or the global front
     (``pareto.csv`` rows with ``front == global``) of a kinematic run, user variables."""
-    from gearmodel.data.validation import read_yaml
-
     run_dir = Path(run_dir)
     camp = run_dir / "campaign.yaml"
     if not camp.is_file():
@@ -57,8 +68,6 @@ def size_pair(row, displacement_cc=20.0, width_modules=10.0, module_mm=None, wid
     """The :class:`gearmodel.GearPair` of a pick: module and width given, or the module that
     gives ``displacement_cc`` with the face width ``width_modules`` modules (Eq 125's mean
     flow, ``V = 2 pi q m^2 b``). Dual-flank centre distance."""
-    from gearmodel import GearPair, evaluate
-
     ad = math.radians(float(row["alpha_d_deg"]))
     ac = math.radians(float(row.get("alpha_c_deg", row["alpha_d_deg"])))
     rd = float(row["rho_d"])
@@ -79,9 +88,6 @@ def size_pair(row, displacement_cc=20.0, width_modules=10.0, module_mm=None, wid
 
 def _verify_design(data, ops, where):
     """All operating points of one design on one chamber table: rows (never raises)."""
-    from gearopt.services.simulate import variant
-    from gearopt.services.simulate import build_table, run_errors, simulate_prepared
-
     rows = []
     table, table_error = None, None
     for speed, dp, circuit in ops:
@@ -115,11 +121,6 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
     """Simulate the picks of ``run_dir`` at the operating points ``ops`` (speed rpm, bar,
     circuit); writes ``out`` (default ``run_dir/verified.csv``, never overwritten) and
     rebuilds ``run_dir/report.html``. Returns the frame."""
-    from gearopt.campaign.atomic import atomic_path
-    from gearopt.campaign.execution import executor
-    from gearopt.inputs.design import pair_mapping
-    from gearopt.inputs.simulation import validate
-
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir / "verified.csv"
     if out.exists():
@@ -160,26 +161,9 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
     frame = pd.DataFrame(rows)
     with atomic_path(out) as tmp:
         frame.to_csv(tmp, index=False)
-    from gearopt.reports.campaign import build_report
-
     try:
         build_report(run_dir)
     except (OSError, ValueError) as exc:            # the CSV is kept either way
         raise InputError(f"verify: {out} written; the report could not be rebuilt: {exc}"
                          ) from None
     return frame
-
-
-def ranking(frame):
-    """The verified rows ranked per operating point by the simulated flow-ripple RMS (1 best),
-    beside the kinematic rank by OF1; failed rows last."""
-    if frame.empty:
-        return frame
-    out = frame.copy()
-    keys = ["speed_rpm", "delta_p_bar", "circuit"]
-    ok = out["status"] == "ok"
-    out["simulated_rank"] = np.nan
-    out.loc[ok, "simulated_rank"] = out[ok].groupby(keys)["flow_ripple_rms_lpm"].rank()
-    if "of1" in out.columns:
-        out["kinematic_rank"] = out.groupby(keys)["of1"].rank()
-    return out.sort_values(keys + ["simulated_rank"]).reset_index(drop=True)

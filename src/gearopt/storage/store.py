@@ -27,7 +27,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from gearopt.campaign.atomic import atomic_path, write_text
+from gearopt.storage.atomic import atomic_path, write_text
 
 
 def case_id(teeth, tip_width_min):

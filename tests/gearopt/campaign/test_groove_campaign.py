@@ -1,4 +1,4 @@
-"""Groove campaigns (issue 12): the pipeline's guarantees on a surrogate of the simulator.
+"""Groove campaigns: the pipeline's guarantees on a surrogate of the simulator.
 
 The simulator costs about a minute per candidate, so these tests replace
 :func:`gearopt.services.grooves.simulate_point` (in process, ``n_jobs = 1``) by a closed form
@@ -7,7 +7,7 @@ target and the "peak pressure" grows as the opening shrinks. What is tested is t
 around it: every candidate logged, a design never simulated twice, a crash resumed without
 re-running a finished simulation and to the same selection, a failed simulation infeasible
 with its reason, the baseline beside the result. The real simulator runs in the shipped
-campaigns (closing note of issue 12) and in the slow Dask test.
+campaigns (the README's numbers) and in the slow Dask test.
 """
 
 from __future__ import annotations
@@ -245,7 +245,6 @@ def test_shipped_groove_campaigns_load_and_start_from_their_baseline(name, repo_
     from gearmodel.grooves.space import GrooveSpace
     from gearopt.campaign.grooves import preparations
     from gearopt.inputs.grooves import simulation_path
-    from gearopt.services.simulate import groove_layout
 
     path = repo_root / "campaigns" / f"{name}.yaml"
     c = load_campaign(path)
@@ -253,6 +252,6 @@ def test_shipped_groove_campaigns_load_and_start_from_their_baseline(name, repo_
     base, points = preparations(c, simulation_path(c, path))
     assert len(points) == 1 and points[0].circuit == "VT"
     space = GrooveSpace.for_pair(base.pair, math.radians(60.0), notch=True)
-    x, _ = space.point_of(groove_layout(base))
+    x, _ = space.point_of(base.layout)
     # the Section 4.4 baseline is the space's point (the notch at its smallest)
     assert np.all(x[:6] > space.lower[:6]) and all(v < 0 for v in space.margins(x).values())

@@ -110,7 +110,7 @@ def test_unreachable_scheduler_is_an_input_error(tmp_path):
 
 @pytest.mark.slow
 def test_dask_scheduler_and_workers_started_apart_match_loky(reference, tmp_path, dask_apart):
-    """Issue 12, must show 4 (kinematic campaigns): a ``dask scheduler`` and two ``dask worker``
+    """Kinematic campaigns: a ``dask scheduler`` and two ``dask worker``
     processes started separately on 127.0.0.1, the way a cluster user runs them, give the
     loky result."""
     with dask_apart(tmp_path) as address:

@@ -1,4 +1,4 @@
-"""A campaign with ``robust: {center_distance_tolerance_um, module_mm}`` (issue 12, must show 7
+"""A campaign with ``robust: {center_distance_tolerance_um, module_mm}`` (must show 7
 in small): every front design's robust OF1 >= its nominal OF1, both fronts reported, the
 contact-mode changes counted; the option's refusals."""
 

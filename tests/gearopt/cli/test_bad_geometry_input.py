@@ -1,5 +1,5 @@
 """Geometry and simulation commands refuse impossible operating geometry before any work
-(issue 14): one line naming the field and its allowed range, exit status 2, nothing written."""
+one line naming the field and its allowed range, exit status 2, nothing written."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``gearopt map`` (issue 12): the grid, one real (cheap) map end to end, resume without
+"""``gearopt map``: the grid, one real (cheap) map end to end, resume without
 re-running finished points, refusals.
 
 The cheap case: Ref 2 spur at 31.79 mm on 110 steps, one revolution per point (the numbers are

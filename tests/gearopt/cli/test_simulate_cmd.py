@@ -27,7 +27,7 @@ REF2 = yaml.safe_load((ROOT / "src" / "gearmodel" / "data" / "designs" / "ref2-s
 RUN = ["simulate", "ref2-spur", "--center-distance-mm", "31.79", "--speed-rpm", "3000",
        "--delta-p-bar", "50", "--steps", "110", "--max-revolutions", "2", "--n-jobs", "1"]
 FILES = ("geometry.npz", "timeseries.parquet", "summary.json", "history.csv", "simulation.yaml",
-         "report.html", "forces.parquet")     # forces.parquet: loads on the gears (issue 10)
+         "report.html", "forces.parquet")     # forces.parquet: loads on the gears
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
         "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
         "ripple_fundamental_per_rev", "max_chamber_pressure_bar", "min_chamber_pressure_bar",
@@ -79,7 +79,7 @@ def test_end_to_end_files_and_numbers(run1):
                 "p_outlet_pa", "p_outlet_bar", "p_V1_0_pa", "p_V2_10_pa", "leak_RL_m3s",
                 "leak_LL_m3s", "leak_DL_m3s", "mdot_outlet_kgs"):
         assert col in df.columns, col
-    # samples at most 0.1 deg apart on a multiple of the 110-step grid (issue 14: the ripple
+    # samples at most 0.1 deg apart on a multiple of the 110-step grid (the ripple
     # metrics of grid samples missed pulses narrower than a step)
     assert len(df) == 110 * 33 and np.all(np.diff(df["phi_rad"]) > 0)
     # the mean is the exact cycle mean (integrated outlet mass at the mean port density);
@@ -231,7 +231,7 @@ SHIPPED = {
     "ref2-spur-rt": ("ref2-spur", "RT", "ref2-spur-section4.4", 31.79),
     "ref2-helical-vt": ("ref2-helical", "VT", "section4.4", 31.79),
     "ref2-helical-rt": ("ref2-helical", "RT", "section4.4", 31.79),
-    "ref2-helical-rt-single-dc": ("ref2-helical", "RT", "section4.4", 31.79),   # issue 13
+    "ref2-helical-rt-single-dc": ("ref2-helical", "RT", "section4.4", 31.79),
     "ref3": ("ref3", "VT", "none", None),
     "gear1-grooves": ("gear1", "VT", "gear1-section8.3", 35.0),
     "gear2-grooves": ("gear2", "VT", "gear2-section8.3", 35.0),
@@ -241,7 +241,6 @@ SHIPPED = {
 def test_shipped_simulation_files_validate():
     from gearopt.inputs.simulation import load_simulation
     from gearopt.inputs.simulation_si import prepare
-    from gearopt.services.simulate import groove_layout
 
     moving = {"ref2-helical-rt-micromotion": (2000, 200, 19.32e-3),
               "ref2-helical-breakin": (600, 250, 19.32e-3),
@@ -254,7 +253,7 @@ def test_shipped_simulation_files_validate():
     assert sorted(p.stem for p in SIMULATIONS.glob("*.yaml")) == sorted([*SHIPPED, *moving,
                                                                           *films])
     for name, (axial, micromotion, pistons, circuit) in films.items():
-        # issue 11: Ref 2 helical and Ref 3 with the Reynolds films
+        # Ref 2 helical and Ref 3 with the Reynolds films
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
         prep = prepare(spec, name, base)
         assert prep.lateral.on and prep.lateral.axial == axial
@@ -263,7 +262,7 @@ def test_shipped_simulation_files_validate():
         assert prep.mechanics.micromotion == micromotion
         assert prep.operating_point.delta_p == pytest.approx(200e5) and prep.circuit == circuit
     for name, (speed, dp, casing) in moving.items():
-        # issue 10: Ref 2 helical on moving gears in the Figure 109 casing (25 um tips); Ref 3
+        # Ref 2 helical on moving gears in the Figure 109 casing (25 um tips); Ref 3
         # in Table 4's casing, at its nominal centre distance only
         spec, base = load_simulation(SIMULATIONS / f"{name}.yaml")
         prep = prepare(spec, name, base)
@@ -291,7 +290,7 @@ def test_shipped_simulation_files_validate():
         if design == "ref3":
             assert prep.family == "cchgp" and prep.opening_angle == pytest.approx(np.radians(70))
         else:
-            assert groove_layout(prep) is not None and not prep.warnings
+            assert prep.layout is not None and not prep.warnings
 
 
 def test_run_warnings_flag_an_rt_line_pressure_off_target():
@@ -318,7 +317,7 @@ def test_run_warnings_flag_an_rt_line_pressure_off_target():
 
 
 def test_mechanics_block_and_forces_file(run1):
-    """Issue 10 (fixed gears): the summary's mechanics block and forces.parquet agree, the
+    """Fixed gears: the summary's mechanics block and forces.parquet agree, the
     torque is of the size of Delta p V / 2 pi, spur gears carry no axial load."""
     out, stdout, _ = run1
     s = json.loads((out / "summary.json").read_text())
@@ -351,7 +350,7 @@ def _same_summary(a, b):
 
 
 def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypatch):
-    """Issue 14, Must show 3: CLI flags, a YAML file with the same inputs, the flags run's own
+    """CLI flags, a YAML file with the same inputs, the flags run's own
     ``simulation.yaml`` and the Python API give the same summary to the last digit (the
     chamber model and the integration are deterministic; before the tolerance fix two routes
     differed by 0.5 % in eta_v because the run ended on round-off, and until the default
@@ -414,14 +413,13 @@ def test_a_groove_layout_file_builds_its_section44_rule(tmp_path):
     from gearmodel.grooves.placement import section44_layout
     from gearopt.inputs.simulation import load_simulation
     from gearopt.inputs.simulation_si import prepare
-    from gearopt.services.simulate import groove_layout
 
     f = Path(_sim_yaml(tmp_path, grooves=_groove_file(tmp_path, eta1=1.0, eta2=1.0,
                                                        overlap_deg=1.0)))
     spec, base = load_simulation(f)
     prep = prepare(spec, "sim.yaml", base)
     assert prep.spec.grooves == str((tmp_path / "g.yaml").resolve())
-    layout = groove_layout(prep)
+    layout = prep.layout
     ref = section44_layout(prep.pair, eta=1.0, eta2=1.0, overlap=math.radians(1.0))
     assert layout.parameters["eta1"] == 1.0 and layout.parameters["overlap_deg"] == 1.0
     for kind in ("delivery", "suction"):

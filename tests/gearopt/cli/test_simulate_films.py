@@ -1,5 +1,5 @@
 """``gearopt simulate --lateral reynolds``: the film outputs (summary block, films.npz, report
-views) and the refused lateral inputs (issue 11). One cheap real run (Ref 2 helical, 132
+views) and the refused lateral inputs. One cheap real run (Ref 2 helical, 132
 steps, 1 revolution, coarse mesh, 24 film steps)."""
 
 from __future__ import annotations
@@ -88,7 +88,7 @@ def test_bad_lateral_input_names_the_field(tmp_path, gearopt_cli, films_yaml, la
 
 
 def test_cchgp_films_input_is_checked(tmp_path, gearopt_cli):
-    """Ref 3 takes the films (issue 11); its lateral section is checked as the involute
+    """Ref 3 takes the films; its lateral section is checked as the involute
     pumps' (refused before any run, naming the field)."""
     d = yaml.safe_load((SIMULATIONS / "ref3.yaml").read_text())
     d["lateral"] = {"model": "reynolds", "gap_um": 0.1}

@@ -1,5 +1,5 @@
 """``gearopt simulate --micromotion``: the moving-gear outputs and the refused mechanics inputs
-(issue 10, must show 8). One cheap real run (Ref 2 spur, 110 steps, 1 revolution, about 10 s)."""
+. One cheap real run (Ref 2 spur, 110 steps, 1 revolution, about 10 s)."""
 
 from __future__ import annotations
 

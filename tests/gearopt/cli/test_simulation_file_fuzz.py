@@ -1,5 +1,5 @@
 """Hypothesis-mutated simulation files either run or fail with one line naming the key;
-never a traceback or a hang (issue 14). Slow: each example that validates runs a revolution."""
+never a traceback or a hang. Slow: each example that validates runs a revolution."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``gearopt verify`` (issue 12, must show 5): the picks of a small kinematic run simulated,
+"""``gearopt verify`` : the picks of a small kinematic run simulated,
 one row per design and operating point, a point the simulator cannot run a row with its reason,
 the report's ranking section, refusals.
 

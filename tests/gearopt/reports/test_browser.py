@@ -1,5 +1,5 @@
 """The HTML reports as a user sees them: every figure draws in a real browser, no console
-error (headless Chromium; issue 9)."""
+error (headless Chromium)."""
 
 from __future__ import annotations
 

@@ -1,0 +1,44 @@
+"""``gearopt.storage.execution.executor``: results in task order for one process (inline) and
+for loky worker processes; a task's exception reaches the caller."""
+
+from __future__ import annotations
+
+import operator
+import os
+from types import SimpleNamespace
+
+import pytest
+
+from gearopt.storage.execution import executor
+
+LOKY = SimpleNamespace(backend="loky", scheduler="local", workers=2)
+TASKS = [(k, k + 3) for k in range(12)]
+
+
+@pytest.mark.parametrize("execution", [None, LOKY], ids=["default", "loky"])
+@pytest.mark.parametrize("n_jobs", [1, 2])
+def test_results_in_task_order(execution, n_jobs):
+    with executor(execution, n_jobs) as map_tasks:
+        out = list(map_tasks(operator.mul, TASKS))
+    assert out == [a * b for a, b in TASKS]
+
+
+def test_one_job_runs_in_this_process_lazily():
+    seen = []
+    with executor(None, 1) as map_tasks:
+        results = map_tasks(lambda k: seen.append(k) or os.getpid(), [(1,), (2,)])
+        assert seen == []                              # a generator: nothing ran yet
+        assert list(results) == [os.getpid()] * 2
+    assert seen == [1, 2]
+
+
+def test_two_jobs_run_in_worker_processes():
+    with executor(LOKY, 2) as map_tasks:
+        pids = list(map_tasks(os.getpid, [()] * 4))
+    assert os.getpid() not in pids
+
+
+def test_a_failing_task_raises_in_the_caller():
+    with pytest.raises(ZeroDivisionError):
+        with executor(LOKY, 2) as map_tasks:
+            list(map_tasks(operator.truediv, [(1, 1), (1, 0)]))
