@@ -102,10 +102,11 @@ LAYERS = _readme_layers()
 
 def _layer(module):
     """``(package, rank)`` of a module: its sub-package's place in the README order (a
-    top-level module such as ``errors`` below every sub-package, the package face above)."""
+    top-level module such as ``errors`` below every sub-package, the package face and its
+    ``__main__`` above)."""
     parts = module.split(".")
     order = LAYERS[parts[0]]
-    if len(parts) == 1:
+    if len(parts) == 1 or parts[1] == "__main__":     # the face and ``python -m``: the top
         return parts[0], len(order)
     name = parts[1]
     if name in order:
@@ -117,7 +118,7 @@ def test_the_readme_states_the_layers_of_both_packages():
     for pkg in PACKAGES:
         assert pkg in LAYERS, f"README.md: no '{pkg} layers, bottom to top:' line"
         subs = {p.parent.name for p in (SRC / pkg).glob("*/__init__.py")}
-        modules = {p.stem for p in (SRC / pkg).glob("*.py") if p.stem != "__init__"}
+        modules = {p.stem for p in (SRC / pkg).glob("*.py") if p.stem not in ("__init__", "__main__")}
         named = set(LAYERS[pkg])
         assert subs <= named, f"{pkg}: sub-packages missing from the README order: {subs - named}"
         assert named <= subs | modules, f"{pkg}: README names unknown layers: {named - subs - modules}"

@@ -11,13 +11,18 @@ from gearopt.errors import InputError
 
 def add_parser(subparsers):
     """Add ``gearopt evaluate`` to an argparse ``subparsers`` object."""
-    e = subparsers.add_parser("evaluate", help="evaluate a design (YAML or shipped name) or a CSV of designs")
-    e.add_argument("design")
-    e.add_argument("--json", action="store_true")
+    e = subparsers.add_parser(
+        "evaluate", help="evaluate a design (YAML or shipped name) or a CSV of designs",
+        description="Evaluate the constraints and objectives of one design (a design YAML or a "
+                    "shipped name, see gearopt designs) and print its metrics, or of every row "
+                    "of a CSV of designs into a metrics CSV.")
+    e.add_argument("design", help="design YAML, shipped design name, or DESIGNS.csv")
+    e.add_argument("--json", action="store_true", help="print the metrics as JSON")
     e.add_argument("--out", help="metrics CSV for a batch")
     e.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
     e.set_defaults(func=cmd_evaluate)
     return e
+
 
 def cmd_evaluate(args):
     target = str(args.design)

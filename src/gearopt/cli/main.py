@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from gearopt.errors import GearModelError, InputError
@@ -20,9 +21,24 @@ COMMANDS = ("run", "evaluate", "report", "profile", "geometry", "simulate", "rip
             "designs")
 
 
+class _Version(argparse.Action):
+    """``--version``: the installed distribution's version, looked up only when asked."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="print the version and exit"):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from importlib.metadata import version
+
+        print(f"gearopt {version('gearopt')}")
+        parser.exit()
+
+
 def build_parser():
     """The argparse parser of every ``gearopt`` command."""
     p = argparse.ArgumentParser(prog="gearopt", description="External gear pump design and optimisation")
+    p.add_argument("--version", action=_Version)
     sub = p.add_subparsers(dest="command", required=True)
     for name in COMMANDS:
         importlib.import_module(f"gearopt.cli.{name}").add_parser(sub)
@@ -43,3 +59,13 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("gearopt: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:                 # the reader went away (gearopt ... | head)
+        _silence_stdout()
+        return 0
+
+
+def _silence_stdout():
+    """Point stdout at /dev/null, so that the interpreter's final flush of a closed pipe
+    writes nothing and raises nothing."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())

@@ -10,15 +10,20 @@ from pathlib import Path
 
 def add_parser(subparsers):
     """Add ``gearopt run`` to an argparse ``subparsers`` object."""
-    r = subparsers.add_parser("run", help="run an optimisation campaign (YAML)")
-    r.add_argument("campaign")
+    r = subparsers.add_parser(
+        "run", help="run an optimisation campaign (YAML)",
+        description="Run a campaign file (kinematic: Sobol feasibility search, NSGA-II islands and "
+                    "MCDM per tooth count; problem: grooves: the relief grooves of one design by "
+                    "simulation) into a new run folder, and print the selected designs.")
+    r.add_argument("campaign", help="campaign YAML file (see campaigns/)")
     r.add_argument("--out", help="parent folder of the new run folder (default: the campaign's 'output')")
     r.add_argument("--n-jobs", type=int, default=None, help="parallel tooth counts (default: the campaign's)")
     r.add_argument("--resume", metavar="RUN_DIR",
                    help="continue an interrupted run of the same campaign in RUN_DIR")
-    r.add_argument("--quiet", action="store_true")
+    r.add_argument("--quiet", action="store_true", help="no progress output")
     r.set_defaults(func=cmd_run)
     return r
+
 
 def cmd_run(args):
     from gearopt.campaign.runner import run_campaign

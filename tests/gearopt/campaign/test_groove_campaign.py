@@ -192,10 +192,10 @@ def test_bad_campaign_fields_are_named(files, bad, match):
 
 @pytest.mark.slow
 def test_dask_scheduler_apart_matches_loky_with_the_simulator(tmp_path, dask_apart):
-    """Must show 4 with the real simulator (one revolution per run on a 112-step grid; the
-    baseline and two Sobol candidates, about a minute per backend): a ``dask scheduler`` and
-    two ``dask worker`` processes started apart give the loky result, every simulated value
-    equal."""
+    """The same result on loky and Dask with the real simulator (one revolution per run on a
+    112-step grid; the baseline and two Sobol candidates, about a minute per backend): a
+    ``dask scheduler`` and two ``dask worker`` processes started apart give the loky result,
+    every simulated value equal."""
     sim = {**SIM, "solver": {"max_revolutions": 1, "min_revolutions": 1}}
     (tmp_path / "sim.yaml").write_text(yaml.safe_dump(sim))
     base = {**CAMPAIGN, "n_jobs": 2, "final": {"count": 1},

@@ -1,5 +1,5 @@
-"""A campaign with ``robust: {center_distance_tolerance_um, module_mm}`` (must show 7
-in small): every front design's robust OF1 >= its nominal OF1, both fronts reported, the
+"""A campaign with ``robust: {center_distance_tolerance_um, module_mm}`` (in small):
+every front design's robust OF1 >= its nominal OF1, both fronts reported, the
 contact-mode changes counted; the option's refusals."""
 
 from __future__ import annotations

@@ -129,7 +129,7 @@ def test_api_returns_the_same_model():
 
 @pytest.mark.slow
 def test_figure196_superposition_of_the_single_dc_problem(tmp_path, gearopt_cli):
-    """Must show 3: Ref 2 helical, 2000 rpm / 200 bar, RT, sealed spaces without a
+    """Ref 2 helical, 2000 rpm / 200 bar, RT, sealed spaces without a
     backflow groove (Section 7.3.1): S1 (Eq 128/147 through the load) + S2 (each space
     pressurized through its opening) reproduce the simulated outlet-flow ripple within 25 %
     RMS of the simulated ripple RMS."""
