@@ -21,14 +21,13 @@ def test_version_and_python_dash_m():
 
 
 def test_a_closed_pipe_ends_the_command_without_a_traceback():
-    """The reader takes one line and closes the pipe; the command's later writes must not end
-    in a BrokenPipeError traceback."""
+    """The reader is gone before the command writes (as ``| head -1`` once it has its line):
+    the write fails with EPIPE, and the command must end quietly with status 0 instead of a
+    BrokenPipeError traceback."""
     cmd = [sys.executable, "-m", "gearopt", "evaluate", "gear1", "--json"]
     with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE) as proc:
-        first = proc.stdout.readline()
-        proc.stdout.close()
+        proc.stdout.close()                 # no reader left: every write gets EPIPE
         err = proc.stderr.read().decode()
         code = proc.wait(timeout=120)
-    assert first.strip() == b"{"
-    assert "Traceback" not in err and "BrokenPipeError" not in err
+    assert "Traceback" not in err and "BrokenPipeError" not in err, err
     assert code == 0
