@@ -18,7 +18,15 @@ from gearopt.errors import InputError
 
 @contextlib.contextmanager
 def executor(execution, n_jobs):
-    """Context yielding ``map_tasks(fn, iterable_of_arg_tuples)`` -> ordered result iterator."""
+    """Context yielding ``map_tasks(fn, iterable_of_arg_tuples)`` -> ordered result iterator.
+
+    ``n_jobs`` other than a positive number of processes or -1 (all cores) is refused with an
+    :class:`InputError` before any worker starts, so a caller that enters the context before
+    it writes (the campaign drivers) leaves nothing behind.
+    """
+    if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or not (n_jobs >= 1 or n_jobs == -1):
+        raise InputError(f"n_jobs = {n_jobs!r}: allowed a positive number of processes, or -1 "
+                         "for all cores")
     backend = execution.backend if execution is not None else "loky"
     if backend == "dask":
         try:

@@ -54,6 +54,11 @@ RUN = ["run", "c.yaml", "--out", "out"]
 CASES = {
     # campaigns
     "unknown-top-level-key": ({"c.yaml": _campaign(colour="red")}, RUN, ["colour"]),
+    # --n-jobs is checked by the executor, before the run folder is made
+    "run-n-jobs-zero": ({"c.yaml": _campaign()}, [*RUN, "--n-jobs", "0"],
+                        ["n_jobs = 0", "allowed a positive number of processes, or -1"]),
+    "run-n-jobs-negative": ({"c.yaml": _campaign()}, [*RUN, "--n-jobs", "-5"],
+                            ["n_jobs = -5", "or -1 for all cores"]),
     "unknown-nested-key": ({"c.yaml": _campaign(nsga2__popsize=60)}, RUN, ["nsga2.popsize"]),
     "wrong-type": ({"c.yaml": _campaign(nsga2__pop_size="many")}, RUN, ["nsga2.pop_size"]),
     "inverted-bounds": ({"c.yaml": _campaign(bounds={"x": [2, -1]})}, RUN, ["bounds", "x"]),

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from gearopt.errors import InputError
 from gearopt.storage.execution import executor
 
 LOKY = SimpleNamespace(backend="loky", scheduler="local", workers=2)
@@ -42,3 +43,10 @@ def test_a_failing_task_raises_in_the_caller():
     with pytest.raises(ZeroDivisionError):
         with executor(LOKY, 2) as map_tasks:
             list(map_tasks(operator.truediv, [(1, 1), (1, 0)]))
+
+
+@pytest.mark.parametrize("n_jobs", [0, -5, 2.5, True, None])
+def test_a_bad_number_of_processes_is_refused_before_any_worker_starts(n_jobs):
+    with pytest.raises(InputError, match="allowed a positive number of processes, or -1"):
+        with executor(None, n_jobs):
+            pass
