@@ -420,3 +420,15 @@ def test_a_revolution_over_its_evaluation_budget_fails_with_the_key():
                  options=SimulationOptions(max_evaluations=300))
     with pytest.raises(ValueError, match=r"options\.max_evaluations = 5: allowed an integer >= 100"):
         SimulationOptions(max_evaluations=5)
+
+
+def test_simulate_names_the_object_it_expected():
+    """The old call form (a table and an operating point) is refused before any work, naming
+    the object the argument should be."""
+    op = OperatingPoint.from_delta_p(2000.0, 10.0)
+    with pytest.raises(TypeError, match=r"pump got object, expected Pump\(table"):
+        simulate(object(), Conditions(op))
+    with pytest.raises(TypeError, match=r"conditions got OperatingPoint, expected Conditions"):
+        simulate(Pump(object()), op)
+    with pytest.raises(TypeError, match=r"physics got dict, expected Physics"):
+        simulate(Pump(object()), Conditions(op), {"leakage": None})
