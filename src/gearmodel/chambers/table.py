@@ -40,6 +40,7 @@ from gearmodel.hydraulics.openings import (
     helical_opening_perimeter,
     hydraulic_diameter,
 )
+from gearmodel.hydraulics.tip_gap import outline_recession
 from gearmodel.kinematics.numerical import central_difference, kinematic_flow
 from gearmodel.numerics import wrap_angle
 from gearmodel.profiles import cchgp as cchgp_profile
@@ -50,10 +51,13 @@ __all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default
     "helical_hydraulic_diameters", "involute_table", "involute_table_from_chambers",
     "relabel_rates", "simulation_steps", "tip_angles", "tip_sealing", "tooth_dimensions"]
 
-_FORMAT = 1
+#: format 2 adds ``tip_profile``; a format-1 file still loads (without it: the tip-gap law
+#: then asks for the table to be rebuilt)
+_FORMAT = 2
+_READS = (1, 2)
 #: the dict-valued fields saved as ``group__key`` arrays (a file without one loads it empty)
 _GROUPS = ("volumes", "rates", "openings", "flags", "vl", "fractions", "relabel", "hydraulic",
-           "extras", "forces")
+           "extras", "forces", "tip_profile")
 
 
 def default_steps(teeth, minimum=720):
@@ -244,6 +248,10 @@ class GeometryTable:
         centre at mid-face. CCHGP: (n, 2, 4N + 2, 3) with the tooth spaces split at the
         sealing surface (:func:`gearmodel.chambers.forces.cchgp_groups`, control areas
         :func:`gearmodel.chambers.interfaces.cchgp_control_labels`). Empty for older files.
+    tip_profile : dict
+        ``s``, ``delta`` (K,) [m]: the recession of one tooth's outline below the tip circle
+        along the tip-circle arc from the tip (:func:`gearmodel.hydraulics.tip_gap.outline_recession`),
+        the shape of the radial tip gap (:class:`gearmodel.hydraulics.tip_gap.TipGapLaw`).
     outlines : dict
         Pair-0 DC outlines at the pair phases ``phi`` (module units, pump frame) as ragged
         ``xy``/``offsets`` arrays per gear (``dc1``, ``dc2``; transverse mid-section).
@@ -286,6 +294,7 @@ class GeometryTable:
     forces: dict = field(default_factory=dict)
     outlines: dict = field(default_factory=dict)
     inputs: dict = field(default_factory=dict)
+    tip_profile: dict = field(default_factory=dict)
 
     # ---------------------------------------------------------------------------------
     @property
@@ -348,9 +357,9 @@ class GeometryTable:
             if "meta" not in z.files:
                 raise ValueError(f"{path}: not a GearOpt geometry table (no 'meta' entry)")
             meta = json.loads(str(z["meta"]))
-            if meta.get("format") != _FORMAT:
+            if meta.get("format") not in _READS:
                 raise ValueError(f"{path}: geometry table format {meta.get('format')} "
-                                 f"(this version reads {_FORMAT})")
+                                 f"(this version reads {' or '.join(map(str, _READS))})")
             groups = {g: {} for g in _GROUPS}
             outlines = {}
             plain = {}
@@ -386,6 +395,7 @@ def _common(result, module, width):
     g = result.geometry
     z = g.teeth
     tip_half, thick = tooth_dimensions(g.ring, z, 0.5 * g.center_distance)
+    s_tip, d_tip = outline_recession(g.ring, z)
     phi = result.phi
     k = np.arange(z)[None, :]
     psi = phi[:, None] + 2.0 * np.pi * k / z
@@ -397,7 +407,8 @@ def _common(result, module, width):
                 center_distance=g.center_distance * module, outer_radius=g.outer_radius * module,
                 root_radius=g.root_radius * module, casing_radius=g.casing_radius * module,
                 opening_angle=g.opening_angle, tip_half_angle=tip_half,
-                tooth_thickness_pitch=thick * module, tip1=tip1, tip2=tip2)
+                tooth_thickness_pitch=thick * module, tip1=tip1, tip2=tip2,
+                tip_profile={"s": s_tip * module, "delta": d_tip * module})
 
 
 def relabel_rates(area, deformed, h):

@@ -1,5 +1,5 @@
 """Hydraulic connections (Sections 5.2-5.6): orifices with sonic choking (Eqs 177-179, 187-190),
-laminar gaps (Eq 180) and the opening geometry (Eqs 192-198, Figure 109)."""
+laminar gaps (Eq 180), the radial tip gap from the tooth outline and the opening geometry (Eqs 192-198, Figure 109)."""
 
 from typing import TYPE_CHECKING
 
@@ -30,6 +30,12 @@ if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports
         orifice_flow,
         smooth_min,
         sound_speed,
+    )
+    from gearmodel.hydraulics.tip_gap import (
+        TipGapLaw,
+        gap_integrals,
+        outline_recession,
+        tip_gap_flow,
     )
 
 __getattr__, __dir__, __all__ = lazy_exports(__name__, __file__)

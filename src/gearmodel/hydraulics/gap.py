@@ -72,9 +72,19 @@ def couette_flow(height, width, wall_speed):
     return 0.5 * np.asarray(wall_speed, dtype=float) * nonneg(height) * np.asarray(width, dtype=float)
 
 
-def conductance_flow(p_up, p_down, conductance, couette, dynamic_viscosity):
+def conductance_flow(p_up, p_down, conductance, couette, dynamic_viscosity, inertia=None,
+                     density=None):
     """Gap flow from its conductance [m^4] and Couette flow [m^3/s]:
     ``Q = conductance (p_up - p_down) / mu + couette`` (Eq 180), the form the simulator
-    evaluates with the conductances of the network precomputed per step."""
+    evaluates with the conductances of the network precomputed per step.
+
+    ``inertia`` [m^2] (with ``density`` [kg/m^3]) adds the entrance and exit losses of a
+    short channel (:func:`gearmodel.hydraulics.tip_gap.tip_gap_flow`): the pressure flow
+    becomes ``2 G dp / (mu (1 + sqrt(1 + rho X |dp| / mu^2)))``, ``G dp / mu`` where ``X = 0``.
+    """
     dp = np.asarray(p_up, dtype=float) - np.asarray(p_down, dtype=float)
-    return conductance * dp / dynamic_viscosity + couette
+    q = conductance * dp / dynamic_viscosity
+    if inertia is not None:
+        mu = np.asarray(dynamic_viscosity, dtype=float)
+        q = 2.0 * q / (1.0 + np.sqrt(1.0 + density * inertia * np.abs(dp) / (mu * mu)))
+    return q + couette

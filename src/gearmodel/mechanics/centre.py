@@ -50,14 +50,18 @@ def stack_networks(nets):
         if any(p is None for p in parts):
             if all(p is None for p in parts):
                 return None
-            # a table without Rule 2 jumps beside one with them: no jump in its columns
-            parts = [np.full(first.o_area.shape, np.nan) if p is None else p for p in parts]
+            if name == "g_inertia":         # laminar gaps beside short tip channels: X = 0
+                parts = [np.zeros(first.g_cond.shape) if p is None else p for p in parts]
+            else:
+                # a table without Rule 2 jumps beside one with them: no jump in its columns
+                parts = [np.full(first.o_area.shape, np.nan) if p is None else p for p in parts]
         return np.concatenate(parts, axis=1)
 
     return dataclasses.replace(
         first, volume=cat("volume"), rate=cat("rate"), o_area=cat("o_area"), o_dh=cat("o_dh"),
         o_switch=cat("o_switch"), g_cond=cat("g_cond"), g_couette=cat("g_couette"),
-        relabel=cat("relabel"), relabel_port=cat("relabel_port"), flip=None)
+        g_inertia=cat("g_inertia"), relabel=cat("relabel"), relabel_port=cat("relabel_port"),
+        flip=None)
 
 
 class CentreBlend:
@@ -112,6 +116,9 @@ class CentreBlend:
         out = []
         dvda = None
         for j, arr in enumerate(parts):
+            if arr is None:                          # no inertia factors: laminar gaps only
+                out.append(None)
+                continue
             blocks = arr.reshape(m, self.K, -1)
             lo, hi = blocks[rows, k0], blocks[rows, k0 + 1]
             if j == 7:                               # Rule 2 port index: the nearer table

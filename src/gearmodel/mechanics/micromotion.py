@@ -51,7 +51,7 @@ from gearmodel.mechanics.contact import (
 from gearmodel.mechanics.gear_loads import BEARINGS, unit_contact
 from gearmodel.mechanics.loads import bearing_loads
 from gearmodel.meshing.contact import dual_flank_pitch_radius
-from gearmodel.network.leakage import tip_land
+from gearmodel.network.leakage import tip_gap_law, tip_land
 
 __all__ = ["JOURNAL_STATES", "MechanicsSettings", "MicroMotion"]
 
@@ -268,19 +268,25 @@ class MicroMotion:
                                      [n for _, n in tables])
 
     def _init_tip_leakage(self, table, net, leakage, nominal):
-        """The network's radial-leakage connections this model re-evaluates and their factors
-        (Table 6: ``H / (12 L cos(beta_a))`` and the Couette term)."""
-        # radial-leakage gaps: conductance and Couette flow per unit sealing of h^3 and h
-        # (involute tip lands), or the rounded tips' orifices (CCHGP: the four upper/lower
-        # parts of every tooth, network.leakage) with the tooth (g N + k) of each
+        """The network's radial-leakage connections this model re-evaluates and their factors:
+        the tip-gap law of the tooth's outline (:func:`gearmodel.network.leakage.tip_gap_law`),
+        or Table 6's ``H / (12 L cos(beta_a))`` and the Couette term, or the CCHGP's Table 8
+        orifices (``leakage.radial_law: table6``)."""
+        # radial-leakage gaps (involute tips; the four upper/lower parts of every CCHGP tooth
+        # with the outline law) or the rounded tips' orifices (CCHGP, Table 8), with the
+        # tooth (g N + k) of each CCHGP part
         z, H = table.teeth, table.width
         self.rl = self.rl_orifices = self.rl_tooth = None
         self.h_nominal = nominal
+        self.law = tip_gap_law(table, leakage)
         try:
             if self.cchgp:
-                self.rl_orifices = np.array([net.o_names.index(f"RL_{n}_{k}_{j}")
-                                             for n in ("V1", "V2") for k in range(z)
-                                             for j in range(4)])
+                names = [f"RL_{n}_{k}_{j}" for n in ("V1", "V2") for k in range(z)
+                         for j in range(4)]
+                if self.law is None:
+                    self.rl_orifices = np.array([net.o_names.index(n) for n in names])
+                else:
+                    self.rl = np.array([net.g_names.index(n) for n in names])
                 self.rl_tooth = np.repeat(np.arange(2 * z), 4)
                 if not nominal > 0.0:
                     raise InputError(f"leakage.radial_clearance_um = {nominal * 1e6:g}: allowed "
@@ -292,6 +298,7 @@ class MicroMotion:
             raise InputError("mechanics.micromotion: needs the radial leakage at the tips "
                              "(leakage.enabled: true; an involute design with tip lands)") from None
         tip_len, cos_b = tip_land(table)
+        self.cos_b = cos_b
         self.g_factor = H / cos_b / (12.0 * tip_len) if tip_len > 0.0 else 0.0
         self.c_factor = (1.0 if leakage.couette else 0.0) * 0.5 * self.ra * H / cos_b
 
@@ -423,18 +430,43 @@ class MicroMotion:
             st["theta"] = tip_angles(a, self.table.teeth, self.phase)
         return st
 
-    def conductances(self, st):
-        """Radial-leakage conductances [m^4] and Couette flows per rad/s [m^3] of the gaps
-        ``self.rl`` (2, N), shape (m, 2 N): Eq 180 over the axial sections,
-        ``H / (12 L_tip cos(beta_a)) mean_s(w_s h_s^3)`` with ``w_s`` the tip land's sealed
-        fraction in section ``s`` (Table 6 with the gap of every section; a tip on a rigid
-        casing, ``h <= 0``, seals)."""
+    def conductances(self, st, G=None, Cou=None):
+        """Radial-leakage conductances [m^4], Couette flows per rad/s [m^3] and inertia
+        factors [m^2] (``None`` for Table 6's laminar law) of the gaps ``self.rl``, shape
+        (m, 2 N) (CCHGP: (m, 8 N)).
+
+        Involute tips: the gap of every axial section with ``w_s`` the tip's sealed fraction
+        in section ``s``: ``H / cos(beta_a) mean_s(w_s G(h_s))`` and ``u H mean_s(w_s H_c(h_s))
+        / 2`` with the tooth's tip-gap law (:class:`gearmodel.hydraulics.tip_gap.TipGapLaw`:
+        ``G``, ``H_c`` per unit width), the inertia factor at the tip's mean sealed gap; Table 6
+        (``radial_law: table6``): ``H / (12 L_tip cos(beta_a)) mean_s(w_s h_s^3)`` (Eq 180 with
+        the gap of every section). CCHGP tips: the network's values ``G``, ``Cou`` of the
+        nominal centres (which carry the upper/lower split of every tooth) scaled by the law's
+        ratio at the tip's mean sealed gap to that at the nominal clearance. A tip on a rigid
+        casing (``h <= 0``) seals."""
         h = np.maximum(st["gap"], 0.0)                          # (2, m, s, N)
         w = st["seal"]
-        G = self.g_factor * np.mean(w * h ** 3, axis=2)          # (2, m, N)
-        Cu = self.c_factor * np.mean(w * h, axis=2)
-        m = G.shape[1]
-        return G.transpose(1, 0, 2).reshape(m, -1), Cu.transpose(1, 0, 2).reshape(m, -1)
+        m = h.shape[1]
+
+        def flat(a):                                            # (2, m, N) -> (m, 2 N)
+            return a.transpose(1, 0, 2).reshape(m, -1)
+
+        if self.law is None:
+            Gs = self.g_factor * np.mean(w * h ** 3, axis=2)     # (2, m, N)
+            Cu = self.c_factor * np.mean(w * h, axis=2)
+            return flat(Gs), flat(Cu), None
+        ws = np.sum(w, axis=2)
+        he = np.where(ws > 0.0, np.sum(w * h, axis=2) / np.where(ws > 0.0, ws, 1.0),
+                      self.h_nominal)                           # (2, m, N) mean sealed gap
+        if self.cchgp:
+            g1, c1, X = self.law.coefficients(flat(he)[:, self.rl_tooth])
+            g0, c0, _ = self.law.coefficients(self.h_nominal)
+            return G * (g1 / g0), Cou * (c1 / c0), X
+        _, _, X = self.law.coefficients(he)
+        gu, hc, _ = self.law.coefficients(h)
+        Gs = (self.H / self.cos_b) * np.mean(w * gu, axis=2)
+        Cu = (self.c_factor * self.cos_b) * np.mean(w * hc, axis=2)   # u H / 2 per rad/s
+        return flat(Gs), flat(Cu), flat(X)
 
     def orifice_gaps(self, st):
         """CCHGP tip orifices: the factor on the network's orifice areas and the hydraulic

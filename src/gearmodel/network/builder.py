@@ -131,6 +131,7 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
     o_area = stack(b.o, 3)
     o_switch = (switch_cells(o_area, node_switch, o_up, o_dn)
                 if np.any(~np.isnan(node_switch)) else None)
+    g_inertia = stack(b.g, 5)
     return Network(
         n_states=S, dc_slices={c: slice(int(dc[c][0]), int(dc[c][-1]) + 1) for c in clusters},
         phi=table.phi, volume=volume, rate=rate,
@@ -138,7 +139,7 @@ def build_network(table, circuit="VT", leakage=None, ports=None, grooves=None,
         o_switch=o_switch,
         g_up=np.array([c[1] for c in b.g], dtype=int), g_dn=np.array([c[2] for c in b.g], dtype=int),
         g_cond=stack(b.g, 3), g_couette=stack(b.g, 4), g_names=g_names,
-        restriction=restriction, outlet_port=outlet_port, inlet_port=inlet_port,
+        g_inertia=g_inertia if np.any(g_inertia) else None, restriction=restriction, outlet_port=outlet_port, inlet_port=inlet_port,
         drains=np.array(drains, dtype=int), relabel=relabel, relabel_port=relabel_port,
         volume_floor=0.5 * dead, flip=relabel_flips(volume, dc) if cchgp else None,
         groups={k: np.array(v) for k, v in groups.items()})

@@ -1,6 +1,11 @@
 """Leakage connections (Tables 6 and 8): radial tip gaps (RL) of centred or eccentric gears,
 lateral gaps over the teeth (LL) and the journal drains (DL), for involute pumps and the upper
-and lower DCs of the CCHGP."""
+and lower DCs of the CCHGP.
+
+The radial gaps follow the tooth's real outline by default
+(:class:`gearmodel.hydraulics.tip_gap.TipGapLaw`, ``LeakageSettings.radial_law = "outline"``);
+``"table6"`` keeps the dissertation's flat-land law and the CCHGP's modified orifices.
+"""
 
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ from gearmodel.hydraulics.openings import (
     radial_tip_gap,
     tip_helix_angle,
 )
+from gearmodel.hydraulics.tip_gap import TipGapLaw
 
 
 def _tip_angles(table):
@@ -30,6 +36,23 @@ def tip_land(table):
     beta_a = float(tip_helix_angle(ra, z, cr_helix, H)) if cr_helix else 0.0
     cos_b = np.cos(beta_a)
     return 2.0 * ra * table.tip_half_angle * cos_b, cos_b
+
+
+def tip_gap_law(table, settings):
+    """The radial tip-gap law of the table's tooth for ``settings``
+    (:class:`gearmodel.network.settings.LeakageSettings`): a
+    :class:`gearmodel.hydraulics.tip_gap.TipGapLaw` of its outline, or ``None`` for the
+    flat-land law of Table 6 (``radial_law = "table6"``)."""
+    if settings.radial_law == "table6":
+        return None
+    prof = table.tip_profile
+    if not prof:
+        raise InputError("geometry table: written by an older version without the tooth's tip "
+                         "outline (the radial tip-gap law needs it): rebuild the table, or set "
+                         "leakage.radial_law: table6")
+    _, cos_b = tip_land(table)
+    return TipGapLaw(np.asarray(prof["s"]), np.asarray(prof["delta"]), float(cos_b),
+                     float(settings.tip_loss))
 
 
 def _pairs(up_a, up_b):
@@ -56,6 +79,7 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
     h1 = radial_tip_gap(th1, rc, ra, *s.eccentricity1)
     h2 = radial_tip_gap(th2, rc, ra, *s.eccentricity2)
     tip_len, cos_b = tip_land(table)                       # normal tip-land width [m]
+    law = tip_gap_law(table, s)
     nxt = np.roll(np.arange(z), -1)                         # k + 1
     u_tip, u_pitch = ra, 0.5 * a                            # speeds per rad/s
     cou = 1.0 if s.couette else 0.0
@@ -76,6 +100,8 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
     for upper, lower, h, tip, up in gears:
         for k in range(z):
             kn = nxt[k]
+            if law is not None:
+                g_unit, h_couette, inertia = law.coefficients(h[:, k])
             # (lead node, trail node, face fraction) for every upper/lower combination
             if lower is None:
                 combos = [(dc[upper][kn], dc[upper][k], np.ones(n))]
@@ -87,7 +113,13 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
             for j, (lead, trail, frac) in enumerate(combos):
                 width = H * tip[:, k] * frac / cos_b
                 tag = f"{k}" if lower is None else f"{k}_{j}"
-                if tip_len > 1e-9 and not cchgp:
+                if law is not None:
+                    # the channel crosses the tip normal to its helix: width H / cos(beta_a);
+                    # the tip's speed across it is u cos(beta_a), so the Couette flow is
+                    # u H_c H / 2 per unit sealed face
+                    b.gap(f"RL_{upper}_{tag}", lead, trail, g_unit * width,
+                          cou * 0.5 * u_tip * h_couette * width * cos_b, inertia)
+                elif tip_len > 1e-9 and not cchgp:
                     b.gap(f"RL_{upper}_{tag}", lead, trail,
                           gap_conductance(h[:, k], tip_len, width),
                           cou * couette_flow(h[:, k], width, u_tip))

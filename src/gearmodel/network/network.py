@@ -53,6 +53,9 @@ class Network:
     #: Rule 2 switch (:func:`switch_cells`), NaN elsewhere
     o_switch: np.ndarray = None
     groups: dict = field(default_factory=dict)
+    #: (n, Cg) inertia factor ``X`` [m^2] of the short tip channels' entrance and exit losses
+    #: (:func:`gearmodel.hydraulics.gap.conductance_flow`), 0 for the laminar gaps
+    g_inertia: np.ndarray = None
 
     @property
     def n_nodes(self):
@@ -148,7 +151,8 @@ class Network:
             recv = fl >= 0
             R = np.where(recv, rate, R)
             Rport = np.where(recv, fl, Rport)
-        return (vol, rate, area, dh, lerp(self.g_cond), lerp(self.g_couette), R, Rport)
+        X = lerp(self.g_inertia) if self.g_inertia is not None else None
+        return (vol, rate, area, dh, lerp(self.g_cond), lerp(self.g_couette), R, Rport, X)
 
 
 def relabel_flips(volume, clusters, tol=1e-6):
@@ -325,10 +329,11 @@ class _Builder:
         self.o.append((name, int(up), int(dn), np.maximum(area, 0.0), np.maximum(dh, 0.0)))
         return len(self.o) - 1
 
-    def gap(self, name, up, dn, cond, couette):
+    def gap(self, name, up, dn, cond, couette, inertia=0.0):
         cond = np.broadcast_to(np.asarray(cond, dtype=float), (self.n,))
         cou = np.broadcast_to(np.asarray(couette, dtype=float), (self.n,))
-        self.g.append((name, int(up), int(dn), np.maximum(cond, 0.0), cou))
+        x = np.broadcast_to(np.asarray(inertia, dtype=float), (self.n,))
+        self.g.append((name, int(up), int(dn), np.maximum(cond, 0.0), cou, np.maximum(x, 0.0)))
         return len(self.g) - 1
 
 

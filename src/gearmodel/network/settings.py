@@ -31,6 +31,14 @@ class LeakageSettings:
         Include DL.
     couette : bool
         Include the moving-wall (Couette) term of RL and LL.
+    radial_law : {"outline", "table6"}
+        The radial tip-gap law: ``"outline"`` (default) the lubrication integral over the
+        tooth's real outline with entrance and exit losses
+        (:mod:`gearmodel.hydraulics.tip_gap`), valid from a wide land to a pointed or rounded
+        tip; ``"table6"`` the dissertation's flat-land law of Table 6 (and Table 8's modified
+        orifice for rounded tips), which diverges as the land width goes to zero.
+    tip_loss : float
+        Entrance plus exit loss coefficient of the tip channel (``"outline"`` law), >= 0.
     """
 
     enabled: bool = True
@@ -41,8 +49,15 @@ class LeakageSettings:
     eccentricity2: tuple = (0.0, 0.0)
     journal_drain: bool = True
     couette: bool = True
+    radial_law: str = "outline"
+    tip_loss: float = 1.5
 
     def __post_init__(self):
+        if self.radial_law not in ("outline", "table6"):
+            raise InputError(f"leakage.radial_law = {self.radial_law!r}: allowed 'outline' or "
+                             "'table6'")
+        if not 0.0 <= self.tip_loss <= 10.0:
+            raise InputError(f"leakage.tip_loss = {self.tip_loss}: allowed 0 .. 10")
         if self.radial_clearance is not None and not self.radial_clearance > 0.0:
             raise InputError(f"leakage.radial_clearance = {self.radial_clearance}: allowed > 0 m")
         if not self.lateral_gap >= 0.0:

@@ -161,8 +161,8 @@ class _Model:
         y = np.asarray(y, dtype=float)
         cols = y.shape[1]
         geo = self.geometry(t, cols) if geometry is None else geometry
-        V, dV, A, Dh, G, Cou, R, Rport = geo
-        if motion is not None and self.mech.cchgp:
+        V, dV, A, Dh, G, Cou, R, Rport, X = geo
+        if motion is not None and self.mech.rl_orifices is not None:
             A, Dh = A.copy(), Dh.copy()
             ro = self.mech.rl_orifices
             scale, Dh[:, ro] = self.mech.orifice_gaps(motion)
@@ -170,7 +170,10 @@ class _Model:
         elif motion is not None:
             G, Cou = G.copy(), Cou.copy()
             rl = self.mech.rl.ravel()
-            G[:, rl], Cou[:, rl] = self.mech.conductances(motion)
+            G[:, rl], Cou[:, rl], x_rl = self.mech.conductances(motion, G[:, rl], Cou[:, rl])
+            if x_rl is not None:
+                X = np.zeros(G.shape) if X is None else X.copy()
+                X[:, rl] = x_rl
         P = np.vstack([y, np.repeat(self.boundary[:, None], cols, axis=1)])
         f, o = self.fluid, self.opt
         n = self.net
@@ -191,7 +194,8 @@ class _Model:
             q_o = orifice_flow(pu, pd, area, rho_m, Dh.T, nu, cq_max=o.cq_max,
                                lambda_crit=o.lambda_crit)
         rho_g = rho_c[no:]
-        q_g = conductance_flow(gu, gd, G.T, Cou.T * self.op.omega, rho_g * nu_c[no:])
+        q_g = conductance_flow(gu, gd, G.T, Cou.T * self.op.omega, rho_g * nu_c[no:],
+                               None if X is None else X.T, rho_g)
         self._node_state = (rho_n, K_n)
         self._relabel = (R, Rport)
         return V, dV, P, q_o, rho_m * q_o, q_g, rho_g * q_g

@@ -31,6 +31,8 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
       eccentricity2_um: [0, 0]
       journal_drain: true
       couette: true
+      radial_law: outline              # tip gaps from the tooth outline; table6: the flat land
+      tip_loss_coefficient: 1.5        # entrance + exit loss of the tip channel (outline law)
       axial_leakage_area_mm2: null     # CCHGP VL1/VL2 override: one value or [VL1, VL2]
     ports:                             # null: the gearmodel defaults (from the displacement)
       inlet_volume_cm3: null
@@ -152,6 +154,8 @@ class LeakageSpec(_Strict):
     eccentricity2_um: list[float] = [0.0, 0.0]
     journal_drain: bool = True
     couette: bool = True
+    radial_law: Literal["outline", "table6"] = "outline"
+    tip_loss_coefficient: float = Field(default=1.5, ge=0.0, le=10.0)
     axial_leakage_area_mm2: float | list[float] | None = None
 
     @field_validator("eccentricity1_um", "eccentricity2_um")

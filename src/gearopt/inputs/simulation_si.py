@@ -312,7 +312,8 @@ def _leakage(lk, gap_um):
         lateral_gap=to_si(gap_um, UM), shaft_radius=to_si(lk.shaft_radius_mm, MM),
         eccentricity1=tuple(to_si(x, UM) for x in lk.eccentricity1_um),
         eccentricity2=tuple(to_si(x, UM) for x in lk.eccentricity2_um),
-        journal_drain=lk.journal_drain, couette=lk.couette)
+        journal_drain=lk.journal_drain, couette=lk.couette, radial_law=lk.radial_law,
+        tip_loss=lk.tip_loss_coefficient)
 
 
 def _ports(pt):

@@ -48,9 +48,11 @@ def _nodes(net, rng, m):
 def test_centred_gears_have_the_networks_tip_conductances(case):
     pair, table, net, mech = case
     st = mech.state(table.phi, np.zeros((8, table.n_steps)))
-    G, Cu = mech.conductances(st)
+    G, Cu, X = mech.conductances(st)
     rl = mech.rl.ravel()
     ref_g, ref_c = net.g_cond[:, rl], net.g_couette[:, rl]
+    # the inertia factor of the entrance and exit losses depends on the gap alone
+    np.testing.assert_allclose(X, net.g_inertia[:, rl], rtol=1e-9)
     if not table.rotation:
         # spur: every section is the transverse one, so the sealed fraction is the table's
         # (h^3 of 20 sections averaged, the tip angles by angle addition: round-off)
@@ -226,11 +228,39 @@ def cchgp():
                         np.radians(REF3["helix_angle_deg"]), n_steps=160,
                         casing_radius=REF3["casing_radius_mm"] * 1e-3,
                         opening_angle=np.radians(REF3["casing_opening_start_deg"]))
-    lk = LeakageSettings()
+    lk = LeakageSettings(radial_law="table6")       # Table 8's orifices at the tips
     net = build_network(table, "VT", lk)
     mech = MicroMotion(table, net, MechanicsSettings(micromotion=True, center_distances=1),
                        None, OMEGA, MU, lk)
     return table, net, mech
+
+
+def test_cchgp_tips_with_the_outline_law_follow_the_moving_gap(cchgp):
+    """The outline law (default): the centred CCHGP's tips have the network's conductances
+    and Couette flows; a driver moved towards the inlet closes the tips there, whose
+    conductance falls as the law's ratio at the smaller mean gap."""
+    table = cchgp[0]
+    lk = LeakageSettings()
+    net = build_network(table, "VT", lk)
+    mech = MicroMotion(table, net, MechanicsSettings(micromotion=True, center_distances=1),
+                       None, OMEGA, MU, lk)
+    assert mech.rl_orifices is None and len(mech.rl.ravel()) == 8 * N
+    rl = mech.rl.ravel()
+    st = mech.state(table.phi, np.zeros((8, table.n_steps)))
+    G, Cu, X = mech.conductances(st, net.g_cond[:, rl], net.g_couette[:, rl])
+    np.testing.assert_allclose(G, net.g_cond[:, rl], rtol=1e-10)
+    np.testing.assert_allclose(Cu, net.g_couette[:, rl], rtol=1e-10)
+    np.testing.assert_allclose(X, net.g_inertia[:, rl], rtol=1e-9)
+    c = mech.rc - mech.ra
+    J = np.zeros((8, 1))
+    J[[1, 3]] = -0.6 * c
+    st = mech.state(table.phi[:1], J)
+    G1, _, _ = mech.conductances(st, net.g_cond[:1, rl], net.g_couette[:1, rl])
+    ratio = G1 / np.where(net.g_cond[:1, rl] > 0, net.g_cond[:1, rl], np.inf)
+    g0 = mech.law.coefficients(c)[0]
+    lo = mech.law.coefficients(0.4 * c)[0] / g0         # a tip 0.6 c closer at most
+    live = ratio[net.g_cond[:1, rl] > 0]
+    assert live.min() < 0.9 and live.min() >= lo * (1 - 1e-9)
 
 
 def test_cchgp_split_space_loads_are_gear_loads_as_matrices(cchgp):

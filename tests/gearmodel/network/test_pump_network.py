@@ -169,7 +169,7 @@ def test_a_cchgp_space_moving_whole_to_its_partner_dc_keeps_its_fluid(design_dat
     assert net.flip[i, donor] == -2
     h = 2 * np.pi / t.n_steps
     phi = (i + np.array([0.1, 0.5, 0.9])) * h
-    vol, rate, *_, R, Rport = net.at(phi)
+    vol, rate, *_, R, Rport, _ = net.at(phi)
     total = net.volume[i, r] + net.volume[i, donor]
     np.testing.assert_allclose(vol[:, r] + vol[:, donor], total, rtol=1e-12)
     np.testing.assert_allclose(rate[:, r], (net.volume[i + 1, r] - net.volume[i, r]) / h,
