@@ -15,7 +15,8 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
     circuit: VT                        # VT (volume termination) | RT (restriction termination)
     fluid: iso-vg46-table11            # iso-vg46-table11 | iso-vg46-50c | stiff
     grooves: section4.4                # involute default: Section 4.4 at eta = 0 (maximum
-                                       # delivery); none | a shipped layout (CCHGP: none only)
+                                       # delivery); section4.4-overlap (with a 1 deg porting
+                                       # overlap); none | a shipped layout (CCHGP: none only)
     geometry:
       steps: 1452                      # per revolution, a multiple of 2N; default simulation_steps(N)
       center_distance_mm: 31.79        # involute only; default the design's
@@ -104,12 +105,16 @@ __all__ = ["SimulationFile", "groove_choices", "is_simulation_data", "load_simul
 
 MIN_STEPS = 60
 #: groove choices besides the shipped layouts
-GROOVE_KEYWORDS = ("none", "section4.4")
+GROOVE_KEYWORDS = ("none", "section4.4", "section4.4-overlap")
+#: the porting overlap of ``section4.4-overlap`` [deg of gear rotation] (Section 4.4.1)
+PORTING_OVERLAP_DEG = 1.0
 FLUID_NAMES = tuple(FLUIDS)
 
 
 def groove_choices():
-    """Allowed values of ``grooves``: ``none``, ``section4.4`` and the shipped layouts."""
+    """Allowed values of ``grooves``: ``none``, ``section4.4`` (eta = 0, the exact maximum-delivery
+    placement), ``section4.4-overlap`` (the same with Section 4.4.1's 1 deg porting overlap, the
+    practical layout the design checks use) and the shipped layouts."""
     return GROOVE_KEYWORDS + tuple(groove_layout_names())
 
 

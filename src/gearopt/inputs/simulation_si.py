@@ -36,6 +36,7 @@ from gearmodel.units import BAR, MM, UM
 from gearopt.errors import InputError
 from gearopt.inputs.simulation import (
     MIN_STEPS,
+    PORTING_OVERLAP_DEG,
     GeometrySpec,
     SimulationFile,
     groove_choices,
@@ -227,12 +228,14 @@ def _groove_layout(prep):
     if prep.family == "cchgp" or name in (None, "none"):
         return None
     try:
-        if name == "section4.4":
+        if name in ("section4.4", "section4.4-overlap"):
+            extra = ({"overlap": math.radians(PORTING_OVERLAP_DEG)}
+                     if name == "section4.4-overlap" else {})
             if pair.helix_angle:
                 # helical faces need different plates (Figure 102): see the layout docstring
                 rot = float(helix_rotation(pair.width, pair.helix_angle, pair.teeth, pair.module))
-                return helical_section44_layout(pair, rot, eta=0.0, name="section4.4")
-            return section44_layout(pair, eta=0.0, name="section4.4")
+                return helical_section44_layout(pair, rot, eta=0.0, name=name, **extra)
+            return section44_layout(pair, eta=0.0, name=name, **extra)
         if name.lower().endswith((".yaml", ".yml")):
             layout = layout_from_file(name, pair)
         else:

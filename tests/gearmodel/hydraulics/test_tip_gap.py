@@ -149,3 +149,42 @@ def test_the_helix_shortens_the_channel_by_cos_beta():
     g0 = TipGapLaw(s, d).coefficients(H0)[0]
     g1 = TipGapLaw(s, d, cos_helix=np.cos(0.3)).coefficients(H0)[0]
     assert g1 / g0 == pytest.approx(1.0 / np.cos(0.3), rel=1e-4)
+
+
+def test_a_table_of_the_older_format_asks_to_be_rebuilt(tmp_path):
+    """A format-1 geometry table (written before the tooth outline was kept) loads, is refused
+    by the outline law with the way out named, and still builds with Table 6's law."""
+    import json
+
+    from gearmodel.chambers.table import GeometryTable, involute_table
+    from gearmodel.data.design_files import load_design
+    from gearmodel.errors import InputError
+    from gearmodel.network.builder import build_network
+    from gearmodel.network.settings import LeakageSettings
+
+    tab = involute_table(load_design("ref2-spur"), n_steps=44, outlines=False)
+    tab.save(tmp_path / "new.npz")
+    with np.load(tmp_path / "new.npz") as z:
+        arrays = {k: z[k] for k in z.files if not k.startswith("tip_profile__")}
+    meta = json.loads(str(arrays.pop("meta")))
+    meta["format"] = 1
+    np.savez(tmp_path / "old.npz", meta=json.dumps(meta), **arrays)
+    table = GeometryTable.load(tmp_path / "old.npz")
+    assert table.tip_profile == {}
+    with pytest.raises(InputError, match="rebuild the table, or set leakage.radial_law: table6"):
+        build_network(table, "VT", LeakageSettings())
+    net = build_network(table, "VT", LeakageSettings(radial_law="table6"))
+    assert net.g_inertia is None and any(n.startswith("RL_") for n in net.g_names)
+    with pytest.raises(InputError, match="leakage.radial_law = 'flat': allowed"):
+        LeakageSettings(radial_law="flat")
+
+
+def test_a_new_table_keeps_its_tip_outline_through_save_and_load(tmp_path, design_data):
+    from gearmodel.chambers.table import GeometryTable, involute_table
+    from gearmodel.data.design_files import load_design
+
+    tab = involute_table(load_design("ref2-spur"), n_steps=44, outlines=False)
+    tab.save(tmp_path / "g.npz")
+    back = GeometryTable.load(tmp_path / "g.npz")
+    np.testing.assert_array_equal(back.tip_profile["s"], tab.tip_profile["s"])
+    np.testing.assert_array_equal(back.tip_profile["delta"], tab.tip_profile["delta"])
