@@ -30,6 +30,7 @@ if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports
     )
     from gearmodel.ripple.pressurization import (
         effective_resistance,
+        eq270_volume,
         normalized_matrix,
         opening_onsets,
         orifice_pressurization,
@@ -43,8 +44,10 @@ if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports
         time_constants,
     )
     from gearmodel.ripple.spectrum import (
+        PeriodicPart,
         cosine_series,
         filtered,
+        periodic_part,
         resample_periodic,
         synthesize,
     )

@@ -20,6 +20,7 @@ from gearmodel.chambers.openings import _space_arc_angles
 
 __all__ = [
     "effective_resistance",
+    "eq270_volume",
     "normalized_matrix",
     "opening_onsets",
     "orifice_pressurization",
@@ -32,6 +33,32 @@ __all__ = [
     "single_dc_pressures",
     "time_constants",
 ]
+
+
+def eq270_volume(displacement, rho_low, rho_high):
+    """Volume of delivered fluid per revolution that pressurizes the displaced fluid (Eq 270).
+
+    ``Q_Sk / n = V (1 - rho_low / rho_high)``: the displacement ``V`` taken in at the density
+    ``rho_low`` is compressed to ``rho_high`` by flow lent from the delivery, ``V dp / K`` to
+    first order in ``dp / K`` (Eq 270 with the secant bulk modulus
+    ``K = rho_high dp / (rho_high - rho_low)`` of the fluid model).
+
+    Parameters
+    ----------
+    displacement : float
+        The pump's kinematic displacement per revolution [m^3] (Eq 270's ``V``; not the
+        tooth-space volumes ``2 N V_ts``, which count the dead volume at the mesh too).
+    rho_low, rho_high : float
+        Densities at the suction and the delivery [kg/m^3].
+
+    Returns
+    -------
+    float
+        [m^3 per revolution]; times the shaft speed [rev/s] the mean flow of Eq 270. The
+        ripple-source model (``eq270_mean_lpm``) and the simulator's deficit budget
+        (``compression``, as a fraction of ``V``) both take it.
+    """
+    return float(displacement) * (1.0 - float(rho_low) / float(rho_high))
 
 
 def normalized_matrix(c_ratio, r_ratio):

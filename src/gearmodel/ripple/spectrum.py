@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-__all__ = ["cosine_series", "filtered", "resample_periodic", "synthesize"]
+__all__ = ["PeriodicPart", "cosine_series", "filtered", "periodic_part", "resample_periodic",
+           "synthesize"]
 
 
 def cosine_series(signal, harmonics=None):
@@ -74,3 +77,73 @@ def resample_periodic(x, values, n):
     xs, vs = x[order], np.asarray(values, dtype=float)[order]
     grid = 2.0 * np.pi * np.arange(n) / n
     return np.interp(grid, xs, vs, period=2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class PeriodicPart:
+    """A signal over one revolution split by :func:`periodic_part`.
+
+    Attributes
+    ----------
+    period : ndarray (n // periods,)
+        The part that repeats every ``1/periods`` revolution, over one such period.
+    drift : float
+        The linear change over the revolution that was removed (end minus start of the fitted
+        line, in the signal's unit).
+    residual_rms : float
+        RMS of what is neither: ``signal - drift line - period repeated`` (sub-harmonics,
+        slow modes that are not linear over the revolution, noise).
+    """
+
+    period: np.ndarray
+    drift: float
+    residual_rms: float
+
+    @property
+    def peak_to_peak(self):
+        """Peak-to-peak of the periodic part."""
+        return float(np.ptp(self.period))
+
+
+def periodic_part(signal, periods):
+    """The part of a signal over one revolution that repeats ``periods`` times in it.
+
+    Parameters
+    ----------
+    signal : array_like (n,)
+        Samples at ``theta_j = 2 pi j / n`` over one revolution (endpoint excluded).
+    periods : int
+        Periods per revolution of the source (``N`` for the tooth pitch of an ``N``-tooth
+        pump).
+
+    Returns
+    -------
+    PeriodicPart
+
+    Notes
+    -----
+    The signal is taken as ``x = c + D theta / (2 pi) + P(theta) + r`` with ``P`` of period
+    ``2 pi / periods`` and zero mean. The means of the ``periods`` consecutive periods then
+    rise linearly, by ``D / periods`` from one to the next, whatever ``P`` is: ``D`` is their
+    least-squares slope (exact for a linear drift). With the drift line removed, the
+    average of the periods sample by sample is ``c + P``, i.e. the harmonics at multiples of
+    ``periods`` of the detrended signal (the others average out). A sample count that is not
+    a multiple of ``periods`` is interpolated (periodically, linearly) onto the next multiple.
+    """
+    x = np.asarray(signal, dtype=float)
+    m = int(periods)
+    if m < 1:
+        raise ValueError(f"periods = {periods}: allowed an integer >= 1")
+    n = x.size
+    if n % m:
+        x = resample_periodic(2.0 * np.pi * np.arange(n) / n, x, m * (n // m + 1))
+        n = x.size
+    blocks = x.reshape(m, n // m)
+    drift = 0.0
+    if m > 1:
+        drift = float(np.polyfit(np.arange(m), blocks.mean(axis=1), 1)[0] * m)
+    line = drift * np.arange(n) / n
+    period = (x - line).reshape(m, n // m).mean(axis=0)
+    residual = x - line - np.tile(period, m)
+    return PeriodicPart(period=period, drift=drift,
+                        residual_rms=float(np.sqrt(np.mean(residual ** 2))))

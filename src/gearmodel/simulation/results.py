@@ -9,6 +9,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gearmodel.kinematics.ripple import ripple
+from gearmodel.ripple.pressurization import eq270_volume
+from gearmodel.ripple.spectrum import periodic_part
 from gearmodel.units import BAR, LPM_PER_M3S
 
 
@@ -93,7 +95,25 @@ class SimulationResult:
 
 
 def summary_metrics(res, table, op, seconds, revolutions, circuit):
-    """Summary of a periodic revolution (the ``summary.json`` keys of ``gearopt simulate``)."""
+    """Summary of a periodic revolution (the ``summary.json`` keys of ``gearopt simulate``).
+
+    Notes
+    -----
+    ``pressure_ripple_p2p_bar`` is the peak-to-peak of the pump's periodic part of the
+    delivery pressure (the RT line, the outlet volume in VT): the part that repeats every
+    tooth pitch, ``2 pi / N`` (:func:`gearmodel.ripple.spectrum.periodic_part`, i.e. the
+    harmonics at multiples of ``N`` once the linear change over the revolution is removed).
+    The pump is the only periodic source of the circuit and its geometry repeats every pitch
+    (in both contact modes); what does not repeat from pitch to pitch is not pump ripple but
+    the circuit settling: the RT line charging through its restriction (its one slow mode,
+    1.6 revolutions for Ref 2 at 2000 rpm), a revolution that is not yet periodic. Those are
+    reported apart: ``pressure_drift_bar`` (the linear change over the revolution, removed) and
+    ``pressure_ripple_residual_rms_bar`` (the rest that is neither); the peak-to-peak of the
+    raw samples is ``pressure_ripple_raw_p2p_bar``. On a periodic revolution the two
+    peak-to-peaks agree (Ref 2 RT 2000 rpm / 200 bar, shipped files: within 0.4 %, drifts of
+    0.5-1.6 mbar against 0.41-0.46 bar); at 726 steps the spur's last revolution drifts by
+    9 mbar and the raw value reads 2 % high.
+    """
     lpm = LPM_PER_M3S
     q = res.outlet_flow
     kin_mean = table.displacement * op.speed_rpm / 60.0
@@ -111,6 +131,7 @@ def summary_metrics(res, table, op, seconds, revolutions, circuit):
         q_mean = mo / T / res.port_density["outlet"]
         q_in_mean = mi / T / res.port_density["inlet"]
     flow_rp, pressure_rp = ripple(q), ripple(p_out)
+    pump_p = periodic_part(p_out, table.teeth)
     return {
         "circuit": circuit,
         "speed_rpm": op.speed_rpm,
@@ -121,7 +142,10 @@ def summary_metrics(res, table, op, seconds, revolutions, circuit):
         "kinematic_mean_flow_lpm": float(kin_mean * lpm),
         "flow_ripple_p2p_lpm": float(np.ptp(q) * lpm),
         "flow_ripple_rms_lpm": float(np.std(q) * lpm),
-        "pressure_ripple_p2p_bar": float(np.ptp(p_out) / BAR),
+        "pressure_ripple_p2p_bar": pump_p.peak_to_peak / BAR,
+        "pressure_ripple_raw_p2p_bar": float(np.ptp(p_out) / BAR),
+        "pressure_drift_bar": pump_p.drift / BAR,
+        "pressure_ripple_residual_rms_bar": pump_p.residual_rms / BAR,
         "mean_delivery_pressure_bar": float(np.mean(p_out) / BAR),
         # the old keys hold the largest harmonic; the fundamental is the period (2N, N)
         "ripple_fundamental_per_rev": flow_rp.dominant,
@@ -153,8 +177,9 @@ def deficit_budget(mass, kinematic_volume, rho_in, rho_out):
     revolution minus that of the inlet volume), so the deficit against the kinematic volume
     ``V_k`` at the outlet density splits as
 
-    ``V_k - m_out / rho_out = V_k (1 - rho_in / rho_out)``   (compression; Eq 270 to first
-    order, ``n V dp / K``)
+    ``V_k - m_out / rho_out = V_k (1 - rho_in / rho_out)``   (compression; Eq 270,
+    :func:`gearmodel.ripple.pressurization.eq270_volume` of the displacement ``V_k``, as the
+    ``eq270_mean_lpm`` of ``gearopt ripple``; ``n V dp / K`` to first order)
     ``+ (rho_in V_k - L_f - R_in) / rho_out``   (filling loss: the expanding spaces take less
     than ``V_k`` of inlet-density fluid, by gas release / vapour and by the leakage that
     refills them)
@@ -185,7 +210,7 @@ def deficit_budget(mass, kinematic_volume, rho_in, rho_out):
     d = 1.0 / (rho_out * vk)
     storage = mass.get("storage_total", 0.0) - mass.get("storage_inlet", 0.0)
     out = {
-        "compression": 1.0 - rho_in / rho_out,
+        "compression": eq270_volume(vk, rho_in, rho_out) / vk,
         "filling": (rho_in * vk - mass["suction"] - mass["relabel_in"]) * d,
         "carry_over": mass["carry_over"] * d,
         "leakage": mass["drain"] * d,

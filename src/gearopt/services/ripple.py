@@ -30,6 +30,7 @@ from gearmodel.ripple import (
     cosine_series,
     delivered_flow,
     effective_resistance,
+    eq270_volume,
     filtered,
     fit_pressurization,
     groove_kinematic_flow,
@@ -338,7 +339,14 @@ def estimate(prep, table=None, s2_form="orifice"):
         "s2_p2p_lpm": float(np.ptp(series["s2_m3s"]) * LPM),
         "s2_rms_lpm": float(np.std(series["s2_m3s"]) * LPM),
         "s2_mean_lpm": float(np.mean(series["s2_m3s"]) * LPM),
-        "eq270_mean_lpm": float(-2 * z * el["C1"] * op.delta_p * op.speed_rpm / 60.0 * LPM),
+        # Eq 270 with the displacement, the simulator's deficit-budget definition (its
+        # ``compression``); negative: lent by the delivery
+        "eq270_mean_lpm": -eq270_volume(table.displacement, el["density_low"], el["density"])
+        * op.speed_rpm / 60.0 * LPM,
+        # what pressurizing every tooth space of both gears once per revolution from p_low
+        # would take, 2 N V_ts (1 - rho_low / rho_high) n: the bound of S2's mean
+        "space_pressurization_mean_lpm": float(-2 * z * el["C1"] * op.delta_p
+                                               * op.speed_rpm / 60.0 * LPM),
         "total_p2p_lpm": float(np.ptp(total) * LPM), "total_rms_lpm": float(np.std(total) * LPM),
         "model_seconds": time.perf_counter() - t0,
     })

@@ -45,7 +45,7 @@ def circuit_elements(prep, table):
     q = table.displacement * op.speed_rpm / 60.0
     cq = prep.options.cq_max
     v_out = pr["outlet_volume"] + table.fixed_out + float(np.mean(table.var_out))
-    el = {"mean_flow": q, "density": rho, "bulk_modulus": K, "cq": cq,
+    el = {"mean_flow": q, "density": rho, "density_low": rho_lo, "bulk_modulus": K, "cq": cq,
           "C_o": float(capacitance(v_out, K)),
           "R_p": float(orifice_resistance(rho, q, pr["outlet_area"], cq))}
     if prep.circuit == "RT":

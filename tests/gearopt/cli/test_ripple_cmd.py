@@ -1,7 +1,8 @@
 """``gearopt ripple`` (Chapter 7): the closed-form model end to end, its conservation checks,
 the load's limits, refusals; the Figure 196 superposition against the simulator (slow).
 
-References: Eq 270 (the mean pressurization flow, 2N C1 dp per revolution), the closed forms
+References: the mean pressurization flow of the spaces (2N C1 dp per revolution; Eq 270
+itself takes the displacement, tests/gearopt/services/test_ripple_eq270.py), the closed forms
 of the load (a capacitive divider at high frequency), the printed Ref 1 phase delay (9.338 deg)
 and the full simulator.
 """
@@ -65,9 +66,10 @@ def test_pressurization_conserves_the_eq270_flow(helical_rt):
     assert s["pressurization_volume_ratio"] == pytest.approx(1.0, abs=1e-8)
     share = 0.5 * sum(s["pulse_share"])
     assert 0.0 < share < 0.5                          # a 65 um tip gap: most comes by leakage
-    assert s["s2_mean_lpm"] == pytest.approx(s["eq270_mean_lpm"] * share, rel=2e-2)
+    assert s["s2_mean_lpm"] == pytest.approx(s["space_pressurization_mean_lpm"] * share,
+                                             rel=2e-2)
     e = s["circuit_elements"]
-    assert s["eq270_mean_lpm"] == pytest.approx(
+    assert s["space_pressurization_mean_lpm"] == pytest.approx(
         -2 * 11 * e["space_capacitance_m3_per_pa"] * 200e5 * 2000 / 60 * 6e4, rel=1e-9)
 
 
