@@ -1,10 +1,15 @@
 """``gearopt verify RUN_DIR [options]``: simulate the picks of a kinematic campaign.
 
 The selected designs (or the global front with ``--front``) of a ``gearopt run`` folder are
-sized to a common displacement, given Section 4.4 grooves and simulated at the operating
+sized to a common displacement, given Section 4.4 grooves (by default with Section 4.4.1's
+1 deg porting overlap, the practical layout; ``--grooves section4.4`` for the exact eta = 0
+placement) and simulated at the operating
 points (every combination of ``--speed-rpm``, ``--delta-p-bar`` and ``--circuit``, each a
 comma list). Writes ``verified.csv`` (one row per design and operating point; a design the
 simulator cannot run is a row with its reason) and rebuilds ``report.html`` with a ranking.
+The printed summary puts each design's tip-width bound TW (``tip_width_min``), tip width
+w_tip/m (``tip_width``, module units) and in mm beside its simulated volumetric efficiency and
+flow-ripple RMS and peak-to-peak.
 """
 
 from __future__ import annotations
@@ -18,7 +23,8 @@ def add_parser(subparsers):
     p = subparsers.add_parser(
         "verify", help="simulate the picks of a kinematic campaign run",
         description="Simulate the selected designs (or the global front) of a run folder with "
-                    "Section 4.4 grooves and write verified.csv; the report ranks them.")
+                    "Section 4.4 grooves (default with a 1 deg porting overlap) and write "
+                    "verified.csv; the report ranks them.")
     p.add_argument("run_dir", metavar="RUN_DIR", help="a gearopt run folder")
     p.add_argument("--speed-rpm", default="2000", metavar="S[,S..]", help="speeds [rpm] (default 2000)")
     p.add_argument("--delta-p-bar", default="200", metavar="P[,P..]",
@@ -35,6 +41,11 @@ def add_parser(subparsers):
                         "(default the simulator's)")
     p.add_argument("--max-revolutions", type=int, metavar="K", help="revolution limit (default 40)")
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
+    p.add_argument("--grooves", default="section4.4-overlap",
+                   choices=("section4.4-overlap", "section4.4", "none"),
+                   help="relief grooves made for each design: Section 4.4 at maximum delivery "
+                        "with Section 4.4.1's 1 deg porting overlap (default), the exact "
+                        "eta = 0 placement, or none")
     p.add_argument("--out", metavar="FILE.csv", help="default RUN_DIR/verified.csv")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run)
@@ -84,9 +95,10 @@ def run(args):
 
     frame = verify_run(args.run_dir, ops, front=args.front, sizing=sizing, steps=args.steps,
                        max_revolutions=args.max_revolutions, n_jobs=args.n_jobs, out=args.out,
-                       progress=progress)
-    cols = [c for c in ("teeth", "speed_rpm", "delta_p_bar", "circuit", "status",
-                        "volumetric_efficiency", "flow_ripple_rms_lpm", "reason")
+                       progress=progress, grooves=args.grooves)
+    cols = [c for c in ("teeth", "tip_width_min", "tip_width", "tip_width_mm", "speed_rpm",
+                        "delta_p_bar", "circuit", "status", "volumetric_efficiency",
+                        "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm", "reason")
             if c in frame.columns]
     print(frame[cols].to_string(index=False))
     return 0

@@ -23,7 +23,9 @@ the dissertation), (b) the feasible Sobol designs with the front, per tooth coun
 (Figure 201), (e) its kinematic flow over one pitch (Eq 125, Figure 75), (f) the hypervolume
 convergence, (g) the front designs in parallel coordinates, (h) the share of front designs on
 which each constraint is active, (i) the MCDM pick as the OF1 weight sweeps 0..1 (see
-:func:`mcdm_sweep`). Lengths are in module
+:func:`mcdm_sweep`), (j) per ``verified*.csv`` of ``gearopt verify``: the simulated picks
+beside their tip widths and tip-width bounds, η_v against the tip width and, in a tip-width
+sweep, η_v and the flow-ripple RMS against the bound. Lengths are in module
 units. Missing files or tooth counts without a feasible design are reported in the page; the
 report is still written.
 """
@@ -58,6 +60,13 @@ from gearopt.reports.campaign_fronts import (
     fig_pareto,
     fig_selected,
     tip_widths,
+)
+from gearopt.reports.campaign_verified import (
+    bound_table,
+    bound_table_html,
+    fig_verified_bound,
+    fig_verified_tip_width,
+    with_tip_widths,
 )
 from gearopt.reports.html import CSS, TEMPLATE, color, esc, render
 from gearopt.storage.atomic import write_text
@@ -113,8 +122,10 @@ def _page(run_dir):
                 + _design_sections(campaign, selected, curves, notes)
                 + _search_sections(campaign, pareto, selected, conv, teeth, notes))
     parts, first = _section_parts(sections, missing_msgs)
-    parts.extend(_robust_section(pareto, teeth, notes, first))
-    parts.extend(_verified_sections(run_dir, notes))
+    robust = _robust_section(pareto, teeth, notes, first)
+    parts.extend(robust)
+    parts.extend(_verified_sections(run_dir, notes, campaign, selected, teeth,
+                                    first and not robust))
     stamp = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     summary = _summary_table(ev, selected, teeth)
     note_html = "".join(f"<p class='note'>{esc(n)}</p>" for n in notes)
@@ -315,29 +326,69 @@ def _robust_section(pareto, teeth, notes, first):
             f"<p>{esc(text)}</p><div class='figure'>{render(fig, 'fig-robust', first)}</div>"]
 
 
-def _verified_sections(run_dir, notes):
+#: the table columns of a verified*.csv section, in order
+VERIFIED_COLUMNS = ("speed_rpm", "delta_p_bar", "circuit", "teeth", "pick_row", "case_id",
+                    "tip_width_min", "tip_width", "tip_width_mm", "of1", "kinematic_rank",
+                    "simulated_rank", "volumetric_efficiency", "flow_ripple_rms_lpm",
+                    "flow_ripple_p2p_lpm", "max_chamber_pressure_bar",
+                    "min_chamber_pressure_bar", "module_mm", "status", "reason")
+
+
+def _verified_sections(run_dir, notes, campaign=None, selected=None, teeth=(), first=False):
     """A section per ``verified*.csv`` of ``gearopt verify``: the kinematic picks ranked by
-    their simulated flow-ripple RMS at each operating point."""
+    their simulated flow-ripple RMS at each operating point, beside their tip widths and
+    tip-width bounds; the simulated η_v against the tip width and, with several bounds (a
+    tip-width sweep), η_v and the ripple RMS against the bound (figure and table)."""
     out = []
-    for path in sorted(run_dir.glob("verified*.csv")):
+    selected = selected if selected is not None else pd.DataFrame()
+    for k, path in enumerate(sorted(run_dir.glob("verified*.csv"))):
         try:
-            frame = ranking(pd.read_csv(path))
+            frame = with_tip_widths(ranking(pd.read_csv(path)), selected, campaign or {})
         except (OSError, ValueError, KeyError) as exc:
             notes.append(f"{path.name} could not be read: {exc}")
             continue
-        cols = [c for c in ("speed_rpm", "delta_p_bar", "circuit", "teeth", "of1",
-                            "kinematic_rank", "simulated_rank", "volumetric_efficiency",
-                            "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm",
-                            "max_chamber_pressure_bar", "min_chamber_pressure_bar",
-                            "module_mm", "status", "reason") if c in frame.columns]
+        cols = [c for c in VERIFIED_COLUMNS if c in frame.columns]
         table = frame[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}",
                                     classes="summary", border=0, na_rep="")
-        out.append(f"<h2>{esc('(j) Simulated check of the picks: ' + path.name)}</h2>\n<p>"
-                   + esc("gearopt verify: each design sized to a common displacement, at its "
-                         "dual-flank centre distance with the Section 4.4 grooves made for it, "
-                         "simulated to its periodic state (Chapter 5). Ranked by the simulated "
-                         "flow-ripple RMS at each operating point (1 best), beside the "
-                         "kinematic rank by OF1.") + f"</p>{table}")
+        html = [f"<h2>{esc('(j) Simulated check of the picks: ' + path.name)}</h2>\n<p>"
+                + esc("gearopt verify: each design sized to a common displacement, at its "
+                      "dual-flank centre distance with the Section 4.4 grooves made for it, "
+                      "simulated to its periodic state (Chapter 5). Ranked by the simulated "
+                      "flow-ripple RMS at each operating point (1 best), beside the "
+                      "kinematic rank by OF1. tip_width is the tip-land width w_tip/m in module "
+                      "units, tip_width_mm the same after sizing, tip_width_min the tip-width "
+                      "bound TW of the design's problem (case_id; pick_row its row in the "
+                      "picks file).") + f"</p>{table}"]
+        suffix = "" if k == 0 else f"-{k}"
+        fig = _safe(fig_verified_tip_width, notes, frame, list(teeth))
+        if fig is not None:
+            html.append("<p>" + esc("Simulated volumetric efficiency of each pick against its "
+                                    "tip width w_tip/m: one marker series per circuit (circles "
+                                    "VT, diamonds RT), coloured by tooth count; hover for the "
+                                    "design's row, problem and tooth count.") + "</p>"
+                        + f"<div class='figure'>"
+                        f"{render(fig, 'fig-verified-tip-width' + suffix, first)}</div>")
+            first = False
+        elif "tip_width" not in frame.columns:
+            html.append("<p class='note'>" + esc(f"{path.name} has no tip widths (written by an "
+                                                 "older gearopt verify): no η_v against "
+                                                 "tip-width figure.") + "</p>")
+        sweep = _safe(bound_table, notes, frame)
+        sweep_fig = (_safe(fig_verified_bound, notes, sweep, list(teeth))
+                     if sweep is not None else None)
+        if sweep_fig is not None:
+            shared = bool((sweep["designs"] > 1).any())
+            html.append("<p>" + esc("Tip-width sweep: the simulated volumetric efficiency (top) "
+                                    "and flow-ripple RMS (bottom) of the picks against the "
+                                    "tip-width bound TW of their problem, one line per tooth "
+                                    "count and circuit (solid VT, dashed RT)"
+                                    + ("; the mean where several designs share a problem."
+                                       if shared else ".")) + "</p>"
+                        + f"<div class='figure'>"
+                        f"{render(sweep_fig, 'fig-verified-bound' + suffix, first)}</div>"
+                        + (_safe(bound_table_html, notes, sweep) or ""))
+            first = False
+        out.append("".join(html))
     return out
 
 

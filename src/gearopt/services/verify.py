@@ -2,11 +2,21 @@
 
 The selected designs of a run folder (or its global Pareto front) are sized to a common
 displacement (or a given module and width), placed at their dual-flank centre distance with the
-Section 4.4 grooves made for each, and simulated at one or more operating points. One task per
+Section 4.4 grooves made for each (by default ``section4.4-overlap``: maximum delivery with
+Section 4.4.1's 1 deg porting overlap, the practical layout of a built pump; the exact eta = 0
+placement leaves every space sealed at the switch, which a real plate avoids), and simulated at one or more operating points. One task per
 design (its chamber table is built once for all its operating points), in local processes or on
 a Dask cluster; a design the simulator cannot run is a row with its reason. ``verified.csv``
 gets one row per design and operating point; the run's ``report.html`` is rebuilt with a section
 that ranks the kinematic picks by their simulated behaviour.
+
+Beside each design: ``pick_row`` (its data row in ``selected.csv`` or ``pareto.csv``, from 0),
+``case_id`` (its problem's folder under ``cases/``, ``z{z}-tw{TW*1e4}``), ``tip_width`` (the
+tip-land width w_tip/m in module units, as the kinematic evaluation reports it in
+``selected.csv``; evaluated when the file has none, as ``pareto.csv``), ``tip_width_mm`` (after
+sizing) and ``tip_width_min`` (the problem's tip-width bound TW: the row's own column, written by
+the runner for every problem of a sweep, else the single value of the campaign's
+``constraints.tip_width_min``).
 """
 
 from __future__ import annotations
@@ -32,12 +42,15 @@ from gearopt.services.simulate import (
     variant,
 )
 from gearopt.storage.atomic import atomic_path
+from gearopt.storage.store import case_id
 from gearopt.storage.execution import executor
 
 #: the columns of verified.csv after the design and operating point
 VERIFIED_KEYS = ("volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm",
                  "pressure_ripple_p2p_bar", "max_chamber_pressure_bar",
                  "min_chamber_pressure_bar", "max_gas_volume_fraction")
+#: the columns of verified.csv that place each design against the tip-width bound
+TIP_WIDTH_KEYS = ("pick_row", "case_id", "tip_width", "tip_width_mm", "tip_width_min")
 
 
 def load_picks(run_dir, front=False):
@@ -56,12 +69,51 @@ def load_picks(run_dir, front=False):
     if not path.is_file():
         raise InputError(f"verify: {run_dir}: no {name}")
     df = pd.read_csv(path)
+    df["pick_row"] = range(len(df))
     if front:
         df = df[df["front"].astype(str) == "global"]
     df = df.dropna(subset=["x"]).reset_index(drop=True)
     if df.empty:
         raise InputError(f"verify: {run_dir}: {name} holds no design")
     return family, df
+
+
+def campaign_tip_widths(run_dir):
+    """The tip-width bounds of a run's ``campaign.yaml`` (``constraints.tip_width_min``, one
+    value or the list of a sweep; the schema's default 0 when not given)."""
+    data = read_yaml(Path(run_dir) / "campaign.yaml", "campaign")
+    cons = data.get("constraints") or {}
+    tw = cons.get("tip_width_min", 0.0) if isinstance(cons, dict) else 0.0
+    vals = tw if isinstance(tw, (list, tuple)) else [tw]
+    try:
+        return [float(v) for v in vals]
+    except (TypeError, ValueError):
+        return []
+
+
+def _finite(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def tip_width_columns(row, pair, bounds=()):
+    """``pick_row``, ``case_id``, ``tip_width`` [module units], ``tip_width_mm`` and
+    ``tip_width_min`` of a pick ``row`` sized to ``pair``; ``bounds`` the campaign's tip-width
+    bounds (used when the row has no ``tip_width_min`` and the campaign has one value)."""
+    tw = _finite(row.get("tip_width"))
+    if tw is None:                      # pareto.csv: the kinematic evaluation of the design
+        tw = float(evaluate(pair.teeth, pair.variables()[None, :]).tip_width[0])
+    bound = _finite(row.get("tip_width_min"))
+    if bound is None and len(bounds) == 1:
+        bound = float(bounds[0])
+    pick = _finite(row.get("pick_row"))
+    return {"pick_row": -1 if pick is None else int(pick),
+            "case_id": "" if bound is None else case_id(pair.teeth, bound),
+            "tip_width": tw, "tip_width_mm": tw * pair.module * 1e3,
+            "tip_width_min": math.nan if bound is None else bound}
 
 
 def size_pair(row, displacement_cc=20.0, width_modules=10.0, module_mm=None, width_mm=None):
@@ -117,16 +169,19 @@ def _verify_design(data, ops, where):
 
 
 def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutions=None,
-               n_jobs=2, execution=None, out=None, progress=None):
+               n_jobs=2, execution=None, out=None, progress=None, grooves="section4.4-overlap"):
     """Simulate the picks of ``run_dir`` at the operating points ``ops`` (speed rpm, bar,
     circuit); writes ``out`` (default ``run_dir/verified.csv``, never overwritten) and
-    rebuilds ``run_dir/report.html``. Returns the frame."""
+    rebuilds ``run_dir/report.html``. ``grooves``: the layout made for each design
+    (``section4.4-overlap``, ``section4.4`` or ``none``), recorded in the ``grooves`` column.
+    Returns the frame."""
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir / "verified.csv"
     if out.exists():
         raise InputError(f"verify: {out} exists (earlier results are never overwritten); give "
                          "--out NEW.csv")
     family, picks = load_picks(run_dir, front)
+    bounds = campaign_tip_widths(run_dir)
     sizing = dict(sizing or {})
     tasks, heads = [], []
     for _, row in picks.iterrows():
@@ -136,7 +191,7 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
                               "of1", "of2")})
         try:
             pair = size_pair(row, **sizing)
-            data = {"design": pair_mapping(pair)}
+            data = {"design": pair_mapping(pair), "grooves": grooves}
             if steps is not None:               # a multiple of 2N for every tooth count
                 per = 2 * pair.teeth
                 data["geometry"] = {"steps": per * max(math.ceil(int(steps) / per), 3)}
@@ -147,7 +202,8 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
         except (ValueError, InputError) as exc:
             raise InputError(f"verify: design z = {head['teeth']}: {str(exc).splitlines()[0]}"
                              ) from None
-        head.update(module_mm=pair.module * 1e3, width_mm=pair.width * 1e3)
+        head.update(module_mm=pair.module * 1e3, width_mm=pair.width * 1e3, grooves=grooves,
+                    **tip_width_columns(row, pair, bounds))
         heads.append(head)
         tasks.append((data, list(ops), f"verify z={head['teeth']}"))
     rows = []
