@@ -5,7 +5,7 @@ python benchmarks/bench_tip_gap.py [--cases ref2-spur-vt ref2-helical-rt ...] [-
     [--revolutions K]
 
 Each case is a shipped simulation file (``campaigns/simulations/NAME.yaml``), simulated to
-``--revolutions`` (default 3) on the same geometry table with ``leakage.radial_law: table6``
+``--revolutions`` (default: the file's own solver settings) on the same geometry table with ``leakage.radial_law: table6``
 (the dissertation's law) and ``outline`` (the default law), one after the other on one core.
 Prints s/rev of each, their ratio, and eta_v, the summed radial leakage and the ripple
 metrics of both. Ref 2's tip land is wide (0.26 module), so the laws should agree within a
@@ -38,10 +38,13 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases", nargs="+", default=["ref2-spur-vt", "ref2-helical-rt"])
     ap.add_argument("--steps", type=int, default=None)
-    ap.add_argument("--revolutions", type=int, default=3)
+    ap.add_argument("--revolutions", type=int, default=None,
+                    help="revolution limit (default: the shipped file's solver settings)")
     args = ap.parse_args()
     for case in args.cases:
-        values = {"max_revolutions": args.revolutions, "steps": args.steps}
+        values = {"steps": args.steps}
+        if args.revolutions is not None:
+            values["max_revolutions"] = args.revolutions
         prep, _ = prepare_with_options(ROOT / "campaigns" / "simulations" / f"{case}.yaml",
                                        values)
         t0 = time.perf_counter()
