@@ -80,6 +80,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from gearmodel.design.constraints import check_chamber_geometry
+from gearmodel.errors import GeometryError
 from gearmodel.meshing.contact import DUAL_FLANK_BACKLASH, backlash, single_flank
 from gearmodel.profiles.involute import addendum_radius, root_radius
 from gearmodel.profiles.outline import interlock_phase, mesh_phase, tooth_outline
@@ -204,6 +206,9 @@ class ChamberGeometry:
         if center_distance is None:
             center_distance = pair.center_distance_module_units()
         a = float(center_distance)
+        # a pair the chamber model cannot build is refused by name before any polygon
+        check_chamber_geometry(z, pair.profile_shift, pair.addendum, pair.dedendum, a,
+                               where=pair.name or "design", module=pair.module)
         ra = float(addendum_radius(z, pair.profile_shift, pair.addendum))
         rr = float(root_radius(z, pair.profile_shift, pair.dedendum))
         rc = default_casing_radius(ra) if casing_radius is None else float(casing_radius)
@@ -212,6 +217,10 @@ class ChamberGeometry:
         nt = len(tooth)
         beta0 = -(np.pi / 2.0 - np.pi / z)
         ring = rotate(repeat_teeth(tooth, z), beta0)
+        reason = shapely.is_valid_reason(Polygon(ring))
+        if reason != "Valid Geometry":
+            raise GeometryError(f"{pair.name or 'design'}: the gear outline is not a simple "
+                                f"ring ({reason}); the chamber model needs one")
         closed = np.vstack([ring, ring[:1]])
         phase_mid, _ = mesh_phase(z, *args, a, poly1=closed)
         j = float(backlash(a, z, pair.profile_shift, pair.alpha_d, pair.alpha_c))
@@ -400,8 +409,11 @@ class ChamberGeometry:
         Returns
         -------
         dict
-            ``dc1``, ``dc2`` (shapely polygons), ``area1``, ``area2``, ``valid1``, ``valid2``,
-            ``top``, ``mid``, ``bot`` (segment lengths) and the segment end points.
+            ``dc1``, ``dc2`` (valid shapely polygons, multi-part where an overlap of the
+            gears splits a DC, or the ring as built when it cannot be repaired), ``area1``,
+            ``area2``, ``valid1``, ``valid2`` (whether the ring as built is a simple polygon;
+            Rule 2 takes one that is not as a DC that cannot be formed), ``top``, ``mid``,
+            ``bot`` (segment lengths) and the segment end points.
         """
         psi = np.atleast_1d(np.asarray(psi, dtype=float))
         X1, X2 = self.gear1(psi), self.gear2(psi)
@@ -448,6 +460,14 @@ class ChamberGeometry:
                                      segs["mid"]["p2"][i][None], segs["mid"]["p1"][i][None],
                                      X1[i, k4], segs["bot"]["p1"][i][None]]))
         dc1, dc2 = _polygons(rings1), _polygons(rings2)
+        # whether each ring is simple as built: Rule 2 and the clipping below keep reading an
+        # invalid ring as a DC that cannot be formed; its polygon loses the faces inside both
+        # gears so that the overlays downstream get a valid one (:func:`_drop_overlap_lobes`)
+        simple = (shapely.is_valid(dc1), shapely.is_valid(dc2))
+        for dc, ok in zip((dc1, dc2), simple):
+            bad = np.nonzero(~ok)[0]
+            if bad.size:
+                dc[bad] = _drop_overlap_lobes(dc[bad], X1[bad], X2[bad])
         # the mobile domain ends at the addendum circles (Figure 52): clip the chambers whose
         # segments leave both addendum discs (long segments near the transitions)
         ah = self.addendum_coords()
@@ -456,10 +476,10 @@ class ChamberGeometry:
         off = {k: _segment_leaves_discs(segs[k]["p1"], segs[k]["p2"], self.center_distance,
                                         self.outer_radius) for k in ("top", "mid", "bot")}
         leaves = {False: off["top"] | off["mid"], True: off["mid"] | off["bot"]}
-        for dc, rings in ((dc1, rings1), (dc2, rings2)):
+        for dc, ok in zip((dc1, dc2), simple):
             # near the transitions (large chambers) a segment may also cut a tooth corner
             big = shapely.area(dc) > 0.5 * a_u
-            out = (big | leaves[dc is dc2]) & shapely.is_valid(dc)
+            out = (big | leaves[dc is dc2]) & ok
             ids = np.nonzero(out)[0]
             if ids.size:
                 # overlay only the parts of the outlines inside each chamber's bounding box
@@ -477,7 +497,7 @@ class ChamberGeometry:
                     shapely.intersection(dc[ids], shapely.union(clip[0], clip[1])),
                     shapely.union(clip[2], clip[3]))
         return dict(psi=psi, dc1=dc1, dc2=dc2, area1=shapely.area(dc1), area2=shapely.area(dc2),
-                    valid1=shapely.is_valid(dc1), valid2=shapely.is_valid(dc2),
+                    valid1=simple[0], valid2=simple[1],
                     top=segs["top"]["length"], mid=segs["mid"]["length"],
                     bot=segs["bot"]["length"])
 
@@ -489,6 +509,56 @@ def _segment_leaves_discs(p1, p2, a, ra, n=16):
     lim = ra * (1.0 + 1e-9)
     off = (np.hypot(pts[..., 0], pts[..., 1]) > lim) & (np.hypot(pts[..., 0] - a, pts[..., 1]) > lim)
     return off.any(axis=0)
+
+
+#: largest share of the DC area in faces dropped by :func:`_drop_overlap_lobes`
+_SLIVER = 1e-6
+
+
+def _drop_overlap_lobes(dcs, X1, X2):
+    """Deformed DCs (invalid rings) without the faces that lie inside both gears.
+
+    The gear outlines are polylines. Where two flanks touch (both flanks at the dual-flank
+    centre distance, the drive flanks in single flank) the two outlines may cross: the
+    dual-flank phase of :func:`gearmodel.profiles.outline.mesh_phase` is the smallest overlap of
+    the two polygons, not zero (3e-9 module units squared for a z = 14 Sobol design of
+    ``table15_asymmetric``; 1.4e-6 where a tip corner, which is not part of the working
+    profiles the segments are drawn between, cuts the mating flank; 1.9e-4 where the tip of
+    one gear grazes the fillet of the other, which Eq 300's circles do not see). The segment
+    between the facing flanks is then the zero-length line at one crossing, and the ring,
+    running from it along one outline and back along the other, passes the second crossing
+    twice: a bow-tie whose small lobe is the overlap. An invalid ring broke every later
+    overlay (GEOS ``TopologyException: side location conflict`` / ``found non-noded
+    intersection`` in the variable-area union of :func:`gearmodel.chambers.ports.var_chunk`).
+
+    The DC is the fluid the ring encloses: its ``make_valid`` faces less those inside both
+    gears (an overlap's interior lies inside both outlines) and less hairline faces between an
+    overlap and a segment (together below ``_SLIVER`` of the largest face; 7.5e-9 of 0.72).
+    Where an overlap splits the chamber (a tip grazing the other gear's fillet between two
+    contacts) the DC is the multi-part pocket. A ring with a face inside the material of one
+    gear only (a segment across a tooth, far from the mesh) is returned unchanged, to be
+    treated as before: Rule 2 takes an invalid DC as not formable. Valid rings never come
+    here, so every table that built before is unchanged.
+    """
+    out = np.array(dcs, dtype=object)
+    for j, dc in enumerate(out):
+        parts = shapely.get_parts(shapely.make_valid(dc))
+        faces = [p for p in parts if shapely.get_type_id(p) == 3 and p.area > 0.0]
+        if not faces:
+            continue
+        pts = shapely.get_coordinates(shapely.point_on_surface(faces))
+        in1 = shapely.contains_xy(Polygon(X1[j]), pts[:, 0], pts[:, 1])
+        in2 = shapely.contains_xy(Polygon(X2[j]), pts[:, 0], pts[:, 1])
+        fluid = sorted((f for f, s in zip(faces, in1 & in2) if not s), key=lambda f: -f.area)
+        if not fluid:
+            continue
+        tiny = _SLIVER * fluid[0].area
+        big = [f for f in fluid if f.area > tiny]
+        hair = sum(f.area for f in fluid if f.area <= tiny)
+        if hair > tiny or any(f.area > tiny for f, a, b in zip(faces, in1, in2) if a != b):
+            continue
+        out[j] = big[0] if len(big) == 1 else shapely.MultiPolygon(big)
+    return out
 
 
 def _polygons(rings):

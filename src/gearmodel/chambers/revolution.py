@@ -124,6 +124,10 @@ def _deformed_flags(g, psi_list, ev, ug, A_u):
     # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
     # and the undeformed shape free of the other gear
     (crit1, cand1), (crit2, cand2) = _rule2_criterion(g, psi_list, ev, ug, A_u, both=True)
+    # a DC whose deformed area never exceeds the undeformed one once that is free switches
+    # where its deformed area stops rising (Rules 1, 2 and 4)
+    crit1 = _peak_switch(g, psi_list, ev, ug, A_u, crit1, 1, 0.0)
+    crit2 = _peak_switch(g, psi_list, ev, ug, A_u, crit2, 2, g.dc2_mid_phase)
     def1 = _transition_mask(psi_list, crit1, 0.0)
     def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
     # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
@@ -248,6 +252,66 @@ def _rule2_criterion(g, psi, ev, ug, A_u, both=False):
     return out
 
 
+def _undeformed_free(g, psi, ug, A_u, which):
+    """Whether the undeformed DC ``which`` (1 or 2) of pair 0 is free of the other gear at
+    the phases ``psi`` (the second condition of :func:`_rule2_criterion`)."""
+    own, other = (g.gear1, g.gear2) if which == 1 else (g.gear2, g.gear1)
+    us = shapely.polygons(own(psi, ug))
+    gs = shapely.polygons(other(psi))
+    return shapely.area(shapely.intersection(us, gs)) <= 1e-10 * A_u
+
+
+def _peak_switch(g, psi, ev, ug, A_u, crit, which, mid):
+    """The Rule 2 criterion ``crit`` of DC ``which`` with the switch where the deformed area
+    stops rising added on a side of the deformed interval where Rule 2 never switches the DC
+    by its area.
+
+    Leaving the mesh, a DC keeps its deformed shape until it becomes undeformed (Rules 1 and
+    2, Section 3.4). Where the deformed DC outgrows the undeformed one (its area above the
+    undeformed area, the undeformed shape free of the other gear) that is the switch of
+    Figure 48, and such a side is left as it is. Where the top (DC1) or bottom (DC2) segment
+    cuts across the tooth space, the deformed area peaks below the undeformed one (0.92-0.98
+    of it) and the DC would stay deformed until its ring breaks, far outside the mesh, with
+    a displacement up to 1.6 times the kinematic one. On such a side the DC switches at the
+    first phase, from the mid phase outwards and before the Rule 2 switch, at which the
+    undeformed shape is free and the deformed area falls (the DC is deformed up to its
+    largest area, which keeps the volume curve as continuous as Rule 4 allows).
+    """
+    key = str(which)
+    area, valid = ev["area" + key], ev["valid" + key]
+    out = crit.copy()
+    up = psi >= mid
+    idx_up = np.nonzero(up)[0]
+    idx_down = np.nonzero(~up)[0][::-1]                 # outwards: decreasing phase
+    free = None
+    for order in (idx_up, idx_down):
+        if order.size < 2:
+            continue
+        hits = np.nonzero(crit[order])[0]
+        first = hits[0] if hits.size else order.size
+        if first < order.size:
+            i0 = order[first]
+            if valid[i0] and area[i0] > A_u:
+                continue                                 # the Figure 48 switch
+        if free is None:
+            free = _undeformed_free(g, psi, ug, A_u, which)
+        falls = np.zeros(order.size, dtype=bool)
+        falls[1:] = area[order[1:]] < area[order[:-1]]
+        cand = np.nonzero(falls[:first] & free[order[:first]])[0]
+        if cand.size:
+            out[order[cand[0]]] = True
+    return out
+
+
+def _peak_criterion(g, m, direction, which, ug, A_u, dpsi=1e-6):
+    """The :func:`_peak_switch` condition at phases ``m`` for bisection: the undeformed DC
+    free and the deformed area falling towards ``direction`` (+1 or -1 per phase)."""
+    key = "area" + str(which)
+    a0 = g.evaluate_pair(m)[key]
+    a1 = g.evaluate_pair(m + direction * dpsi)[key]
+    return _undeformed_free(g, m, ug, A_u, which) & (a1 < a0)
+
+
 #: bisection steps of :func:`rule2_switch_phases`: a 0.5 deg grid cell to 5e-10 deg
 _SWITCH_BISECT = 30
 
@@ -266,9 +330,15 @@ def rule2_switch_phases(g, psi_list, deformed, which, ug, A_u):
     idx = np.nonzero(deformed)[0]
     a = psi_list[[idx.min(), idx.max()]]             # deformed: criterion false
     b = psi_list[[idx.min() - 1, idx.max() + 1]]     # first undeformed: criterion true
+    # a side switched where the deformed area stops rising (:func:`_peak_switch`): that
+    # condition is bisected instead
+    peak = ~_rule2_criterion(g, b, g.evaluate_pair(b), ug, A_u)[which - 1]
+    direction = np.array([-1.0, 1.0])
     for _ in range(_SWITCH_BISECT):
         m = 0.5 * (a + b)
         crit = _rule2_criterion(g, m, g.evaluate_pair(m), ug, A_u)[which - 1]
+        if np.any(peak):
+            crit = np.where(peak, _peak_criterion(g, m, direction, which, ug, A_u), crit)
         a, b = np.where(crit, a, m), np.where(crit, m, b)
     return float(0.5 * (a[0] + b[0])), float(0.5 * (a[1] + b[1]))
 
@@ -302,7 +372,9 @@ def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
                 continue
             U = shapely.polygons(place(psi_list[sel] + shift, ug))
             dc = ev["dc" + key][sel]
-            hit = shapely.intersects(dc, U) & shapely.is_valid(dc)
+            # a ring that was not simple as built stays as it was (its polygon is repaired
+            # for the overlays only, :meth:`ChamberGeometry.evaluate_pair`)
+            hit = shapely.intersects(dc, U) & ev["valid" + key][sel]
             if np.any(hit):
                 cut = shapely.difference(dc[hit], U[hit])
                 cut_ids = sel[hit]

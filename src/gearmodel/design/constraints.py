@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gearmodel.profiles.involute import addendum_radius
+from gearmodel.errors import InputError
+from gearmodel.profiles.involute import addendum_radius, root_radius
 
 #: explicit constraints (functions of the design variables only)
 EXPLICIT = ("eq291", "eq292", "eq293", "eq294", "eq295", "eq296", "eq297")
@@ -109,3 +110,56 @@ def implicit_margins(settings, *, dual_residual, tip_width, contact_ratio, pitch
     if settings.backlash_check:
         cols.append(1.0 - backlash_check)
     return np.stack(np.broadcast_arrays(*cols), axis=-1)
+
+
+#: smallest tooth count of the chamber model (a tooth space must lie between two teeth that
+#: both face the mesh)
+MIN_CHAMBER_TEETH = 3
+
+
+def check_chamber_geometry(teeth, profile_shift, addendum, dedendum, center_distance,
+                           where="design", module=None):
+    """Refuse a pair whose displacement chambers cannot be built, before any polygon is made.
+
+    The chamber model (:class:`gearmodel.chambers.placement.ChamberGeometry`) needs a gear
+    outline that is a simple ring around its centre and two gears whose addendum discs
+    overlap without one gear's tip circle cutting into the other's root circle. Three cheap
+    conditions, in module units:
+
+    * ``teeth >= 3``;
+    * the root radius ``r_r = z/2 + x - h_b > 0``: at or below zero the root circle passes
+      the gear centre and the tooth spaces of opposite teeth cross (3 teeth with Ref 2's
+      dedendum of 1.73 modules: GEOS ``TopologyException: side location conflict``);
+    * ``r_a + r_r <= a < 2 r_a``: beyond ``2 r_a`` the gears do not reach each other, below
+      ``r_a + r_r`` the tip circle of each gear cuts the solid root disc of the other.
+
+    Every kinematically feasible design meets them (Eq 300 gives ``a = 2 r'_p >= r_r + r_a``
+    with ``c_root >= 0``, Eq 301 ``a < 2 r_a``, and no feasible design has ``r_r <= 0``).
+
+    ``module`` [m], when given, adds the centre distance and its range in mm to the message.
+
+    Raises
+    ------
+    gearmodel.errors.InputError
+        Naming the quantity, its value and the allowed range.
+    """
+    z = int(teeth)
+    if z < MIN_CHAMBER_TEETH:
+        raise InputError(f"{where}.teeth = {z}: allowed >= {MIN_CHAMBER_TEETH} for the chamber "
+                         "model")
+    ra = float(addendum_radius(z, profile_shift, addendum))
+    rr = float(root_radius(z, profile_shift, dedendum))
+    if not rr > 0.0:
+        raise InputError(f"{where}: root radius r_r = z/2 + x - h_b = {rr:.6g} module units: "
+                         f"allowed > 0 (h_b < {0.5 * z + profile_shift:.6g} with z = {z}, "
+                         f"x = {profile_shift:.6g}); the root circle passes the gear centre")
+    a = float(center_distance)
+    lo, hi = ra + rr, 2.0 * ra
+    if not (np.isfinite(a) and lo * (1.0 - 1e-12) <= a < hi):
+        why = ("no dual-flank centre distance (Eq 68) or none given" if not np.isfinite(a)
+               else "the gears do not reach each other" if a >= hi
+               else "the tip circle of each gear cuts into the root disc of the other")
+        mm = ("" if module is None else f" ({a * module * 1e3:.6g} mm; allowed "
+              f"[{lo * module * 1e3:.6g}, {hi * module * 1e3:.6g}) mm)")
+        raise InputError(f"{where}: centre distance a = {a:.6g} module units: allowed "
+                         f"[r_a + r_r, 2 r_a) = [{lo:.6g}, {hi:.6g}){mm}; {why}")
