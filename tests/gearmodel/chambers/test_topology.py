@@ -100,15 +100,15 @@ def test_table_of_the_low_coast_angle_design_builds_and_conserves_area():
     assert _rule5_error(t) < 1e-10
 
 
-@pytest.mark.xfail(strict=True, reason="Rule 2 gap, not the topology: once its undeformed "
-                   "shape is free of gear 2 (psi = -32 deg) the deformed DC1 peaks at 0.92 of "
-                   "the undeformed area (its top segment cuts across the tooth space), so it "
-                   "never switches until its ring breaks (-68 deg) and the displacement is "
-                   "1.43 times the kinematic one")
 def test_displacement_of_the_low_coast_angle_design():
+    """Once its undeformed shape is free of gear 2 (psi = -32 deg) the deformed DC1 peaks at
+    0.92 of the undeformed area (its top segment cuts across the tooth space): Rule 2 never
+    switches it by its area, and it stayed deformed until its ring broke (-68 deg), with 1.43
+    times the kinematic displacement. It now switches where its deformed area stops rising."""
     p = _pair(Z14_LOW_COAST)
     t = involute_table(p, n_steps=336, outlines=False)
     assert t.displacement == pytest.approx(_kinematic_displacement(p), rel=2e-3)
+    assert _rule5_error(t) < 1e-10
 
 
 def test_three_teeth_with_the_root_circle_past_the_centre_are_refused_by_name(monkeypatch):
