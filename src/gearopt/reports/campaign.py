@@ -327,11 +327,11 @@ def _robust_section(pareto, teeth, notes, first):
 
 
 #: the table columns of a verified*.csv section, in order
-VERIFIED_COLUMNS = ("speed_rpm", "delta_p_bar", "circuit", "teeth", "pick_row", "case_id",
-                    "tip_width_min", "tip_width", "tip_width_mm", "of1", "kinematic_rank",
-                    "simulated_rank", "volumetric_efficiency", "flow_ripple_rms_lpm",
-                    "flow_ripple_p2p_lpm", "max_chamber_pressure_bar",
-                    "min_chamber_pressure_bar", "module_mm", "status", "reason")
+#: (the answers first; the pick's row, problem and the rest are in the file)
+VERIFIED_COLUMNS = ("speed_rpm", "delta_p_bar", "circuit", "teeth", "tip_width_min",
+                    "tip_width", "tip_width_mm", "volumetric_efficiency", "flow_ripple_rms_lpm",
+                    "flow_ripple_p2p_lpm", "simulated_rank", "kinematic_rank",
+                    "max_chamber_pressure_bar", "module_mm", "status", "reason")
 
 
 def _verified_sections(run_dir, notes, campaign=None, selected=None, teeth=(), first=False):
@@ -348,17 +348,21 @@ def _verified_sections(run_dir, notes, campaign=None, selected=None, teeth=(), f
             notes.append(f"{path.name} could not be read: {exc}")
             continue
         cols = [c for c in VERIFIED_COLUMNS if c in frame.columns]
-        table = frame[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}",
-                                    classes="summary", border=0, na_rep="")
+        table = ("<div style='overflow-x:auto'>"
+                 + frame[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}",
+                                       classes="summary", border=0, na_rep="") + "</div>")
+        grooves = (", ".join(sorted(frame["grooves"].dropna().astype(str).unique()))
+                   if "grooves" in frame.columns else "section4.4")
         html = [f"<h2>{esc('(j) Simulated check of the picks: ' + path.name)}</h2>\n<p>"
                 + esc("gearopt verify: each design sized to a common displacement, at its "
-                      "dual-flank centre distance with the Section 4.4 grooves made for it, "
-                      "simulated to its periodic state (Chapter 5). Ranked by the simulated "
+                      "dual-flank centre distance with the Section 4.4 grooves made for it "
+                      f"({grooves}), simulated to its periodic state (Chapter 5). Ranked by "
+                      "the simulated "
                       "flow-ripple RMS at each operating point (1 best), beside the "
                       "kinematic rank by OF1. tip_width is the tip-land width w_tip/m in module "
                       "units, tip_width_mm the same after sizing, tip_width_min the tip-width "
-                      "bound TW of the design's problem (case_id; pick_row its row in the "
-                      "picks file).") + f"</p>{table}"]
+                      f"bound TW of the design's problem ({path.name} also holds case_id, "
+                      "pick_row and the design variables).") + f"</p>{table}"]
         suffix = "" if k == 0 else f"-{k}"
         fig = _safe(fig_verified_tip_width, notes, frame, list(teeth))
         if fig is not None:

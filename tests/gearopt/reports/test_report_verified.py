@@ -99,9 +99,11 @@ def sweep_page(tmp_path_factory):
 
 def test_table_has_tip_width_and_bound_columns(sweep_page):
     _, text = sweep_page
-    for col in ("tip_width_min", "tip_width", "tip_width_mm", "case_id", "pick_row",
-                "volumetric_efficiency", "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm"):
+    for col in ("tip_width_min", "tip_width", "tip_width_mm", "volumetric_efficiency",
+                "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm"):
         assert f"<th>{col}</th>" in text
+    # the answers come before the ranks; the problem and row are in the hover, not the table
+    assert text.index("<th>volumetric_efficiency</th>") < text.index("<th>simulated_rank</th>")
     assert "z12-tw1000" in text and "could not be built" not in text
 
 
