@@ -22,10 +22,13 @@ Measured on 2 shared cores, a z = 10..15 run with 16384 Sobol designs per tooth 
 and 264 Sobol designs), ``--steps 360 --build-only``: before the chamber model dropped the
 gear-overlap faces of its deformed DCs 191 of 300 built (109 GEOS ``TopologyException``: 99
 "side location conflict", 10 "found non-noded intersection"), after it 300 of 300, the 191
-unchanged to the last bit; 2.2 s per design. The displacement of 98 of the 300 tables is 1.2 to
-1.6 times the kinematic one (Rule 2 never switches those DCs to undeformed, a separate defect);
-simulated (``--n 30 --steps 360 --seed 1``) all 30 ran with eta_v in (0, 1]: median 0.82 for
-the 19 with the kinematic displacement, 0.49 for the 11 with that defect; 14 s per design on 2 processes (40 s with the default steps).
+unchanged to the last bit; 2.2 s per design. The displacement of 98 of the 300 tables was then
+1.2 to 1.6 times the kinematic one (their deformed DC's area never exceeded the undeformed one,
+so the Rule 2 switch never came); simulated (``--n 30 --steps 360 --seed 1``) all 30 ran with
+eta_v in (0, 1]: median 0.82 for the 19 with the kinematic displacement, 0.49 for the 11 with
+that defect; 14 s per design on 2 processes (40 s with the default steps). The switch at the
+deformed area's maximum (:mod:`gearmodel.chambers.revolution`) brought 26 of 26 checked
+designs within 1 % of the kinematic displacement (17 before).
 """
 
 from __future__ import annotations
