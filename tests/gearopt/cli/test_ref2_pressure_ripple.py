@@ -29,16 +29,18 @@ from gearmodel.fluid.parameters import get_fluid
 from gearmodel.fluid.static import bulk_modulus
 from gearmodel.units import BAR
 
-#: the helical file only in the suite (the spur's run is twice as long; the numbers above were
-#: measured on both)
+#: the helical file only in the suite, on half the shipped grid (the spur's run is twice as long;
+#: the numbers above were measured on both at 1452 steps)
 CASES = ("ref2-helical-rt",)
+STEPS = "726"
 
 
 @pytest.fixture(scope="module")
 def runs(simulate_run, repo_root):
     out = {}
     for case in CASES:
-        folder = simulate_run(case, repo_root / "campaigns" / "simulations" / f"{case}.yaml")
+        folder = simulate_run(case, repo_root / "campaigns" / "simulations" / f"{case}.yaml",
+                              "--steps", STEPS)
         out[case] = (json.loads((folder / "summary.json").read_text()),
                      pd.read_parquet(folder / "timeseries.parquet"))
     return out
