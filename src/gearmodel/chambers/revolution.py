@@ -239,22 +239,21 @@ def _rule2_criterion(g, psi, ev, ug, A_u, both=False):
     shape free of the other gear. ``ev``: :meth:`ChamberGeometry.evaluate_pair` at ``psi``.
     ``both``: ``(criterion, first condition)`` per DC."""
     out = []
-    tol = 1e-10 * A_u
-    for key, own, other in (("1", g.gear1, g.gear2), ("2", g.gear2, g.gear1)):
+    for which in (1, 2):
+        key = str(which)
         cand = (ev["area" + key] > A_u) | ~ev["valid" + key]
         free = np.zeros(psi.size, dtype=bool)
         ids = np.nonzero(cand)[0]
         if ids.size:
-            us = shapely.polygons(own(psi[ids], ug))
-            gs = shapely.polygons(other(psi[ids]))
-            free[ids] = shapely.area(shapely.intersection(us, gs)) <= tol
+            free[ids] = _undeformed_free(g, psi[ids], ug, A_u, which)
         out.append((cand & free, cand) if both else cand & free)
     return out
 
 
 def _undeformed_free(g, psi, ug, A_u, which):
     """Whether the undeformed DC ``which`` (1 or 2) of pair 0 is free of the other gear at
-    the phases ``psi`` (the second condition of :func:`_rule2_criterion`)."""
+    the phases ``psi`` (overlap at most 1e-10 of the undeformed area ``A_u``; the second
+    condition of :func:`_rule2_criterion`)."""
     own, other = (g.gear1, g.gear2) if which == 1 else (g.gear2, g.gear1)
     us = shapely.polygons(own(psi, ug))
     gs = shapely.polygons(other(psi))

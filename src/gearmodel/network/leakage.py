@@ -98,10 +98,12 @@ def _leakages(table, s, b, dc, clusters, IN, groups, drains):
         gears = (("V1", None, h1, table.tip1, ones), ("V2", None, h2, table.tip2, ones))
 
     for upper, lower, h, tip, up in gears:
+        # the tip-gap law at every tooth's gap in one call (n, N) each
+        coef = law.coefficients(h) if law is not None else None
         for k in range(z):
             kn = nxt[k]
-            if law is not None:
-                g_unit, h_couette, inertia = law.coefficients(h[:, k])
+            if coef is not None:
+                g_unit, h_couette, inertia = (c[:, k] for c in coef)
             # (lead node, trail node, face fraction) for every upper/lower combination
             if lower is None:
                 combos = [(dc[upper][kn], dc[upper][k], np.ones(n))]
