@@ -95,6 +95,9 @@ class _Model:
         # RT circuit while the restriction is sized: the delivery line is held at its
         # target pressure (a boundary for the pump, see gearmodel.simulation.solver)
         self.hold_line = False
+        #: the callable the integrator takes: this model, or its compiled right-hand side
+        #: (:func:`gearmodel.simulation.solver.compiled_rhs`)
+        self.rhs = self
         self.Bo = np.zeros((S + 2, len(net.o_up)))
         self.Bo[net.o_up, np.arange(len(net.o_up))] -= 1.0
         self.Bo[net.o_dn, np.arange(len(net.o_dn))] += 1.0

@@ -123,6 +123,11 @@ class SimulationOptions:
         a clock, so the same inputs fail or pass on every machine. Ref 2 spur, 2000 rpm,
         110 steps: about 2e4 evaluations per revolution (0.8 ms each); the default 1e6 is
         about 15 minutes.
+    kernel : {"compiled", "numpy"}
+        ``compiled`` (default): the right-hand side and its Jacobian as compiled loops
+        (:mod:`gearmodel.simulation.kernels`) where the model allows it (fixed gears, no
+        lateral films, the static fluid model); the numpy model otherwise. ``numpy``: the
+        numpy model always (the reference the compiled kernels are checked against).
     """
 
     cq_max: float = 0.7
@@ -139,6 +144,7 @@ class SimulationOptions:
     cavitation: str = "static"
     states: str = "mass"
     max_evaluations: int = 1_000_000
+    kernel: str = "compiled"
 
     def __post_init__(self):
         if self.cavitation not in ("static", "dynamic"):
@@ -146,6 +152,8 @@ class SimulationOptions:
                              "'dynamic'")
         if self.states not in ("mass", "pressure"):
             raise InputError(f"options.states = {self.states!r}: allowed 'mass' or 'pressure'")
+        if self.kernel not in ("compiled", "numpy"):
+            raise InputError(f"options.kernel = {self.kernel!r}: allowed 'compiled' or 'numpy'")
         if self.method not in ("BDF", "LSODA", "Radau"):
             raise InputError(f"options.method = {self.method!r}: allowed BDF, LSODA, Radau")
         if not 0.0 < self.cq_max <= 1.0:

@@ -345,9 +345,25 @@ def _integrator_settings(model, table, op, opt, props, lateral):
     events = [e for e in (metal_contact_event(model) if mech is not None else None,
                           film_event(model) if model.n_axial else None) if e is not None]
     rtol = integrator_rtol(model, opt)
-    ivp = dict(method=opt.method, rtol=rtol, atol=atol, vectorized=True,
-               **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
+    rhs = compiled_rhs(model, opt)
+    if rhs is not None:
+        ivp = dict(method=opt.method, rtol=rtol, atol=atol,
+                   **({} if opt.method == "LSODA" else {"jac": rhs.jacobian}))
+    else:
+        ivp = dict(method=opt.method, rtol=rtol, atol=atol, vectorized=True,
+                   **({} if opt.method == "LSODA" else {"jac": model.jacobian}))
+    model.rhs = rhs if rhs is not None else model
     return ivp, events or None
+
+
+def compiled_rhs(model, opt):
+    """The compiled right-hand side of ``model``
+    (:class:`gearmodel.simulation.kernels.CompiledModel`) if ``opt.kernel`` asks for it and the
+    model's sub-models allow it, else None (the numpy model)."""
+    if opt.kernel != "compiled":
+        return None
+    from gearmodel.simulation import kernels
+    return kernels.CompiledModel(model) if kernels.supported(model) else None
 
 
 def _integrate(run, rev, start, end):
@@ -361,9 +377,14 @@ def _integrate(run, rev, start, end):
         if model.films is not None:
             sol = integrate_with_films(model, start, end, run.y0, run.ts, run.events, **run.ivp)
         else:
-            sol = solve_ivp(model, (start, end), run.y0,
-                            t_eval=np.clip(start + run.ts, start, end), events=run.events,
-                            **run.ivp)
+            t_eval = np.clip(start + run.ts, start, end)
+            if model.rhs is not model and opt.method == "BDF" and run.events is None:
+                # the compiled model with the compiled BDF (scipy's method and error control)
+                sol = model.rhs.integrate(start, end, run.y0, t_eval, run.ivp["rtol"],
+                                          run.ivp["atol"])
+            else:
+                sol = solve_ivp(model.rhs, (start, end), run.y0, t_eval=t_eval,
+                                events=run.events, **run.ivp)
     except EvaluationBudgetExceeded as exc:
         deg = np.degrees((exc.args[0] - start) * run.op.omega)
         raise SolverError(f"simulate: revolution {rev} took more than solver.max_evaluations "
@@ -458,6 +479,13 @@ def _record_revolution(run, rev, rv):
     imbalance, rv.stored = _mass_balance(model, rv.masses, rv.storage)
     entry = {"revolution": rev, "pressure_change": rv.change, "mean_outlet_flow": rv.qm,
              "mass_imbalance": float(imbalance), "mass_stored": float(rv.stored)}
+    # the integrator's work: right-hand sides, Jacobians, LU factorizations (and steps, where
+    # the integrator counts them)
+    for key, name in (("nfev", "ode_rhs_calls"), ("njev", "ode_jacobians"),
+                      ("nlu", "ode_factorizations"), ("n_steps", "ode_steps")):
+        value = getattr(rv.sol, key, None)
+        if value is not None:
+            entry[name] = int(value)
     if mech is not None:
         entry["eccentricity_ratio_max"] = float(np.max(mech.eccentricity_ratio(rv.journals)))
         if not mech.rigid:

@@ -55,6 +55,7 @@ SI inside (:mod:`gearmodel.simulation.solver`)::
       choking: true
       states: mass                     # mass (conserves mass exactly) | pressure
       max_evaluations: 1000000         # ODE evaluations per revolution before the run fails
+      kernel: compiled                 # compiled (fixed gears, no films) | numpy (reference)
     mechanics:                         # involute pumps (Sections 5.7-5.8.4)
       micromotion: false               # true: the four journals move with the loads (same ODE)
       journal: {radius_mm: null, length_mm: null, clearance_um: 50}
@@ -205,6 +206,7 @@ class SolverSpec(_Strict):
     choking: bool = True
     states: Literal["mass", "pressure"] = "mass"
     max_evaluations: int = Field(default=1_000_000, ge=100, le=10**9)
+    kernel: Literal["compiled", "numpy"] = "compiled"
 
     @model_validator(mode="after")
     def _revolutions(self):

@@ -336,7 +336,7 @@ def _options(s):
         min_revolutions=s.min_revolutions, periodic_tol=s.periodic_tol,
         samples_per_revolution=s.samples_per_revolution,
         restriction_iterations=s.restriction_iterations, states=s.states,
-        max_evaluations=s.max_evaluations)
+        max_evaluations=s.max_evaluations, kernel=s.kernel)
 
 
 def _set_axial_leakage(prep, lk):

@@ -1,0 +1,97 @@
+"""The compiled kernels give today's answers: every shipped simulation file run with the numpy
+model and with the compiled kernels on the same geometry table, their summary metrics compared.
+
+python benchmarks/bench_answers.py [--files NAME ...] [--steps N] [--n-jobs 2]
+
+For each file of ``campaigns/simulations`` (all by default) the table is built once, then the
+run is simulated with ``solver.kernel: numpy`` and ``compiled`` (the file's own solver
+settings). Prints per file: the kernel actually used (micro-motion and the lateral films run
+the numpy model with either setting until they are compiled), the seconds of each, the
+difference in eta_v and the largest relative difference in each group of the summary: ripple
+(flow and pressure, peak-to-peak and RMS), chamber peaks (maximum and minimum chamber
+pressure), flows (mean outlet, inlet, drained), forces (the ``mechanics`` block: axial forces,
+torques, bearing loads and eccentricities). The goal: eta_v within 1e-4 and every group within
+0.5 %. Exits non-zero if a file misses it.
+"""
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+from joblib import Parallel, delayed
+
+ROOT = Path(__file__).resolve().parents[1]
+GROUPS = {
+    "ripple": ("flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
+               "pressure_ripple_raw_p2p_bar"),
+    "peaks": ("max_chamber_pressure_bar", "min_chamber_pressure_bar"),
+    "flows": ("mean_outlet_flow_lpm", "mean_inlet_flow_lpm", "drained_leakage_lpm"),
+}
+
+
+def flat(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(flat(v, f"{prefix}{k}."))
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            out[prefix + k] = float(v)
+    return out
+
+
+def one(path, steps):
+    from gearmodel.simulation.kernels import supported  # noqa: F401  (loads numba first)
+    from gearopt.services.simulate import build_table, prepare_with_options, simulate_prepared
+
+    prep, _ = prepare_with_options(path, {"steps": steps})
+    table = build_table(prep)
+    out = {}
+    for kernel in ("numpy", "compiled"):
+        p = dataclasses.replace(prep, options=dataclasses.replace(prep.options, kernel=kernel))
+        t0 = time.perf_counter()
+        res = simulate_prepared(p, table)[0]
+        out[kernel] = (flat(res.metrics), time.perf_counter() - t0)
+    compiled = (prep.mechanics is None or not prep.mechanics.micromotion) and not (
+        prep.lateral is not None and prep.lateral.on) and prep.options.cavitation == "static"
+    return path.stem, compiled, out
+
+
+def compare(a, b):
+    """``(d_eta, {group: largest relative difference})`` of metrics ``b`` against ``a``."""
+    d_eta = abs(b["volumetric_efficiency"] - a["volumetric_efficiency"])
+    worst = {}
+    for g, keys in GROUPS.items():
+        worst[g] = max((abs(b[k] - a[k]) / max(abs(a[k]), 1e-12) for k in keys if k in a),
+                       default=0.0)
+    forces = [k for k in a if k.startswith("mechanics.") and abs(a[k]) > 1e-6]
+    worst["forces"] = max((abs(b[k] - a[k]) / abs(a[k]) for k in forces if k in b), default=0.0)
+    return d_eta, worst
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--files", nargs="*", default=None)
+    ap.add_argument("--steps", type=int, default=None)
+    ap.add_argument("--n-jobs", type=int, default=2)
+    args = ap.parse_args()
+    folder = ROOT / "campaigns" / "simulations"
+    paths = ([folder / f"{n}.yaml" for n in args.files] if args.files
+             else sorted(folder.glob("*.yaml")))
+    rows = Parallel(n_jobs=args.n_jobs)(delayed(one)(p, args.steps) for p in paths)
+    ok = True
+    for name, compiled, out in rows:
+        (a, sa), (b, sb) = out["numpy"], out["compiled"]
+        d_eta, worst = compare(a, b)
+        good = d_eta <= 1e-4 and all(v <= 5e-3 for v in worst.values())
+        ok &= good
+        print(f"{name:32s} {'compiled' if compiled else 'numpy   '}  numpy {sa:6.1f} s  "
+              f"compiled {sb:6.1f} s  eta_v {d_eta:.1e}  "
+              + "  ".join(f"{g} {v:.1e}" for g, v in worst.items())
+              + ("" if good else "  MISSED"))
+    print("all within eta_v 1e-4 and 0.5 %" if ok else "some file missed the goal")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
