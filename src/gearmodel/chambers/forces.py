@@ -88,6 +88,8 @@ __all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "c
 
 #: the transverse groups of Eq 200, in the order of the last axis of ``TransverseGroups.groups``
 GROUPS = ("s_x", "s_y", "k_x", "k_y", "k_r", "j_x", "j_y")
+#: outline edges (steps times edges) integrated at a time by :func:`transverse_groups`
+_EDGE_CHUNK = 32768
 
 #: outward offset [module units] of the edge midpoints that probe the neighbouring volume
 
@@ -219,14 +221,20 @@ def transverse_groups(result, max_edge=0.02):
     labels, _ = edge_labels(result, edges, base)                     # (n_b, 2, E)
     phi_b = result.phi[base]
     out = np.empty((n_b, 2, C, 7))
-    for gi in range(2):
-        P0 = _centred(g, gi + 1, phi_b, edges.p0)
-        P1 = _centred(g, gi + 1, phi_b, edges.p1)
-        eg = edge_groups(P0, P1).reshape(-1, 7)                        # (n_b E, 7)
-        flat_idx = (np.arange(n_b)[:, None] * C + labels[:, gi]).ravel()
-        for q in range(7):
-            out[:, gi, :, q] = np.bincount(flat_idx, weights=eg[:, q],
-                                           minlength=n_b * C).reshape(n_b, C)
+    # a few steps at a time: the same sums, with the per-edge arrays small enough to stay in
+    # the processor's caches
+    step = max(1, _EDGE_CHUNK // max(edges.size, 1))
+    for s0 in range(0, n_b, step):
+        s1 = min(n_b, s0 + step)
+        m = s1 - s0
+        for gi in range(2):
+            P0 = _centred(g, gi + 1, phi_b[s0:s1], edges.p0)
+            P1 = _centred(g, gi + 1, phi_b[s0:s1], edges.p1)
+            eg = edge_groups(P0, P1).reshape(-1, 7)                    # (m E, 7)
+            flat_idx = (np.arange(m)[:, None] * C + labels[s0:s1, gi]).ravel()
+            for q in range(7):
+                out[s0:s1, gi, :, q] = np.bincount(flat_idx, weights=eg[:, q],
+                                                   minlength=m * C).reshape(m, C)
     if n_b < n:
         full = np.empty((n, 2, C, 7))
         for j in range(z):

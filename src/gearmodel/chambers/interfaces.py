@@ -160,8 +160,25 @@ def _ring_to_control(gear, ring_space, teeth):
     return j % z if gear == 1 else z + (-j) % z
 
 
-def _step_labels(result, edges, i):
-    """Control index of every outline edge of both gears at step ``i``: ``(2, E)``."""
+def _probes(g, edges, phi):
+    """Outer-side probe of every outline edge of both gears at the gear-1 rotations ``phi``
+    (n,): per gear ``(q, in_other)``, the points ``PROBE`` outside the edge midpoints
+    ``(n, E, 2)`` and whether they lie in the other gear's addendum disc ``(n, E)``."""
+    out = []
+    centres = (np.zeros(2), np.array([g.center_distance, 0.0]))
+    for gi, place in enumerate((g.gear1, g.gear2)):
+        X0, X1 = place(phi, edges.p0), place(phi, edges.p1)
+        d = X1 - X0
+        length = np.hypot(d[..., 0], d[..., 1])
+        q = 0.5 * (X0 + X1) + PROBE * np.stack([-d[..., 1], d[..., 0]], axis=-1) / length[..., None]
+        other = centres[1 - gi]
+        out.append((q, np.hypot(q[..., 0] - other[0], q[..., 1] - other[1]) < g.outer_radius))
+    return out
+
+
+def _step_labels(result, edges, i, probes=None):
+    """Control index of every outline edge of both gears at step ``i``: ``(2, E)``
+    (``probes``: :func:`_probes` at that step, computed when not given)."""
     g = result.geometry
     z, a, ra = g.teeth, g.center_distance, g.outer_radius
     IN, OUT = 2 * z, 2 * z + 1
@@ -169,36 +186,36 @@ def _step_labels(result, edges, i):
     psi = phi + 2.0 * np.pi * np.arange(z) / z
     polys = list(result.dc_polygons(1, psi)) + list(result.dc_polygons(2, psi))
     deformed = np.concatenate([result.deformed1[i], result.deformed2[i]])
-    polys = [p if shapely.is_valid(p) else shapely.make_valid(p) for p in polys]
+    polys = np.array(polys, dtype=object)
+    bad = np.nonzero(~shapely.is_valid(polys))[0]
+    if bad.size:
+        polys[bad] = shapely.make_valid(polys[bad])
     # undeformed first, deformed last (later wins: a deformed DC over a sliver)
     order = np.concatenate([np.nonzero(~deformed)[0], np.nonzero(deformed)[0]])
-    bounds = shapely.bounds(np.array(polys, dtype=object))
-    centres = (np.zeros(2), np.array([a, 0.0]))
+    bounds = shapely.bounds(polys)[order]
     labels = np.empty((2, edges.size), dtype=int)
-    for gi, (place, own_def) in enumerate(((g.gear1, result.deformed1[i]),
-                                           (g.gear2, result.deformed2[i]))):
+    if probes is None:
+        probes = [(q[0], inside[0]) for q, inside in _probes(g, edges, np.array([phi]))]
+    for gi, own_def in enumerate((result.deformed1[i], result.deformed2[i])):
         gear = gi + 1
-        X0, X1 = place(phi, edges.p0), place(phi, edges.p1)
+        q, in_other = probes[gi]
         lab = _ring_to_control(gear, np.maximum(edges.space, 0), z)
         # own spaces whose DC is deformed: their whole body is probed
         ring_def = np.zeros(z, dtype=bool)
         ks = np.nonzero(own_def)[0]
         ring_def[ks if gear == 1 else (-ks) % z] = True
-        d = X1 - X0
-        length = np.hypot(d[:, 0], d[:, 1])
-        q = 0.5 * (X0 + X1) + PROBE * np.column_stack([-d[:, 1], d[:, 0]]) / length[:, None]
-        other = centres[1 - gi]
-        in_other = np.hypot(q[:, 0] - other[0], q[:, 1] - other[1]) < ra
         body_def = ring_def[np.maximum(edges.space, 0)] & (edges.space >= 0)
         cand = np.nonzero(edges.land | in_other | body_def)[0]
         code = np.full(cand.size, -1)
         qx, qy = q[cand, 0], q[cand, 1]
-        for c in order:
-            bx = bounds[c]
-            sel = np.nonzero((qx >= bx[0]) & (qx <= bx[2]) & (qy >= bx[1]) & (qy <= bx[3]))[0]
-            if sel.size:
-                inside = shapely.contains_xy(polys[c], qx[sel], qy[sel])
-                code[sel[inside]] = c
+        # the probes inside each DC's bounding box, DCs in ``order``
+        near = ((qx >= bounds[:, 0, None]) & (qx <= bounds[:, 2, None])
+                & (qy >= bounds[:, 1, None]) & (qy <= bounds[:, 3, None]))
+        for j in np.nonzero(near.any(axis=1))[0]:
+            c = order[j]
+            sel = np.nonzero(near[j])[0]
+            inside = shapely.contains_xy(polys[c], qx[sel], qy[sel])
+            code[sel[inside]] = c
         rest = np.nonzero(code < 0)[0]
         if rest.size:
             x, y = qx[rest], qy[rest]
@@ -243,4 +260,12 @@ def edge_labels(result, edges=None, steps=None, max_edge=0.02):
     """
     edges = outline_edges(result.geometry, max_edge) if edges is None else edges
     steps = np.arange(len(result.phi)) if steps is None else np.atleast_1d(steps)
-    return np.stack([_step_labels(result, edges, int(i)) for i in steps]), edges
+    out = np.empty((len(steps), 2, edges.size), dtype=int)
+    chunk = max(1, 32768 // max(edges.size, 1))            # probes placed a few steps at a time
+    for s0 in range(0, len(steps), chunk):
+        blk = steps[s0:s0 + chunk]
+        pr = _probes(result.geometry, edges, np.asarray(result.phi, dtype=float)[blk])
+        for j, i in enumerate(blk):
+            out[s0 + j] = _step_labels(result, edges, int(i),
+                                       [(q[j], inside[j]) for q, inside in pr])
+    return out, edges

@@ -65,12 +65,14 @@ PROBE = 1e-6
 #: bisection steps that locate a change of neighbour inside a boundary edge: 0.01 / 2^24,
 #: 6e-10 module units
 _BISECT = 24
+#: bisection steps of :func:`_bisect_change` probed in one batch
+_BISECT_LEVELS = 4
 #: distance [module units] either side of a vertex at which a change of neighbour is taken
 #: to be at the vertex itself (shared segments end at common vertices)
 _AT_VERTEX = 1e-9
 
 
-def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
+def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None):
     """Opening lengths of the DCs of one step (Figure 57).
 
     Every boundary edge of each DC (split to at most ``_EDGE``) is assigned to the control
@@ -89,6 +91,10 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
         The DCs in the mesh window at this step.
     labels : list of (k, which)
         Pair index and 1/2 (gear-1 / gear-2 space) of each DC.
+    walls : list, optional
+        Per DC, None or the runs ``(first, count)`` of consecutive ring vertices (as the
+        polygon was built) that are points of a gear outline: the edges between them are
+        walls and are not probed (:func:`_outline_walls`).
 
     Returns
     -------
@@ -97,7 +103,11 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in):
     arr = np.array(dcs, dtype=object)
     e = _boundary_edges(arr)
     vols = _neighbour_volumes(g, G1, G2, arr, var_out, var_in)
-    code = _neighbour_codes(vols, e.p0 + 0.5 * e.d + PROBE * e.nrm, e.owner)
+    wall = _outline_walls(arr, e, walls)
+    code = np.full(len(e.p0), -1, dtype=int)
+    probe = np.nonzero(~wall)[0]
+    code[probe] = _neighbour_codes(vols, e.p0[probe] + 0.5 * e.d[probe] + PROBE * e.nrm[probe],
+                                   e.owner[probe])
     extra_owner, extra_code, extra_len = _neighbour_changes(vols, e, code)
     owner, length = e.owner, e.length
     if extra_owner:
@@ -126,17 +136,50 @@ def _boundary_edges(arr):
     parts, pidx = shapely.get_parts(seg, return_index=True)
     rings, ridx = shapely.get_rings(parts, return_index=True)
     xy, cidx = shapely.get_coordinates(rings, return_index=True)
-    same = cidx[:-1] == cidx[1:]
-    p0, p1 = xy[:-1][same], xy[1:][same]
-    ring = cidx[:-1][same]
-    owner = pidx[ridx[ring]]
-    d = p1 - p0
+    d = xy[1:] - xy[:-1]
     length = np.hypot(d[:, 0], d[:, 1])
-    keep = length > 0.0
-    p0, d, length, owner, ring = p0[keep], d[keep], length[keep], owner[keep], ring[keep]
+    # edges join consecutive vertices of one ring and have a length
+    k = np.flatnonzero((cidx[:-1] == cidx[1:]) & (length > 0.0))
+    p0, d, length, ring = xy[k], d[k], length[k], cidx[k]
+    owner = pidx[ridx[ring]]
     u = d / length[:, None]                       # unit tangents
     nrm = np.column_stack([u[:, 1], -u[:, 0]])     # outward normals
     return _Edges(p0, d, length, owner, ring, u, nrm)
+
+
+def _outline_walls(arr, e, walls):
+    """Edges (bool over ``e``) between consecutive ring vertices of a DC that ``walls`` gives
+    as points of a gear outline (runs ``(first, count)`` of vertices of the ring as built,
+    which :func:`_boundary_edges` keeps from its first vertex on when it is
+    counter-clockwise; the split points of its long edges lie between them).
+
+    The probe of such an edge lies ``PROBE`` inside the gear whose outline edge it is (the
+    gears are far thicker and their edges far longer than that): its code is the wall's, -1.
+    A DC whose ring does not start where it was built (another orientation) is probed as
+    usual.
+    """
+    wall = np.zeros(len(e.p0), dtype=bool)
+    if walls is None:
+        return wall
+    for j, runs in enumerate(walls):
+        if not runs:
+            continue
+        xy = shapely.get_coordinates(arr[j])
+        own = np.nonzero(e.owner == j)[0]
+        if not own.size or not np.array_equal(e.p0[own[0]], xy[0]):
+            continue
+        px, py = e.p0[own, 0], e.p0[own, 1]
+        for first, count in runs:
+            if count < 2:
+                continue
+            a = np.nonzero((px == xy[first, 0]) & (py == xy[first, 1]))[0]
+            if not a.size:
+                continue
+            last = first + count - 1
+            b = np.nonzero((px[a[0]:] == xy[last, 0]) & (py[a[0]:] == xy[last, 1]))[0]
+            if b.size:
+                wall[own[a[0]:a[0] + b[0]]] = True
+    return wall
 
 
 def _neighbour_volumes(g, G1, G2, arr, var_out, var_in):
@@ -147,7 +190,8 @@ def _neighbour_volumes(g, G1, G2, arr, var_out, var_in):
     kind = np.concatenate([np.full(len(var_out), -2), np.full(len(var_in), -3),
                            np.arange(len(arr))]).astype(int)
     bounds = shapely.bounds(np.array(geoms, dtype=object)) if geoms else np.zeros((0, 4))
-    return dict(g=g, G1=G1, G2=G2, geoms=geoms, kind=kind, bounds=bounds)
+    return dict(g=g, G1=G1, G2=G2, geoms=geoms, kind=kind, bounds=bounds,
+                gear_bounds=shapely.bounds(np.array([G1, G2], dtype=object)))
 
 
 def _neighbour_codes(vols, q, qo):
@@ -159,18 +203,26 @@ def _neighbour_codes(vols, q, qo):
     """
     g, G1, G2 = vols["g"], vols["G1"], vols["G2"]
     code = np.full(len(q), -9, dtype=int)
-    solid = (shapely.contains_xy(G1, q[:, 0], q[:, 1])
-             | shapely.contains_xy(G2, q[:, 0], q[:, 1]))
+    # only the probes inside a gear's bounding box and not yet in the other gear are tested
+    # against its outline
+    solid = np.zeros(len(q), dtype=bool)
+    for G, b in zip((G1, G2), vols["gear_bounds"]):
+        test = np.nonzero(~solid & (q[:, 0] >= b[0]) & (q[:, 0] <= b[2]) & (q[:, 1] >= b[1])
+                          & (q[:, 1] <= b[3]))[0]
+        if test.size:
+            solid[test] = shapely.contains_xy(G, q[test, 0], q[test, 1])
     code[solid] = -1
     free = np.nonzero(~solid)[0]
     if free.size:
         qx, qy, qf = q[free, 0], q[free, 1], qo[free]
-        for geom, kd, b in zip(vols["geoms"], vols["kind"], vols["bounds"]):
-            cand = np.nonzero((qx >= b[0]) & (qx <= b[2]) & (qy >= b[1]) & (qy <= b[3])
-                              & (qf != kd))[0]
-            if cand.size:
-                inside = shapely.contains_xy(geom, qx[cand], qy[cand])
-                code[free[cand[inside]]] = kd
+        b, kind = vols["bounds"], vols["kind"]
+        # the probes inside each volume's bounding box (volumes in order: later wins)
+        near = ((qx >= b[:, 0, None]) & (qx <= b[:, 2, None]) & (qy >= b[:, 1, None])
+                & (qy <= b[:, 3, None]) & (qf != kind[:, None]))
+        for j in np.nonzero(near.any(axis=1))[0]:
+            cand = np.nonzero(near[j])[0]
+            inside = shapely.contains_xy(vols["geoms"][j], qx[cand], qy[cand])
+            code[free[cand[inside]]] = kind[j]
         rest = free[code[free] == -9]
         if rest.size:
             x, y = q[rest, 0], q[rest, 1]
@@ -230,20 +282,45 @@ def _neighbour_changes(vols, e, code):
 def _bisect_change(vols, e, code, a_, b_):
     """Distance past the shared vertex at which the neighbour changes from edge ``a_``'s code
     to edge ``b_``'s, by ``_BISECT`` bisection steps of the probe from the midpoint of
-    ``a_`` to the midpoint of ``b_``."""
+    ``a_`` to the midpoint of ``b_``.
+
+    The steps are taken ``_BISECT_LEVELS`` at a time: the midpoints of every path of that
+    many steps (a binary tree of intervals per change, halved exactly as one step after the
+    other would) are probed in one batch and the path the probes choose is followed, so the
+    result is that of the plain bisection with fewer, larger probe batches.
+    """
     ha, hb = 0.5 * e.length[a_], 0.5 * e.length[b_]
     lo, hi = np.zeros(a_.size), ha + hb
     ma = e.p0[a_] + 0.5 * e.d[a_]
     Jb = e.p0[b_]
-    for _ in range(_BISECT):
-        s_ = 0.5 * (lo + hi)
-        on_a = s_ < ha
-        q = np.where(on_a[:, None], ma + s_[:, None] * e.u[a_] + PROBE * e.nrm[a_],
-                     Jb + (s_ - ha)[:, None] * e.u[b_] + PROBE * e.nrm[b_])
-        c = _neighbour_codes(vols, q, e.owner[a_])
-        left = c == code[a_]
-        lo = np.where(left, s_, lo)
-        hi = np.where(left, hi, s_)
+    owner, want = e.owner[a_], code[a_]
+    cols = np.arange(a_.size)
+    done = 0
+    while done < _BISECT:
+        levels = min(_BISECT_LEVELS, _BISECT - done)
+        # level l of the tree: 2^l intervals; interval t halves at S[l][t], its children are
+        # 2t (the change lies past the midpoint: (S, hi)) and 2t + 1 ((lo, S))
+        LO, HI, S = lo[None], hi[None], []
+        for level in range(levels):
+            S.append(0.5 * (LO + HI))
+            if level + 1 < levels:
+                LO = np.stack([S[-1], LO], axis=1).reshape(-1, a_.size)
+                HI = np.stack([HI, S[-1]], axis=1).reshape(-1, a_.size)
+        s_all = np.concatenate(S)                              # (2^levels - 1, M)
+        on_a = s_all < ha
+        q = np.where(on_a[..., None], ma + s_all[..., None] * e.u[a_] + PROBE * e.nrm[a_],
+                     Jb + (s_all - ha)[..., None] * e.u[b_] + PROBE * e.nrm[b_])
+        c = _neighbour_codes(vols, q.reshape(-1, 2), np.tile(owner, len(s_all)))
+        c = c.reshape(len(s_all), a_.size)
+        t = np.zeros(a_.size, dtype=int)
+        for level in range(levels):
+            row = (2 ** level - 1) + t
+            s_ = s_all[row, cols]
+            left = c[row, cols] == want
+            lo = np.where(left, s_, lo)
+            hi = np.where(left, hi, s_)
+            t = np.where(left, 2 * t, 2 * t + 1)
+        done += levels
     return 0.5 * (lo + hi) - ha        # the change lies this far past the vertex
 
 

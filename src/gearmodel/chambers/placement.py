@@ -75,6 +75,7 @@ Resolved from first principles where the text is silent (reported in the docstri
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -363,6 +364,14 @@ class ChamberGeometry:
         off = (tooth % self.teeth) * self.tooth_points
         return np.arange(lo, hi + 1) + off
 
+    @cached_property
+    def outline_polygon(self):
+        """The gear outline :attr:`ring` as one prepared polygon in its own gear frame (either
+        gear's: both are the same outline), for predicates and clips against many shapes."""
+        poly = Polygon(self.ring)
+        shapely.prepare(poly)
+        return poly
+
     @property
     def undeformed_area(self):
         """Area of the undeformed DC (module units squared)."""
@@ -403,8 +412,47 @@ class ChamberGeometry:
         return repeat_teeth(unit, self.teeth)
 
     # pair-0 evaluation -----------------------------------------------------------------
-    def evaluate_pair(self, psi):
+    def turns(self, psi):
+        """Cosines and sines of the rotations of gear 1 and gear 2 at the pair phases ``psi``
+        (as :meth:`gear1` and :meth:`gear2` place them): ``(c1, s1, c2, s2)``, arrays of the
+        shape of ``psi``. Computed once per batch of phases and indexed by the placements
+        below, so that every subset of a batch gets the same coordinates bit for bit."""
+        psi = np.asarray(psi, dtype=float)
+        t = psi + self.phase + np.pi
+        return np.cos(-psi), np.sin(-psi), np.cos(t), np.sin(t)
+
+    def placed(self, turns, which, rows, coords=None):
+        """Outline(s) of gear ``which`` (1 or 2), or the gear-frame ``coords``, at the phases
+        ``rows`` of a batch with :meth:`turns` ``turns``: ``(len(rows), M, 2)``, the numbers
+        of ``gear1(psi[rows], coords)`` / ``gear2``."""
+        pts = self.ring if coords is None else coords
+        c, s = (turns[0], turns[1]) if which == 1 else (turns[2], turns[3])
+        c, s = c[rows][:, None], s[rows][:, None]
+        x, y = pts[:, 0], pts[:, 1]
+        if which == 1:
+            return np.stack([c * x - s * y, s * x + c * y], axis=-1)
+        return np.stack([c * x - s * y + self.center_distance, s * x + c * y], axis=-1)
+
+    def _placed_points(self, turns, which, rows, cols):
+        """Ring points ``cols`` of gear ``which`` at the phases ``rows`` (paired, (K,)):
+        ``(K, 2)``, the numbers of :meth:`placed`."""
+        c, s = (turns[0], turns[1]) if which == 1 else (turns[2], turns[3])
+        c, s = c[rows], s[rows]
+        x, y = self.ring[cols, 0], self.ring[cols, 1]
+        if which == 1:
+            return np.column_stack([c * x - s * y, s * x + c * y])
+        return np.column_stack([c * x - s * y + self.center_distance, s * x + c * y])
+
+    def evaluate_pair(self, psi, which=(1, 2)):
         """Deformed pair-0 chambers at pair phases ``psi`` (array).
+
+        Parameters
+        ----------
+        psi : array_like
+            Pair phases [rad].
+        which : tuple of int
+            The DCs to build (1: the gear-1 space, 2: the gear-2 space); the segments are
+            always returned.
 
         Returns
         -------
@@ -413,93 +461,252 @@ class ChamberGeometry:
             gears splits a DC, or the ring as built when it cannot be repaired), ``area1``,
             ``area2``, ``valid1``, ``valid2`` (whether the ring as built is a simple polygon;
             Rule 2 takes one that is not as a DC that cannot be formed), ``top``, ``mid``,
-            ``bot`` (segment lengths) and the segment end points.
+            ``bot`` (segment lengths [module units]); only the keys of the DCs in ``which``.
         """
         psi = np.atleast_1d(np.asarray(psi, dtype=float))
-        X1, X2 = self.gear1(psi), self.gear2(psi)
-        def line(X, tooth, flank):
-            return shapely.linestrings(X[:, self._idx(tooth, flank)])
-        g1t0d, g1t1c, g1t1d = line(X1, 0, "drive"), line(X1, 1, "coast"), line(X1, 1, "drive")
-        g2t1d, g2t1c, g2t0d = line(X2, 1, "drive"), line(X2, 1, "coast"), line(X2, 0, "drive")
+        turns = self.turns(psi)
+        segs = self.pair_segments(psi, turns)
+        out = dict(psi=psi, top=segs["top"]["length"], mid=segs["mid"]["length"],
+                   bot=segs["bot"]["length"])
+        out.update(self.pair_chambers(psi, segs, which, turns))
+        return out
+
+    def pair_segments(self, psi, turns=None, names=("top", "mid", "bot")):
+        """Top, mid and bot segments of pair 0 at the pair phases ``psi`` (Figure 47).
+
+        Each is the shortest line between the working profiles of two facing flanks: top
+        between the drive flanks of 1A (gear-1 ring tooth 0) and 2A (gear-2 ring tooth 1), mid
+        between the coast flanks of 2A and 1B (gear-1 ring tooth 1), bot between the drive
+        flanks of 1B and 2B (gear-2 ring tooth 0).
+
+        ``names`` selects the segments (DC1 needs top and mid, DC2 mid and bot).
+
+        Returns
+        -------
+        dict
+            Per segment name a dict of ``p1``, ``p2`` (end points on gear 1 and gear 2,
+            (n, 2), module units), ``t1``, ``t2`` (their arc-length positions along each
+            gear's ring, :attr:`s_ring`) and ``length`` (n,).
+        """
+        psi = np.atleast_1d(np.asarray(psi, dtype=float))
+        turns = self.turns(psi) if turns is None else turns
+        rows = np.arange(psi.size)
+        s = self.s_ring
         segs = {}
-        for name, la, lb in (("top", g1t0d, g2t1d), ("mid", g1t1c, g2t1c), ("bot", g1t1d, g2t0d)):
-            sl = shapely.shortest_line(la, lb)
-            pts = shapely.get_coordinates(sl).reshape(-1, 2, 2)
+        for name, (ta, fa), (tb, fb) in (("top", (0, "drive"), (1, "drive")),
+                                         ("mid", (1, "coast"), (1, "coast")),
+                                         ("bot", (1, "drive"), (0, "drive"))):
+            if name not in names:
+                continue
+            ia, ib = self._idx(ta, fa), self._idx(tb, fb)
+            A = self.placed(turns, 1, rows, self.ring[ia])
+            B = self.placed(turns, 2, rows, self.ring[ib])
+            la, lb = shapely.linestrings(A), shapely.linestrings(B)
+            pts = _nearest_points(A, B)
             pa, pb = shapely.points(pts[:, 0]), shapely.points(pts[:, 1])
             segs[name] = dict(p1=pts[:, 0], p2=pts[:, 1],
-                              s1=shapely.line_locate_point(la, pa),
-                              s2=shapely.line_locate_point(lb, pb),
+                              t1=s[ia[0]] + shapely.line_locate_point(la, pa),
+                              t2=s[ib[0]] + shapely.line_locate_point(lb, pb),
                               length=np.hypot(*(pts[:, 1] - pts[:, 0]).T))
-        s = self.s_ring
-        base = {("g1", 0, "drive"): s[self._idx(0, "drive")[0]],
-                ("g1", 1, "coast"): s[self._idx(1, "coast")[0]],
-                ("g1", 1, "drive"): s[self._idx(1, "drive")[0]],
-                ("g2", 1, "drive"): s[self._idx(1, "drive")[0]],
-                ("g2", 1, "coast"): s[self._idx(1, "coast")[0]],
-                ("g2", 0, "drive"): s[self._idx(0, "drive")[0]]}
-        t_top1 = base["g1", 0, "drive"] + segs["top"]["s1"]
-        t_top2 = base["g2", 1, "drive"] + segs["top"]["s2"]
-        t_mid1 = base["g1", 1, "coast"] + segs["mid"]["s1"]
-        t_mid2 = base["g2", 1, "coast"] + segs["mid"]["s2"]
-        t_bot1 = base["g1", 1, "drive"] + segs["bot"]["s1"]
-        t_bot2 = base["g2", 0, "drive"] + segs["bot"]["s2"]
-        sv = s[:-1]
-        n = psi.size
-        rings1, rings2 = [], []
-        for i in range(n):
-            # DC1: top(g1) -> g1 outline -> mid(g1) -> mid(g2) -> g2 over the tip of 2A -> top(g2)
-            k1 = np.nonzero((sv > t_top1[i]) & (sv < t_mid1[i]))[0]
-            k2 = np.nonzero((sv > t_mid2[i]) & (sv < t_top2[i]))[0]
-            rings1.append(np.vstack([segs["top"]["p1"][i][None], X1[i, k1],
-                                     segs["mid"]["p1"][i][None], segs["mid"]["p2"][i][None],
-                                     X2[i, k2], segs["top"]["p2"][i][None]]))
-            # DC2: bot(g2) -> g2 outline -> mid(g2) -> mid(g1) -> g1 over the tip of 1B -> bot(g1)
-            k3 = np.nonzero((sv > t_bot2[i]) & (sv < t_mid2[i]))[0]
-            k4 = np.nonzero((sv > t_mid1[i]) & (sv < t_bot1[i]))[0]
-            rings2.append(np.vstack([segs["bot"]["p2"][i][None], X2[i, k3],
-                                     segs["mid"]["p2"][i][None], segs["mid"]["p1"][i][None],
-                                     X1[i, k4], segs["bot"]["p1"][i][None]]))
-        dc1, dc2 = _polygons(rings1), _polygons(rings2)
-        # whether each ring is simple as built: Rule 2 and the clipping below keep reading an
-        # invalid ring as a DC that cannot be formed; its polygon loses the faces inside both
-        # gears so that the overlays downstream get a valid one (:func:`_drop_overlap_lobes`)
-        simple = (shapely.is_valid(dc1), shapely.is_valid(dc2))
-        for dc, ok in zip((dc1, dc2), simple):
+        return segs
+
+    def pair_areas(self, psi, which, clip_above=None):
+        """Area [module units squared] and simplicity of DC ``which`` of pair 0 at the pair
+        phases ``psi``, built from its two segments only (:meth:`pair_chambers`): ``(area,
+        valid)``. With ``clip_above`` an area at or below it is that of the DC before its
+        clipping to the domain (:meth:`pair_chambers`): the clipped one is not larger."""
+        psi = np.atleast_1d(np.asarray(psi, dtype=float))
+        turns = self.turns(psi)
+        segs = self.pair_segments(psi, turns, ("top", "mid") if which == 1 else ("mid", "bot"))
+        r = self.pair_chambers(psi, segs, (which,), turns, clip_above)
+        return r[f"area{which}"], r[f"valid{which}"]
+
+    def pair_chambers(self, psi, segs, which=(1, 2), turns=None, clip_above=None):
+        """Deformed pair-0 DCs at the pair phases ``psi`` from their :meth:`pair_segments`.
+
+        DC1 runs from the top segment along gear 1's outline through the root of space 0 to
+        the mid segment and back over the tip of 2A along gear 2's outline; DC2 from the bot
+        segment along gear 2's outline to the mid segment and back over the tip of 1B. A ring
+        that is not simple loses the faces inside both gears (:func:`_drop_overlap_lobes`);
+        a simple one whose segments may leave the addendum discs or cut a tooth corner is
+        clipped to the discs and cut by the gears (:func:`_clip_to_domain`).
+
+        Parameters
+        ----------
+        psi : ndarray (n,)
+        segs : dict
+            :meth:`pair_segments` at ``psi``.
+        which : tuple of int
+            DCs to build (1, 2).
+        turns : tuple, optional
+            :meth:`turns` at ``psi``.
+        clip_above : float, optional
+            Clip only the DCs whose area as built exceeds this [module units squared] (for a
+            comparison of the area with it: clipping only removes area); the others are
+            returned as built.
+
+        Returns
+        -------
+        dict
+            ``dc<w>`` (object array of polygons), ``area<w>`` [module units squared],
+            ``valid<w>`` (the ring as built is simple) and ``walls<w>`` (the runs of outline
+            vertices of a ring kept as built, else None) for each ``w`` in ``which``.
+        """
+        psi = np.atleast_1d(np.asarray(psi, dtype=float))
+        turns = self.turns(psi) if turns is None else turns
+        sv = self.s_ring[:-1]
+        top, mid, bot = segs.get("top"), segs["mid"], segs.get("bot")
+        a_u = self.undeformed_area
+        out = {}
+        for w in which:
+            if w == 1:
+                # top(g1) -> g1 outline -> mid(g1) -> mid(g2) -> g2 over the tip of 2A -> top(g2)
+                pieces = [top["p1"], (1, top["t1"], mid["t1"]), mid["p1"], mid["p2"],
+                          (2, mid["t2"], top["t2"]), top["p2"]]
+                ends = (top, mid)
+            else:
+                # bot(g2) -> g2 outline -> mid(g2) -> mid(g1) -> g1 over the tip of 1B -> bot(g1)
+                pieces = [bot["p2"], (2, bot["t2"], mid["t2"]), mid["p2"], mid["p1"],
+                          (1, mid["t1"], bot["t1"]), bot["p1"]]
+                ends = (mid, bot)
+            dc, counts = self._rings(turns, sv, pieces)
+            # whether each ring is simple as built: Rule 2 and the clipping below keep reading
+            # an invalid ring as a DC that cannot be formed; its polygon loses the faces
+            # inside both gears so that the overlays downstream get a valid one
+            ok = shapely.is_valid(dc)
             bad = np.nonzero(~ok)[0]
             if bad.size:
-                dc[bad] = _drop_overlap_lobes(dc[bad], X1[bad], X2[bad])
-        # the mobile domain ends at the addendum circles (Figure 52): clip the chambers whose
-        # segments leave both addendum discs (long segments near the transitions)
-        ah = self.addendum_coords()
-        a_u = self.undeformed_area
-        # the outline chords stay inside the addendum discs: only the segments can leave them
-        off = {k: _segment_leaves_discs(segs[k]["p1"], segs[k]["p2"], self.center_distance,
-                                        self.outer_radius) for k in ("top", "mid", "bot")}
-        leaves = {False: off["top"] | off["mid"], True: off["mid"] | off["bot"]}
-        for dc, ok in zip((dc1, dc2), simple):
+                dc[bad] = _drop_overlap_lobes(dc[bad], self.placed(turns, 1, bad),
+                                              self.placed(turns, 2, bad))
+            # the mobile domain ends at the addendum circles (Figure 52): clip the chambers
+            # whose segments leave both addendum discs (long segments near the transitions);
+            # the outline chords stay inside the addendum discs: only the segments can leave
+            leaves = np.zeros(psi.size, dtype=bool)
+            for sg in ends:
+                leaves |= _segment_leaves_discs(sg["p1"], sg["p2"], self.center_distance,
+                                                self.outer_radius)
             # near the transitions (large chambers) a segment may also cut a tooth corner
-            big = shapely.area(dc) > 0.5 * a_u
-            out = (big | leaves[dc is dc2]) & ok
-            ids = np.nonzero(out)[0]
+            area = shapely.area(dc)
+            clip = ((area > 0.5 * a_u) | leaves) & ok
+            if clip_above is not None:
+                clip &= area > clip_above
+            ids = np.nonzero(clip)[0]
             if ids.size:
-                # overlay only the parts of the outlines inside each chamber's bounding box
-                a1 = shapely.polygons(self.gear1(psi[ids], ah))
-                a2 = shapely.polygons(self.gear2(psi[ids], ah))
-                g1 = shapely.polygons(X1[ids])
-                g2 = shapely.polygons(X2[ids])
-                bb = shapely.bounds(dc[ids])
-                bb[:, :2] -= 1e-3
-                bb[:, 2:] += 1e-3
-                clip = np.empty((4, ids.size), dtype=object)
-                for j, b in enumerate(bb):
-                    clip[:, j] = [shapely.clip_by_rect(q[j], *b) for q in (a1, a2, g1, g2)]
-                dc[ids] = shapely.difference(
-                    shapely.intersection(dc[ids], shapely.union(clip[0], clip[1])),
-                    shapely.union(clip[2], clip[3]))
-        return dict(psi=psi, dc1=dc1, dc2=dc2, area1=shapely.area(dc1), area2=shapely.area(dc2),
-                    valid1=simple[0], valid2=simple[1],
-                    top=segs["top"]["length"], mid=segs["mid"]["length"],
-                    bot=segs["bot"]["length"])
+                dc[ids] = self._clip_to_domain(dc[ids], turns, ids)
+            # the outline chains of the rings kept as built (vertices 1.. and after the two
+            # mid points): their edges are walls (:func:`gearmodel.chambers.openings.classify_openings`)
+            runs = np.full(psi.size, None, dtype=object)
+            kept = ok.copy()
+            kept[ids] = False
+            n1, n2 = counts[1], counts[4]
+            for i in np.nonzero(kept)[0]:
+                runs[i] = ((1, int(n1[i])), (int(n1[i]) + 3, int(n2[i])))
+            out[f"dc{w}"] = dc
+            out[f"area{w}"] = shapely.area(dc)
+            out[f"valid{w}"] = ok
+            out[f"walls{w}"] = runs
+        return out
+
+    def _rings(self, turns, sv, pieces):
+        """Polygons of rings made of ``pieces`` per phase: end points ``(n, 2)`` and outline
+        chains ``(gear, t_from, t_to)`` (the ring vertices of that gear strictly between the
+        arc-length positions, placed at each phase); and the vertex count of each piece
+        (list of (n,) arrays)."""
+        n = len(turns[0])
+        counts, spans = [], []
+        for pc in pieces:
+            if isinstance(pc, tuple):
+                lo = np.searchsorted(sv, pc[1], side="right")      # first vertex beyond t_from
+                hi = np.searchsorted(sv, pc[2], side="left")       # first vertex from t_to on
+                cnt = np.maximum(hi - lo, 0)
+                counts.append(cnt)
+                spans.append((pc[0], lo))
+            else:
+                counts.append(np.ones(n, dtype=int))
+                spans.append(None)
+        lens = np.sum(counts, axis=0)
+        coords = np.empty((int(lens.sum()), 2))
+        at = np.cumsum(lens) - lens                                    # ring starts
+        for pc, cnt, span in zip(pieces, counts, spans):
+            if span is None:
+                coords[at] = pc
+            else:
+                rows = np.repeat(np.arange(n), cnt)
+                k = np.arange(rows.size) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+                coords[at[rows] + k] = self._placed_points(turns, span[0], rows, span[1][rows] + k)
+            at = at + cnt
+        index = np.repeat(np.arange(n), lens)
+        return shapely.polygons(shapely.linearrings(coords, indices=index)), counts
+
+    def _clip_to_domain(self, dcs, turns, rows):
+        """DCs ``dcs`` at the phases ``rows`` of a batch clipped to the addendum discs and cut
+        by the gears, overlaying only the parts of the outlines inside each chamber's bounding
+        box."""
+        ah = self.addendum_coords()
+        a1 = shapely.polygons(self.placed(turns, 1, rows, ah))
+        a2 = shapely.polygons(self.placed(turns, 2, rows, ah))
+        g1 = shapely.polygons(self.placed(turns, 1, rows))
+        g2 = shapely.polygons(self.placed(turns, 2, rows))
+        bb = shapely.bounds(dcs)
+        bb[:, :2] -= 1e-3
+        bb[:, 2:] += 1e-3
+        clip = np.empty((4, len(rows)), dtype=object)
+        for j, b in enumerate(bb):
+            clip[:, j] = [shapely.clip_by_rect(q[j], *b) for q in (a1, a2, g1, g2)]
+        return shapely.difference(shapely.intersection(dcs, shapely.union(clip[0], clip[1])),
+                                  shapely.union(clip[2], clip[3]))
+
+
+#: segments per block of the coarse pass of :func:`_nearest_points`
+_BLOCK = 16
+
+
+def _nearest_points(A, B):
+    """End points of ``shapely.shortest_line`` between the polylines ``A[i]`` and ``B[i]``
+    (``(n, P, 2)`` and ``(n, Q, 2)``): ``(n, 2, 2)``, the same numbers.
+
+    GEOS takes the first nearest pair of segments in their order (and stops at the first
+    pair that touches). A segment pair lies in a pair of blocks of ``_BLOCK`` consecutive
+    segments whose bounding boxes are no farther apart than the segments; none farther apart
+    than the nearest pair of sampled vertices (the block ends) can hold a nearest pair. The
+    lines are cut to the blocks that can, which keeps every nearest pair in the same order.
+    """
+    n, P, _ = A.shape
+    Q = B.shape[1]
+
+    def blocks(X):
+        m = X.shape[1] - 1
+        k = -(-m // _BLOCK)
+        idx = np.minimum(np.arange(k * _BLOCK + 1).reshape(1, -1), m)[0]
+        V = X[:, idx]                                               # padded with the last
+        lo = np.minimum.reduce([V[:, j:j + k * _BLOCK:_BLOCK] for j in range(_BLOCK + 1)])
+        hi = np.maximum.reduce([V[:, j:j + k * _BLOCK:_BLOCK] for j in range(_BLOCK + 1)])
+        ends = V[:, ::_BLOCK]                                      # block end vertices
+        return lo, hi, ends, k
+
+    alo, ahi, aend, ka = blocks(A)
+    blo, bhi, bend, kb = blocks(B)
+    # an upper bound of the distance: the nearest pair of block end vertices
+    dv = np.hypot(aend[:, :, None, 0] - bend[:, None, :, 0], aend[:, :, None, 1] - bend[:, None, :, 1])
+    bound = dv.reshape(n, -1).min(axis=1) * (1.0 + 1e-9) + 1e-12
+    gap = np.maximum(0.0, np.maximum(alo[:, :, None] - bhi[:, None], blo[:, None] - ahi[:, :, None]))
+    near = np.hypot(gap[..., 0], gap[..., 1]) <= bound[:, None, None]      # (n, ka, kb)
+    ka_hit, kb_hit = near.any(axis=2), near.any(axis=1)
+    a0 = np.argmax(ka_hit, axis=1)
+    a1 = ka - 1 - np.argmax(ka_hit[:, ::-1], axis=1)
+    b0 = np.argmax(kb_hit, axis=1)
+    b1 = kb - 1 - np.argmax(kb_hit[:, ::-1], axis=1)
+    la = _sub_lines(A, a0 * _BLOCK, np.minimum((a1 + 1) * _BLOCK, P - 1))
+    lb = _sub_lines(B, b0 * _BLOCK, np.minimum((b1 + 1) * _BLOCK, Q - 1))
+    return shapely.get_coordinates(shapely.shortest_line(la, lb)).reshape(-1, 2, 2)
+
+
+def _sub_lines(X, first, last):
+    """Linestrings of the vertices ``first[i] .. last[i]`` (inclusive) of ``X[i]``."""
+    cnt = last - first + 1
+    rows = np.repeat(np.arange(len(X)), cnt)
+    k = np.arange(rows.size) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    return shapely.linestrings(X[rows, first[rows] + k], indices=rows)
 
 
 def _segment_leaves_discs(p1, p2, a, ra, n=16):
@@ -529,7 +736,7 @@ def _drop_overlap_lobes(dcs, X1, X2):
     running from it along one outline and back along the other, passes the second crossing
     twice: a bow-tie whose small lobe is the overlap. An invalid ring broke every later
     overlay (GEOS ``TopologyException: side location conflict`` / ``found non-noded
-    intersection`` in the variable-area union of :func:`gearmodel.chambers.ports.var_chunk`).
+    intersection`` in the variable-area union of :func:`gearmodel.chambers.reference.var_chunk`).
 
     The DC is the fluid the ring encloses: its ``make_valid`` faces less those inside both
     gears (an overlap's interior lies inside both outlines) and less hairline faces between an
@@ -559,10 +766,3 @@ def _drop_overlap_lobes(dcs, X1, X2):
             continue
         out[j] = big[0] if len(big) == 1 else shapely.MultiPolygon(big)
     return out
-
-
-def _polygons(rings):
-    lens = np.array([len(r) for r in rings])
-    coords = np.vstack(rings)
-    idx = np.repeat(np.arange(len(rings)), lens)
-    return shapely.polygons(shapely.linearrings(coords, indices=idx))

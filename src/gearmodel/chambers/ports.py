@@ -1,5 +1,14 @@
 """Port overlay of the chamber model (Section 3.2.3): the inlet/outlet variable areas, the fixed
-port areas and the total area per step (Rule 5)."""
+port areas and the total area per step (Rule 5).
+
+The variable areas lie in the sectors (undeformed shapes) of the deformed DCs, outside every
+DC and both gears. Per window phase the part of a deformed DC's sector that neither the DC, the
+other gear nor the other gear's DCs across the segments cover is found once
+(:func:`leftover_areas`: a few small pieces beyond the segments); per step the variable areas
+are those pieces less any other DC near them (:func:`step_areas`, each piece overlaid only
+inside its bounding box). The straightforward overlay of whole sectors, DCs and gears per step
+is :func:`gearmodel.chambers.reference.var_chunk`; both give the same areas to 1e-11 of the
+variable areas (:data:`_OFFSET`)."""
 
 from __future__ import annotations
 
@@ -34,15 +43,146 @@ def _rotate_many(poly, thetas, center):
     return np.array([_rotated_poly(parts, t, center) for t in thetas], dtype=object)
 
 
-def var_chunk(tasks, ctx):
-    """Variable, fixed and total areas per step (Section 3.2.3, Rule 5).
+#: ring teeth of the other gear, about the tooth in a DC's space (ring tooth 1), that
+#: :func:`leftover_areas` takes as the part of that gear which can reach the DC's sector (the
+#: sector lies in the DC's gear's addendum disc, which only the teeth next to the mesh enter)
+_NEAR_TEETH = (-1, 0, 1, 2, 3)
+#: offset [module units] of the outlines that bound the :func:`leftover_areas` into the
+#: fluid: the sector's own outline by one, the other gear's by two. No edge of the pieces then
+#: lies on (or within rounding of) an outline edge of a DC or of the other pieces, which
+#: GEOS overlays several times faster; the pieces lose bands of this width along the gear
+#: outlines (about 2e-12 module units squared per step, 3e-12 of the variable areas; the
+#: opening probes are 1e-6 away from every edge). Much smaller offsets come within rounding
+#: of the outline edges and slow the overlays down again.
+_OFFSET = 1e-12
 
-    The sector of an undeformed DC is covered by that DC, so the variable areas lie in the
-    sectors (undeformed shapes) of the deformed DCs: ``rest = U(deformed sectors) - gears -
-    U(all DCs)``, with the gears clipped to the bounding box of those sectors. The fixed port
-    areas are the casing discs minus the addendum regions, split at ``y = 0``.
+
+def _offset_ring(g, eps):
+    """The gear-frame outline :attr:`ChamberGeometry.ring` moved ``eps`` [module units] into
+    the fluid along the normal at each vertex (the clockwise ring has the gear on its right),
+    the mean of the unit directions of the vertex's two edges (repeated points skipped)."""
+    ring = g.ring
+
+    def unit(d):
+        n = np.hypot(d[:, 0], d[:, 1])
+        return np.divide(d, n[:, None], out=np.zeros_like(d), where=n[:, None] > 0.0)
+
+    t = unit(ring - np.roll(ring, 1, axis=0)) + unit(np.roll(ring, -1, axis=0) - ring)
+    t = unit(t)
+    return ring + eps * np.column_stack([-t[:, 1], t[:, 0]])
+
+
+def _near_teeth(g, psi, which, ring=None):
+    """Gear ``which`` at the pair phases ``psi`` cut down to the ring teeth ``_NEAR_TEETH``,
+    closed through its centre: one polygon per phase, equal to the whole gear within the
+    other gear's addendum disc (``ring``: the gear-frame outline to place, default
+    :attr:`ChamberGeometry.ring`)."""
+    z, nt = g.teeth, g.tooth_points
+    ring = g.ring if ring is None else ring
+    place = g.gear1 if which == 1 else g.gear2
+    if z <= len(_NEAR_TEETH) + 1:
+        return shapely.polygons(place(psi, ring))
+    idx = np.concatenate([np.arange(nt) + (t % z) * nt for t in _NEAR_TEETH])
+    pts = np.vstack([ring[idx], np.zeros((1, 2))])              # the gear centre closes it
+    return shapely.polygons(place(psi, pts))
+
+
+def leftover_areas(g, psi, dcs, which, ug, neighbours=()):
+    """The parts of the sectors of the deformed DCs ``dcs`` (DC ``which`` of pair 0 at the
+    pair phases ``psi``) that neither the DC nor the other gear covers (module units).
+
+    The sector is the undeformed DC (the space closed by the addendum arc); the deformed DC
+    covers it up to its segments and the other gear's tooth in it, so what remains are the
+    pieces beyond the segments, where the variable areas lie, and the parts of the other
+    gear's spaces inside the sector (:func:`step_areas` removes the other DCs from them).
+    The sector's outline chain and the other gear are taken ``_OFFSET`` and ``2 _OFFSET``
+    into the fluid (:func:`_offset_ring`), so that no two operands share an edge. The
+    ``neighbours`` (the other gear's DCs across the segments, which cover most of those
+    spaces) are removed here too, which leaves the variable areas' pieces.
+
+    Parameters
+    ----------
+    psi : ndarray (M,)
+        Pair phases [rad].
+    dcs : ndarray of object (M,)
+        The deformed DCs (after the Rule 5 clipping).
+    which : {1, 2}
+    ug : ndarray (K, 2)
+        :meth:`ChamberGeometry.undeformed_coords`.
+    neighbours : sequence of ndarray of object (M,)
+        DCs to remove as well (any that cover part of the sector).
+
+    Returns
+    -------
+    ndarray of object (M,)
+        Polygonal geometries (possibly empty or multi-part).
     """
-    g, ug, ah = ctx["g"], ctx["ug"], ctx["ah"]
+    if len(psi) == 0:
+        return np.empty(0, dtype=object)
+    place = g.gear1 if which == 1 else g.gear2
+    nt = g.tooth_points
+    lo, hi = g.drive[0], nt + g.coast[1] + 1                  # the body of ``ug``
+    sect_ring = np.vstack([_offset_ring(g, _OFFSET)[lo:hi], ug[hi - lo:]])
+    sect = shapely.polygons(place(psi, sect_ring))
+    other = _near_teeth(g, psi, 3 - which, _offset_ring(g, 2.0 * _OFFSET))
+    bb = shapely.bounds(sect)
+    bb[:, :2] -= 1e-3
+    bb[:, 2:] += 1e-3
+    part = np.array([shapely.clip_by_rect(o, *b) for o, b in zip(other, bb)], dtype=object)
+    out = shapely.difference(shapely.difference(sect, _valid(dcs), grid_size=OVERLAY_GRID),
+                             part, grid_size=OVERLAY_GRID)
+    for other_dcs in neighbours:
+        out = shapely.difference(out, _valid(other_dcs), grid_size=OVERLAY_GRID)
+    return out
+
+
+def _clip(geoms, rect):
+    """``geoms`` clipped to the rectangle ``rect`` (xmin, ymin, xmax, ymax); a geometry that
+    GEOS's rectangle clipper cannot take (a degenerate ring of a sliver) is intersected with
+    the rectangle instead."""
+    try:
+        return shapely.clip_by_rect(geoms, *rect)
+    except shapely.errors.GEOSException:
+        frame = box(*rect)
+        return np.array([_clip_one(q, rect, frame) for q in geoms], dtype=object)
+
+
+def _clip_one(geom, rect, frame):
+    """:func:`_clip` of one geometry (``frame``: the rectangle as a polygon)."""
+    try:
+        return shapely.clip_by_rect(geom, *rect)
+    except shapely.errors.GEOSException:
+        return shapely.intersection(geom, frame, grid_size=OVERLAY_GRID)
+
+
+def _valid(geoms):
+    """``geoms`` (object array) with the invalid ones made valid (for the overlays)."""
+    out = np.array(geoms, dtype=object)
+    bad = np.nonzero(~shapely.is_valid(out))[0]
+    if bad.size:
+        out[bad] = shapely.make_valid(out[bad])
+    return out
+
+
+def port_areas(g, phi):
+    """Fixed inlet and outlet port areas and the fluid area at the gear-1 rotations ``phi``.
+
+    The fixed port areas are the casing discs minus the addendum regions (tip lands
+    included), split at ``y = 0``; the fluid area (Rule 5 reference) is the casing discs
+    minus the gears.
+
+    Parameters
+    ----------
+    phi : ndarray (n,)
+        Gear-1 rotations [rad].
+
+    Returns
+    -------
+    ndarray (n, 3)
+        ``fixed_in, fixed_out, total`` [module units squared].
+    """
+    phi = np.asarray(phi, dtype=float)
+    ah = g.addendum_coords()
     a, rc, ra = g.center_distance, g.casing_radius, g.outer_radius
     cas = shapely.union(Point(0, 0).buffer(rc, quad_segs=1024),
                         Point(a, 0).buffer(rc, quad_segs=1024))
@@ -53,58 +193,104 @@ def var_chunk(tasks, ctx):
     gear_area = float(shapely.area(Polygon(g.ring)))
     add_area = float(shapely.area(Polygon(ah)))
     lens_box = (a - ra - 1e-6, -ra, ra + 1e-6, ra)
+    A1, A2 = shapely.polygons(g.gear1(phi, ah)), shapely.polygons(g.gear2(phi, ah))
+    lens = shapely.intersection(shapely.clip_by_rect(A1, *lens_box),
+                                shapely.clip_by_rect(A2, *lens_box))
+    lens_up = shapely.area(shapely.clip_by_rect(lens, -big, 0.0, big, big))
+    a_up = (shapely.area(shapely.clip_by_rect(A1, -big, 0.0, big, big))
+            + shapely.area(shapely.clip_by_rect(A2, -big, 0.0, big, big)) - lens_up)
+    a_all = 2.0 * add_area - shapely.area(lens)
+    fixed_out = cas_up - a_up
+    fixed_in = (cas_area - cas_up) - (a_all - a_up)
+    G1, G2 = shapely.polygons(g.gear1(phi)), shapely.polygons(g.gear2(phi))
+    gear_lens = shapely.area(shapely.intersection(shapely.clip_by_rect(G1, *lens_box),
+                                                  shapely.clip_by_rect(G2, *lens_box)))
+    total = cas_area - (2.0 * gear_area - gear_lens)
+    return np.column_stack([fixed_in, fixed_out, total])
+
+
+def step_areas(tasks, ctx):
+    """Variable areas and Figure 57 openings per step (Section 3.2.3).
+
+    The variable areas are the :func:`leftover_areas` of the step's deformed DCs less every
+    DC of the step, overlaid inside the bounding box of those pieces (the DCs clipped to it);
+    parts with centroid ``y > 0`` form ``A_var,out``, the others ``A_var,in``.
+
+    Parameters
+    ----------
+    tasks : list
+        Per step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...], leftovers, walls)``:
+        the pairs ``k`` in the mesh window with their deformed DCs (None: undeformed), the
+        :func:`leftover_areas` of the deformed ones and per pair the outline runs of the
+        deformed DCs as built (``ChamberGeometry.pair_chambers``, None where unknown).
+    ctx : dict
+        ``g`` (ChamberGeometry), ``ug`` (:meth:`~ChamberGeometry.undeformed_coords`).
+
+    Returns
+    -------
+    list
+        Per step ``((var_in, var_out), rows)`` with the Figure 57 lengths of each pair
+        (``out1, in1, out2, in2, fg1, cl1, fg2, cl2``).
+    """
+    g, ug = ctx["g"], ctx["ug"]
+    if not tasks:
+        return []
+    phis = np.array([t[1] for t in tasks], dtype=float)
+    G1s, G2s = shapely.polygons(g.gear1(phis)), shapely.polygons(g.gear2(phis))
+    nb = g.tooth_points + g.coast[1] + 1 - g.drive[0]          # body vertices of ``ug``
     out = []
-    for i, phi, items in tasks:
-        G1, G2 = Polygon(g.gear1(phi)), Polygon(g.gear2(phi))
-        sect, dcs, labels = [], [], []
-        for psi, p1, p2, k in items:
-            if p1 is None:
-                dcs.append(Polygon(g.gear1(psi, ug)))
-            else:
-                dcs.append(p1)
-                sect.append(Polygon(g.gear1(psi, ug)))
-            if p2 is None:
-                dcs.append(Polygon(g.gear2(psi, ug)))
-            else:
-                dcs.append(p2)
-                sect.append(Polygon(g.gear2(psi, ug)))
+    for (i, phi, items, lefts, walls), G1, G2 in zip(tasks, G1s, G2s):
+        shapely.prepare(G1)
+        shapely.prepare(G2)
+        psi = np.array([it[0] for it in items], dtype=float)
+        U1, U2 = shapely.polygons(g.gear1(psi, ug)), shapely.polygons(g.gear2(psi, ug))
+        dcs, labels, runs = [], [], []
+        for j, ((_, p1, p2, k), (w1, w2)) in enumerate(zip(items, walls)):
+            dcs += [U1[j] if p1 is None else p1, U2[j] if p2 is None else p2]
             labels += [(k, 1), (k, 2)]
-        vout = vin = 0.0
-        out_parts, in_parts = [], []
+            runs += [((0, nb),) if p1 is None else w1, ((0, nb),) if p2 is None else w2]
         if g.repair_invalid:
-            dcs = [d if d.is_valid else shapely.make_valid(d) for d in dcs]
-        all_dcs = list(dcs)
-        if sect:
-            region = shapely.union_all(sect, grid_size=OVERLAY_GRID)
-            xmin, ymin, xmax, ymax = region.bounds
-            bx = (xmin - 1e-3, ymin - 1e-3, xmax + 1e-3, ymax + 1e-3)
-            dcs = np.array(dcs, dtype=object)
-            b = shapely.bounds(dcs)
-            near = (b[:, 0] <= bx[2]) & (b[:, 2] >= bx[0]) & (b[:, 1] <= bx[3]) & (b[:, 3] >= bx[1])
-            cover = shapely.union_all([shapely.clip_by_rect(G1, *bx), shapely.clip_by_rect(G2, *bx),
-                                       *dcs[near]], grid_size=OVERLAY_GRID)
-            rest = shapely.difference(region, cover, grid_size=OVERLAY_GRID)
-            parts = shapely.get_parts(rest)
-            if len(parts):
-                ar = shapely.area(parts)
-                cy = shapely.get_coordinates(shapely.centroid(parts))[:, 1]
-                vout, vin = float(ar[cy > 0].sum()), float(ar[cy <= 0].sum())
-                out_parts, in_parts = list(parts[cy > 0]), list(parts[cy <= 0])
-        # fixed port areas: casing discs minus the addendum regions (tip lands included)
-        A1, A2 = Polygon(g.gear1(phi, ah)), Polygon(g.gear2(phi, ah))
-        lens = shapely.intersection(shapely.clip_by_rect(A1, *lens_box),
-                                    shapely.clip_by_rect(A2, *lens_box))
-        lens_up = shapely.clip_by_rect(lens, -big, 0.0, big, big).area
-        a_up = (shapely.clip_by_rect(A1, -big, 0.0, big, big).area
-                + shapely.clip_by_rect(A2, -big, 0.0, big, big).area - lens_up)
-        a_all = 2.0 * add_area - lens.area
-        fixed_out = cas_up - a_up
-        fixed_in = (cas_area - cas_up) - (a_all - a_up)
-        gear_lens = shapely.intersection(shapely.clip_by_rect(G1, *lens_box),
-                                         shapely.clip_by_rect(G2, *lens_box)).area
-        total = cas_area - (2.0 * gear_area - gear_lens)
-        ops = classify_openings(g, G1, G2, all_dcs, labels, out_parts, in_parts)
+            valid = [d.is_valid for d in dcs]
+            dcs = [d if ok else shapely.make_valid(d) for d, ok in zip(dcs, valid)]
+            runs = [r if ok else None for r, ok in zip(runs, valid)]
+        vin, vout, out_parts, in_parts = _variable_parts(dcs, lefts)
+        ops = classify_openings(g, G1, G2, dcs, labels, out_parts, in_parts, runs)
         rows = [ops[(k, 1)][:2] + ops[(k, 2)][:2] + ops[(k, 1)][2:] + ops[(k, 2)][2:]
                 for _, _, _, k in items]
-        out.append(((vin, vout, fixed_in, fixed_out, total), rows))
+        out.append(((vin, vout), rows))
     return out
+
+
+def _variable_parts(dcs, lefts):
+    """``(var_in, var_out, out_parts, in_parts)`` of one step: the ``lefts`` pieces
+    (:func:`leftover_areas`) less the DCs ``dcs``, split by the sign of each part's
+    centroid ``y``.
+
+    Each piece is overlaid with the DCs near it only, clipped to its bounding box (the
+    pieces lie at either end of the mesh, far apart), and the results are merged (the
+    pieces of the two gears' sectors overlap).
+    """
+    pieces = [q for q in shapely.get_parts(np.array(lefts, dtype=object)) if not q.is_empty]
+    if not pieces:
+        return 0.0, 0.0, [], []
+    arr = _valid(dcs)
+    b = shapely.bounds(arr)
+    rest = []
+    for piece in pieces:
+        xmin, ymin, xmax, ymax = piece.bounds
+        bx = (xmin - 1e-3, ymin - 1e-3, xmax + 1e-3, ymax + 1e-3)
+        near = (b[:, 0] <= bx[2]) & (b[:, 2] >= bx[0]) & (b[:, 1] <= bx[3]) & (b[:, 3] >= bx[1])
+        if near.any():
+            cover = shapely.union_all(_clip(arr[near], bx), grid_size=OVERLAY_GRID)
+            piece = shapely.difference(piece, cover, grid_size=OVERLAY_GRID)
+        if not piece.is_empty:
+            rest.append(piece)
+    if not rest:
+        return 0.0, 0.0, [], []
+    parts = shapely.get_parts(shapely.union_all(rest, grid_size=OVERLAY_GRID))
+    if not len(parts):
+        return 0.0, 0.0, [], []
+    ar = shapely.area(parts)
+    cy = shapely.get_coordinates(shapely.centroid(parts))[:, 1]
+    return (float(ar[cy <= 0].sum()), float(ar[cy > 0].sum()), list(parts[cy > 0]),
+            list(parts[cy <= 0]))

@@ -142,5 +142,5 @@ class ChamberResult:
                 out[ids[hit]] = self.cache[key][j[hit]]
                 todo = ids[~hit]
             if todo.size:
-                out[todo] = g.evaluate_pair(flat[todo])[key]
+                out[todo] = g.evaluate_pair(flat[todo], which=(int(which),))[key]
         return out.reshape(p.shape)

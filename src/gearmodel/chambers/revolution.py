@@ -1,5 +1,11 @@
 """Revolution driver of the chamber model (Sections 3.2-3.4): pair phases, deformed/undeformed
-switching, Rule 5 clipping and the parallel evaluation over the angle grid."""
+switching, Rule 5 clipping and the evaluation over the angle grid.
+
+The deformed DCs are built only where Rule 2 can need them: from the middle of the mesh
+outwards on either side of each DC until its first Rule 2 switch (:class:`_WindowDC`), the
+phases beyond it being undeformed whatever their deformed shape. The straightforward
+pipeline that builds every phase of the window is :mod:`gearmodel.chambers.reference`
+(``method="reference"``)."""
 
 from __future__ import annotations
 
@@ -13,7 +19,7 @@ from gearmodel.chambers.openings import (
     phase_index,
 )
 from gearmodel.chambers.placement import ChamberGeometry
-from gearmodel.chambers.ports import var_chunk
+from gearmodel.chambers.ports import leftover_areas, port_areas, step_areas
 from gearmodel.chambers.results import ChamberResult
 from gearmodel.numerics import wrap_angle
 
@@ -34,7 +40,7 @@ def _transition_mask(psi_sorted, crit, mid):
 
 def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
                   opening_angle=np.pi / 3, n_involute=150, n_fillet=40, contact="auto",
-                  window=None, geometry=None, n_jobs=1):
+                  window=None, geometry=None, n_jobs=1, method="fast"):
     """DC, variable and segment data over one revolution (Sections 3.2-3.4).
 
     Parameters
@@ -57,19 +63,30 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         Reuse a built geometry.
     n_jobs : int
         Processes (joblib) for the per-step variable-area computation.
+    method : {"fast", "reference"}
+        ``"reference"`` runs the straightforward pipeline of
+        :mod:`gearmodel.chambers.reference` (every phase of the window built, every step
+        overlaid from scratch; for the benchmark and the tests). Both give the same result
+        within the golden-file tolerances.
 
     Returns
     -------
     ChamberResult
     """
+    if method == "reference":
+        from gearmodel.chambers.reference import chamber_areas as reference
+
+        return reference(pair, n_steps, center_distance, casing_radius, opening_angle,
+                         n_involute, n_fillet, contact, window, geometry, n_jobs)
+    if method != "fast":
+        raise ValueError(f"method must be 'fast' or 'reference', not {method!r}")
     g = geometry or ChamberGeometry.from_pair(pair, center_distance, casing_radius, opening_angle,
                                               n_involute, n_fillet, contact)
     z = g.teeth
     phi, psi_all, inwin, psi_list, inv = _pair_phases(g, n_steps, window)
-    ev = _evaluate(g, psi_list, n_jobs)
     ug = g.undeformed_coords()
     A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
-    def1, def2, needs_shift = _deformed_flags(g, psi_list, ev, ug, A_u1)
+    ev, def1, def2, needs_shift = _window_chambers(g, psi_list, ug, A_u1)
     _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug)
     transitions = _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2)
     n = n_steps
@@ -78,7 +95,8 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     # variable areas and Rule 5 -----------------------------------------------------------
     pos = np.full((n, z), -1)
     pos[inwin] = inv
-    tasks, res = _variable_areas(g, phi, psi_all, inwin, pos, ev, d1, d2, ug, n_jobs)
+    tasks, res = _variable_areas(g, phi, psi_all, inwin, pos, ev, (def1, def2), d1, d2, ug,
+                                 n_jobs)
     scal = np.array([r[0] for r in res])
     if len(tasks) < n:
         scal = np.tile(scal, (n // len(tasks), 1))
@@ -115,26 +133,173 @@ def _pair_phases(g, n_steps, window):
     return phi, psi_all, inwin, psi_list, inv
 
 
-def _deformed_flags(g, psi_list, ev, ug, A_u):
-    """Deformed flags of DC1 and DC2 at the window's phases (Rule 2, Figure 48) and whether
-    Section 3.2.4 would be needed (a DC deformed although larger than undeformed).
+def _window_chambers(g, psi_list, ug, A_u):
+    """Segments at every phase of the window, the deformed DCs where Rule 2 needs them and
+    the deformed flags of DC1 and DC2 (Rule 2, Figure 48), and whether Section 3.2.4 would
+    be needed (a DC deformed although larger than undeformed).
+
+    Returns
+    -------
+    ev : dict
+        ``psi``, ``top``, ``mid``, ``bot`` at every phase; ``dc1``, ``area1``, ``valid1``,
+        ``walls1`` (and for DC2, see :meth:`ChamberGeometry.pair_chambers`) built from the
+        middle of the mesh up to and including the first Rule 2 switch on either side (None /
+        NaN beyond, where the DC is undeformed).
+    def1, def2 : ndarray of bool
+    needs_shift : bool
 
     Raises RuntimeError when a DC is still deformed at an edge of the window.
     """
-    # Rule 2 / Figure 48 criterion: deformed larger than undeformed (or not a valid polygon)
-    # and the undeformed shape free of the other gear
-    (crit1, cand1), (crit2, cand2) = _rule2_criterion(g, psi_list, ev, ug, A_u, both=True)
-    # a DC whose deformed area never exceeds the undeformed one once that is free switches
-    # where its deformed area stops rising (Rules 1, 2 and 4)
-    crit1 = _peak_switch(g, psi_list, ev, ug, A_u, crit1, 1, 0.0)
-    crit2 = _peak_switch(g, psi_list, ev, ug, A_u, crit2, 2, g.dc2_mid_phase)
-    def1 = _transition_mask(psi_list, crit1, 0.0)
-    def2 = _transition_mask(psi_list, crit2, g.dc2_mid_phase)
+    turns = g.turns(psi_list)
+    segs = g.pair_segments(psi_list, turns)
+    ev = dict(psi=psi_list, top=segs["top"]["length"], mid=segs["mid"]["length"],
+              bot=segs["bot"]["length"])
+    flags = []
+    for which, mid in ((1, 0.0), (2, g.dc2_mid_phase)):
+        dc = _WindowDC(g, psi_list, segs, turns, which, ug, A_u)
+        deformed = _transition_mask(psi_list, _rule2_switches(dc, mid), mid)
+        ev.update({f"dc{which}": dc.dc, f"area{which}": dc.area, f"valid{which}": dc.valid,
+                   f"walls{which}": dc.walls})
+        flags.append((deformed, dc.candidate(np.arange(psi_list.size))))
+    (def1, cand1), (def2, cand2) = flags
     # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
     needs_shift = bool(np.any(def1 & cand1) or np.any(def2 & cand2))
     if def1[0] or def1[-1] or def2[0] or def2[-1]:
         raise RuntimeError("chamber window too narrow: a DC is still deformed at its edge")
-    return def1, def2, needs_shift
+    return ev, def1, def2, needs_shift
+
+
+class _WindowDC:
+    """DC ``which`` (1 or 2) of pair 0 at the phases ``psi`` of the window, built on demand
+    (:meth:`ChamberGeometry.pair_chambers` on the window's :meth:`~ChamberGeometry.pair_segments`),
+    with the two conditions of the Rule 2 criterion (Figure 48).
+
+    Attributes
+    ----------
+    dc : ndarray of object
+        The deformed DC polygons (None where not built).
+    walls : ndarray of object
+        Their outline runs where the ring is kept as built (``walls<w>`` of
+        :meth:`ChamberGeometry.pair_chambers`).
+    area : ndarray
+        Their areas [module units squared] (NaN where not built).
+    valid : ndarray of bool
+        Whether the ring as built is simple (True where not built).
+    """
+
+    def __init__(self, g, psi, segs, turns, which, ug, A_u):
+        self.g, self.psi, self.segs, self.turns = g, psi, segs, turns
+        self.which, self.ug, self.A_u = which, ug, A_u
+        n = psi.size
+        self.dc = np.full(n, None, dtype=object)
+        self.walls = np.full(n, None, dtype=object)
+        self.area = np.full(n, np.nan)
+        self.valid = np.ones(n, dtype=bool)
+        self._built = np.zeros(n, dtype=bool)
+        self._free = np.zeros(n, dtype=bool)
+        self._free_known = np.zeros(n, dtype=bool)
+
+    def build(self, ids):
+        """Build the deformed DC at the phases ``ids`` (indices) not built yet."""
+        ids = np.asarray(ids, dtype=int)
+        ids = ids[~self._built[ids]]
+        if ids.size:
+            segs = {k: {q: v[ids] for q, v in s.items()} for k, s in self.segs.items()}
+            turns = tuple(t[ids] for t in self.turns)
+            key = str(self.which)
+            r = self.g.pair_chambers(self.psi[ids], segs, (self.which,), turns)
+            self.dc[ids] = r["dc" + key]
+            self.walls[ids] = r["walls" + key]
+            self.area[ids] = r["area" + key]
+            self.valid[ids] = r["valid" + key]
+            self._built[ids] = True
+
+    def candidate(self, ids):
+        """First condition of Rule 2 at the built phases ``ids``: the deformed DC larger than
+        the undeformed one, or not a valid polygon (False where not built)."""
+        return (self.area[ids] > self.A_u) | ~self.valid[ids]
+
+    def free(self, ids):
+        """Second condition of Rule 2 at the phases ``ids``: the undeformed DC free of the
+        other gear (:func:`_undeformed_free`, computed once per phase)."""
+        ids = np.asarray(ids, dtype=int)
+        todo = ids[~self._free_known[ids]]
+        if todo.size:
+            self._free[todo] = _undeformed_free(self.g, self.psi[todo], self.ug, self.A_u,
+                                                self.which)
+            self._free_known[todo] = True
+        return self._free[ids]
+
+
+#: phases whose undeformed shape is tested at a time while looking for the first free one
+_FREE_CHUNK = 64
+#: most phases built at a time past the first free phase while looking for the Rule 2 switch
+_SWITCH_CHUNK = 8
+
+
+def _first_switch(dc, order):
+    """Position along ``order`` (phase indices, walking away from the middle of the mesh) of
+    the first phase at which the Rule 2 criterion holds (``order.size`` if none), with the DC
+    built at every phase up to it.
+
+    The criterion needs the undeformed DC free of the other gear: the phases before the first
+    free one are built in one batch, the following ones a few at a time (1, 2, 4, .. up to
+    ``_SWITCH_CHUNK``) so that little is built past the switch.
+    """
+    first_free = order.size
+    for lo in range(0, order.size, _FREE_CHUNK):
+        hit = np.nonzero(dc.free(order[lo:lo + _FREE_CHUNK]))[0]
+        if hit.size:
+            first_free = lo + int(hit[0])
+            break
+    dc.build(order[:first_free])
+    pos, size = first_free, 1
+    while pos < order.size:
+        chunk = order[pos:pos + size]
+        dc.build(chunk)
+        hit = np.nonzero(dc.candidate(chunk) & dc.free(chunk))[0]
+        if hit.size:
+            return pos + int(hit[0])
+        pos += chunk.size
+        size = min(2 * size, _SWITCH_CHUNK)
+    return order.size
+
+
+def _rule2_switches(dc, mid):
+    """Phases (bool, along ``dc.psi``) at which DC ``dc`` switches to undeformed on either
+    side of its mid phase ``mid``: the first phase outwards that meets the Rule 2 criterion
+    (deformed larger than undeformed, or not a valid polygon, and the undeformed shape free
+    of the other gear), or the earlier switch where the deformed area stops rising.
+
+    Leaving the mesh, a DC keeps its deformed shape until it becomes undeformed (Rules 1 and
+    2, Section 3.4). Where the deformed DC outgrows the undeformed one (its area above the
+    undeformed area, the undeformed shape free of the other gear) that is the switch of
+    Figure 48, and such a side is left as it is. Where the top (DC1) or bottom (DC2) segment
+    cuts across the tooth space, the deformed area peaks below the undeformed one (0.92-0.98
+    of it) and the DC would stay deformed until its ring breaks, far outside the mesh, with
+    a displacement up to 1.6 times the kinematic one. On such a side the DC switches at the
+    first phase, from the mid phase outwards and before the Rule 2 switch, at which the
+    undeformed shape is free and the deformed area falls (the DC is deformed up to its
+    largest area, which keeps the volume curve as continuous as Rule 4 allows).
+    """
+    psi = dc.psi
+    crit = np.zeros(psi.size, dtype=bool)
+    up = psi >= mid
+    for order in (np.nonzero(up)[0], np.nonzero(~up)[0][::-1]):
+        first = _first_switch(dc, order)
+        if first < order.size:
+            crit[order[first]] = True
+            if dc.valid[order[first]] and dc.area[order[first]] > dc.A_u:
+                continue                                 # the Figure 48 switch
+        if order.size < 2:
+            continue
+        head = order[:first]
+        falls = np.zeros(head.size, dtype=bool)
+        falls[1:] = dc.area[head[1:]] < dc.area[head[:-1]]
+        cand = np.nonzero(falls & dc.free(head))[0]
+        if cand.size:
+            crit[head[cand[0]]] = True
+    return crit
 
 
 def _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2):
@@ -167,37 +332,76 @@ def _dc_arrays(n, z, inwin, inv, def1, def2, ev, A_u1, A_u2):
     return area1, area2, d1, d2, top, mid, bot
 
 
-def _variable_areas(g, phi, psi_all, inwin, pos, ev, d1, d2, ug, n_jobs):
+def _variable_areas(g, phi, psi_all, inwin, pos, ev, deformed, d1, d2, ug, n_jobs):
     """Variable and fixed areas and the Figure 57 openings of the DCs of each step
-    (:func:`gearmodel.chambers.ports.var_chunk`), over ``n_jobs`` processes.
+    (:func:`gearmodel.chambers.ports.step_areas`), over ``n_jobs`` processes.
 
-    They repeat every pitch: with ``N | n`` only the first ``n/N`` steps are computed.
+    They repeat every pitch: with ``N | n`` only the first ``n/N`` steps are computed. The
+    parts of the deformed DCs' sectors that neither the DC nor the other gear covers are
+    found once per window phase (:func:`gearmodel.chambers.ports.leftover_areas`) and the
+    fixed port areas for all computed steps at once (:func:`~gearmodel.chambers.ports.port_areas`).
 
     Returns
     -------
     tasks : list
-        Per computed step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...])``.
+        Per computed step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...], leftovers,
+        walls)`` (:func:`gearmodel.chambers.ports.step_areas`).
     res : list
-        Per computed step the ``var_chunk`` result ``(scalars, openings)``.
+        Per computed step the ``step_areas`` result ``(scalars, openings)``.
     """
     n, z = psi_all.shape
     n_var = n // z if n % z == 0 else n
+    psi_list = ev["psi"]
+    pitch = 2.0 * np.pi / z
+    left = {}
+    for which, dfm in zip((1, 2), deformed):
+        ids = np.nonzero(dfm)[0]
+        # the other gear's DCs across the mid segment (same pair) and across the top (DC1:
+        # DC2 of pair k - 1) or bot segment (DC2: DC1 of pair k + 1)
+        shift = -pitch if which == 1 else pitch
+        nbs = [_dc_at(g, psi_list, ev, deformed, 3 - which, psi_list[ids] + s, ug)
+               for s in (0.0, shift)]
+        left[which] = np.full(dfm.size, None, dtype=object)
+        left[which][ids] = leftover_areas(g, psi_list[ids], ev[f"dc{which}"][ids], which, ug,
+                                          nbs)
     tasks = []
     for i in range(n_var):
         ks = np.nonzero(inwin[i])[0]
-        tasks.append((i, phi[i], [(psi_all[i, k], ev["dc1"][pos[i, k]] if d1[i, k] else None,
-                                   ev["dc2"][pos[i, k]] if d2[i, k] else None, int(k))
-                                  for k in ks]))
-    ctx = dict(ug=ug, ah=g.addendum_coords(), g=g)
+        items, lefts, walls = [], [], []
+        for k in ks:
+            j = pos[i, k]
+            items.append((psi_all[i, k], ev["dc1"][j] if d1[i, k] else None,
+                          ev["dc2"][j] if d2[i, k] else None, int(k)))
+            lefts += [left[1][j] if d1[i, k] else None, left[2][j] if d2[i, k] else None]
+            walls.append((ev["walls1"][j] if d1[i, k] else None,
+                          ev["walls2"][j] if d2[i, k] else None))
+        tasks.append((i, phi[i], items, [q for q in lefts if q is not None], walls))
+    fixed = port_areas(g, phi[:n_var])
+    ctx = dict(ug=ug, g=g)
     if n_jobs and n_jobs > 1:
         from joblib import Parallel, delayed
         chunks = np.array_split(np.arange(n_var), n_jobs)
-        outs = Parallel(n_jobs=n_jobs)(delayed(var_chunk)([tasks[i] for i in c], ctx)
+        outs = Parallel(n_jobs=n_jobs)(delayed(step_areas)([tasks[i] for i in c], ctx)
                                        for c in chunks)
         res = [r for o in outs for r in o]
     else:
-        res = var_chunk(tasks, ctx)
+        res = step_areas(tasks, ctx)
+    res = [((vin, vout) + tuple(f), rows) for ((vin, vout), rows), f in zip(res, fixed)]
     return tasks, res
+
+
+def _dc_at(g, psi_list, ev, deformed, which, phases, ug):
+    """DC ``which`` of pair 0 at the pair ``phases``: the window's deformed DC where it is
+    deformed, else the undeformed shape (placed at the window's phase when it is one)."""
+    j, hit = phase_index(psi_list, phases)
+    dfm = hit & deformed[which - 1][j]
+    out = np.empty(len(phases), dtype=object)
+    out[dfm] = ev[f"dc{which}"][j[dfm]]
+    und = np.nonzero(~dfm)[0]
+    if und.size:
+        ph = np.where(hit, psi_list[j], wrap_angle(phases))[und]
+        out[und] = shapely.polygons((g.gear1 if which == 1 else g.gear2)(ph, ug))
+    return out
 
 
 def _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res):
@@ -207,7 +411,8 @@ def _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res):
     (:func:`arc_openings`)."""
     n, z = psi_all.shape
     per_psi = np.full((psi_list.size, 8), np.nan)
-    for (i, _, items), (_, ops) in zip(tasks, res):
+    for task, (_, ops) in zip(tasks, res):
+        i, items = task[0], task[2]
         for (_, _, _, k), row in zip(items, ops):
             per_psi[pos[i, k]] = row
     op = np.full((n, z, 8), np.nan)
@@ -233,82 +438,66 @@ def _port_flags(g, psi_all):
     return port1, port2
 
 
-def _rule2_criterion(g, psi, ev, ug, A_u, both=False):
-    """Rule 2 / Figure 48 criterion of the DC1 and DC2 of pair 0 at phases ``psi``: the
+def _rule2_criterion(g, psi, which, ug, A_u):
+    """Rule 2 / Figure 48 criterion of DC ``which`` (1 or 2) of pair 0 at phases ``psi``: the
     deformed shape larger than the undeformed one (or not a valid polygon) and the undeformed
-    shape free of the other gear. ``ev``: :meth:`ChamberGeometry.evaluate_pair` at ``psi``.
-    ``both``: ``(criterion, first condition)`` per DC."""
-    out = []
-    for which in (1, 2):
-        key = str(which)
-        cand = (ev["area" + key] > A_u) | ~ev["valid" + key]
-        free = np.zeros(psi.size, dtype=bool)
-        ids = np.nonzero(cand)[0]
-        if ids.size:
-            free[ids] = _undeformed_free(g, psi[ids], ug, A_u, which)
-        out.append((cand & free, cand) if both else cand & free)
-    return out
+    shape free of the other gear. The DC is built only where the undeformed shape is free."""
+    crit = np.zeros(psi.size, dtype=bool)
+    ids = np.nonzero(_undeformed_free(g, psi, ug, A_u, which))[0]
+    if ids.size:
+        # a DC not larger than the undeformed one as built stays so when clipped (the margin
+        # covers the round-off of the clipped area)
+        area, valid = g.pair_areas(psi[ids], which, clip_above=A_u * (1.0 - 1e-12))
+        crit[ids] = (area > A_u) | ~valid
+    return crit
 
 
 def _undeformed_free(g, psi, ug, A_u, which):
     """Whether the undeformed DC ``which`` (1 or 2) of pair 0 is free of the other gear at
     the phases ``psi`` (overlap at most 1e-10 of the undeformed area ``A_u``; the second
-    condition of :func:`_rule2_criterion`)."""
-    own, other = (g.gear1, g.gear2) if which == 1 else (g.gear2, g.gear1)
-    us = shapely.polygons(own(psi, ug))
-    gs = shapely.polygons(other(psi))
-    return shapely.area(shapely.intersection(us, gs)) <= 1e-10 * A_u
+    condition of the Rule 2 criterion).
 
-
-def _peak_switch(g, psi, ev, ug, A_u, crit, which, mid):
-    """The Rule 2 criterion ``crit`` of DC ``which`` with the switch where the deformed area
-    stops rising added on a side of the deformed interval where Rule 2 never switches the DC
-    by its area.
-
-    Leaving the mesh, a DC keeps its deformed shape until it becomes undeformed (Rules 1 and
-    2, Section 3.4). Where the deformed DC outgrows the undeformed one (its area above the
-    undeformed area, the undeformed shape free of the other gear) that is the switch of
-    Figure 48, and such a side is left as it is. Where the top (DC1) or bottom (DC2) segment
-    cuts across the tooth space, the deformed area peaks below the undeformed one (0.92-0.98
-    of it) and the DC would stay deformed until its ring breaks, far outside the mesh, with
-    a displacement up to 1.6 times the kinematic one. On such a side the DC switches at the
-    first phase, from the mid phase outwards and before the Rule 2 switch, at which the
-    undeformed shape is free and the deformed area falls (the DC is deformed up to its
-    largest area, which keeps the volume curve as continuous as Rule 4 allows).
+    The overlap is taken in the other gear's own frame, where its outline is the one
+    prepared polygon :attr:`ChamberGeometry.outline_polygon`: the undeformed DC placed at
+    ``psi`` (:meth:`ChamberGeometry.gear1` / ``gear2``) is moved into that frame, tested
+    against it and, where they meet, intersected with its part inside the DC's bounding box.
     """
-    key = str(which)
-    area, valid = ev["area" + key], ev["valid" + key]
-    out = crit.copy()
-    up = psi >= mid
-    idx_up = np.nonzero(up)[0]
-    idx_down = np.nonzero(~up)[0][::-1]                 # outwards: decreasing phase
-    free = None
-    for order in (idx_up, idx_down):
-        if order.size < 2:
-            continue
-        hits = np.nonzero(crit[order])[0]
-        first = hits[0] if hits.size else order.size
-        if first < order.size:
-            i0 = order[first]
-            if valid[i0] and area[i0] > A_u:
-                continue                                 # the Figure 48 switch
-        if free is None:
-            free = _undeformed_free(g, psi, ug, A_u, which)
-        falls = np.zeros(order.size, dtype=bool)
-        falls[1:] = area[order[1:]] < area[order[:-1]]
-        cand = np.nonzero(falls[:first] & free[order[:first]])[0]
-        if cand.size:
-            out[order[cand[0]]] = True
-    return out
+    psi = np.atleast_1d(np.asarray(psi, dtype=float))
+    if which == 1:
+        P = g.gear1(psi, ug)
+        t = psi + g.phase + np.pi                       # gear 2: q = R(-t) (P - (a, 0))
+        c, s = np.cos(t)[:, None], np.sin(t)[:, None]
+        x, y = P[..., 0] - g.center_distance, P[..., 1]
+        Q = np.stack([c * x + s * y, c * y - s * x], axis=-1)
+    else:
+        P = g.gear2(psi, ug)
+        c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]   # gear 1: q = R(psi) P
+        x, y = P[..., 0], P[..., 1]
+        Q = np.stack([c * x - s * y, s * x + c * y], axis=-1)
+    us = shapely.polygons(Q)
+    gear = g.outline_polygon
+    free = ~shapely.intersects(gear, us)
+    ids = np.nonzero(~free)[0]
+    if ids.size:
+        bb = shapely.bounds(us[ids])
+        bb[:, :2] -= 1e-3
+        bb[:, 2:] += 1e-3
+        part = np.array([shapely.clip_by_rect(gear, *b) for b in bb], dtype=object)
+        free[ids] = shapely.area(shapely.intersection(us[ids], part)) <= 1e-10 * A_u
+    return free
 
 
 def _peak_criterion(g, m, direction, which, ug, A_u, dpsi=1e-6):
-    """The :func:`_peak_switch` condition at phases ``m`` for bisection: the undeformed DC
-    free and the deformed area falling towards ``direction`` (+1 or -1 per phase)."""
-    key = "area" + str(which)
-    a0 = g.evaluate_pair(m)[key]
-    a1 = g.evaluate_pair(m + direction * dpsi)[key]
-    return _undeformed_free(g, m, ug, A_u, which) & (a1 < a0)
+    """The peak-switch condition of :func:`_rule2_switches` at phases ``m`` for bisection:
+    the undeformed DC free and the deformed area falling towards ``direction`` (+1 or -1
+    per phase)."""
+    out = _undeformed_free(g, m, ug, A_u, which)
+    ids = np.nonzero(out)[0]
+    if ids.size:
+        both = np.concatenate([m[ids], m[ids] + direction[ids] * dpsi])
+        area = g.pair_areas(both, which)[0]
+        out[ids] = area[ids.size:] < area[:ids.size]
+    return out
 
 
 #: bisection steps of :func:`rule2_switch_phases`: a 0.5 deg grid cell to 5e-10 deg
@@ -329,15 +518,17 @@ def rule2_switch_phases(g, psi_list, deformed, which, ug, A_u):
     idx = np.nonzero(deformed)[0]
     a = psi_list[[idx.min(), idx.max()]]             # deformed: criterion false
     b = psi_list[[idx.min() - 1, idx.max() + 1]]     # first undeformed: criterion true
-    # a side switched where the deformed area stops rising (:func:`_peak_switch`): that
+    # a side switched where the deformed area stops rising (:func:`_rule2_switches`): that
     # condition is bisected instead
-    peak = ~_rule2_criterion(g, b, g.evaluate_pair(b), ug, A_u)[which - 1]
+    peak = ~_rule2_criterion(g, b, which, ug, A_u)
     direction = np.array([-1.0, 1.0])
     for _ in range(_SWITCH_BISECT):
         m = 0.5 * (a + b)
-        crit = _rule2_criterion(g, m, g.evaluate_pair(m), ug, A_u)[which - 1]
-        if np.any(peak):
-            crit = np.where(peak, _peak_criterion(g, m, direction, which, ug, A_u), crit)
+        crit = np.zeros(2, dtype=bool)
+        if not peak.all():
+            crit[~peak] = _rule2_criterion(g, m[~peak], which, ug, A_u)
+        if peak.any():
+            crit[peak] = _peak_criterion(g, m[peak], direction[peak], which, ug, A_u)
         a, b = np.where(crit, a, m), np.where(crit, m, b)
     return float(0.5 * (a[0] + b[0])), float(0.5 * (a[1] + b[1]))
 
@@ -380,20 +571,5 @@ def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
                 keep = shapely.area(cut) < ev["area" + key][cut_ids]
                 ev["dc" + key][cut_ids[keep]] = cut[keep]
                 ev["area" + key][cut_ids[keep]] = shapely.area(cut[keep])
-
-
-def _evaluate(g, psi, n_jobs):
-    """:meth:`ChamberGeometry.evaluate_pair` over ``psi``, split over ``n_jobs`` processes."""
-    if not n_jobs or n_jobs <= 1 or psi.size < 64:
-        return g.evaluate_pair(psi)
-    from joblib import Parallel, delayed
-    # interleaved chunks balance the costly large chambers near the transitions
-    idx = [np.arange(k, psi.size, n_jobs) for k in range(n_jobs)]
-    outs = Parallel(n_jobs=n_jobs)(delayed(g.evaluate_pair)(psi[i]) for i in idx)
-    ev = {}
-    for key, val in outs[0].items():
-        arr = np.empty(psi.size, dtype=val.dtype)
-        for i, o in zip(idx, outs):
-            arr[i] = o[key]
-        ev[key] = arr
-    return ev
+                if "walls" + key in ev:                  # no longer the ring as built
+                    ev["walls" + key][cut_ids[keep]] = None

@@ -378,16 +378,22 @@ class GeometryTable:
 
 
 def _ragged(polys):
+    """The exterior ring of the largest part of each polygon (the first of equal ones) as
+    one ``xy`` array with ``offsets`` (an empty polygon: no points)."""
     import shapely
 
-    xy, off = [], [0]
-    for p in polys:
-        parts = shapely.get_parts(p)
-        ring = (np.asarray(max(parts, key=lambda q: q.area).exterior.coords)
-                if len(parts) else np.zeros((0, 2)))
-        xy.append(ring)
-        off.append(off[-1] + len(ring))
-    return {"xy": np.vstack(xy), "offsets": np.asarray(off, dtype=np.int64)}
+    polys = np.asarray(polys, dtype=object)
+    parts, idx = shapely.get_parts(polys, return_index=True)
+    area = shapely.area(parts)
+    # per polygon (in order) the first part of the largest area
+    order = np.lexsort((np.arange(len(parts)), -area, idx))
+    first = order[np.r_[True, idx[order][1:] != idx[order][:-1]]] if len(parts) else order
+    xy, cidx = shapely.get_coordinates(shapely.get_exterior_ring(parts[first]),
+                                       return_index=True)
+    counts = np.zeros(len(polys), dtype=np.int64)
+    counts[idx[first]] = np.bincount(cidx, minlength=len(first))
+    out = xy.reshape(-1, 2)
+    return {"xy": out, "offsets": np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)}
 
 
 def _common(result, module, width):
@@ -535,7 +541,7 @@ def _extras(result):
 
 
 def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
-                   opening_angle=np.pi / 3, n_jobs=1, outlines=True):
+                   opening_angle=np.pi / 3, n_jobs=1, outlines=True, method="fast"):
     """Geometry table of an involute spur or helical pair (Sections 3.2-3.3.1, Table 5).
 
     Parameters
@@ -553,6 +559,9 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
         Processes for the chamber model.
     outlines : bool
         Store the DC outlines (needed for relief grooves, Eq 191).
+    method : {"fast", "reference"}
+        Chamber-model pipeline (:func:`gearmodel.chambers.revolution.chamber_areas`); the
+        reference one is kept for the benchmark and the tests.
     """
     if pair.module is None or pair.width is None:
         raise ValueError("the pair needs 'module' and 'width' for a geometry table")
@@ -567,13 +576,21 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
         casing_radius = float(f"{default_casing_radius(ra) * m:.15g}")
     rc = float(casing_radius) / m
     result = chamber_areas(pair, n_steps=n, center_distance=a, casing_radius=rc,
-                           opening_angle=opening_angle, n_jobs=n_jobs)
-    return involute_table_from_chambers(pair, result, outlines=outlines)
+                           opening_angle=opening_angle, n_jobs=n_jobs, method=method)
+    return involute_table_from_chambers(pair, result, outlines=outlines, method=method)
 
 
-def involute_table_from_chambers(pair, transverse, outlines=True):
+def involute_table_from_chambers(pair, transverse, outlines=True, method="fast"):
     """:class:`GeometryTable` of an involute pair from its transverse
-    :class:`gearmodel.chambers.results.ChamberResult` (helical: integrated over the face, Eqs 71-75)."""
+    :class:`gearmodel.chambers.results.ChamberResult` (helical: integrated over the face, Eqs 71-75).
+
+    ``method="reference"`` takes the force groups and outlines with today's straightforward
+    code (:mod:`gearmodel.chambers.reference`; the same numbers), for the benchmark."""
+    ragged, groups_for_pair = _ragged, radial_groups_for_pair
+    if method == "reference":
+        from gearmodel.chambers import reference
+
+        ragged, groups_for_pair = reference.ragged, reference.radial_groups_for_pair
     m, H = float(pair.module), float(pair.width)
     n = len(transverse.phi)
     result = transverse
@@ -598,9 +615,9 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
     var_in, var_out = result.var_in * vol, result.var_out * vol
     out = {}
     if outlines:
-        out = {"dc1": _ragged(transverse.dc_polygons(1, result.phi)),
-               "dc2": _ragged(transverse.dc_polygons(2, result.phi))}
-    groups = radial_groups_for_pair(pair, transverse)
+        out = {"dc1": ragged(transverse.dc_polygons(1, result.phi)),
+               "dc2": ragged(transverse.dc_polygons(2, result.phi))}
+    groups = groups_for_pair(pair, transverse)
     g = transverse.geometry
     inputs = {"design": pair.name, "n_steps": n, "gear2_phase_rad": g.phase,
               "center_distance_m": c["center_distance"],
@@ -625,7 +642,8 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
 
 
 def cchgp_table(teeth, pressure_angle, transverse_module, width, helix_angle, n_steps=None,
-                casing_radius=None, opening_angle=np.pi / 3, n_jobs=1, outlines=True):
+                casing_radius=None, opening_angle=np.pi / 3, n_jobs=1, outlines=True,
+                method="fast"):
     """Geometry table of a continuous-contact helical pair (Sections 3.3.2, 5.5, Table 7).
 
     Parameters
@@ -639,12 +657,14 @@ def cchgp_table(teeth, pressure_angle, transverse_module, width, helix_angle, n_
         Helix angle at the pitch circle [rad] (``0 < Theta < 2 pi``).
     casing_radius : float, optional
         [m].
+    method : {"fast", "reference"}
+        Chamber-model pipeline (:func:`gearmodel.chambers.revolution.chamber_areas`).
     """
     m, z = float(transverse_module), int(teeth)
     n = default_steps(z) if n_steps is None else int(n_steps)
     rc = None if casing_radius is None else float(casing_radius) / m
     tc = transverse_chambers(z, pressure_angle, n_steps=n, casing_radius=rc,
-                             opening_angle=opening_angle, n_jobs=n_jobs)
+                             opening_angle=opening_angle, n_jobs=n_jobs, method=method)
     return cchgp_table_from_chambers(tc, pressure_angle, m, width, helix_angle,
                                      outlines=outlines)
 
