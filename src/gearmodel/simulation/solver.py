@@ -378,8 +378,9 @@ def _integrate(run, rev, start, end):
             sol = integrate_with_films(model, start, end, run.y0, run.ts, run.events, **run.ivp)
         else:
             t_eval = np.clip(start + run.ts, start, end)
-            if model.rhs is not model and opt.method == "BDF" and run.events is None:
-                # the compiled model with the compiled BDF (scipy's method and error control)
+            if model.rhs is not model and opt.method == "BDF":
+                # the compiled model with the compiled BDF (scipy's method and error control;
+                # the compiled model has no films, so its one event is the metal contact)
                 sol = model.rhs.integrate(start, end, run.y0, t_eval, run.ivp["rtol"],
                                           run.ivp["atol"])
             else:

@@ -214,3 +214,104 @@ def test_compiled_and_numpy_simulations_agree(circuit):
     for k in ("flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_bar",
               "max_chamber_pressure_bar", "min_chamber_pressure_bar", "mean_outlet_flow_lpm"):
         assert a[k] == pytest.approx(b[k], rel=5e-3), k
+
+
+@pytest.fixture(scope="module")
+def moving():
+    """Ref 2 helical RT with micro-motion on 440 steps, tables at two centre distances (the
+    shipped ``ref2-helical-rt-micromotion`` on a coarser grid)."""
+    from pathlib import Path
+
+    from gearopt.services.simulate import (
+        build_table,
+        center_tables,
+        groove_openings,
+        prepare_with_options,
+    )
+
+    root = Path(__file__).resolve().parents[3]
+    prep, _ = prepare_with_options(root / "campaigns" / "simulations"
+                                   / "ref2-helical-rt-micromotion.yaml", {"steps": 440})
+    table = build_table(prep, n_jobs=2)
+    return prep, table, groove_openings(prep, table), center_tables(prep, table)
+
+
+@pytest.mark.parametrize("blend", [True, False])
+def test_moving_gear_rhs_and_jacobian_are_the_numpy_models(moving, blend):
+    """With micro-motion the compiled right-hand side (node states, the eight journal
+    velocities, the mass rates) equals the numpy model's to round-off at random journal
+    positions, and the Jacobian (the journal rows from the loads, the journal columns, the
+    centre distance's volume rates) its dense forward difference: with the tables at two
+    centre distances blended and with the nominal table alone."""
+    from gearmodel.simulation.inputs import Physics
+
+    prep, table, g, others = moving
+    run = sim._set_up(Pump(table, grooves=g, pair=prep.pair,
+                           center_tables=others if blend else ()),
+                      Conditions(prep.operating_point, circuit=prep.circuit, fluid=prep.fluid),
+                      Physics(leakage=prep.leakage, mechanics=prep.mechanics), prep.options,
+                      None)
+    m = run.model
+    assert (m.mech.blend is not None) == blend and isinstance(m.rhs, CompiledModel)
+    c, S = m.rhs, m.S
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        t = rng.uniform(0.0, run.T)
+        y = run.y0.copy()
+        y[:S] += 1e-3 * np.abs(y[:S]).max() * rng.standard_normal(S)
+        y[S:S + 8] = 0.3 * m.mech.C * rng.standard_normal(8)
+        f0, f1 = m(t, y), c(t, y)
+        np.testing.assert_allclose(f1, f0, rtol=1e-10, atol=1e-12 * np.abs(f0).max())
+        np.testing.assert_allclose(f1[S:S + 8], f0[S:S + 8], rtol=1e-10,
+                                   atol=1e-12 * np.abs(f0[S:S + 8]).max())
+        J0, J1 = m.jacobian(t, y), c.jacobian(t, y)
+        np.testing.assert_allclose(J1, J0, rtol=0, atol=1e-7 * np.abs(J0).max())
+
+
+def test_metal_contact_stops_the_compiled_run_with_its_journal():
+    """The compiled BDF's terminal event: a journal reaching mechanics.metal_contact ends the
+    run with the same one-line error as the numpy model (which journal, when)."""
+    from pathlib import Path
+
+    from gearmodel.errors import SolverError
+    from gearopt.services.simulate import execute, prepare_with_options
+
+    root = Path(__file__).resolve().parents[3]
+    prep, _ = prepare_with_options(root / "campaigns" / "simulations"
+                                   / "ref2-helical-rt-micromotion.yaml",
+                                   {"steps": 110, "delta_p_bar": 250.0})
+    prep.mechanics = dataclasses.replace(prep.mechanics, clearance=8e-6, metal_contact=0.6)
+    from gearopt.services.simulate import build_table
+    table = build_table(prep)
+    msgs = {}
+    for kernel in ("compiled", "numpy"):
+        p = dataclasses.replace(prep, options=dataclasses.replace(prep.options, kernel=kernel))
+        with pytest.raises(SolverError, match=r"reached its bearing wall") as err:
+            execute(p, table)
+        msgs[kernel] = str(err.value)
+    # the same journal, within a degree of shaft angle
+    import re
+    a, b = (re.search(r"journal (\S+) .*\(revolution (\d+), ([-\d.]+) deg\)", msgs[k]).groups()
+            for k in ("compiled", "numpy"))
+    assert a[:2] == b[:2] and abs(float(a[2]) - float(b[2])) < 1.0, msgs
+
+
+@pytest.mark.slow
+def test_compiled_and_numpy_moving_gears_agree(moving):
+    """Micro-motion by both kernels (Ref 2 helical RT, 440 steps, two revolutions): eta_v
+    within 1e-4, ripple, peaks and the largest eccentricity within 0.5 %."""
+    from gearopt.services.simulate import execute
+
+    prep, table, _, _ = moving
+    res = {}
+    for kernel in ("compiled", "numpy"):
+        p = dataclasses.replace(prep, options=dataclasses.replace(
+            prep.options, kernel=kernel, max_revolutions=2, min_revolutions=2))
+        res[kernel] = execute(p, table)[0]
+    a, b = res["compiled"].metrics, res["numpy"].metrics
+    assert a["volumetric_efficiency"] == pytest.approx(b["volumetric_efficiency"], abs=1e-4)
+    for k in ("flow_ripple_p2p_lpm", "pressure_ripple_p2p_bar", "max_chamber_pressure_bar"):
+        assert a[k] == pytest.approx(b[k], rel=5e-3), k
+    ea = res["compiled"].history[-1]["eccentricity_ratio_max"]
+    eb = res["numpy"].history[-1]["eccentricity_ratio_max"]
+    assert ea == pytest.approx(eb, rel=5e-3)

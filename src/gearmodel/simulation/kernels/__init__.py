@@ -23,10 +23,16 @@ __all__ = ["CompiledModel", "supported"]
 
 
 def supported(model):
-    """Whether the compiled right-hand side covers ``model``: fixed gears, no lateral films,
-    the static fluid model from a :class:`TabulatedFluid`."""
-    return (model.mech is None and model.films is None and not model.dynamic
-            and isinstance(model.fluid, TabulatedFluid))
+    """Whether the compiled right-hand side covers ``model``: fixed gears or moving ones
+    (:func:`gearmodel.simulation.kernels.motion.pack_motion`: one centre-distance table, no
+    casing profile or wear), no lateral films, the static fluid model from a
+    :class:`TabulatedFluid`."""
+    if model.films is not None or model.dynamic or not isinstance(model.fluid, TabulatedFluid):
+        return False
+    if model.mech is None:
+        return True
+    from gearmodel.simulation.kernels.motion import pack_motion
+    return pack_motion(model.mech) is not None
 
 
 class CompiledModel:
@@ -43,8 +49,8 @@ class CompiledModel:
         from gearmodel.simulation.kernels import rhs
 
         if not supported(model):
-            raise ValueError("CompiledModel: the model has micro-motion, films or dynamic "
-                             "cavitation (run the numpy model)")
+            raise ValueError("CompiledModel: the model has films, dynamic cavitation or a "
+                             "moving-gear option the kernels do not cover (run the numpy model)")
         self.model = model
         self._rhs = rhs
         net, f, opt = model.net, model.fluid, model.opt
@@ -69,8 +75,20 @@ class CompiledModel:
                     float(_sharpness()), bool(opt.choking))
         self.rho_ref = np.ascontiguousarray(model.rho_ref, dtype=float)
         self.boundary = np.ascontiguousarray(model.boundary, dtype=float)
-        self.W, self.cells = rhs.workspace(S, len(o_up), len(g_up))
-        self.n = S + rhs.N_MASS
+        self.motion = None
+        extra = 0
+        if model.mech is not None:
+            from gearmodel.simulation.kernels import motion as mk
+            mot = mk.pack_motion(model.mech)
+            geo = mot[0]
+            ns, N = mot[4], geo[2].shape[1]
+            mw = mk.workspace(S, ns, N, int(mot[2][2]))
+            gw = tuple(np.zeros(len(g_up)) for _ in range(3))
+            self.motion = (mot, mw, gw, np.full(8, 1e-5 * model.mech.C))
+            self._mk = mk
+            extra = mk.N_JOURNAL
+        self.W, self.cells = rhs.workspace(S, len(o_up), len(g_up), extra)
+        self.n = S + extra + rhs.N_MASS
 
     def _count(self, t, k=1):
         m = self.model
@@ -88,14 +106,21 @@ class CompiledModel:
         args = (self.tabs, self.fl, self.topo, self.par, self.rho_ref, self.boundary,
                 self._scale(), bool(self.model.hold_line), self.W, self.cells)
         if y.ndim == 1:
-            self._rhs.evaluate(float(t), y, *args)
+            self._evaluate(float(t), y, args)
             return self.W[-1].copy()
         out = np.empty(y.shape)
         tt = np.broadcast_to(np.atleast_1d(np.asarray(t, dtype=float)), (y.shape[1],))
         for c in range(y.shape[1]):
-            self._rhs.evaluate(float(tt[c]), np.ascontiguousarray(y[:, c]), *args)
+            self._evaluate(float(tt[c]), np.ascontiguousarray(y[:, c]), args)
             out[:, c] = self.W[-1]
         return out
+
+    def _evaluate(self, t, y, args):
+        if self.motion is None:
+            self._rhs.evaluate(t, y, *args)
+        else:
+            mot, mw, gw, _ = self.motion
+            self._mk.evaluate_motion(t, y, *args, mot, mw, gw)
 
     def steps(self, y):
         """The Jacobian's state steps, as :meth:`gearmodel.simulation.model._Model.jacobian`
@@ -127,26 +152,40 @@ class CompiledModel:
         sysargs = (self.tabs, self.fl, self.topo, self.par, self.rho_ref, self.boundary,
                    self._scale(), bool(m.hold_line), self.W, self.cells)
         budget = int(min(m.evaluations_left, 2 ** 62))
+        t_eval = np.ascontiguousarray(t_eval, dtype=float)
         status, t, Y, (nfev, njev, nlu, nsteps) = bdf.integrate(
-            float(start), float(end), y0, np.ascontiguousarray(t_eval, dtype=float),
-            float(rtol), atol, float(newton_tol), budget, self.steps(y0), sysargs)
+            float(start), float(end), y0, t_eval, float(rtol), atol, float(newton_tol),
+            budget, self.steps(y0), sysargs, self.motion)
         m.evaluations_left -= nfev + 2 * njev
         if status == bdf.BUDGET:
             raise EvaluationBudgetExceeded(t)
-        message = ("The solver successfully reached the end of the integration interval."
-                   if status == bdf.FINISHED else
-                   "Required step size is less than spacing between numbers.")
-        return OdeResult(t=np.asarray(t_eval, dtype=float), y=Y, status=int(status),
-                         message=message, success=status >= 0, nfev=nfev, njev=njev,
-                         nlu=nlu, n_steps=nsteps, t_events=None, y_events=None, sol=None)
+        t_events = y_events = None
+        if status == bdf.EVENT:
+            # as solve_ivp ends at a terminal event: the requested times before it, then it
+            keep = int(np.searchsorted(t_eval, t, side="right"))
+            t_events, y_events = [np.array([t])], [Y[:, min(keep, len(t_eval) - 1)][None]]
+            t_eval = np.append(t_eval[:keep], t)
+            Y = np.concatenate([Y[:, :keep], y_events[0].T], axis=1)
+        message = {bdf.FINISHED: "The solver successfully reached the end of the integration "
+                                 "interval.",
+                   bdf.EVENT: "A termination event occurred.",
+                   bdf.TOO_SMALL_STEP: "Required step size is less than spacing between "
+                                       "numbers."}[int(status)]
+        return OdeResult(t=t_eval, y=Y, status=int(status), message=message,
+                         success=status >= 0, nfev=nfev, njev=njev, nlu=nlu, n_steps=nsteps,
+                         t_events=t_events, y_events=y_events, sol=None)
 
     def jacobian(self, t, y):
         self._count(t, 2)
         y = np.ascontiguousarray(y, dtype=float)
         J = np.empty((self.n, self.n))
-        self._rhs.jacobian(float(t), y, self.steps(y), self.tabs, self.fl, self.topo, self.par,
-                           self.rho_ref, self.boundary, self._scale(),
-                           bool(self.model.hold_line), self.W, self.cells, J)
+        args = (self.tabs, self.fl, self.topo, self.par, self.rho_ref, self.boundary,
+                self._scale(), bool(self.model.hold_line), self.W, self.cells)
+        if self.motion is None:
+            self._rhs.jacobian(float(t), y, self.steps(y), *args, J)
+        else:
+            mot, mw, gw, jsteps = self.motion
+            self._mk.jacobian_motion(float(t), y, self.steps(y), jsteps, *args, mot, mw, gw, J)
         return J
 
 

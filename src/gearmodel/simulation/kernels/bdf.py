@@ -31,6 +31,7 @@ import math
 import numpy as np
 from numba import njit
 
+from gearmodel.simulation.kernels.motion import evaluate_motion, jacobian_motion, metal_margin
 from gearmodel.simulation.kernels.rhs import PRESSURE, evaluate, jacobian
 
 MAX_ORDER = 5
@@ -38,7 +39,7 @@ NEWTON_MAXITER = 4
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 #: status codes of :func:`integrate`
-FINISHED, TOO_SMALL_STEP, BUDGET = 0, -1, -2
+FINISHED, EVENT, TOO_SMALL_STEP, BUDGET = 0, 1, -1, -2
 
 _KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
 GAMMA = np.concatenate(([0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))))
@@ -125,30 +126,69 @@ def change_D(D, order, factor):
     D[:order + 1] = new
 
 
-@njit(cache=True, error_model="numpy")
-def _rhs(t, y, f, sysargs):
+@njit(cache=True, error_model="numpy", inline="always")
+def _rhs(t, y, f, sysargs, motion):
     (tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells) = sysargs
-    evaluate(t, y, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells)
+    if motion is None:
+        evaluate(t, y, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells)
+    else:
+        mot, MW, GW, _ = motion
+        evaluate_motion(t, y, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W,
+                        cells, mot, MW, GW)
     f[:] = W[-1]
 
 
-@njit(cache=True, error_model="numpy")
-def _jac(t, y, J, mass_step, sysargs):
+@njit(cache=True, error_model="numpy", inline="always")
+def _jac(t, y, J, mass_step, sysargs, motion):
     (tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells) = sysargs
     S = mass_step.shape[0]
     steps = mass_step.copy()
     if par[1] == PRESSURE:
         for s in range(S):
             steps[s] = 1e-6 * max(abs(y[s]), 1e5)
-    jacobian(t, y, steps, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells,
-             J)
+    if motion is None:
+        jacobian(t, y, steps, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W,
+                 cells, J)
+    else:
+        mot, MW, GW, jsteps = motion
+        jacobian_motion(t, y, steps, jsteps, tabs, fl, topo, par, rho_ref, boundary,
+                        area_scale, hold, W, cells, mot, MW, GW, J)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _margin(y, S, motion):
+    """The terminal event's function (metal contact of a journal), +1 without moving gears."""
+    if motion is None:
+        return 1.0
+    return metal_margin(y, S, motion[0][3])
 
 
 @njit(cache=True, error_model="numpy")
-def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step, sysargs):
+def _dense(te, t, h_abs, order, D, out):
+    """The interpolating polynomial of the last step at ``te`` into ``out``."""
+    n = out.shape[0]
+    for i in range(n):
+        out[i] = D[0, i]
+    p = 1.0
+    for k in range(order):
+        p *= (te - (t - h_abs * k)) / (h_abs * (1 + k))
+        for i in range(n):
+            out[i] += D[k + 1, i] * p
+
+
+@njit(cache=True, error_model="numpy")
+def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step, sysargs,
+              motion=None):
     """Integrate the network from ``t0`` to ``t_bound`` [s] from ``y0``.
 
-    Returns ``(status, t, Y, counts)``: :data:`FINISHED`, :data:`TOO_SMALL_STEP` or
+    ``motion`` is None (fixed gears) or ``(pack_motion tuple, its workspace, the gap tables,
+    the journal steps of the Jacobian)``; with it, a journal at its metal-contact limit is a
+    terminal event (:func:`gearmodel.simulation.motion.metal_contact_event`): located on the
+    step's interpolating polynomial by bisection, it ends the integration with
+    :data:`EVENT` at its time ``t`` (``Y`` holds the requested times before it and ``t``'s
+    state last, in ``Y[:, -1]`` if no requested time remains).
+
+    Returns ``(status, t, Y, counts)``: :data:`FINISHED`, :data:`EVENT`, :data:`TOO_SMALL_STEP` or
     :data:`BUDGET` (more than ``budget`` evaluations, a Jacobian counting as two as in
     :meth:`gearmodel.simulation.model._Model.jacobian`; ``t`` where it stopped), the states at
     ``t_eval`` (n, len(t_eval)) and ``(nfev, njev, nlu, nsteps)``: right-hand sides,
@@ -160,7 +200,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
     Y = np.full((n, t_eval.shape[0]), np.nan)
     nfev = njev = nlu = nsteps = 0
     f = np.empty(n)
-    _rhs(t0, y0, f, sysargs)
+    _rhs(t0, y0, f, sysargs, motion)
     nfev += 1
     # the initial step (Hairer, Norsett, Wanner, Sec. II.4), as scipy selects it
     interval = abs(t_bound - t0)
@@ -169,7 +209,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, interval)
     f1 = np.empty(n)
-    _rhs(t0 + h0, y0 + h0 * f, f1, sysargs)
+    _rhs(t0 + h0, y0 + h0 * f, f1, sysargs, motion)
     nfev += 1
     d2 = rms(f1 - f, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -178,7 +218,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
         h1 = (0.01 / max(d1, d2)) ** 0.5
     h_abs = min(100.0 * h0, h1, interval)
     J = np.empty((n, n))
-    _jac(t0, y0, J, mass_step, sysargs)
+    _jac(t0, y0, J, mass_step, sysargs, motion)
     njev += 1
     D = np.zeros((MAX_ORDER + 3, n))
     D[0] = y0
@@ -196,6 +236,9 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
     dy = np.empty(n)
     y_predict = np.empty(n)
     psi = np.empty(n)
+    S = mass_step.shape[0]
+    g_old = _margin(y0, S, motion)
+    ye = np.empty(n)
     while True:
         if t == t_bound:
             break
@@ -250,7 +293,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
                 for k in range(NEWTON_MAXITER):
                     if nfev + 2 * njev >= budget:
                         return BUDGET, t_new, Y, (nfev, njev, nlu, nsteps)
-                    _rhs(t_new, y, f, sysargs)
+                    _rhs(t_new, y, f, sysargs, motion)
                     nfev += 1
                     finite = True
                     for i in range(n):
@@ -279,7 +322,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
                 if not converged:
                     if current_jac:
                         break
-                    _jac(t_new, y_predict, J, mass_step, sysargs)
+                    _jac(t_new, y_predict, J, mass_step, sysargs, motion)
                     njev += 1
                     have_lu = False
                     current_jac = True
@@ -302,6 +345,7 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
                 accepted = True
         nsteps += 1
         n_equal += 1
+        t_old = t
         t = t_new
         # the differences of the new interpolating polynomial
         D[order + 2] = d - D[order + 1]
@@ -323,14 +367,29 @@ def integrate(t0, t_bound, y0, t_eval, rtol, atol, newton_tol, budget, mass_step
             change_D(D, order, factor)
             n_equal = 0
             have_lu = False
-        # dense output at the requested times up to t not yet given
-        while ie < ne and t_eval[ie] <= t:
-            p = 1.0
-            for i in range(n):
-                Y[i, ie] = D[0, i]
-            for k in range(order):
-                p *= (t_eval[ie] - (t - h_abs * k)) / (h_abs * (1 + k))
-                for i in range(n):
-                    Y[i, ie] += D[k + 1, i] * p
+        # a terminal event in the step: its time by bisection on the step's polynomial
+        g_new = _margin(D[0], S, motion)
+        t_stop = t
+        event = g_old > 0.0 and g_new <= 0.0
+        if event:
+            lo, hi = t_old, t
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if mid <= lo or mid >= hi:
+                    break
+                _dense(mid, t, h_abs, order, D, ye)
+                if _margin(ye, S, motion) > 0.0:
+                    lo = mid
+                else:
+                    hi = mid
+            t_stop = hi
+        g_old = g_new
+        # dense output at the requested times up to t (the event) not yet given
+        while ie < ne and t_eval[ie] <= t_stop:
+            _dense(t_eval[ie], t, h_abs, order, D, Y[:, ie])
             ie += 1
+        if event:
+            _dense(t_stop, t, h_abs, order, D, ye)
+            Y[:, min(ie, ne - 1)] = ye
+            return EVENT, t_stop, Y, (nfev, njev, nlu, nsteps)
     return FINISHED, t, Y, (nfev, njev, nlu, nsteps)

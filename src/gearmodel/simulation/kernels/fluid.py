@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def right_index(a, x):
     """``np.searchsorted(a, x, side="right") - 1`` of an increasing array by bisection."""
     lo, hi = 0, a.shape[0]
@@ -26,7 +26,7 @@ def right_index(a, x):
     return lo - 1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def cell(p, tp, guess=-1):
     """``(p, i, h, t)``: the pressure clipped to the table, its cell, the cell width [Pa] and
     the position in the cell (``TabulatedFluid._cell``); ``guess``, a cell index from an
@@ -48,7 +48,7 @@ def cell(p, tp, guess=-1):
     return p, i, h, (p - tp[i]) / h
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def state(p, tp, L, dL, nu, guess=-1):
     """``(rho, K, nu, i)`` at pressure ``p`` [Pa] (``TabulatedFluid.state``): the cubic Hermite
     interpolant of ``ln rho`` with slopes ``1/K``, ``K = 1/L'``, ``nu`` linear; ``i`` is the
@@ -63,7 +63,7 @@ def state(p, tp, L, dL, nu, guess=-1):
     return math.exp(Lv), 1.0 / dLv, nu[i] * (1.0 - t) + nu[i + 1] * t, i
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def pressure(rho, tp, L, dL, guess=-1):
     """Pressure [Pa] of a density [kg/m^3] (``TabulatedFluid.pressure`` with its three Newton
     steps and its laws beyond the table); ``guess``, a cell to try first (``ln rho``
