@@ -188,7 +188,7 @@ def ripple_design(design, speed_rpm=None, delta_p_bar=None, circuit=None, *, gro
     harmonics : dict of ndarray
         Per harmonic of the pitch frequency: amplitudes [L/min], phases [deg], load impedance.
     """
-    folder = check_out(out) if out is not None else None
+    folder = check_out(out, "ripple") if out is not None else None
     values = {"speed_rpm": speed_rpm, "delta_p_bar": delta_p_bar, "circuit": circuit,
               "grooves": grooves, "steps": steps}
     prep = prepare_input(design, values)

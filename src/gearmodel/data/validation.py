@@ -107,11 +107,21 @@ def read_yaml(path, what):
     if not path.is_file():
         raise InputError(f"{what} file not found: {path}")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not a text YAML file (byte {exc.start} is not UTF-8)") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the {what} file: {exc.strerror or exc}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.reader.ReaderError as exc:     # a control character (NUL, ...) of a binary file
+        raise InputError(f"{path}: not a text YAML file (character #x{exc.character:04x} at "
+                         f"position {exc.position})") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise InputError(f"{path}: not valid YAML{where}: {getattr(exc, 'problem', exc)}") from None
+        problem = str(getattr(exc, "problem", None) or exc).splitlines()[0]
+        raise InputError(f"{path}: not valid YAML{where}: {problem}") from None
     if not isinstance(data, dict):
         raise InputError(f"{path}: expected a mapping of keys at the top level")
     return data

@@ -44,6 +44,7 @@ from gearmodel.grooves.space import GrooveSpace
 from gearmodel.units import BAR
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.campaign import groove_outputs as go
+from gearopt.campaign.checks import check_output, run_jobs
 from gearopt.errors import InputError
 from gearopt.inputs.grooves import constraint_bound, parse_constraint, simulation_path
 from gearopt.reports.grooves import build_groove_report
@@ -269,7 +270,9 @@ def run_groove_campaign(campaign, campaign_path=None, out_dir=None, n_jobs=None,
     """Run a groove campaign (or resume the run folder ``resume``); returns the run folder
     (see the module docstring). The workers are reached first: an unreachable scheduler
     leaves no run folder."""
-    n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
+    n_jobs = run_jobs(campaign, n_jobs)
+    if resume is None:
+        check_output(campaign, out_dir)
     with executor(campaign.execution, n_jobs) as map_tasks:
         return _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks)
 

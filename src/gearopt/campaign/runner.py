@@ -34,6 +34,7 @@ import yaml
 
 from gearmodel.design.constraints import EXPLICIT, explicit_margins
 from gearmodel.design.evaluation import USER_VARIABLES
+from gearopt.campaign.checks import check_output, run_jobs
 from gearopt.errors import InputError
 from gearopt.reports.campaign import build_report
 from gearopt.search.islands import (
@@ -477,7 +478,9 @@ def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True,
     recomputes only what was not committed, so its files equal an uninterrupted run's.
     """
     t0 = time.perf_counter()
-    n_jobs = campaign.n_jobs if n_jobs is None else n_jobs
+    n_jobs = run_jobs(campaign, n_jobs)
+    if resume is None:
+        check_output(campaign, out_dir)
     # connect to the workers first: an unreachable scheduler must not leave a run folder
     with executor(campaign.execution, n_jobs) as run_tasks:
         run_dir = _prepare(campaign, out_dir, resume)

@@ -49,7 +49,9 @@ def main(argv=None):
     """Run ``gearopt`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        status = args.func(args)
+        sys.stdout.flush()                  # a closed pipe fails here, not at the exit
+        return status
     except InputError as exc:
         print(f"gearopt: error: {exc}", file=sys.stderr)
         return 2

@@ -12,7 +12,6 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from gearopt.errors import InputError
 
 
 def add_parser(subparsers):
@@ -52,8 +51,6 @@ def run(args):
     from gearopt.services.opmap import fmt_eta, parse_grid, run_map
     from gearopt.services.simulate import prepare_input
 
-    if args.n_jobs < 1:
-        raise InputError(f"map: --n-jobs {args.n_jobs}: allowed >= 1")
     speeds = parse_grid(args.speeds, "--speeds", 1e-6, 1e5)
     pressures = parse_grid(args.pressures, "--pressures", 0.0, 5000.0)
     values = {"circuit": args.circuit, "steps": args.steps, "grooves": args.grooves,
@@ -61,9 +58,10 @@ def run(args):
               "casing": args.casing and str(Path(args.casing).resolve())}
     prep = prepare_input(args.design, values)
     execution = None
-    if args.scheduler:
+    if args.scheduler is not None:
         from types import SimpleNamespace
 
+        # run_map checks the scheduler and --n-jobs before it makes the folder
         execution = SimpleNamespace(backend="dask", scheduler=args.scheduler, workers=args.n_jobs)
 
     def progress(k, n, rec, eta):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from gearopt.errors import InputError
-from gearopt.inputs.profile import DEFAULT_STEPS, GENERATORS, MIN_STEPS, PARTS
+from gearopt.inputs.profile import DEFAULT_STEPS, GENERATORS, MAX_STEPS, MIN_STEPS, PARTS
 
 
 def add_parser(subparsers):
@@ -16,7 +16,7 @@ def add_parser(subparsers):
     p.add_argument("--generator", choices=GENERATORS, default="analytic",
                    help="analytic involute + fillet (default) or virtual cutting by the rack cutter")
     p.add_argument("--steps", type=int, default=DEFAULT_STEPS,
-                   help=f"cutter positions of the cutting generator (>= {MIN_STEPS}, "
+                   help=f"cutter positions of the cutting generator ({MIN_STEPS} .. {MAX_STEPS}, "
                         f"default {DEFAULT_STEPS})")
     p.add_argument("--part", choices=PARTS, default="gear",
                    help="whole gear (closed, default) or one tooth (open, half pitch to half pitch)")

@@ -49,7 +49,7 @@ def run(args):
     from gearopt.services.ripple import run_ripple, write_ripple_folder
     from gearopt.services.simulate import check_out, prepare_input
 
-    out = check_out(args.out)
+    out = check_out(args.out, "ripple")
     if args.n_jobs < 1:
         raise InputError(f"ripple: --n-jobs {args.n_jobs}: allowed >= 1")
     values = {"speed_rpm": args.speed_rpm, "delta_p_bar": args.delta_p_bar,

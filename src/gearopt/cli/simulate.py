@@ -24,7 +24,6 @@ import math
 import sys
 
 from gearmodel.units import LPM_PER_M3S as LPM
-from gearopt.errors import InputError
 
 
 def add_parser(subparsers):
@@ -140,16 +139,13 @@ def run(args):
     )
 
     out = check_out(args.out)
-    n_jobs = getattr(args, "n_jobs", 1) or 1
-    if n_jobs < -1 or n_jobs == 0:
-        raise InputError(f"simulate: --n-jobs {n_jobs}: allowed a positive number of processes "
-                         "or -1 for all cores")
     prep, table = prepare_from_args(args)
     reused = args.geometry if table is not None else None
     with _Progress(prep.options.max_revolutions) as bar:
         if table is None:
             bar.note(f"chamber model: {prep.design_name}, {prep.steps} steps per revolution")
-        result, table, gsec, ssec, loads = simulate_prepared(prep, table, n_jobs, progress=bar)
+        result, table, gsec, ssec, loads = simulate_prepared(prep, table, args.n_jobs,
+                                                               progress=bar)
     resolved = resolved_dict(prep, table)
     summary = summary_record(prep, table, result, resolved, gsec, ssec, reused)
     write_folder(out, prep, table, result, summary, resolved, loads)

@@ -69,8 +69,6 @@ def _values(text, option, cast, low=None, high=None):
 def run(args):
     from gearopt.services.verify import verify_run
 
-    if args.n_jobs < 1:
-        raise InputError(f"verify: --n-jobs {args.n_jobs}: allowed >= 1")
     for opt, v, lo in (("--displacement-cc", args.displacement_cc, 0.0),
                        ("--width-modules", args.width_modules, 0.0)):
         if not v > lo:

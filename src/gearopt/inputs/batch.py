@@ -10,7 +10,7 @@ import pyarrow.csv as pacsv
 
 from gearmodel import ConstraintSettings, evaluate_pairs
 from gearmodel.data.design_files import DESIGN_KEYS, FAMILIES
-from gearopt.storage.atomic import atomic_path
+from gearopt.storage.atomic import atomic_path, check_writable
 from gearopt.errors import InputError
 from gearopt.inputs.design import output_record
 
@@ -111,8 +111,12 @@ def read_designs(path):
 def evaluate_csv(path, out, settings=None, overwrite=False):
     """Evaluate every design of ``path`` and write one metrics row per design to ``out``."""
     out = Path(out)
+    if out.is_dir():
+        raise InputError(f"evaluate: --out '{out}' is a folder (allowed: a metrics .csv file; "
+                         "--overwrite replaces a file, never a folder)")
     if out.exists() and not overwrite:
         raise InputError(f"{out} exists; choose another --out (earlier results are never overwritten)")
+    check_writable(out, "evaluate: --out")
     settings = settings or ConstraintSettings()
     d = read_designs(path)
     res = evaluate_pairs(d["teeth"], d["X"], module=d["module"], width=d["width"],

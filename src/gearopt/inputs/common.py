@@ -9,6 +9,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from gearopt.storage.execution import MAX_JOBS, SCHEDULER_PATTERN
+
 __all__ = ["CampaignBase", "Execution", "Mcdm", "Strict", "check_jobs"]
 
 
@@ -42,7 +44,7 @@ class Execution(Strict):
 
     backend: Literal["loky", "dask"] = "loky"
     #: "local" starts a Dask LocalCluster; otherwise the address of a running scheduler
-    scheduler: str = Field(default="local", pattern=r"^(local|tcp://[^\s]+:\d+)$")
+    scheduler: str = Field(default="local", pattern=SCHEDULER_PATTERN)
     workers: int = Field(default=2, ge=1, le=1024)
     #: pymoo state of every island is saved every this many generations
     checkpoint_every: int = Field(default=25, ge=1, le=100000)
@@ -56,7 +58,7 @@ class CampaignBase(Strict):
     description: str = ""
     mcdm: Mcdm = Mcdm()
     seed: int = Field(default=1, ge=0, le=2**63 - 1)
-    n_jobs: int = Field(default=2, ge=-1, le=256)
+    n_jobs: int = Field(default=2, ge=-1, le=MAX_JOBS)
     execution: Execution = Execution()
     output: str = "runs"
 

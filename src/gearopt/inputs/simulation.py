@@ -101,6 +101,7 @@ from gearmodel.fluid.parameters import FLUIDS
 from gearmodel.grooves.layouts import groove_layout_names
 from gearmodel.lubrication.mesh import MAX_TRIANGLES, MIN_TRIANGLES
 from gearopt.errors import InputError
+from gearopt.inputs.limits import MAX_STEPS
 
 __all__ = ["SimulationFile", "groove_choices", "is_simulation_data", "load_simulation", "validate"]
 
@@ -134,7 +135,7 @@ class OperatingPointSpec(_Strict):
 class GeometrySpec(_Strict):
     """Chamber-model inputs (mm, degrees) or a saved table to reuse."""
 
-    steps: int | None = Field(default=None, ge=MIN_STEPS, le=100000)
+    steps: int | None = Field(default=None, ge=MIN_STEPS, le=MAX_STEPS)
     center_distance_mm: float | None = Field(default=None, gt=0.0, le=1e5)
     casing_radius_mm: float | None = Field(default=None, gt=0.0, le=1e5)
     opening_angle_deg: float | None = Field(default=None, gt=0.0, lt=90.0)

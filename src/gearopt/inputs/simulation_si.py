@@ -34,6 +34,7 @@ from gearmodel.simulation.lateral import CCHGP_FILMS_ON_JOURNALS
 from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.units import BAR, MM, UM
 from gearopt.errors import InputError
+from gearopt.inputs.limits import MAX_STEPS
 from gearopt.inputs.simulation import (
     MIN_STEPS,
     PORTING_OVERLAP_DEG,
@@ -269,7 +270,7 @@ def _set_geometry(prep, geo, family, base_dir, geometry_table):
     steps = g.steps
     if steps is not None and steps % (2 * z):
         raise InputError(f"{where}: geometry.steps = {steps}: must be a multiple of 2N = {2 * z} "
-                         f"(allowed: {MIN_STEPS} .. 100000 in multiples of {2 * z}, e.g. "
+                         f"(allowed: {MIN_STEPS} .. {MAX_STEPS} in multiples of {2 * z}, e.g. "
                          f"{simulation_steps(z, family)})")
     prep.steps = simulation_steps(z, family) if steps is None else int(steps)
     prep.center_distance = geo.center_distance

@@ -41,9 +41,10 @@ from gearmodel.profiles import cchgp
 from gearmodel.profiles.involute import addendum_radius
 from gearopt.errors import InputError
 from gearopt.reports.geometry import chamber_snapshots, geometry_page
-from gearopt.storage.atomic import atomic_path, write_text
-
-MIN_STEPS = 60
+from gearopt.inputs.limits import MAX_STEPS
+from gearopt.inputs.simulation import MIN_STEPS
+from gearopt.storage.atomic import atomic_path, check_writable, write_text
+from gearopt.storage.execution import check_n_jobs, processes
 
 
 def analytic_flow(pair, a_mu, single, n=2000):
@@ -158,8 +159,13 @@ def run_geometry(design, out, steps=1000, center_distance_mm=None, casing_radius
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise InputError(f"geometry: --out '{out}' exists and is not empty (earlier results are "
                          "never overwritten)")
+    check_writable(out, "geometry: --out", folder=True)
     if steps < MIN_STEPS:
         raise InputError(f"geometry: --steps {steps} is too small (allowed: >= {MIN_STEPS})")
+    if steps > MAX_STEPS:
+        raise InputError(f"geometry: --steps {steps} is too large (allowed: {MIN_STEPS} .. "
+                         f"{MAX_STEPS}, as for simulate; the chamber table grows with the steps)")
+    n_jobs = processes(check_n_jobs(n_jobs, "geometry: --n-jobs: "))
     data, where = read_design(design)
     if data.get("family") == "cchgp":
         return run_cchgp(design, data, where, out, steps, n_jobs)

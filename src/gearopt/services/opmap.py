@@ -12,6 +12,7 @@ cannot run is a row with its reason. ``map.csv`` holds one row per point (the su
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import time
@@ -30,7 +31,7 @@ from gearopt.services.simulate import (
     variant,
 )
 from gearopt.storage.atomic import atomic_path, write_text
-from gearopt.storage.execution import executor
+from gearopt.storage.execution import check_n_jobs, check_scheduler, executor, processes
 
 #: the summary keys of every row of map.csv (then the mechanics keys)
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
@@ -113,6 +114,12 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
     import pandas as pd
 
     out = Path(out)
+    check_n_jobs(n_jobs, "map: --n-jobs: ")
+    if execution is not None and getattr(execution, "backend", "loky") == "dask":
+        check_scheduler(execution.scheduler, "map: --scheduler")
+        if getattr(execution, "workers", 1) == -1:          # --n-jobs -1: every core
+            execution = copy.copy(execution)
+            execution.workers = processes(-1)
     spec = map_spec(prep, speeds, pressures)
     if resume:
         f = out / "map.json"
@@ -123,14 +130,14 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
             raise InputError(f"map: --resume {out}: the folder holds another map (grid or "
                              "input differ); start a new folder")
     else:
-        check_out(out)
+        check_out(out, "map")
         for speed in speeds:                      # every point checked before any work
             for dp in pressures:
                 _point_prep(prep, speed, dp)
     out.mkdir(parents=True, exist_ok=True)
     (out / "points").mkdir(exist_ok=True)
     t0 = time.perf_counter()
-    table = table_in(out / "geometry.npz", prep, n_jobs, "map geometry")
+    table = table_in(out / "geometry.npz", prep, processes(n_jobs), "map geometry")
     write_text(out / "map.json", json.dumps({"spec": spec, "status": "running"}, indent=2))
     tasks, done = [], []
     for i, speed in enumerate(speeds):

@@ -24,8 +24,15 @@ from gearmodel.profiles import cchgp, cosine
 from gearmodel.profiles.cutting import cut_involute_gear
 from gearmodel.profiles.outline import gear_outline, tooth_outline
 from gearopt.errors import InputError
-from gearopt.inputs.profile import DEFAULT_STEPS, EXTENSIONS, GENERATORS, MIN_STEPS, PARTS
-from gearopt.storage.atomic import atomic_path
+from gearopt.inputs.profile import (
+    DEFAULT_STEPS,
+    EXTENSIONS,
+    GENERATORS,
+    MAX_STEPS,
+    MIN_STEPS,
+    PARTS,
+)
+from gearopt.storage.atomic import atomic_path, check_writable
 
 
 def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
@@ -39,9 +46,7 @@ def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
         raise InputError(f"profile: unknown generator '{generator}' (allowed: {', '.join(GENERATORS)})")
     if part not in PARTS:
         raise InputError(f"profile: unknown part '{part}' (allowed: {', '.join(PARTS)})")
-    steps = int(steps)
-    if steps < MIN_STEPS:
-        raise InputError(f"profile: --steps {steps} is too small (allowed: >= {MIN_STEPS})")
+    steps = check_steps(steps)
     args = (pair.teeth, pair.profile_shift, pair.addendum, pair.dedendum, pair.alpha_d,
             pair.alpha_c, pair.rho_d, pair.rho_c)
     if generator == "analytic":
@@ -54,6 +59,19 @@ def outline_mm(pair, generator="analytic", steps=DEFAULT_STEPS, part="gear"):
         pts = np.asarray(cut.gear.exterior.coords) if part == "gear" else cut.tooth
     closed = part == "gear"
     return np.asarray(pts, dtype=float) * (pair.module * 1e3), closed
+
+
+def check_steps(steps):
+    """``int(steps)`` if it is a count of cutter positions from :data:`MIN_STEPS` to
+    :data:`MAX_STEPS` (simulate's limit); otherwise an :class:`InputError` naming ``--steps``."""
+    steps = int(steps)
+    if steps < MIN_STEPS:
+        raise InputError(f"profile: --steps {steps} is too small (allowed: >= {MIN_STEPS})")
+    if steps > MAX_STEPS:
+        raise InputError(f"profile: --steps {steps} is too large (allowed: {MIN_STEPS} .. "
+                         f"{MAX_STEPS}, as for simulate; the cutting generator's memory grows "
+                         "with the steps)")
+    return steps
 
 
 def family_outline_mm(data, where):
@@ -79,11 +97,11 @@ def check_out(path, overwrite):
     if ext not in EXTENSIONS:
         raise InputError(f"profile: --out '{path}': unknown extension '{path.suffix}' "
                          f"(allowed: {', '.join(EXTENSIONS)})")
+    if path.is_dir():
+        raise InputError(f"profile: --out '{path}' is a folder (allowed: a .csv or .dxf file)")
     if path.exists() and not overwrite:
         raise InputError(f"profile: --out '{path}' exists (use --overwrite to replace it)")
-    if path.is_dir():
-        raise InputError(f"profile: --out '{path}' is a folder")
-    return path, ext
+    return check_writable(path, "profile: --out"), ext
 
 
 def write_csv(path, pts):
@@ -121,8 +139,7 @@ def write_profile(design, out, generator="analytic", steps=DEFAULT_STEPS, part="
     extension); returns ``(path, points, closed)``. Bad input raises :class:`InputError`."""
     steps = DEFAULT_STEPS if steps is None else steps
     path, ext = check_out(out, overwrite)
-    if int(steps) < MIN_STEPS:
-        raise InputError(f"profile: --steps {int(steps)} is too small (allowed: >= {MIN_STEPS})")
+    check_steps(steps)
     data, _ = read_design(design)
     if data.get("family") in ("cosine", "cchgp"):
         if generator != "analytic" or part != "gear":

@@ -38,7 +38,8 @@ from gearopt.inputs.simulation import SimulationFile, is_simulation_data, valida
 from gearopt.inputs.simulation_si import first_line, load_table, prepare, to_si
 from gearopt.reports.mechanics import casing_views
 from gearopt.reports.simulation import build_report
-from gearopt.storage.atomic import atomic_path, write_text
+from gearopt.storage.atomic import atomic_path, check_writable, write_text
+from gearopt.storage.execution import check_n_jobs, processes
 
 
 def run_errors():
@@ -166,12 +167,15 @@ def apply_overrides(data, values):
     return out
 
 
-def check_out(out):
+def check_out(out, command="simulate"):
+    """``Path(out)``: a new (or empty) folder that can be written, checked before any work so
+    that a long run never ends unable to keep its results; ``command`` names the command in
+    the message (``simulate``, ``map``, ``ripple``)."""
     out = Path(out)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise InputError(f"simulate: --out '{out}' exists and is not empty (earlier results are "
+        raise InputError(f"{command}: --out '{out}' exists and is not empty (earlier results are "
                          "never overwritten)")
-    return out
+    return check_writable(out, f"{command}: --out", folder=True)
 
 
 # ----------------------------------------------------------------------------------------
@@ -266,9 +270,10 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
 
     Returns ``(result, table, geometry_s, sim_s, loads)``: ``loads`` are the
     :class:`gearmodel.mechanics.gear_loads.GearLoads` of the run (``None`` for a table without
-    force groups); their summary is ``result.metrics["mechanics"]``.
+    force groups); their summary is ``result.metrics["mechanics"]``. ``n_jobs`` (processes
+    of the chamber model) is checked first, with a campaign's rule (-1 or 1 .. 256).
     """
-
+    n_jobs = processes(check_n_jobs(n_jobs, "simulate: --n-jobs: "))
     geometry_seconds = 0.0
     if table is None:
         t0 = time.perf_counter()

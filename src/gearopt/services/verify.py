@@ -41,9 +41,10 @@ from gearopt.services.simulate import (
     simulate_prepared,
     variant,
 )
-from gearopt.storage.atomic import atomic_path
+from gearopt.inputs.simulation_si import first_line
+from gearopt.storage.atomic import atomic_path, check_writable
+from gearopt.storage.execution import check_n_jobs, executor
 from gearopt.storage.store import case_id
-from gearopt.storage.execution import executor
 
 #: the columns of verified.csv after the design and operating point
 VERIFIED_KEYS = ("volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rms_lpm",
@@ -51,6 +52,11 @@ VERIFIED_KEYS = ("volumetric_efficiency", "flow_ripple_p2p_lpm", "flow_ripple_rm
                  "min_chamber_pressure_bar", "max_gas_volume_fraction")
 #: the columns of verified.csv that place each design against the tip-width bound
 TIP_WIDTH_KEYS = ("pick_row", "case_id", "tip_width", "tip_width_mm", "tip_width_min")
+
+
+#: the columns a pick needs in ``selected.csv`` or ``pareto.csv`` (``alpha_c_deg`` and ``rho_c``
+#: default to the drive side's)
+PICK_COLUMNS = ("teeth", "x", "ha", "hb", "alpha_d_deg", "rho_d")
 
 
 def load_picks(run_dir, front=False):
@@ -68,7 +74,15 @@ def load_picks(run_dir, front=False):
     path = run_dir / name
     if not path.is_file():
         raise InputError(f"verify: {run_dir}: no {name}")
-    df = pd.read_csv(path)
+    try:
+        df = pd.read_csv(path)
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise InputError(f"verify: {path}: not a readable CSV ({first_line(exc)})") from None
+    need = PICK_COLUMNS + (("front",) if front else ())
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise InputError(f"verify: {path}: missing column{'s' if len(missing) > 1 else ''} "
+                         f"{', '.join(missing)} (needed: {', '.join(need)})")
     df["pick_row"] = range(len(df))
     if front:
         df = df[df["front"].astype(str) == "global"]
@@ -176,10 +190,12 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
     (``section4.4-overlap``, ``section4.4`` or ``none``), recorded in the ``grooves`` column.
     Returns the frame."""
     run_dir = Path(run_dir)
+    check_n_jobs(n_jobs, "verify: --n-jobs: ")
     out = Path(out) if out is not None else run_dir / "verified.csv"
     if out.exists():
         raise InputError(f"verify: {out} exists (earlier results are never overwritten); give "
                          "--out NEW.csv")
+    check_writable(out, "verify: --out")
     family, picks = load_picks(run_dir, front)
     bounds = campaign_tip_widths(run_dir)
     sizing = dict(sizing or {})

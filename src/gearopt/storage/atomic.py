@@ -7,6 +7,8 @@ import os
 import tempfile
 from pathlib import Path
 
+from gearopt.errors import InputError
+
 
 @contextlib.contextmanager
 def atomic_path(path):
@@ -33,6 +35,36 @@ def write_text(path, text):
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(path)
+
+
+def check_writable(path, what, folder=False):
+    """Refuse with an :class:`InputError` an output ``path`` that cannot be written, before any
+    work starts: ``what`` names the option or field (``"simulate: --out"``, ``"output"``).
+
+    ``path`` is a file (``folder=False``: not an existing folder) or a folder (``folder=True``:
+    not an existing file); the nearest existing folder on its way must take a new entry, which
+    is tried with a temporary folder that is removed at once, so nothing is left behind (a
+    read-only or virtual file system such as ``/sys`` or ``/proc`` refuses it even to root).
+    Returns ``Path(path)``.
+    """
+    path = Path(path)
+    allowed = "a folder that can be written" if folder else "a file in a folder that can be written"
+    if folder and path.exists() and not path.is_dir():
+        raise InputError(f"{what} '{path}' is a file, not a folder (allowed: {allowed})")
+    if not folder and path.is_dir():
+        raise InputError(f"{what} '{path}' is a folder (allowed: {allowed})")
+    anchor = path if folder and path.is_dir() else path.parent
+    while not anchor.exists() and anchor != anchor.parent:
+        anchor = anchor.parent
+    if not anchor.is_dir():
+        raise InputError(f"{what} '{path}': '{anchor}' is a file, not a folder (allowed: "
+                         f"{allowed})")
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".gearopt-write-check-", dir=anchor))
+    except OSError as exc:
+        raise InputError(f"{what} '{path}': cannot write in '{anchor}' "
+                         f"({exc.strerror or exc}; allowed: {allowed})") from None
+    return path
 
 
 def new_run_dir(parent, name):
