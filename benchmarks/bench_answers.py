@@ -5,8 +5,8 @@ python benchmarks/bench_answers.py [--files NAME ...] [--steps N] [--n-jobs 2]
 
 For each file of ``campaigns/simulations`` (all by default) the table is built once, then the
 run is simulated with ``solver.kernel: numpy`` and ``compiled`` (the file's own solver
-settings). Prints per file: the kernel actually used (micro-motion and the lateral films run
-the numpy model with either setting until they are compiled), the seconds of each, the
+settings); the files with the lateral films or the dynamic cavitation model run the numpy
+model with either setting and are listed, not run. Prints per file: the seconds of each, the
 difference in eta_v and the largest relative difference in each group of the summary: ripple
 (flow and pressure, peak-to-peak and RMS), chamber peaks (maximum and minimum chamber
 pressure), flows (mean outlet, inlet, drained), forces (the ``mechanics`` block: axial forces,
@@ -45,6 +45,11 @@ def one(path, steps):
     from gearopt.services.simulate import build_table, prepare_with_options, simulate_prepared
 
     prep, _ = prepare_with_options(path, {"steps": steps})
+    compiled = (prep.lateral is None or not prep.lateral.on) and prep.options.cavitation == "static"
+    if not compiled:
+        # the lateral films and the dynamic cavitation model run the numpy model with either
+        # setting: the same code, nothing to compare
+        return path.stem, False, None
     table = build_table(prep)
     out = {}
     for kernel in ("numpy", "compiled"):
@@ -52,9 +57,7 @@ def one(path, steps):
         t0 = time.perf_counter()
         res = simulate_prepared(p, table)[0]
         out[kernel] = (flat(res.metrics), time.perf_counter() - t0)
-    compiled = (prep.mechanics is None or not prep.mechanics.micromotion) and not (
-        prep.lateral is not None and prep.lateral.on) and prep.options.cavitation == "static"
-    return path.stem, compiled, out
+    return path.stem, True, out
 
 
 def compare(a, b):
@@ -81,11 +84,15 @@ def main():
     rows = Parallel(n_jobs=args.n_jobs)(delayed(one)(p, args.steps) for p in paths)
     ok = True
     for name, compiled, out in rows:
+        if out is None:
+            print(f"{name:32s} numpy model with either kernel (lateral films or dynamic "
+                  "cavitation): not compared")
+            continue
         (a, sa), (b, sb) = out["numpy"], out["compiled"]
         d_eta, worst = compare(a, b)
         good = d_eta <= 1e-4 and all(v <= 5e-3 for v in worst.values())
         ok &= good
-        print(f"{name:32s} {'compiled' if compiled else 'numpy   '}  numpy {sa:6.1f} s  "
+        print(f"{name:32s} numpy {sa:6.1f} s  "
               f"compiled {sb:6.1f} s  eta_v {d_eta:.1e}  "
               + "  ".join(f"{g} {v:.1e}" for g, v in worst.items())
               + ("" if good else "  MISSED"))

@@ -13,7 +13,9 @@ periodic state on the search grid. Prints both and their ratio.
 ``--kernels`` evaluates the same candidates with the simulator's numpy model
 (``solver.kernel: numpy``, the code before the compiled kernels) and its compiled kernels,
 one after the other in this process, and prints the seconds per candidate of each and their
-ratio.
+ratio. Measured (``grooves_gear1.yaml``, 728-step search grid, warm start, two candidates, a
+loaded machine): 57.7 s per candidate with the numpy model, 2.7 s compiled (21x), the flow
+ripple RMS of each candidate the same to 2e-4 of its value.
 """
 import argparse
 import dataclasses

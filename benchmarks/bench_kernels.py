@@ -21,6 +21,22 @@ sampling of the revolution, the periodicity test).
 until they are compiled: the ratio shows it). ``--judge`` times a new geometry judged end to
 end on the compiled kernel: Ref 2 spur's chamber table on its grid plus its periodic state at
 2000 rpm / 200 bar from the default start (default solver settings), goal <= 15 s on a core.
+
+Measured on the development machine (2 cores, the other core busy), 1452 steps, 3 revolutions:
+
+==============================  ==========  =============  ========  ====================
+case                            numpy s/rev compiled s/rev ratio     largest change
+==============================  ==========  =============  ========  ====================
+ref2-helical-rt                 6.74        0.34           20.0x     eta_v 1.7e-7, 0.09 %
+ref2-spur-vt                    15.27       0.53           28.9x     eta_v 9.6e-8, 0.25 %
+ref2-helical-rt-micromotion     13.26       1.30           10.2x     eta_v 7.2e-9, 0.03 %
+==============================  ==========  =============  ========  ====================
+
+Compiled, a right-hand side costs 13-15 us (fixed gears) or 42 us (micro-motion) against
+345-600 us; the rest of a compiled revolution is the numpy sampling of the revolution's
+output (0.05-0.12 s with fixed gears, 0.58 s with moving gears, where it is now 45 % of the
+time). A new geometry judged end to end: table 2.3 s + periodic state 2.1 s (3 revolutions)
+= 4.4 s. The lateral films are not compiled: their ratio is about 1.
 """
 import argparse
 import dataclasses
@@ -101,15 +117,20 @@ def simulate(prep, table, kernel):
 
 def report(label, prep, table, kernel, res, spr, counts):
     m = res.metrics
+    print(f"  {label:>8}: {spr:7.2f} s/rev  eta_v {m['volumetric_efficiency']:.6f}  flow ripple "
+          f"{m['flow_ripple_p2p_lpm']:.3f} L/min p2p  pressure ripple "
+          f"{m['pressure_ripple_p2p_bar']:.4f} bar p2p  max {m['max_chamber_pressure_bar']:.1f} "
+          f"bar")
+    if prep.lateral is not None and prep.lateral.on:
+        # the films integrate film step by film step: their right-hand side exists inside
+        # that loop only (gearmodel.simulation.lateral.integrate_with_films)
+        print("            per revolution: the films' split is printed by bench_films.py")
+        return
     rhs, jac, lu = call_costs(with_kernel(prep, kernel), table, res.final_state)
     parts = {"rhs": counts["ode_rhs_calls"] * rhs, "jacobian": counts["ode_jacobians"] * jac,
              "lu": counts["ode_factorizations"] * lu}
     rest = spr - sum(parts.values())
     steps = f"{counts['ode_steps']:.0f} steps, " if counts["ode_steps"] else ""
-    print(f"  {label:>8}: {spr:7.2f} s/rev  eta_v {m['volumetric_efficiency']:.6f}  flow ripple "
-          f"{m['flow_ripple_p2p_lpm']:.3f} L/min p2p  pressure ripple "
-          f"{m['pressure_ripple_p2p_bar']:.4f} bar p2p  max {m['max_chamber_pressure_bar']:.1f} "
-          f"bar")
     print(f"            per revolution: {steps}{counts['ode_rhs_calls']:.0f} rhs x "
           f"{rhs * 1e6:.1f} us = {parts['rhs']:.2f} s, {counts['ode_jacobians']:.0f} Jacobians x "
           f"{jac * 1e6:.0f} us = {parts['jacobian']:.2f} s, {counts['ode_factorizations']:.0f} "
@@ -169,9 +190,11 @@ def main():
     if args.lateral_reynolds:
         cases.append("ref2-helical-rt-films")
     t = time.perf_counter()
-    warm = prepared("ref2-spur-vt", 88, 1)
-    execute(with_kernel(warm, "compiled"), build_table(warm))
-    print(f"compiled kernels loaded in {time.perf_counter() - t:.1f} s (a small run)")
+    for case in ["ref2-spur-vt"] + (["ref2-helical-rt-micromotion"] if args.micromotion else []):
+        warm = prepared(case, 88, 1)
+        execute(with_kernel(warm, "compiled"), build_table(warm))
+    print(f"compiled kernels loaded (compiled once after an install) in "
+          f"{time.perf_counter() - t:.1f} s (small runs)")
     ratios = {case: compare(case, args.steps, args.revolutions) for case in cases}
     if args.judge:
         judge(args.steps)

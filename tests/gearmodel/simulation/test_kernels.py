@@ -11,7 +11,7 @@ import pytest
 
 from gearmodel import fluid as fl
 from gearmodel import grooves as gr
-from gearmodel.chambers.table import cchgp_table, involute_table
+from gearmodel.chambers.table import involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.errors import InputError
 from gearmodel.fluid.table import TabulatedFluid
@@ -97,16 +97,6 @@ def _ref2_spur(steps=220, center_distance=31.79e-3):
 @pytest.fixture(scope="module")
 def spur():
     return _ref2_spur()
-
-
-@pytest.fixture(scope="module")
-def ref3(design_data):
-    d = design_data("ref3")
-    return cchgp_table(d["teeth"], np.radians(d["transverse_pressure_angle_deg"]),
-                       d["transverse_module_mm"] * 1e-3, d["width_mm"] * 1e-3,
-                       np.radians(d["helix_angle_deg"]), n_steps=160,
-                       casing_radius=d["casing_radius_mm"] * 1e-3,
-                       opening_angle=np.radians(d["casing_opening_start_deg"]), n_jobs=2)
 
 
 def _run(table, grooves, circuit="VT", **options):

@@ -15,7 +15,7 @@ import pytest
 
 from gearmodel import fluid as fl
 from gearmodel import grooves as gr
-from gearmodel.chambers.table import cchgp_table, involute_table
+from gearmodel.chambers.table import involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.network.settings import LeakageSettings
 from gearmodel.simulation.inputs import Conditions, Physics, Pump
@@ -170,16 +170,6 @@ def test_restriction_termination_against_volume_termination(coarse):
     assert rt.metrics["mean_delivery_pressure_bar"] == pytest.approx(201.0, rel=0.01)
     assert rt.metrics["pressure_ripple_p2p_bar"] > vt.metrics["pressure_ripple_p2p_bar"]
     assert rt.metrics["flow_ripple_p2p_lpm"] < vt.metrics["flow_ripple_p2p_lpm"]
-
-
-@pytest.fixture(scope="module")
-def ref3(design_data):
-    d = design_data("ref3")
-    return cchgp_table(d["teeth"], np.radians(d["transverse_pressure_angle_deg"]),
-                       d["transverse_module_mm"] * 1e-3, d["width_mm"] * 1e-3,
-                       np.radians(d["helix_angle_deg"]), n_steps=160,
-                       casing_radius=d["casing_radius_mm"] * 1e-3,
-                       opening_angle=np.radians(d["casing_opening_start_deg"]), n_jobs=2)
 
 
 @pytest.mark.slow
