@@ -9,72 +9,116 @@ peak-to-peak (sampled and refined between samples, see
 :func:`gearmodel.kinematics.analytic.mean_flow` / :func:`~gearmodel.kinematics.analytic.flow_peak_to_peak`
 (single flank at the operating pitch radius ``a/2``).
 
-python benchmarks/bench_chambers.py --table [--steps 1452] [--repeat 3]
+python benchmarks/bench_chambers.py --table [--steps 1452] [--repeat 3] [--baseline REF]
 
 Issue 29: the geometry table of Ref 2 spur (:func:`gearmodel.chambers.table.involute_table`,
-one core) with today's pipeline (``method="reference"``: :mod:`gearmodel.chambers.reference`,
-the chamber model, force groups and outline packing as they were) and the fast one,
-interleaved in one process (best of ``--repeat`` after a warm-up), the ratio, and the largest
-difference of the table's variable volumes, volumes, rates, openings, relabel, hydraulic
-diameters, force groups and tip profile (relative to each array's largest value, as the
-golden-file test compares them).
+one core) built by the pipeline before the chamber speed-up and by this tree. The baseline's
+``src/`` (default ``ae308ce^``, the commit before the speed-up) is exported from git
+(``git archive REF src``) into a temporary folder; each repeat runs one build there in a fresh
+interpreter with ``PYTHONPATH=<tmp>/src`` (after a small warm-up build in the same process),
+which prints its seconds and saves its table (:meth:`GeometryTable.save`), interleaved with the
+same build in this process (after a warm-up). Printed: the best of ``--repeat`` of each, the
+ratio, and the largest difference between the two tables of the arrays the golden-file test
+compares (``tests/gearmodel/chambers/test_golden_table.py``: phi, variable volumes, kinematic
+flow, displacement, volumes, openings), relative to each array's largest value.
 
-Measured on the development machine (2 cores shared with other jobs, load 3.5, so both
-numbers are inflated alike): ``ref2-spur table, 1452 steps, 1 core: reference 5.47 s, fast
-2.14 s, ratio 2.56x (best of 3); largest difference 1.1e-11 of the array's largest value
-(kinematic_flow)``. Before the change the same table took 8.4 s in a fresh process and 8.0 s
-warm on a quieter machine (``chamber_areas`` 7.3 s of it: 3.0 s evaluating every window
-phase, 3.5 s overlaying the variable areas and openings step by step, 0.6 s bisecting the
-Rule 2 switches); the original code run in separate processes alongside took 5.8-6.9 s
-against 2.3-2.9 s for the new one.
+Measured on the development machine (2 cores shared with other jobs, load 6.5-7.5, so both
+numbers are inflated and noisy): ``ref2-spur table, 1452 steps, 1 core: baseline ae308ce^
+7.38 s, this tree 2.72 s, ratio 2.71x (best of 3); largest difference 1.1e-11 of the array's
+largest value (kinematic_flow)`` (``--repeat 1`` at load 8: 6.55 s against 3.41 s, 1.92x).
+When the change was made (load 3.5), against the old pipeline then kept in the tree: 5.47 s
+against 2.14 s, 2.56x, the same 1.1e-11. Before the change the same table took 8.4 s in a fresh
+process and 8.0 s warm on a quieter machine (``chamber_areas`` 7.3 s of it: 3.0 s evaluating
+every window phase, 3.5 s overlaying the variable areas and openings step by step, 0.6 s
+bisecting the Rule 2 switches); the original code run in separate processes alongside took
+5.8-6.9 s against 2.3-2.9 s for the new one.
 """
 import argparse
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 from gearmodel.chambers.revolution import chamber_areas
-from gearmodel.chambers.table import involute_table
+from gearmodel.chambers.table import GeometryTable, involute_table
 from gearmodel.data.design_files import load_design
 from gearmodel.kinematics.analytic import flow_peak_to_peak, mean_flow
 from gearmodel.kinematics.numerical import kinematic_flow, ripple_harmonic
 from gearmodel.meshing.contact import dual_flank_pitch_radius
 from gearmodel.profiles.involute import addendum_radius
 
+# the baseline's src exported with git archive, as for the start-up time (this folder is on
+# sys.path when the script runs)
+from bench_startup import _export
+
 CASES = [("ref2-spur", 31.79, True), ("ref2-spur", 32.01, False), ("ref1", 33.36, False)]
+#: the commit before the chamber speed-up (ae308ce)
+DEFAULT_BASELINE = "ae308ce^"
+#: one table build in the baseline's interpreter: warm-up, timed build, seconds, saved table
+BASELINE_BUILD = """
+import os, sys, time
+import gearmodel
+assert gearmodel.__file__.startswith(os.environ["PYTHONPATH"]), gearmodel.__file__
+from gearmodel.chambers.table import involute_table
+from gearmodel.data.design_files import load_design
+design, steps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+p = load_design(design)
+involute_table(p, n_steps=2 * p.teeth * 6, n_jobs=1)
+t = time.perf_counter()
+table = involute_table(p, n_steps=steps, n_jobs=1)
+print(time.perf_counter() - t)
+table.save(out)
+"""
 
 
 def _table_arrays(t):
-    """The arrays of a geometry table that the golden-file test compares, and a few more."""
-    out = {"var_in": t.var_in, "var_out": t.var_out, "kinematic_flow": t.kinematic_flow,
-           "tip1": t.tip1, "tip2": t.tip2}
-    for group in ("volumes", "rates", "openings", "relabel", "hydraulic", "forces",
-                  "tip_profile"):
-        out.update({f"{group}.{k}": np.asarray(v, dtype=float)
-                    for k, v in getattr(t, group).items()})
+    """The arrays of a geometry table that the golden-file test compares
+    (``tests/gearmodel/chambers/test_golden_table.py``)."""
+    out = {"phi": t.phi, "var_in": t.var_in, "var_out": t.var_out,
+           "kinematic_flow": t.kinematic_flow, "displacement": np.array(t.displacement)}
+    out.update({f"volume_{k}": v for k, v in t.volumes.items()})
+    out.update({f"opening_{k}": v for k, v in t.openings.items()})
     return out
 
 
-def bench_table(steps, repeat, design="ref2-spur"):
-    """Seconds of the geometry table of ``design`` at ``steps`` steps on one core with the
-    reference and the fast chamber pipeline (interleaved, best of ``repeat``), their ratio
-    and the largest relative difference of the tables."""
+def _baseline_build(src, design, steps, out):
+    """Seconds of one table build by the baseline ``src`` (a fresh interpreter), table saved
+    to ``out``."""
+    env = {**os.environ, "PYTHONPATH": str(src)}
+    run = subprocess.run([sys.executable, "-c", BASELINE_BUILD, design, str(steps), str(out)],
+                         env=env, capture_output=True, text=True)
+    if run.returncode:
+        raise RuntimeError(f"the baseline build failed:\n{run.stderr}")
+    return float(run.stdout.split()[-1])
+
+
+def bench_table(steps, repeat, baseline=DEFAULT_BASELINE, design="ref2-spur"):
+    """Seconds of the geometry table of ``design`` at ``steps`` steps on one core by the
+    ``baseline`` commit's pipeline (fresh interpreters) and this tree's (this process),
+    interleaved, best of ``repeat``; their ratio and the largest relative difference of the
+    tables."""
     p = load_design(design)
-    for method in ("reference", "fast"):                   # warm-up: imports, caches
-        involute_table(p, n_steps=2 * p.teeth * 6, n_jobs=1, method=method)
-    best = {"reference": np.inf, "fast": np.inf}
-    tables = {}
-    for _ in range(repeat):
-        for method in ("reference", "fast"):
+    involute_table(p, n_steps=2 * p.teeth * 6, n_jobs=1)         # warm-up: imports, caches
+    best = {"baseline": np.inf, "tree": np.inf}
+    with tempfile.TemporaryDirectory() as tmp:
+        src = _export(baseline, Path(tmp))
+        saved = Path(tmp) / "baseline-table.npz"
+        for _ in range(repeat):
+            best["baseline"] = min(best["baseline"], _baseline_build(src, design, steps, saved))
             t = time.perf_counter()
-            tables[method] = involute_table(p, n_steps=steps, n_jobs=1, method=method)
-            best[method] = min(best[method], time.perf_counter() - t)
-    ref, new = _table_arrays(tables["reference"]), _table_arrays(tables["fast"])
-    worst = max(((float(np.nanmax(np.abs(new[k] - ref[k])))
-                  / max(float(np.nanmax(np.abs(ref[k]))), 1e-300), k) for k in ref),
+            table = involute_table(p, n_steps=steps, n_jobs=1)
+            best["tree"] = min(best["tree"], time.perf_counter() - t)
+        old = _table_arrays(GeometryTable.load(saved))
+    new = _table_arrays(table)
+    worst = max(((float(np.nanmax(np.abs(new[k] - old[k])))
+                  / max(float(np.nanmax(np.abs(old[k]))), 1e-300), k) for k in old),
                 default=(0.0, ""))
-    print(f"{design} table, {steps} steps, 1 core: reference {best['reference']:.2f} s, "
-          f"fast {best['fast']:.2f} s, ratio {best['reference'] / best['fast']:.2f}x "
+    print(f"{design} table, {steps} steps, 1 core: baseline {baseline} {best['baseline']:.2f} s, "
+          f"this tree {best['tree']:.2f} s, ratio {best['baseline'] / best['tree']:.2f}x "
           f"(best of {repeat}); largest difference {worst[0]:.1e} of the array's largest "
           f"value ({worst[1]})", flush=True)
 
@@ -84,12 +128,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--steps", type=int, nargs="*", default=None)
     ap.add_argument("--table", action="store_true",
-                    help="time the Ref 2 spur geometry table, reference vs fast pipeline")
+                    help="time the Ref 2 spur geometry table, baseline commit vs this tree")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--baseline", default=DEFAULT_BASELINE,
+                    help="git ref of the baseline pipeline (--table)")
     args = ap.parse_args()
     if args.table:
         for n in args.steps or [1452]:
-            bench_table(n, args.repeat)
+            bench_table(n, args.repeat, args.baseline)
         return
     args.steps = args.steps or [500, 1000, 3600]
     for name, a_mm, dual in CASES:

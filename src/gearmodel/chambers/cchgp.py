@@ -164,16 +164,14 @@ class TransverseChambers:
         return self.result.geometry.teeth
 
 
-def transverse_chambers(teeth, pressure_angle, n_steps=480, geometry=None, n_jobs=1,
-                        method="fast", **kwargs):
+def transverse_chambers(teeth, pressure_angle, n_steps=480, geometry=None, n_jobs=1, **kwargs):
     """Transverse area curves of the CCHGP pair (Section 3.3.2) over one revolution.
 
     ``n_steps`` should be a multiple of ``2N`` (the zero-area phases of both gears on the grid,
-    the variable areas computed over one pitch). ``method`` goes to
-    :func:`gearmodel.chambers.revolution.chamber_areas`, ``kwargs`` to :func:`pair_geometry`.
+    the variable areas computed over one pitch). ``kwargs`` go to :func:`pair_geometry`.
     """
     g = geometry or pair_geometry(teeth, pressure_angle, **kwargs)
-    r = chamber_areas(None, n_steps=n_steps, geometry=g, n_jobs=n_jobs, method=method)
+    r = chamber_areas(None, n_steps=n_steps, geometry=g, n_jobs=n_jobs)
     s1, m1 = sealing_phases(r.area1, r.phi)
     s2, m2 = sealing_phases(r.area2, r.phi)
     return TransverseChambers(r, s1, s2, m1, m2)

@@ -736,7 +736,7 @@ def _drop_overlap_lobes(dcs, X1, X2):
     running from it along one outline and back along the other, passes the second crossing
     twice: a bow-tie whose small lobe is the overlap. An invalid ring broke every later
     overlay (GEOS ``TopologyException: side location conflict`` / ``found non-noded
-    intersection`` in the variable-area union of :func:`gearmodel.chambers.reference.var_chunk`).
+    intersection`` in the variable-area overlays of :mod:`gearmodel.chambers.ports`).
 
     The DC is the fluid the ring encloses: its ``make_valid`` faces less those inside both
     gears (an overlap's interior lies inside both outlines) and less hairline faces between an

@@ -7,8 +7,7 @@ other gear nor the other gear's DCs across the segments cover is found once
 (:func:`leftover_areas`: a few small pieces beyond the segments); per step the variable areas
 are those pieces less any other DC near them (:func:`step_areas`, each piece overlaid only
 inside its bounding box). The straightforward overlay of whole sectors, DCs and gears per step
-is :func:`gearmodel.chambers.reference.var_chunk`; both give the same areas to 1e-11 of the
-variable areas (:data:`_OFFSET`)."""
+that this replaced gave the same areas to 1e-11 of the variable areas (:data:`_OFFSET`)."""
 
 from __future__ import annotations
 
@@ -18,30 +17,6 @@ from shapely.geometry import Point, Polygon, box
 
 from gearmodel.chambers.openings import classify_openings
 from gearmodel.chambers.placement import OVERLAY_GRID
-from gearmodel.profiles.planar import rotation_matrix
-
-
-def _ring_parts(poly):
-    """Exterior and interior rings of a polygon (or multipolygon parts) as coordinate arrays."""
-    out = []
-    for p in shapely.get_parts(poly):
-        out.append((np.asarray(p.exterior.coords), [np.asarray(r.coords) for r in p.interiors]))
-    return out
-
-
-def _rotated_poly(parts, theta, center):
-    R = rotation_matrix(theta)
-    c = np.asarray(center)
-    polys = []
-    for ext, holes in parts:
-        polys.append(Polygon((ext - c) @ R.T + c, [(h - c) @ R.T + c for h in holes]))
-    return polys[0] if len(polys) == 1 else shapely.MultiPolygon(polys)
-
-
-def _rotate_many(poly, thetas, center):
-    parts = _ring_parts(poly)
-    return np.array([_rotated_poly(parts, t, center) for t in thetas], dtype=object)
-
 
 #: ring teeth of the other gear, about the tooth in a DC's space (ring tooth 1), that
 #: :func:`leftover_areas` takes as the part of that gear which can reach the DC's sector (the

@@ -3,9 +3,7 @@ switching, Rule 5 clipping and the evaluation over the angle grid.
 
 The deformed DCs are built only where Rule 2 can need them: from the middle of the mesh
 outwards on either side of each DC until its first Rule 2 switch (:class:`_WindowDC`), the
-phases beyond it being undeformed whatever their deformed shape. The straightforward
-pipeline that builds every phase of the window is :mod:`gearmodel.chambers.reference`
-(``method="reference"``)."""
+phases beyond it being undeformed whatever their deformed shape."""
 
 from __future__ import annotations
 
@@ -40,7 +38,7 @@ def _transition_mask(psi_sorted, crit, mid):
 
 def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
                   opening_angle=np.pi / 3, n_involute=150, n_fillet=40, contact="auto",
-                  window=None, geometry=None, n_jobs=1, method="fast"):
+                  window=None, geometry=None, n_jobs=1):
     """DC, variable and segment data over one revolution (Sections 3.2-3.4).
 
     Parameters
@@ -63,23 +61,11 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
         Reuse a built geometry.
     n_jobs : int
         Processes (joblib) for the per-step variable-area computation.
-    method : {"fast", "reference"}
-        ``"reference"`` runs the straightforward pipeline of
-        :mod:`gearmodel.chambers.reference` (every phase of the window built, every step
-        overlaid from scratch; for the benchmark and the tests). Both give the same result
-        within the golden-file tolerances.
 
     Returns
     -------
     ChamberResult
     """
-    if method == "reference":
-        from gearmodel.chambers.reference import chamber_areas as reference
-
-        return reference(pair, n_steps, center_distance, casing_radius, opening_angle,
-                         n_involute, n_fillet, contact, window, geometry, n_jobs)
-    if method != "fast":
-        raise ValueError(f"method must be 'fast' or 'reference', not {method!r}")
     g = geometry or ChamberGeometry.from_pair(pair, center_distance, casing_radius, opening_angle,
                                               n_involute, n_fillet, contact)
     z = g.teeth

@@ -541,7 +541,7 @@ def _extras(result):
 
 
 def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
-                   opening_angle=np.pi / 3, n_jobs=1, outlines=True, method="fast"):
+                   opening_angle=np.pi / 3, n_jobs=1, outlines=True):
     """Geometry table of an involute spur or helical pair (Sections 3.2-3.3.1, Table 5).
 
     Parameters
@@ -559,9 +559,6 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
         Processes for the chamber model.
     outlines : bool
         Store the DC outlines (needed for relief grooves, Eq 191).
-    method : {"fast", "reference"}
-        Chamber-model pipeline (:func:`gearmodel.chambers.revolution.chamber_areas`); the
-        reference one is kept for the benchmark and the tests.
     """
     if pair.module is None or pair.width is None:
         raise ValueError("the pair needs 'module' and 'width' for a geometry table")
@@ -576,21 +573,13 @@ def involute_table(pair, n_steps=None, center_distance=None, casing_radius=None,
         casing_radius = float(f"{default_casing_radius(ra) * m:.15g}")
     rc = float(casing_radius) / m
     result = chamber_areas(pair, n_steps=n, center_distance=a, casing_radius=rc,
-                           opening_angle=opening_angle, n_jobs=n_jobs, method=method)
-    return involute_table_from_chambers(pair, result, outlines=outlines, method=method)
+                           opening_angle=opening_angle, n_jobs=n_jobs)
+    return involute_table_from_chambers(pair, result, outlines=outlines)
 
 
-def involute_table_from_chambers(pair, transverse, outlines=True, method="fast"):
+def involute_table_from_chambers(pair, transverse, outlines=True):
     """:class:`GeometryTable` of an involute pair from its transverse
-    :class:`gearmodel.chambers.results.ChamberResult` (helical: integrated over the face, Eqs 71-75).
-
-    ``method="reference"`` takes the force groups and outlines with today's straightforward
-    code (:mod:`gearmodel.chambers.reference`; the same numbers), for the benchmark."""
-    ragged, groups_for_pair = _ragged, radial_groups_for_pair
-    if method == "reference":
-        from gearmodel.chambers import reference
-
-        ragged, groups_for_pair = reference.ragged, reference.radial_groups_for_pair
+    :class:`gearmodel.chambers.results.ChamberResult` (helical: integrated over the face, Eqs 71-75)."""
     m, H = float(pair.module), float(pair.width)
     n = len(transverse.phi)
     result = transverse
@@ -615,9 +604,9 @@ def involute_table_from_chambers(pair, transverse, outlines=True, method="fast")
     var_in, var_out = result.var_in * vol, result.var_out * vol
     out = {}
     if outlines:
-        out = {"dc1": ragged(transverse.dc_polygons(1, result.phi)),
-               "dc2": ragged(transverse.dc_polygons(2, result.phi))}
-    groups = groups_for_pair(pair, transverse)
+        out = {"dc1": _ragged(transverse.dc_polygons(1, result.phi)),
+               "dc2": _ragged(transverse.dc_polygons(2, result.phi))}
+    groups = radial_groups_for_pair(pair, transverse)
     g = transverse.geometry
     inputs = {"design": pair.name, "n_steps": n, "gear2_phase_rad": g.phase,
               "center_distance_m": c["center_distance"],
@@ -642,8 +631,7 @@ def involute_table_from_chambers(pair, transverse, outlines=True, method="fast")
 
 
 def cchgp_table(teeth, pressure_angle, transverse_module, width, helix_angle, n_steps=None,
-                casing_radius=None, opening_angle=np.pi / 3, n_jobs=1, outlines=True,
-                method="fast"):
+                casing_radius=None, opening_angle=np.pi / 3, n_jobs=1, outlines=True):
     """Geometry table of a continuous-contact helical pair (Sections 3.3.2, 5.5, Table 7).
 
     Parameters
@@ -657,14 +645,12 @@ def cchgp_table(teeth, pressure_angle, transverse_module, width, helix_angle, n_
         Helix angle at the pitch circle [rad] (``0 < Theta < 2 pi``).
     casing_radius : float, optional
         [m].
-    method : {"fast", "reference"}
-        Chamber-model pipeline (:func:`gearmodel.chambers.revolution.chamber_areas`).
     """
     m, z = float(transverse_module), int(teeth)
     n = default_steps(z) if n_steps is None else int(n_steps)
     rc = None if casing_radius is None else float(casing_radius) / m
     tc = transverse_chambers(z, pressure_angle, n_steps=n, casing_radius=rc,
-                             opening_angle=opening_angle, n_jobs=n_jobs, method=method)
+                             opening_angle=opening_angle, n_jobs=n_jobs)
     return cchgp_table_from_chambers(tc, pressure_angle, m, width, helix_angle,
                                      outlines=outlines)
 

@@ -369,6 +369,13 @@ class MicroMotion:
         :meth:`volume_rate`."""
         return self.blend.at(phi, st["distance"][:, 2], st["blend"])
 
+    def mid_distance(self, J):
+        """Centre distance [m] at mid-face (m,) of journal states ``J`` (8, m): the one
+        :meth:`geometry` blends the tables at (``state(...)["distance"][:, 2]`` without the
+        tip gaps)."""
+        X, Y = self.axes(J, [0.5 * self.H])                     # (2, m, 1)
+        return np.hypot(self.a + X[1, :, 0] - X[0, :, 0], Y[1, :, 0] - Y[0, :, 0])
+
     def volume_rate(self, geo, dvda, st, J_rate):
         """``geo`` with the volume rates [m^3/rad] of the centre distance's motion added:
         ``dV/da da/dt / omega`` with ``da/dt`` from the journal rates ``J_rate`` (8, m)."""

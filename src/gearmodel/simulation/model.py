@@ -122,7 +122,7 @@ class _Model:
         if journals is None or self.mech is None or self.mech.blend is None:
             return self.net.at(phi)
         J = np.broadcast_to(np.asarray(journals, dtype=float).reshape(8, -1), (8, cols))
-        return self.mech.geometry(phi, self.mech.state(phi, J))[0]
+        return self.mech.blend.at(phi, self.mech.mid_distance(J))[0]
 
     def pressures(self, t, y, geometry=None):
         """Node pressures [Pa] (S, m) of states ``y`` (S or more rows) at times ``t``.
