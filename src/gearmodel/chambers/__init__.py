@@ -29,12 +29,12 @@ if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports
     )
     from gearmodel.chambers.results import ChamberResult
     from gearmodel.chambers.revolution import chamber_areas
+    from gearmodel.chambers.helical import helical_hydraulic_diameters
     from gearmodel.chambers.table import (
         GeometryTable,
         cchgp_table,
         cchgp_table_from_chambers,
         default_steps,
-        helical_hydraulic_diameters,
         involute_table,
         involute_table_from_chambers,
         relabel_rates,

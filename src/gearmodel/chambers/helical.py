@@ -14,6 +14,12 @@ import dataclasses
 
 import numpy as np
 
+from gearmodel.hydraulics.openings import (
+    helical_opening_area,
+    helical_opening_perimeter,
+    hydraulic_diameter,
+)
+
 
 def axial_average(values, phi, rotation):
     """``(1/Theta) int_{phi - Theta/2}^{phi + Theta/2} A(phi') dphi'`` of a periodic curve (Eq 72).
@@ -82,3 +88,49 @@ def helical_result(result, rotation):
         var_in=axial_average(result.var_in, phi, rotation),
         var_out=axial_average(result.var_out, phi, rotation),
         mid=axial_average(mid, phi, rotation), **openings)
+
+
+def _periodic_interp(x, grid, values):
+    """Columns of ``values`` (n, N) on the uniform periodic ``grid`` at angles ``x``
+    (shape (M, N, ...): column ``k`` of ``values`` along axis 1)."""
+    n = len(grid)
+    u = np.mod(x - grid[0], 2.0 * np.pi) * (n / (2.0 * np.pi))
+    i0 = np.floor(u).astype(int) % n
+    w = u - np.floor(u)
+    cols = np.arange(values.shape[1]).reshape((1, -1) + (1,) * (x.ndim - 2))
+    return values[i0, cols] * (1.0 - w) + values[(i0 + 1) % n, cols] * w
+
+
+def helical_hydraulic_diameters(lengths, phi, rotation, module, width, n_z=17):
+    """Hydraulic diameters of helical radial openings (Eqs 194-198) [m], (n, N).
+
+    Parameters
+    ----------
+    lengths : ndarray (n, N)
+        Transverse opening length ``s(phi)`` of a Figure 57 segment [module units].
+    phi : ndarray (n,)
+        Uniform grid [rad].
+    rotation : float
+        Helix rotation ``Theta`` [rad] (0: spur, a rectangular slot).
+    module, width : float
+        [m].
+    n_z : int
+        Axial sections across the face.
+
+    Notes
+    -----
+    The opening at height ``z`` is the transverse one at ``phi + Theta (1/2 - z/H)``
+    (Eq 197); its area is ``int s dz`` and its perimeter (Eq 195) the two delimiting segment
+    lengths plus the two side curves, taken over the open part of the face only (Figure
+    112). The side curves of Eq 198 need the radial drift ``dr/dz`` of the segment end points,
+    which the partition lengths do not carry; it is neglected, so a side is the open axial
+    length (exact for spur gears, where ``D_h = 2 s H / (s + H)``).
+    """
+    z = np.linspace(0.0, width, n_z)
+    x = phi[:, None, None] + rotation * (0.5 - z[None, None, :] / width)   # (n, 1, nz)
+    x = np.broadcast_to(x, (len(phi), lengths.shape[1], n_z))
+    s = _periodic_interp(x, phi, lengths) * module                          # (n, N, nz)
+    flat = np.zeros(s.shape + (1,))
+    area = helical_opening_area(z, s)
+    perimeter = helical_opening_perimeter(z, flat, flat, segment_length=s)
+    return hydraulic_diameter(area, perimeter)

@@ -31,15 +31,10 @@ from gearmodel.chambers.cchgp import (
 )
 from gearmodel.chambers.cchgp import kinematic_flow as cchgp_kinematic_flow
 from gearmodel.chambers.forces import cchgp_groups, radial_groups_for_pair
-from gearmodel.chambers.helical import axial_average, helical_result
+from gearmodel.chambers.helical import axial_average, helical_hydraulic_diameters, helical_result
 from gearmodel.chambers.openings import interval_overlap
 from gearmodel.chambers.placement import default_casing_radius
 from gearmodel.chambers.revolution import chamber_areas
-from gearmodel.hydraulics.openings import (
-    helical_opening_area,
-    helical_opening_perimeter,
-    hydraulic_diameter,
-)
 from gearmodel.hydraulics.tip_gap import outline_recession
 from gearmodel.kinematics.numerical import central_difference, kinematic_flow
 from gearmodel.numerics import wrap_angle
@@ -48,7 +43,7 @@ from gearmodel.profiles.helical import helix_rotation
 from gearmodel.profiles.involute import addendum_radius
 
 __all__ = ["GeometryTable", "cchgp_table", "cchgp_table_from_chambers", "default_steps",
-    "helical_hydraulic_diameters", "involute_table", "involute_table_from_chambers",
+    "involute_table", "involute_table_from_chambers",
     "relabel_rates", "simulation_steps", "tip_angles", "tip_sealing", "tooth_dimensions"]
 
 #: format 2 adds ``tip_profile``; a format-1 file still loads (without it: the tip-gap law
@@ -482,52 +477,6 @@ def switch_fractions(psi, deformed, switch_phases, h):
     inside = (w >= -1e-9) & (w <= 1.0 + 1e-9)
     frac = np.where(inside[0], w[0], np.where(inside[1], w[1], np.nan))
     return np.where(cell, np.clip(frac, 0.0, 1.0), np.nan)
-
-
-def _periodic_interp(x, grid, values):
-    """Columns of ``values`` (n, N) on the uniform periodic ``grid`` at angles ``x``
-    (shape (M, N, ...): column ``k`` of ``values`` along axis 1)."""
-    n = len(grid)
-    u = np.mod(x - grid[0], 2.0 * np.pi) * (n / (2.0 * np.pi))
-    i0 = np.floor(u).astype(int) % n
-    w = u - np.floor(u)
-    cols = np.arange(values.shape[1]).reshape((1, -1) + (1,) * (x.ndim - 2))
-    return values[i0, cols] * (1.0 - w) + values[(i0 + 1) % n, cols] * w
-
-
-def helical_hydraulic_diameters(lengths, phi, rotation, module, width, n_z=17):
-    """Hydraulic diameters of helical radial openings (Eqs 194-198) [m], (n, N).
-
-    Parameters
-    ----------
-    lengths : ndarray (n, N)
-        Transverse opening length ``s(phi)`` of a Figure 57 segment [module units].
-    phi : ndarray (n,)
-        Uniform grid [rad].
-    rotation : float
-        Helix rotation ``Theta`` [rad] (0: spur, a rectangular slot).
-    module, width : float
-        [m].
-    n_z : int
-        Axial sections across the face.
-
-    Notes
-    -----
-    The opening at height ``z`` is the transverse one at ``phi + Theta (1/2 - z/H)``
-    (Eq 197); its area is ``int s dz`` and its perimeter (Eq 195) the two delimiting segment
-    lengths plus the two side curves, taken over the open part of the face only (Figure
-    112). The side curves of Eq 198 need the radial drift ``dr/dz`` of the segment end points,
-    which the partition lengths do not carry; it is neglected, so a side is the open axial
-    length (exact for spur gears, where ``D_h = 2 s H / (s + H)``).
-    """
-    z = np.linspace(0.0, width, n_z)
-    x = phi[:, None, None] + rotation * (0.5 - z[None, None, :] / width)   # (n, 1, nz)
-    x = np.broadcast_to(x, (len(phi), lengths.shape[1], n_z))
-    s = _periodic_interp(x, phi, lengths) * module                          # (n, N, nz)
-    flat = np.zeros(s.shape + (1,))
-    area = helical_opening_area(z, s)
-    perimeter = helical_opening_perimeter(z, flat, flat, segment_length=s)
-    return hydraulic_diameter(area, perimeter)
 
 
 def _extras(result):

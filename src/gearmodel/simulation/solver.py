@@ -49,6 +49,7 @@ from gearmodel.lubrication.films import LateralFilms
 from gearmodel.mechanics.micromotion import MicroMotion
 from gearmodel.network.builder import build_network
 from gearmodel.network.settings import LeakageSettings, PortSettings
+from gearmodel.simulation import kernels
 from gearmodel.simulation.inputs import Conditions, Physics, Pump
 from gearmodel.simulation.lateral import (
     CCHGP_FILMS_ON_JOURNALS,
@@ -362,7 +363,6 @@ def compiled_rhs(model, opt):
     model's sub-models allow it, else None (the numpy model)."""
     if opt.kernel != "compiled":
         return None
-    from gearmodel.simulation import kernels
     return kernels.CompiledModel(model) if kernels.supported(model) else None
 
 

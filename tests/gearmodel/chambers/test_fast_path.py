@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 import shapely
 
-from gearmodel.chambers.placement import ChamberGeometry, _nearest_points
+from gearmodel.chambers.placement import ChamberGeometry
+from gearmodel.chambers.polylines import nearest_points
 from gearmodel.chambers.revolution import _pair_phases, chamber_areas
 from gearmodel.data.design_files import load_design
 from gearmodel.numerics import wrap_angle
@@ -119,10 +120,10 @@ def test_nearest_points_are_those_of_shortest_line():
         B = g.placed(turns, 2, rows, g.ring[g._idx(tb, fb)])
         want = shapely.get_coordinates(shapely.shortest_line(shapely.linestrings(A),
                                                              shapely.linestrings(B)))
-        np.testing.assert_array_equal(_nearest_points(A, B).reshape(-1, 2), want)
+        np.testing.assert_array_equal(nearest_points(A, B).reshape(-1, 2), want)
     # crossing polylines: the first touching pair
     A = np.array([[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0], [3.0, 1.0]]])
     B = np.array([[[0.0, 1.0], [3.0, 0.0]]])
     want = shapely.get_coordinates(shapely.shortest_line(shapely.linestrings(A[0]),
                                                          shapely.linestrings(B[0])))
-    np.testing.assert_array_equal(_nearest_points(A, B).reshape(-1, 2), want)
+    np.testing.assert_array_equal(nearest_points(A, B).reshape(-1, 2), want)

@@ -164,7 +164,7 @@ def test_hydraulic_diameter_of_helical_openings():
     opening of constant length is the same slot; one that closes over part of the face
     (Figure 112) has a larger D_h than the slot of equal area (Figure 113: the rectangular
     approximation underestimates FG and CL)."""
-    from gearmodel.chambers.table import helical_hydraulic_diameters
+    from gearmodel.chambers.helical import helical_hydraulic_diameters
 
     n, m, H = 120, 2.89e-3, 0.03
     phi = 2 * np.pi * np.arange(n) / n

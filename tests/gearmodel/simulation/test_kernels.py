@@ -206,24 +206,33 @@ def test_compiled_and_numpy_simulations_agree(circuit):
         assert a[k] == pytest.approx(b[k], rel=5e-3), k
 
 
+def _moving_pump(steps, clearance=50e-6, metal_contact=0.999):
+    """Ref 2 helical at 31.79 mm in the 19.32 mm casing with Section 4.4 helical grooves and
+    micro-motion on 50 um journals: the tables at the nominal and the other centre distance
+    the journals allow (as ``ref2-helical-rt-micromotion`` builds them)."""
+    from gearmodel.mechanics.centre import centre_distances
+    from gearmodel.mechanics.micromotion import MechanicsSettings, dual_flank_distance
+
+    p = dataclasses.replace(load_design("ref2-helical"), center_distance=31.79e-3)
+    mech = MechanicsSettings(micromotion=True, clearance=clearance, metal_contact=metal_contact)
+
+    def build(pair):
+        t = involute_table(pair, n_steps=steps, casing_radius=19.32e-3, n_jobs=2)
+        layout = gr.helical_section44_layout(pair, t.rotation, eta=0.0)
+        return t, gr.lateral_openings(t, layout).as_dict(pair.module)
+
+    table, g = build(p)
+    others = [build(dataclasses.replace(p, center_distance=a))
+              for a in centre_distances(table.center_distance, dual_flank_distance(p, table),
+                                        clearance, mech.center_distances)
+              if abs(a - table.center_distance) > 1e-12]
+    return p, table, g, others, mech
+
+
 @pytest.fixture(scope="module")
 def moving():
-    """Ref 2 helical RT with micro-motion on 440 steps, tables at two centre distances (the
-    shipped ``ref2-helical-rt-micromotion`` on a coarser grid)."""
-    from pathlib import Path
-
-    from gearopt.services.simulate import (
-        build_table,
-        center_tables,
-        groove_openings,
-        prepare_with_options,
-    )
-
-    root = Path(__file__).resolve().parents[3]
-    prep, _ = prepare_with_options(root / "campaigns" / "simulations"
-                                   / "ref2-helical-rt-micromotion.yaml", {"steps": 440})
-    table = build_table(prep, n_jobs=2)
-    return prep, table, groove_openings(prep, table), center_tables(prep, table)
+    """The moving-gear pump on 440 steps."""
+    return _moving_pump(440)
 
 
 @pytest.mark.parametrize("blend", [True, False])
@@ -235,12 +244,10 @@ def test_moving_gear_rhs_and_jacobian_are_the_numpy_models(moving, blend):
     centre distances blended and with the nominal table alone."""
     from gearmodel.simulation.inputs import Physics
 
-    prep, table, g, others = moving
-    run = sim._set_up(Pump(table, grooves=g, pair=prep.pair,
-                           center_tables=others if blend else ()),
-                      Conditions(prep.operating_point, circuit=prep.circuit, fluid=prep.fluid),
-                      Physics(leakage=prep.leakage, mechanics=prep.mechanics), prep.options,
-                      None)
+    p, table, g, others, mech = moving
+    run = sim._set_up(Pump(table, grooves=g, pair=p, center_tables=others if blend else ()),
+                      Conditions(OP, circuit="RT"), Physics(mechanics=mech),
+                      SimulationOptions(), None)
     m = run.model
     assert (m.mech.blend is not None) == blend and isinstance(m.rhs, CompiledModel)
     c, S = m.rhs, m.S
@@ -261,26 +268,21 @@ def test_moving_gear_rhs_and_jacobian_are_the_numpy_models(moving, blend):
 def test_metal_contact_stops_the_compiled_run_with_its_journal():
     """The compiled BDF's terminal event: a journal reaching mechanics.metal_contact ends the
     run with the same one-line error as the numpy model (which journal, when)."""
-    from pathlib import Path
+    import re
 
     from gearmodel.errors import SolverError
-    from gearopt.services.simulate import execute, prepare_with_options
+    from gearmodel.simulation.inputs import Physics
 
-    root = Path(__file__).resolve().parents[3]
-    prep, _ = prepare_with_options(root / "campaigns" / "simulations"
-                                   / "ref2-helical-rt-micromotion.yaml",
-                                   {"steps": 110, "delta_p_bar": 250.0})
-    prep.mechanics = dataclasses.replace(prep.mechanics, clearance=8e-6, metal_contact=0.6)
-    from gearopt.services.simulate import build_table
-    table = build_table(prep)
+    p, table, g, others, mech = _moving_pump(110, clearance=8e-6, metal_contact=0.6)
+    op = OperatingPoint.from_delta_p(2000.0, 250.0)
     msgs = {}
     for kernel in ("compiled", "numpy"):
-        p = dataclasses.replace(prep, options=dataclasses.replace(prep.options, kernel=kernel))
         with pytest.raises(SolverError, match=r"reached its bearing wall") as err:
-            execute(p, table)
+            sim.simulate(Pump(table, grooves=g, pair=p, center_tables=others),
+                         Conditions(op, circuit="RT"), Physics(mechanics=mech),
+                         SimulationOptions(kernel=kernel))
         msgs[kernel] = str(err.value)
     # the same journal, within a degree of shaft angle
-    import re
     a, b = (re.search(r"journal (\S+) .*\(revolution (\d+), ([-\d.]+) deg\)", msgs[k]).groups()
             for k in ("compiled", "numpy"))
     assert a[:2] == b[:2] and abs(float(a[2]) - float(b[2])) < 1.0, msgs
@@ -290,14 +292,13 @@ def test_metal_contact_stops_the_compiled_run_with_its_journal():
 def test_compiled_and_numpy_moving_gears_agree(moving):
     """Micro-motion by both kernels (Ref 2 helical RT, 440 steps, two revolutions): eta_v
     within 1e-4, ripple, peaks and the largest eccentricity within 0.5 %."""
-    from gearopt.services.simulate import execute
+    from gearmodel.simulation.inputs import Physics
 
-    prep, table, _, _ = moving
-    res = {}
-    for kernel in ("compiled", "numpy"):
-        p = dataclasses.replace(prep, options=dataclasses.replace(
-            prep.options, kernel=kernel, max_revolutions=2, min_revolutions=2))
-        res[kernel] = execute(p, table)[0]
+    p, table, g, others, mech = moving
+    res = {k: sim.simulate(Pump(table, grooves=g, pair=p, center_tables=others),
+                           Conditions(OP, circuit="RT"), Physics(mechanics=mech),
+                           SimulationOptions(kernel=k, max_revolutions=2, min_revolutions=2))
+           for k in ("compiled", "numpy")}
     a, b = res["compiled"].metrics, res["numpy"].metrics
     assert a["volumetric_efficiency"] == pytest.approx(b["volumetric_efficiency"], abs=1e-4)
     for k in ("flow_ripple_p2p_lpm", "pressure_ripple_p2p_bar", "max_chamber_pressure_bar"):

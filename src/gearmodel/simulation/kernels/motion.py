@@ -478,7 +478,6 @@ def jacobian_motion(t, y, steps, jsteps, tabs, fl, topo, par, rho_ref, boundary,
     a_rate0 = centre_rate(f0, S, geo, MW)
     add_volume_rate(blend, W, a_rate0 / par[0])     # the tables carry the base's dV/da da/dt
     (tab, ctrl, C, B, k_mesh, H, dual, k_sec, z_sec) = loads
-    tp, L, dL = fl[0], fl[1], fl[2]
     where = np.full(S + 2, -1, dtype=np.int64)
     for c in range(C):
         where[ctrl[c]] = c
