@@ -41,15 +41,13 @@ def flat(d, prefix=""):
 
 
 def one(path, steps):
-    from gearmodel.simulation.kernels import supported  # noqa: F401  (loads numba first)
     from gearopt.services.simulate import build_table, prepare_with_options, simulate_prepared
 
     prep, _ = prepare_with_options(path, {"steps": steps})
-    compiled = (prep.lateral is None or not prep.lateral.on) and prep.options.cavitation == "static"
-    if not compiled:
+    if (prep.lateral is not None and prep.lateral.on) or prep.options.cavitation != "static":
         # the lateral films and the dynamic cavitation model run the numpy model with either
         # setting: the same code, nothing to compare
-        return path.stem, False, None
+        return path.stem, None
     table = build_table(prep)
     out = {}
     for kernel in ("numpy", "compiled"):
@@ -57,7 +55,7 @@ def one(path, steps):
         t0 = time.perf_counter()
         res = simulate_prepared(p, table)[0]
         out[kernel] = (flat(res.metrics), time.perf_counter() - t0)
-    return path.stem, True, out
+    return path.stem, out
 
 
 def compare(a, b):
@@ -83,7 +81,7 @@ def main():
              else sorted(folder.glob("*.yaml")))
     rows = Parallel(n_jobs=args.n_jobs)(delayed(one)(p, args.steps) for p in paths)
     ok = True
-    for name, compiled, out in rows:
+    for name, out in rows:
         if out is None:
             print(f"{name:32s} numpy model with either kernel (lateral films or dynamic "
                   "cavitation): not compared")

@@ -17,8 +17,8 @@ per call measured on the run's own final state, and the rest (the integrator's o
 sampling of the revolution, the periodicity test).
 
 ``--micromotion`` and ``--lateral-reynolds`` run ``ref2-helical-rt-micromotion`` and
-``ref2-helical-rt-films`` as well (these sub-models run the numpy model with either kernel
-until they are compiled: the ratio shows it). ``--judge`` times a new geometry judged end to
+``ref2-helical-rt-films`` as well (the lateral films run the numpy model with either kernel
+until they are compiled: the ratio shows it; their split is left to ``bench_films.py``). ``--judge`` times a new geometry judged end to
 end on the compiled kernel: Ref 2 spur's chamber table on its grid plus its periodic state at
 2000 rpm / 200 bar from the default start (default solver settings), goal <= 15 s on a core.
 

@@ -215,10 +215,7 @@ class _Model:
         y = np.asarray(y, dtype=float)
         f0 = self(t, y)
         h = 1e-6 * np.maximum(np.abs(y), BAR)
-        if self.mass_form:
-            h[: self.S] = self.mass_step
-        elif self.density_form:
-            h[: self.S] = 1e-8              # 14 Pa in the liquid
+        h[: self.S] = self.state_steps(y)
         h[self.S:self.S + self.n_fractions] = 1e-7          # vapour / gas mass fractions
         h[self.S + self.n_fractions:] = 1.0  # the mass integrals do not feed back
         if self.mech is not None:            # journal positions: 1e-5 of the clearance
@@ -227,6 +224,16 @@ class _Model:
             h[self.a0:self.a0 + self.n_axial] = 1e-5 * self.films.s.gap
         f1 = self(t, y[:, None] + np.diag(h))
         return (f1 - f0[:, None]) / h[None, :]
+
+    def state_steps(self, y):
+        """Forward-difference steps of the node states (S,) at states ``y``: ``1e-6 max(|p|,
+        1 bar)`` for pressures, 1e-7 of the mean node mass for the excess masses of the mass
+        form, 1e-8 for the log densities of the density form (14 Pa in the liquid)."""
+        if self.mass_form:
+            return np.array(self.mass_step, dtype=float)
+        if self.density_form:
+            return np.full(self.S, 1e-8)
+        return 1e-6 * np.maximum(np.abs(np.asarray(y, dtype=float)[: self.S]), BAR)
 
     #: extra states after the pressures: the mass [kg] since the start of the revolution
     #: through the inlet port, the outlet port and the journal drains (exact cycle means),

@@ -14,7 +14,6 @@ from gearmodel.simulation.kernels import bdf, rhs
 from gearmodel.simulation.kernels import motion as mk
 from gearmodel.simulation.kernels import network as nk
 from gearmodel.simulation.model import EvaluationBudgetExceeded
-from gearmodel.units import BAR
 
 __all__ = ["CompiledModel", "supported"]
 
@@ -74,7 +73,7 @@ class CompiledModel:
             mot = mk.pack_motion(model.mech)
             geo = mot[0]
             ns, N = mot[4], geo[2].shape[1]
-            mw = mk.workspace(S, ns, N, int(mot[2][2]))
+            mw = mk.workspace(ns, N)
             gw = tuple(np.zeros(len(g_up)) for _ in range(3))
             self.motion = (mot, mw, gw, np.full(8, 1e-5 * model.mech.C))
 
@@ -114,14 +113,8 @@ class CompiledModel:
             mk.evaluate_motion(t, y, *args, mot, mw, gw)
 
     def steps(self, y):
-        """The Jacobian's state steps, as :meth:`gearmodel.simulation.model._Model.jacobian`
-        takes them."""
-        m, S = self.model, self.S
-        if m.mass_form:
-            return np.ascontiguousarray(m.mass_step, dtype=float)
-        if m.density_form:
-            return np.full(S, 1e-8)
-        return 1e-6 * np.maximum(np.abs(y[:S]), BAR)
+        """The Jacobian's node-state steps (:meth:`gearmodel.simulation.model._Model.state_steps`)."""
+        return np.ascontiguousarray(self.model.state_steps(y), dtype=float)
 
     def integrate(self, start, end, y0, t_eval, rtol, atol, newton_tol=None):
         """``solve_ivp(self, (start, end), y0, method="BDF", t_eval=t_eval, rtol=rtol,

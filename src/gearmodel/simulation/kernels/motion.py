@@ -31,7 +31,7 @@ from gearmodel.simulation.kernels.rhs import (
     pressure_column,
     tables,
 )
-from gearmodel.simulation.kernels.rhs import node_pressure as rhs_node_pressure  # noqa: I001
+from gearmodel.simulation.kernels.rhs import node_pressure as rhs_node_pressure
 
 #: tip-leakage modes: the tip-gap law of the outline on involute tips, Table 6's flat land on
 #: involute tips, the tip-gap law scaling the network's CCHGP tips
@@ -90,12 +90,13 @@ def pack_motion(mech):
     return geo, tips, loads, journal, ns, blend
 
 
-def workspace(S, ns, N, C):
-    """Scratch arrays of the motion state: gaps, sealed fractions and tip directions (2, s, N),
-    the centre-distance components (3,) each, the journal loads by part (8,) each."""
+def workspace(ns, N):
+    """Scratch arrays of the motion state: gaps, sealed fractions and tip directions x, y
+    (2, s, N), the centre-distance components x, y and length (bottom, top, mid-face), the
+    journal loads (8,) of the pressures, the correction springs and the casing contact."""
     z = np.zeros
     return (z((2, ns, N)), z((2, ns, N)), z((2, ns, N)), z((2, ns, N)), z(3), z(3), z(3),
-            z(8), z(8), z(8), z(8), z(8), z(C), z(1))
+            z(8), z(8), z(8))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -269,13 +270,13 @@ def tip_conductances(tips, MW, G0, Cou0, X0, G, Cou, X):
 @njit(cache=True, error_model="numpy")
 def fixed_loads(i0, i1, w, k0, wb, Jv, loads, MW):
     """The journal loads that do not depend on the pressures (``MicroMotion.loads``): the
-    dual-flank correction springs (Eq 239) and the rigid casing's contact, into ``MW[9]``,
-    ``MW[10]``; returns the load table's row (per unit pressure, torque and contact)
+    dual-flank correction springs (Eq 239) and the rigid casing's contact, into ``MW[8]``,
+    ``MW[9]``; returns the load table's row (per unit pressure, torque and contact)
     interpolated in the angle (``i0, i1, w``) and blended in the centre distance
     (``k0, wb``; ``k0 = 0, wb = 0`` with one table)."""
     (tab, ctrl, C, B, k_mesh, H, dual, k_sec, z_sec) = loads
     gap, seal, cbx, sby, dx, dy, dist = MW[0], MW[1], MW[2], MW[3], MW[4], MW[5], MW[6]
-    corr, casing = MW[9], MW[10]
+    corr, casing = MW[8], MW[9]
     lo = tab[k0, i0] * (1.0 - w) + tab[k0, i1] * w
     if tab.shape[0] > 1:
         hi = tab[k0 + 1, i0] * (1.0 - w) + tab[k0 + 1, i1] * w
@@ -344,7 +345,7 @@ def journal_rates(Jv, row, T_lin, loads, journal, MW, out, o0):
     contact load of the torque ``max(T_lin, 0)``)."""
     (tab, ctrl, C, B, k_mesh, H, dual, k_sec, z_sec) = loads
     R, Lb, Cl, mu, omega, _ = journal
-    press, corr, casing = MW[7], MW[9], MW[10]
+    press, corr, casing = MW[7], MW[8], MW[9]
     T = max(T_lin, 0.0)
     lam2 = (Lb / (2.0 * R)) ** 2
     scale = (Cl / R) ** 2 / (mu * Lb * 2.0 * R)
@@ -489,7 +490,8 @@ def jacobian_motion(t, y, steps, jsteps, tabs, fl, topo, par, rho_ref, boundary,
         c = where[j]
         volume_rate_change(blend, drate, 0.0)
         if c >= 0:
-            pj = node_pressure_of(j, y[j] + steps[j], W, rho_ref, par, fl, cells)
+            pj = rhs_node_pressure(par[1], y[j] + steps[j], W[0][j], rho_ref[j], fl[0], fl[1],
+                                   fl[2], cells[0][j])
             dp = pj - W[9][j]
             for b in range(8):
                 MW[7][b] = press0[b] + row[b * C + c] * dp
@@ -514,10 +516,3 @@ def jacobian_motion(t, y, steps, jsteps, tabs, fl, topo, par, rho_ref, boundary,
     # leave the workspace at the state y
     evaluate_motion(t, y, tabs, fl, topo, par, rho_ref, boundary, area_scale, hold, W, cells,
                     mot, MW, GW)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def node_pressure_of(j, yj, W, rho_ref, par, fl, cells):
-    """The pressure [Pa] of node ``j`` at state value ``yj`` (its volume in ``W``)."""
-    return rhs_node_pressure(par[1], yj, W[0][j], rho_ref[j], fl[0], fl[1], fl[2],
-                             cells[0][j])
