@@ -16,27 +16,34 @@ Jacobians and LU factorizations per revolution (the integrator's counts), each t
 per call measured on the run's own final state, and the rest (the integrator's own work, the
 sampling of the revolution, the periodicity test).
 
-``--micromotion`` and ``--lateral-reynolds`` run ``ref2-helical-rt-micromotion`` and
-``ref2-helical-rt-films`` as well (the lateral films run the numpy model with either kernel
-until they are compiled: the ratio shows it; their split is left to ``bench_films.py``). ``--judge`` times a new geometry judged end to
-end on the compiled kernel: Ref 2 spur's chamber table on its grid plus its periodic state at
-2000 rpm / 200 bar from the default start (default solver settings), goal <= 15 s on a core.
+``--micromotion`` and ``--lateral-reynolds`` run every case again with that sub-model on
+(``gearopt simulate``'s ``--micromotion`` and ``--lateral reynolds``: moving journals; the four
+Reynolds films on gears held axially, whose split is printed as the film solves and the
+lumped model between them). ``--judge`` times a new geometry judged end to end on the compiled
+kernel: Ref 2 spur's chamber table on its grid plus its periodic state at 2000 rpm / 200 bar
+from the default start (default solver settings), goal <= 15 s on a core.
 
 Measured on the development machine (2 cores, the other core busy), 1452 steps, 3 revolutions:
 
-==============================  ==========  =============  ========  ====================
-case                            numpy s/rev compiled s/rev ratio     largest change
-==============================  ==========  =============  ========  ====================
-ref2-helical-rt                 6.74        0.34           20.0x     eta_v 1.7e-7, 0.09 %
-ref2-spur-vt                    15.27       0.53           28.9x     eta_v 9.6e-8, 0.25 %
-ref2-helical-rt-micromotion     13.26       1.30           10.2x     eta_v 7.2e-9, 0.03 %
-==============================  ==========  =============  ========  ====================
+==========================================  ===========  ==============  ======  ================
+case                                        numpy s/rev  compiled s/rev  ratio   largest change
+==========================================  ===========  ==============  ======  ================
+ref2-helical-rt                             8.17         0.35            23.3x   eta_v 1.7e-7
+ref2-spur-vt                                16.66        0.57            29.0x   eta_v 9.6e-8
+ref2-helical-rt --micromotion               12.56        1.15            10.9x   eta_v 3.2e-9
+ref2-spur-vt --micromotion                  37.46        2.26            16.6x   eta_v 3.4e-7
+ref2-helical-rt --lateral reynolds          14.38        2.60             5.5x   eta_v 1.6e-8
+ref2-spur-vt --lateral reynolds             33.83        2.60            13.0x   eta_v 7.5e-9
+==========================================  ===========  ==============  ======  ================
 
-Compiled, a right-hand side costs 13-15 us (fixed gears) or 42 us (micro-motion) against
-345-600 us; the rest of a compiled revolution is the numpy sampling of the revolution's
-output (0.05-0.12 s with fixed gears, 0.58 s with moving gears, where it is now 45 % of the
-time). A new geometry judged end to end: table 2.3 s + periodic state 2.1 s (3 revolutions)
-= 4.4 s. The lateral films are not compiled: their ratio is about 1.
+(the largest relative change of the ripple, peak and flow metrics 0.25 % at most). Compiled, a
+right-hand side costs 16-20 us (fixed gears) or 41-55 us (micro-motion) against 365-950 us;
+the rest of a compiled revolution is the numpy sampling of the revolution's output (0.01-0.04 s
+with fixed gears, 0.2-0.7 s with moving gears). With the films, the 91 film solves of a
+revolution (four faces each, 21 ms against 40 ms with scikit-fem's assembly; half of it the
+sparse LU of each face) are now 75 % of a compiled revolution. A new geometry judged end to
+end: table 4.1 s + periodic state 2.6 s (3 revolutions) = 6.7 s. Floating gears
+(``lateral.axial: dynamic``) and dynamic cavitation run the numpy model with either kernel.
 """
 import argparse
 import dataclasses
@@ -54,9 +61,13 @@ METRICS = ("flow_ripple_p2p_lpm", "flow_ripple_rms_lpm", "pressure_ripple_p2p_ba
            "max_chamber_pressure_bar", "min_chamber_pressure_bar", "mean_outlet_flow_lpm")
 
 
-def prepared(case, steps, revolutions=None):
-    prep, _ = prepare_with_options(ROOT / "campaigns" / "simulations" / f"{case}.yaml",
-                                   {"steps": steps})
+def prepared(case, steps, revolutions=None, submodel=None):
+    """The shipped simulation ``case`` at ``steps`` with ``revolutions`` fixed revolutions and
+    one sub-model switched on (``"micromotion"``, ``"films"``: ``gearopt simulate``'s
+    ``--micromotion``, ``--lateral reynolds``) or none."""
+    values = {"steps": steps, "micromotion": True if submodel == "micromotion" else None,
+              "lateral": "reynolds" if submodel == "films" else None}
+    prep, _ = prepare_with_options(ROOT / "campaigns" / "simulations" / f"{case}.yaml", values)
     if revolutions is not None:
         prep = dataclasses.replace(prep, options=dataclasses.replace(
             prep.options, max_revolutions=revolutions, min_revolutions=revolutions))
@@ -105,6 +116,24 @@ def call_costs(prep, table, y, reps=200):
     return out
 
 
+def film_costs(prep, table, y, reps=5):
+    """``(n, seconds)``: film solves per revolution (the film steps and the first state's pass)
+    and the seconds of one (the four faces) at the state ``y``, with the kernel's assembly."""
+    run = sim._set_up(Pump(table, grooves=groove_openings(prep, table), pair=prep.pair),
+                      Conditions(prep.operating_point, circuit=prep.circuit, fluid=prep.fluid,
+                                 ports=prep.ports),
+                      Physics(leakage=prep.leakage, mechanics=prep.mechanics,
+                              lateral=prep.lateral), prep.options, None)
+    m, films = run.model, run.model.films
+    y = np.asarray(y, dtype=float) if y is not None and len(y) == len(run.y0) else run.y0
+    p = m.pressures(0.0, y[:, None], m.geometry(0.0, 1, y[m.j0:m.j0 + 8] if m.mech else None))
+    films.update(0.0, p[:, 0])
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        films.update(0.0, p[:, 0])
+    return films.s.steps + 1, (time.perf_counter() - t0) / reps
+
+
 def simulate(prep, table, kernel):
     p = with_kernel(prep, kernel)
     res, seconds = execute(p, table)
@@ -122,9 +151,13 @@ def report(label, prep, table, kernel, res, spr, counts):
           f"{m['pressure_ripple_p2p_bar']:.4f} bar p2p  max {m['max_chamber_pressure_bar']:.1f} "
           f"bar")
     if prep.lateral is not None and prep.lateral.on:
-        # the films integrate film step by film step: their right-hand side exists inside
-        # that loop only (gearmodel.simulation.lateral.integrate_with_films)
-        print("            per revolution: the films' split is printed by bench_films.py")
+        # the films integrate film step by film step: the film solves, then the lumped model
+        # between them (gearmodel.simulation.lateral.integrate_with_films)
+        n, cost = film_costs(with_kernel(prep, kernel), table, res.final_state)
+        print(f"            per revolution: {n} film solves (4 faces) x {cost * 1e3:.1f} ms = "
+              f"{n * cost:.2f} s, the lumped model between them and the sampling "
+              f"{spr - n * cost:.2f} s ({counts['ode_rhs_calls']:.0f} rhs, "
+              f"{counts['ode_jacobians']:.0f} Jacobians)")
         return
     rhs, jac, lu = call_costs(with_kernel(prep, kernel), table, res.final_state)
     parts = {"rhs": counts["ode_rhs_calls"] * rhs, "jacobian": counts["ode_jacobians"] * jac,
@@ -138,12 +171,14 @@ def report(label, prep, table, kernel, res, spr, counts):
           f"{rest:.2f} s")
 
 
-def compare(case, steps, revolutions):
-    prep = prepared(case, steps, revolutions)
+def compare(case, steps, revolutions, submodel=None):
+    prep = prepared(case, steps, revolutions, submodel)
     t0 = time.perf_counter()
     table = build_table(prep, n_jobs=1)
-    print(f"{case}: table {time.perf_counter() - t0:.1f} s on one core, {table.n_steps} steps, "
-          f"{revolutions} revolutions per kernel")
+    label = case + (f" --{'micromotion' if submodel == 'micromotion' else 'lateral reynolds'}"
+                    if submodel else "")
+    print(f"{label}: table {time.perf_counter() - t0:.1f} s on one core, {table.n_steps} "
+          f"steps, {revolutions} revolutions per kernel")
     out = {}
     for kernel in ("numpy", "compiled"):
         out[kernel] = simulate(prep, table, kernel)
@@ -184,18 +219,19 @@ def main():
     args = ap.parse_args()
     # the compiled kernels are loaded (or compiled, the first time) before any timing
     from gearmodel.simulation import kernels  # noqa: F401
-    cases = list(args.cases)
-    if args.micromotion:
-        cases.append("ref2-helical-rt-micromotion")
-    if args.lateral_reynolds:
-        cases.append("ref2-helical-rt-films")
+    submodels = [None] + (["micromotion"] if args.micromotion else []) + (
+        ["films"] if args.lateral_reynolds else [])
     t = time.perf_counter()
-    for case in ["ref2-spur-vt"] + (["ref2-helical-rt-micromotion"] if args.micromotion else []):
-        warm = prepared(case, 88, 1)
+    for sub in submodels:
+        warm = prepared("ref2-spur-vt", 88, 1, sub)
         execute(with_kernel(warm, "compiled"), build_table(warm))
     print(f"compiled kernels loaded (compiled once after an install) in "
           f"{time.perf_counter() - t:.1f} s (small runs)")
-    ratios = {case: compare(case, args.steps, args.revolutions) for case in cases}
+    ratios = {(case, sub): compare(case, args.steps, args.revolutions, sub)
+              for sub in submodels for case in args.cases}
+    print("seconds per revolution, numpy / compiled:")
+    for (case, sub), r in ratios.items():
+        print(f"  {case:<18} {sub or 'fixed gears':<12} {r:6.1f}x")
     if args.judge:
         judge(args.steps)
     return ratios

@@ -207,9 +207,11 @@ class LateralFilms:
     props : TabulatedFluid
     shaft_radius : float
         Default bore radius [m] (the leakage model's shaft).
+    assembly : {"direct", "skfem"}
+        The film solvers' assembly (:class:`gearmodel.lubrication.reynolds.FilmSolver`).
     """
 
-    def __init__(self, table, net, settings, pair, op, props, shaft_radius):
+    def __init__(self, table, net, settings, pair, op, props, shaft_radius, assembly="direct"):
         self.s = settings
         self.table, self.net, self.op, self.props = table, net, op, props
         z = table.teeth
@@ -220,9 +222,11 @@ class LateralFilms:
         wall, th = tip_wall(table, ring)
         # gear 1's mesh frame is its own; gear 2's is gear 1's turned by pi + phase (the
         # chamber model's point reflection), where its space k sits at s = +theta N / 2 pi
-        first = FilmSolver(self.mesh, _boundary_weights(self.mesh, z, wall, th, -1.0))
+        first = FilmSolver(self.mesh, _boundary_weights(self.mesh, z, wall, th, -1.0),
+                           assembly=assembly)
         self.solvers = (first, FilmSolver(self.mesh, _boundary_weights(self.mesh, z, wall, th,
-                                                                       1.0), like=first))
+                                                                       1.0), like=first,
+                                          assembly=assembly))
         self.phase2 = float(table.inputs.get("gear2_phase_rad", 0.0))
         theta = float(table.rotation)
         # helix: the section at z is the transverse pair at phi + Theta (1/2 - z/H)

@@ -1,9 +1,12 @@
 """Steady compressible Reynolds equation of a lateral film (Eqs 215-222) by linear finite
 elements (scikit-fem) on a :class:`gearmodel.lubrication.mesh.FaceMesh`.
 
-scikit-fem (BSD-3, pure numpy/scipy, installs from a wheel) assembles the forms on the fixed
-mesh; every film state (gap heights, squeeze rates, density and viscosity) is one assembly
-and one sparse LU factorisation (scipy's SuperLU). The film is then an affine map from the
+scikit-fem (BSD-3, pure numpy/scipy, installs from a wheel) gives the basis and quadrature on
+the fixed mesh; the forms are assembled directly on its P1 triangles
+(:class:`gearmodel.lubrication.assembly.P1Forms`, ten times faster than scikit-fem's generic
+``asm``, which stays as the reference: ``FilmSolver(assembly="skfem")``). Every film state
+(gap heights, squeeze rates, density and viscosity) is one assembly and one sparse LU
+factorisation (scipy's SuperLU). The film is then an affine map from the
 pressures of its boundary control areas ``g`` and the gear's axial velocity ``w`` to the
 pressure field, the mass flows into the control areas, the axial force, the tilting moments
 and the torque loss (:class:`FilmMap`): the lumped model evaluates that map at every
@@ -39,12 +42,16 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 from skfem import Basis, BilinearForm, ElementTriP1, LinearForm, MeshTri, asm
 from skfem.helpers import dot, grad
 
-__all__ = ["FilmMap", "FilmSolver"]
+from gearmodel.lubrication.assembly import P1Forms, submatrix_map
+
+__all__ = ["ASSEMBLIES", "FilmMap", "FilmSolver"]
+
+#: the assemblies of :class:`FilmSolver`
+ASSEMBLIES = ("direct", "skfem")
 
 
 @BilinearForm
@@ -162,9 +169,17 @@ class FilmSolver:
     like : FilmSolver, optional
         A solver on the same mesh whose basis, quadrature and mass matrix are reused (the
         other gear's, with other boundary weights).
+    assembly : {"direct", "skfem"}
+        How a film state's forms are assembled: ``"direct"``
+        (:class:`gearmodel.lubrication.assembly.P1Forms`, the default) or scikit-fem's generic
+        ``asm`` (the reference, ten times slower; the simulator's ``kernel: numpy``).
     """
 
-    def __init__(self, mesh, boundary_weights, like=None):
+    def __init__(self, mesh, boundary_weights, like=None, assembly="direct"):
+        if assembly not in ASSEMBLIES:
+            raise ValueError(f"FilmSolver: assembly = {assembly!r}: allowed "
+                             f"{', '.join(ASSEMBLIES)}")
+        self.assembly = assembly
         self.mesh = mesh
         N = len(mesh.points)
         bnodes = np.concatenate([mesh.outer, mesh.inner]).astype(int)
@@ -180,8 +195,9 @@ class FilmSolver:
         if like is not None:
             if like.mesh is not mesh:
                 raise ValueError("FilmSolver: like= needs a solver on the same mesh")
-            for k in ("basis", "xq", "yq", "M", "w_area", "w_x", "w_y", "r2q"):
+            for k in ("basis", "xq", "yq", "M", "w_area", "w_x", "w_y", "r2q", "forms"):
                 setattr(self, k, getattr(like, k))
+            self._blocks()
             return
         m = MeshTri(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.triangles.T))
         self.basis = Basis(m, ElementTriP1(), intorder=4)
@@ -192,6 +208,15 @@ class FilmSolver:
         self.w_x = self.M @ mesh.points[:, 0]
         self.w_y = self.M @ mesh.points[:, 1]
         self.r2q = self.xq ** 2 + self.yq ** 2
+        self.forms = P1Forms(self.basis)
+        self._blocks()
+
+    def _blocks(self):
+        """The interior and interior-boundary blocks of the direct assembly's pattern and where
+        their entries sit in a full matrix's data (:func:`submatrix_map`)."""
+        pattern = self.forms.pattern
+        self._KII, self._take_II = submatrix_map(pattern, self.inodes, self.inodes, "csc")
+        self._KIB, self._take_IB = submatrix_map(pattern, self.inodes, self.bnodes)
 
     def interpolate(self, nodal):
         return np.asarray(self.basis.interpolate(np.asarray(nodal, dtype=float)))
@@ -231,22 +256,10 @@ class FilmSolver:
         of the wedge; viscosity and the diffusion coefficient stay lagged), which holds the
         passes to the lagged coefficients' weak dependence.
         """
-        hq, rq, mq = self.interpolate(h), self.interpolate(rho), self.interpolate(mu)
-        if np.any(hq <= 0.0):
-            raise ValueError("FilmSolver: the gap closes on the face")
-        K = asm(_diffusion, self.basis, c=rq * hq ** 3 / (12.0 * mq)).tocsr()
-        ux, uy = (-omega * self.yq, omega * self.xq) if wedge else (0.0 * self.yq, 0.0 * self.xq)
-        r_wedge = rq
-        if drho is not None and wedge:
-            aq = self.interpolate(drho)
-            K = K - asm(_advection, self.basis, ah=aq * hq, ux=ux, uy=uy).tocsr()
-            r_wedge = rq - aq * self.interpolate(p_lin)
-        F0 = (asm(_wedge, self.basis, rh=r_wedge * hq, ux=ux, uy=uy)
-              - asm(_source, self.basis, s=rq * self.interpolate(hdot)))
-        Fw = -asm(_source, self.basis, s=rq)
+        forms = self._forms_skfem if self.assembly == "skfem" else self._forms_direct
+        K, KII, KIB, F0, Fw, tv, shear_v, couette, drag0 = forms(h, hdot, rho, mu, omega,
+                                                                 wedge, drho, p_lin)
         I, Bn = self.inodes, self.bnodes
-        KII = K[I][:, I].tocsc()
-        KIB = K[I][:, Bn]
         lu = splu(KII)
         rhs = np.column_stack([-(KIB @ self.B), F0[I], Fw[I]])
         sol = lu.solve(rhs)
@@ -263,20 +276,76 @@ class FilmSolver:
         fa = self.w_area @ Pall
         fx = self.w_x @ Pall
         fy = self.w_y @ Pall
-        sign = 1.0 if omega >= 0.0 else -1.0
-        tv = sign * asm(_spin, self.basis, h=hq, x=self.xq, y=self.yq)
         tq = tv @ Pall
-        couette = float(np.sum(self.basis.dx * mq * abs(omega) * self.r2q / hq))
         # shear force on the gear: -int (h/2) grad p dA - int mu u / h dA
-        drag = (-omega * self.yq, omega * self.xq)
         shear = []
-        for axis, form in enumerate((_grad_x, _grad_y)):
-            sv = -asm(form, self.basis, h=hq) @ Pall
-            c0 = -float(np.sum(self.basis.dx * mq * drag[axis] / hq))
-            shear.append((sv[:G], float(sv[G]) + c0, float(sv[G + 1])))
+        for axis in (0, 1):
+            sv = -(shear_v[axis] @ Pall)
+            shear.append((sv[:G], float(sv[G]) - drag0[axis], float(sv[G + 1])))
         return FilmMap(P, p0, pw, RB[:, :G], RB[:, G], RB[:, G + 1],
                        fa[:G], float(fa[G]), float(fa[G + 1]),
                        (fx[:G], float(fx[G]), float(fx[G + 1])),
                        (fy[:G], float(fy[G]), float(fy[G + 1])),
                        tq[:G], float(tq[G]) + couette, float(tq[G + 1]), float(np.min(h)),
                        tuple(shear))
+
+    def _forms_skfem(self, h, hdot, rho, mu, omega, wedge, drho, p_lin):
+        """The film state's matrices and vectors by scikit-fem's ``asm`` (the reference
+        assembly): ``K`` (N, N) with its interior block ``KII`` (CSC) and interior-boundary
+        block ``KIB``, the loads ``F0``, ``Fw`` (N,), the torque vector ``tv`` (N,), the two
+        shear vectors, the Couette torque [N m] and the two Couette shear forces [N]."""
+        hq, rq, mq = self.interpolate(h), self.interpolate(rho), self.interpolate(mu)
+        if np.any(hq <= 0.0):
+            raise ValueError("FilmSolver: the gap closes on the face")
+        K = asm(_diffusion, self.basis, c=rq * hq ** 3 / (12.0 * mq)).tocsr()
+        ux, uy = (-omega * self.yq, omega * self.xq) if wedge else (0.0 * self.yq, 0.0 * self.xq)
+        r_wedge = rq
+        if drho is not None and wedge:
+            aq = self.interpolate(drho)
+            K = K - asm(_advection, self.basis, ah=aq * hq, ux=ux, uy=uy).tocsr()
+            r_wedge = rq - aq * self.interpolate(p_lin)
+        F0 = (asm(_wedge, self.basis, rh=r_wedge * hq, ux=ux, uy=uy)
+              - asm(_source, self.basis, s=rq * self.interpolate(hdot)))
+        Fw = -asm(_source, self.basis, s=rq)
+        I, Bn = self.inodes, self.bnodes
+        KII = K[I][:, I].tocsc()
+        KIB = K[I][:, Bn]
+        sign = 1.0 if omega >= 0.0 else -1.0
+        tv = sign * asm(_spin, self.basis, h=hq, x=self.xq, y=self.yq)
+        couette = float(np.sum(self.basis.dx * mq * abs(omega) * self.r2q / hq))
+        drag = (-omega * self.yq, omega * self.xq)
+        shear_v = tuple(asm(form, self.basis, h=hq) for form in (_grad_x, _grad_y))
+        drag0 = tuple(float(np.sum(self.basis.dx * mq * d / hq)) for d in drag)
+        return K, KII, KIB, F0, Fw, tv, shear_v, couette, drag0
+
+    def _forms_direct(self, h, hdot, rho, mu, omega, wedge, drho, p_lin):
+        """:meth:`_forms_skfem` by the direct P1 assembly
+        (:class:`gearmodel.lubrication.assembly.P1Forms`, equal to round-off)."""
+        fm = self.forms
+        with_p = drho is not None and wedge
+        nodal = [h, rho, mu, hdot] + ([drho, p_lin] if with_p else [])
+        hq, rq, mq, hdq, *lin = fm.interpolate(np.vstack(nodal))
+        if np.any(hq <= 0.0):
+            raise ValueError("FilmSolver: the gap closes on the face")
+        K = fm.diffusion(rq * hq ** 3 / (12.0 * mq))
+        ux, uy = (-omega * self.yq, omega * self.xq) if wedge else (0.0 * self.yq, 0.0 * self.xq)
+        r_wedge = rq
+        if with_p:
+            aq, plq = lin
+            K.data -= fm.advection(aq * hq, ux, uy).data
+            r_wedge = rq - aq * plq
+        rh = 0.5 * r_wedge * hq
+        half = 0.5 * hq
+        zero = np.zeros_like(hq)
+        sign = 1.0 if omega >= 0.0 else -1.0
+        # the rotation flux, the torque's pressure part and the two shear vectors at once
+        wedge_f, tv, sx, sy = fm.flux(np.stack([rh * ux, -half * self.yq, half, zero]),
+                                      np.stack([rh * uy, half * self.xq, zero, half]))
+        F0 = wedge_f - fm.source(rq * hdq)
+        Fw = -fm.source(rq)
+        KII, KIB = self._KII.copy(), self._KIB.copy()
+        KII.data = K.data[self._take_II]
+        KIB.data = K.data[self._take_IB]
+        couette = fm.integral(mq * abs(omega) * self.r2q / hq)
+        drag0 = (fm.integral(mq * -omega * self.yq / hq), fm.integral(mq * omega * self.xq / hq))
+        return K, KII, KIB, F0, Fw, sign * tv, (sx, sy), couette, drag0

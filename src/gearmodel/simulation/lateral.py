@@ -142,7 +142,7 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
     films.record = []
     films.snapshots = []
     snap_at = {int(round(f * steps)) for f in FIELD_PHASES}
-    nfev = 0
+    counts = dict.fromkeys(("nfev", "njev", "nlu", "n_steps"), 0)
     for j in range(steps):
         ta, tb = edges[j], edges[j + 1]
         p = model.pressures(ta, y[:, None], model.geometry(ta, 1, y[model.j0:model.j0 + 8]
@@ -168,8 +168,11 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
         keep = t_out[sel]
         # the segment's end is always evaluated (the next segment starts from it)
         t_eval = keep if keep.size and keep[-1] == tb else np.append(keep, tb)
-        sol = solve_ivp(model, (ta, tb), y, t_eval=t_eval, events=events, **ivp)
-        nfev += sol.nfev
+        if model.rhs is not model:
+            model.rhs.load_films()
+        sol = _segment(model, ta, tb, y, t_eval, events, ivp)
+        for k in counts:
+            counts[k] += getattr(sol, k, 0) or 0
         if sol.status == 1 or not sol.success:
             return sol
         ys.append(sol.y[:, :keep.size])
@@ -177,7 +180,17 @@ def integrate_with_films(model, start, end, y0, ts, events, **ivp):
         y = sol.y[:, -1]
     Y = np.hstack(ys)
     return SimpleNamespace(t=np.concatenate(tt), y=Y, status=0, success=True, message="",
-                           nfev=nfev, t_events=None, y_events=None)
+                           t_events=None, y_events=None, **counts)
+
+
+def _segment(model, ta, tb, y, t_eval, events, ivp):
+    """One film step ``[ta, tb]`` of the lumped model with the film maps in place: by the
+    compiled right-hand side and BDF integrator when the model has them
+    (:class:`gearmodel.simulation.kernels.CompiledModel`, whose one event is the metal
+    contact), else ``solve_ivp``."""
+    if model.rhs is not model and ivp["method"] == "BDF":
+        return model.rhs.integrate(ta, tb, y, t_eval, ivp["rtol"], ivp["atol"])
+    return solve_ivp(model.rhs, (ta, tb), y, t_eval=t_eval, events=events, **ivp)
 
 
 def _film_step(films, t):

@@ -125,9 +125,11 @@ class SimulationOptions:
         about 15 minutes.
     kernel : {"compiled", "numpy"}
         ``compiled`` (default): the right-hand side and its Jacobian as compiled loops
-        (:mod:`gearmodel.simulation.kernels`) where the model allows it (fixed gears, no
-        lateral films, the static fluid model); the numpy model otherwise. ``numpy``: the
-        numpy model always (the reference the compiled kernels are checked against).
+        (:mod:`gearmodel.simulation.kernels`) where the model allows it (fixed gears or
+        micro-motion on a rigid casing, the lateral films on gears held axially, the static
+        fluid model); the numpy model otherwise. ``numpy``: the numpy model always, with
+        scikit-fem's assembly of the film forms (the reference the compiled kernels are
+        checked against).
     """
 
     cq_max: float = 0.7

@@ -281,8 +281,10 @@ def _build_model(pump, conditions, physics, opt, circuit, f, props):
         mech = MicroMotion(table, net, mechanics, pump.pair, op.omega, mu, leakage, others)
     films = None
     if films_on:
+        # kernel numpy: scikit-fem's assembly of the film forms (the reference path)
         films = LateralFilms(table, net, lateral, pump.pair, op, props,
-                             leakage.shaft(table.root_radius))
+                             leakage.shaft(table.root_radius),
+                             assembly="skfem" if opt.kernel == "numpy" else "direct")
     return _Model(net, props, op, opt, boundary, raw=f, mechanics=mech, films=films)
 
 

@@ -21,9 +21,12 @@ __all__ = ["CompiledModel", "supported"]
 def supported(model):
     """Whether the compiled right-hand side covers ``model``: fixed gears or moving ones
     (:func:`gearmodel.simulation.kernels.motion.pack_motion`: one centre-distance table, no
-    casing profile or wear), no lateral films, the static fluid model from a
-    :class:`TabulatedFluid`."""
-    if model.films is not None or model.dynamic or not isinstance(model.fluid, TabulatedFluid):
+    casing profile or wear), no lateral films or films on gears held axially (``lateral.axial
+    = static``: their flows are an affine map of the node pressures within a film step), the
+    static fluid model from a :class:`TabulatedFluid`."""
+    if model.dynamic or not isinstance(model.fluid, TabulatedFluid):
+        return False
+    if model.films is not None and model.n_axial:
         return False
     if model.mech is None:
         return True
@@ -41,8 +44,9 @@ class CompiledModel:
 
     def __init__(self, model):
         if not supported(model):
-            raise ValueError("CompiledModel: the model has films, dynamic cavitation or a "
-                             "moving-gear option the kernels do not cover (run the numpy model)")
+            raise ValueError("CompiledModel: the model has floating gears, dynamic cavitation or "
+                             "a moving-gear option the kernels do not cover (run the numpy "
+                             "model)")
         self.model = model
 
         net, f, opt = model.net, model.fluid, model.opt
@@ -60,7 +64,8 @@ class CompiledModel:
         self.topo = (o_up, o_dn, g_up, g_dn, is_drain,
                      np.ascontiguousarray(model.to_out, dtype=float),
                      np.ascontiguousarray(model.to_in, dtype=float),
-                     int(net.inlet_port), int(net.outlet_port), o_ptr, o_idx, g_ptr, g_idx)
+                     int(net.inlet_port), int(net.outlet_port), o_ptr, o_idx, g_ptr, g_idx,
+                     self._film_entry(model))
         form = rhs.MASS if model.mass_form else rhs.DENSITY if model.density_form else rhs.PRESSURE
         self.form = form
         self.par = (float(model.op.omega), int(form), float(opt.cq_max), float(opt.lambda_crit),
@@ -80,6 +85,33 @@ class CompiledModel:
             extra = mk.N_JOURNAL
         self.W, self.cells = rhs.workspace(S, len(o_up), len(g_up), extra)
         self.n = S + extra + rhs.N_MASS
+
+    @staticmethod
+    def _film_entry(model):
+        """``topo``'s film arrays: the network's DC nodes (every node a face's boundary can
+        take) with the film step's maps loaded by :meth:`load_films`, or none."""
+        net = model.net
+        if model.films is None:
+            return rhs.no_films(net.n_states)
+        nodes = np.concatenate([np.arange(sl.start, sl.stop) for sl in net.dc_slices.values()])
+        return rhs.film_arrays(np.sort(nodes), net.n_states)
+
+    def load_films(self):
+        """Copy the film step's flow maps of the model's films
+        (:meth:`gearmodel.lubrication.films.LateralFilms.flows`, after its ``update``) into
+        the compiled right-hand side."""
+        films = self.model.films
+        nodes, _, L, q0, dl, d0 = self.topo[-1]
+        rest = np.setdiff1d(np.arange(self.S), nodes)
+        dln, d0n, _ = films.drain
+        if (np.any(films.L[rest]) or np.any(films.L[:, rest]) or np.any(films.q0[rest])
+                or np.any(dln[rest])):
+            raise ValueError("CompiledModel.load_films: a film flow reaches a node that is "
+                             "not a DC")
+        L[:, :] = films.L[np.ix_(nodes, nodes)]
+        q0[:] = films.q0[nodes]
+        dl[:] = dln[nodes]
+        d0[0] = d0n
 
     def _count(self, t, k=1):
         m = self.model

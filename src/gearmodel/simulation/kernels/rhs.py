@@ -135,6 +135,54 @@ def prepare(t, y, tabs, fl, par, rho_ref, boundary, W, cells):
     nodes(y, fl, par, rho_ref, boundary, W, cells)
 
 
+def no_films(n_states):
+    """The ``film`` entry of ``topo`` of a model of ``n_states`` node states without lateral
+    films (:func:`film_flows`)."""
+    return film_arrays(np.zeros(0, dtype=np.int64), n_states)
+
+
+def film_arrays(nodes, n_states):
+    """The ``film`` entry of ``topo`` for the film nodes ``nodes`` (nf,) of a network of
+    ``n_states`` node states: ``(nodes, pos, L, q0, dl, d0)``, ``pos`` (S,) the position of a
+    state in ``nodes`` (-1: no film), the film step's maps (zero until
+    :meth:`gearmodel.simulation.kernels.CompiledModel.load_films` fills them)."""
+    nodes = np.ascontiguousarray(nodes, dtype=np.int64)
+    pos = np.full(n_states, -1, dtype=np.int64)
+    pos[nodes] = np.arange(len(nodes))
+    nf = len(nodes)
+    return nodes, pos, np.zeros((nf, nf)), np.zeros(nf), np.zeros(nf), np.zeros(1)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def film_flows(film, P, mdot):
+    """The lateral films' mass flows of the film step (:meth:`gearmodel.lubrication.films.
+    LateralFilms.flows`, static axial: ``Q = -(L p + q0)`` into the film nodes) added to
+    ``mdot``; returns the flow into the shaft drains ``-(dl p + d0)`` [kg/s]."""
+    nodes, _, L, q0, dl, d0 = film
+    nf = nodes.shape[0]
+    drain = -d0[0] if nf else 0.0
+    for a in range(nf):
+        acc = q0[a]
+        for b in range(nf):
+            acc += L[a, b] * P[nodes[b]]
+        mdot[nodes[a]] -= acc
+        drain -= dl[a] * P[nodes[a]]
+    return drain
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def film_column(film, j, dp, dm):
+    """The change of the film flows into ``dm`` when node ``j``'s pressure moves by ``dp``
+    [Pa] (column ``j`` of :func:`film_flows`); returns the drain's change."""
+    nodes, pos, L, _, dl, _ = film
+    b = pos[j]
+    if b < 0:
+        return 0.0
+    for a in range(nodes.shape[0]):
+        dm[nodes[a]] -= L[a, b] * dp
+    return -dl[b] * dp
+
+
 @njit(cache=True, error_model="numpy")
 def balance(fl, topo, par, rho_ref, area_scale, hold, W, cells, G, Cou, X, tail0):
     """Every orifice and gap flow (the gaps' conductances ``G`` [m^4], Couette factors
@@ -145,7 +193,7 @@ def balance(fl, topo, par, rho_ref, area_scale, hold, W, cells, G, Cou, X, tail0
     (vol, rate, area, dh, _, _, _, R, Rport, P, rho_n, K_n, c_n, q_o, m_o, rho_o, q_g, m_g,
      rho_g, mdot, out) = W
     (o_up, o_dn, g_up, g_dn, is_drain, to_out, to_in, inlet_port, outlet_port,
-     o_ptr, o_idx, g_ptr, g_idx) = topo
+     o_ptr, o_idx, g_ptr, g_idx, film) = topo
     omega, form = par[0], par[1]
     S = vol.shape[0]
     for s in range(S):
@@ -172,6 +220,7 @@ def balance(fl, topo, par, rho_ref, area_scale, hold, W, cells, G, Cou, X, tail0
             mdot[d] += m
         if is_drain[k]:
             drain += m
+    drain += film_flows(film, P, mdot)
     rel_in = rel_out = 0.0
     for s in range(S):
         if R[s] != 0.0:
@@ -233,7 +282,7 @@ def pressure_column(j, hj, y, fl, topo, par, rho_ref, area_scale, hold, W, cells
     (vol, rate, area, dh, _, _, _, R, Rport, P, rho_n, K_n, c_n, q_o, m_o, rho_o, q_g, m_g,
      rho_g, mdot, out) = W
     (o_up, o_dn, g_up, g_dn, is_drain, to_out, to_in, inlet_port, outlet_port,
-     o_ptr, o_idx, g_ptr, g_idx) = topo
+     o_ptr, o_idx, g_ptr, g_idx, film) = topo
     tp, L, dL, nu = fl
     omega, form = par[0], par[1]
     S = vol.shape[0]
@@ -275,6 +324,7 @@ def pressure_column(j, hj, y, fl, topo, par, rho_ref, area_scale, hold, W, cells
             dm[d] += delta
         if is_drain[k]:
             tail[2] += delta
+    tail[2] += film_column(film, j, pj - P[j], dm)
     for s in range(S):
         if R[s] != 0.0:
             pt = Rport[s]
