@@ -1,8 +1,8 @@
-"""``gearopt evaluate``: one design or a CSV batch."""
+"""``gearopt evaluate``: one design (a short summary of its metrics, or every metric with
+``--json``) or a CSV batch into a metrics CSV."""
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 
@@ -16,15 +16,23 @@ def add_parser(subparsers):
         description="Evaluate the constraints and objectives of one design (a design YAML or a "
                     "shipped name, see gearopt designs) and print its metrics, or of every row "
                     "of a CSV of designs into a metrics CSV.")
-    e.add_argument("design", help="design YAML, shipped design name, or DESIGNS.csv")
-    e.add_argument("--json", action="store_true", help="print the metrics as JSON")
-    e.add_argument("--out", help="metrics CSV for a batch")
+    e.add_argument("design", metavar="DESIGN",
+                   help="design YAML, shipped design name (gearopt designs), or DESIGNS.csv "
+                        "(one design per row)")
+    e.add_argument("--json", action="store_true",
+                   help="print every metric and constraint margin as JSON instead of the "
+                        "short summary")
+    e.add_argument("--out", metavar="METRICS.csv",
+                   help="metrics CSV of a DESIGNS.csv batch (one row per design)")
     e.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
     e.set_defaults(func=cmd_evaluate)
     return e
 
 
 def cmd_evaluate(args):
+    """Run ``gearopt evaluate``; returns the exit status (0)."""
+    from gearopt.cli.summary import emit, evaluate_lines
+
     target = str(args.design)
     if target.lower().endswith(".csv"):
         from gearopt.inputs.batch import evaluate_csv
@@ -40,12 +48,5 @@ def cmd_evaluate(args):
     from gearopt.inputs.design import evaluate_any
 
     rec = evaluate_any(target)
-    if args.json:
-        print(json.dumps(rec, indent=2))
-    else:
-        width = max(len(k) for k in rec)
-        for k, v in rec.items():
-            if isinstance(v, float):
-                v = f"{v:.6g}"
-            print(f"{k:<{width}}  {v}")
+    emit(evaluate_lines(rec), rec, args.json)
     return 0

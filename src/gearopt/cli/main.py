@@ -1,9 +1,11 @@
-"""Command line: ``gearopt run | evaluate | report | profile | geometry | simulate | designs``.
+"""Command line: ``gearopt run | evaluate | report | profile | geometry | simulate | ripple |
+map | verify | designs``.
 
 Each command lives in its own module of :mod:`gearopt.cli` with an ``add_parser(subparsers)``;
 the work is done by :mod:`gearopt.services` and the other packages, the command modules only
-parse and print. Input errors print one line naming the key and exit with status 2; nothing is
-written.
+parse and print (a short summary, or the JSON with ``--json``: :mod:`gearopt.cli.summary`).
+Input errors print one line naming the key and exit with status 2; nothing is written. A
+reader that goes away (``gearopt ... | head``) ends the command quietly with status 0.
 """
 
 from __future__ import annotations
@@ -39,7 +41,8 @@ def build_parser():
     """The argparse parser of every ``gearopt`` command."""
     p = argparse.ArgumentParser(prog="gearopt", description="External gear pump design and optimisation")
     p.add_argument("--version", action=_Version)
-    sub = p.add_subparsers(dest="command", required=True)
+    sub = p.add_subparsers(dest="command", required=True,
+                           help="the command; gearopt COMMAND --help describes its options")
     for name in COMMANDS:
         importlib.import_module(f"gearopt.cli.{name}").add_parser(sub)
     return p
@@ -47,8 +50,8 @@ def build_parser():
 
 def main(argv=None):
     """Run ``gearopt`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
-    args = build_parser().parse_args(argv)
     try:
+        args = build_parser().parse_args(argv)
         status = args.func(args)
         sys.stdout.flush()                  # a closed pipe fails here, not at the exit
         return status
@@ -62,12 +65,17 @@ def main(argv=None):
         print("gearopt: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:                 # the reader went away (gearopt ... | head)
-        _silence_stdout()
+        _silence()
         return 0
 
 
-def _silence_stdout():
-    """Point stdout at /dev/null, so that the interpreter's final flush of a closed pipe
-    writes nothing and raises nothing."""
+def _silence():
+    """Point stdout and stderr at /dev/null, so that the interpreter's final flush of a closed
+    pipe writes nothing and raises nothing (the reader is gone: nothing is lost)."""
     devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, sys.stdout.fileno())
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            os.dup2(devnull, stream.fileno())
+        except (AttributeError, OSError, ValueError):   # not a file (a test's StringIO)
+            pass
+    os.close(devnull)

@@ -6,19 +6,18 @@ full simulation. ``--validate`` runs the full simulation and its ``dp = 0`` kine
 beside the model (superposition error, fitted ``R1``); ``--impedance`` the numerical impedance
 study of Section 7.3.3 (configurations C1-C4, twelve simulations).
 
-Into a new (or empty) folder, every file written atomically: ``summary.json`` (printed to
-stdout too), ``harmonics.csv``, ``series.parquet`` and ``report.html``.
+Into a new (or empty) folder, every file written atomically: ``summary.json`` (every number;
+``--json`` prints it without the Figure 195 curves, otherwise a summary of at most 25 lines),
+``harmonics.csv``, ``series.parquet`` and ``report.html``.
 """
 
 from __future__ import annotations
-
-import json
-import sys
 
 from gearopt.errors import InputError
 
 
 def add_parser(subparsers):
+    """Add the ``ripple`` sub-command to an argparse ``subparsers`` object."""
     p = subparsers.add_parser(
         "ripple", help="ripple-source model: kinematic and pressurization sources (Chapter 7)",
         description="Delivered flow ripple as the kinematic source S1 through the load plus "
@@ -40,14 +39,21 @@ def add_parser(subparsers):
     p.add_argument("--impedance", action="store_true",
                    help="numerical impedance of S2 for the configurations C1-C4 (Section 7.3.3)")
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
-    p.add_argument("--out", required=True, metavar="DIR", help="a new (or empty) folder")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="a new (or empty) folder for the results (never overwritten)")
+    p.add_argument("--json", action="store_true",
+                   help="print summary.json (without the Figure 195 curves) instead of the "
+                        "short summary")
     p.set_defaults(func=run)
     return p
 
 
 def run(args):
+    """Run ``gearopt ripple``; returns the exit status (0)."""
+    from gearmodel.data.validation import json_ready
+    from gearopt.cli.summary import emit, ripple_lines, warn
     from gearopt.services.ripple import run_ripple, write_ripple_folder
-    from gearopt.services.simulate import check_out, prepare_input
+    from gearopt.services.simulate import check_out, grid_note, prepare_input
 
     out = check_out(args.out, "ripple")
     if args.n_jobs < 1:
@@ -56,13 +62,15 @@ def run(args):
               "circuit": args.circuit, "grooves": args.grooves, "steps": args.steps}
     prep = prepare_input(args.design, values)
     for note in prep.warnings:
-        print(f"gearopt: note: {note}", file=sys.stderr)
+        warn(note, "note")
+    if args.validate or args.impedance:             # the simulations run on prep's grid
+        coarse = grid_note(prep.steps, prep.teeth, prep.family)
+        if coarse:
+            warn(coarse)
     summary, series, harm, study = run_ripple(prep, validate=args.validate,
                                               impedance=args.impedance, s2_form=args.s2,
                                               out=out, n_jobs=args.n_jobs)
     write_ripple_folder(out, summary, series, harm, study)
-    from gearmodel.data.validation import json_ready
-
     brief = {k: v for k, v in json_ready(summary).items() if k != "figure195"}
-    print(json.dumps(brief, indent=2))
+    emit(ripple_lines(brief, out), brief, args.json)
     return 0

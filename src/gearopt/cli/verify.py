@@ -9,17 +9,22 @@ comma list). Writes ``verified.csv`` (one row per design and operating point; a 
 simulator cannot run is a row with its reason) and rebuilds ``report.html`` with a ranking.
 The printed summary puts each design's tip-width bound TW (``tip_width_min``), tip width
 w_tip/m (``tip_width``, module units) and in mm beside its simulated volumetric efficiency and
-flow-ripple RMS and peak-to-peak.
+flow-ripple RMS and peak-to-peak (at most 20 rows; ``--json`` prints every row as JSON).
+Progress is one line per design on stderr, with the time elapsed and an estimate of the rest.
 """
 
 from __future__ import annotations
 
-import sys
 
 from gearopt.errors import InputError
 
 
+#: the rows of verified.csv the summary prints
+MAX_ROWS = 20
+
+
 def add_parser(subparsers):
+    """Add the ``verify`` sub-command to an argparse ``subparsers`` object."""
     p = subparsers.add_parser(
         "verify", help="simulate the picks of a kinematic campaign run",
         description="Simulate the selected designs (or the global front) of a run folder with "
@@ -48,6 +53,8 @@ def add_parser(subparsers):
                         "eta = 0 placement, or none")
     p.add_argument("--out", metavar="FILE.csv", help="default RUN_DIR/verified.csv")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--json", action="store_true",
+                   help="print every row of verified.csv as JSON instead of the table")
     p.set_defaults(func=run)
     return p
 
@@ -67,7 +74,9 @@ def _values(text, option, cast, low=None, high=None):
 
 
 def run(args):
+    """Run ``gearopt verify``; returns the exit status (0)."""
     from gearopt.services.verify import verify_run
+    from gearopt.storage.progress import LineLog
 
     for opt, v, lo in (("--displacement-cc", args.displacement_cc, 0.0),
                        ("--width-modules", args.width_modules, 0.0)):
@@ -84,19 +93,51 @@ def run(args):
               if args.module_mm is not None else
               {"displacement_cc": args.displacement_cc, "width_modules": args.width_modules})
 
+    log = LineLog("verify")
+    log.on = not args.quiet
+    warned = [args.steps is None]
+
     def progress(k, n, rows, eta):
-        if not args.quiet:
-            bad = [r["reason"] for r in rows if r["status"] != "ok"]
-            print(f"verify: design {k}/{n} done ({len(rows)} points"
-                  + (f", failed: {bad[0]}" if bad else "") + f"); ETA {eta:.0f} s",
-                  file=sys.stderr)
+        if not warned[0]:                   # the input checks have passed by now
+            warned[0] = True
+            _grid_warning(args)
+        bad = [r["reason"] for r in rows if r["status"] != "ok"]
+        log.say(f"design {k}/{n} done ({len(rows)} points"
+                + (f", failed: {bad[0]}" if bad else "") + ")", eta)
 
     frame = verify_run(args.run_dir, ops, front=args.front, sizing=sizing, steps=args.steps,
                        max_revolutions=args.max_revolutions, n_jobs=args.n_jobs, out=args.out,
                        progress=progress, grooves=args.grooves)
+    _print(frame, args)
+    return 0
+
+
+def _grid_warning(args):
+    """The grid warning of ``--steps``, once the run is under way (after the input checks)."""
+    from gearopt.cli.summary import warn
+    from gearopt.services.simulate import grid_note
+    from gearopt.services.verify import design_steps, load_picks
+
+    _, picks = load_picks(args.run_dir, args.front)
+    for z in sorted({int(t) for t in picks["teeth"]}):
+        note = grid_note(design_steps(args.steps, z), z)
+        if note:
+            warn(f"z = {z}: {note}")
+            return
+
+
+def _print(frame, args):
+    """The table of the designs and points (or every row as JSON with ``--json``)."""
+    import json
+
+    if args.json:
+        print(json.dumps(json.loads(frame.to_json(orient="records")), indent=2))
+        return
     cols = [c for c in ("teeth", "tip_width_min", "tip_width", "tip_width_mm", "speed_rpm",
                         "delta_p_bar", "circuit", "status", "volumetric_efficiency",
                         "flow_ripple_rms_lpm", "flow_ripple_p2p_lpm", "reason")
             if c in frame.columns]
-    print(frame[cols].to_string(index=False))
-    return 0
+    print(frame[cols].head(MAX_ROWS).to_string(index=False))
+    out = args.out or f"{args.run_dir}/verified.csv"
+    more = f"{len(frame) - MAX_ROWS} more rows; " if len(frame) > MAX_ROWS else ""
+    print(f"-> {out} ({more}every column), report.html ranks them")

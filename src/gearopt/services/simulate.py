@@ -265,8 +265,8 @@ def write_folder(out, prep, table, result, summary, resolved, loads=None):
     write_text(out / "report.html", page)
 
 
-def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
-    """Build (or reuse) the table and run.
+def simulate_prepared(prep, table=None, n_jobs=1, progress=None, initial_state=None):
+    """Build (or reuse) the table and run (from ``initial_state``: :func:`execute`).
 
     Returns ``(result, table, geometry_s, sim_s, loads)``: ``loads`` are the
     :class:`gearmodel.mechanics.gear_loads.GearLoads` of the run (``None`` for a table without
@@ -277,12 +277,9 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
     geometry_seconds = 0.0
     if table is None:
         t0 = time.perf_counter()
-        try:
-            table = build_table(prep, n_jobs=n_jobs)
-        except ValueError as exc:
-            raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
+        table = checked_table(prep, n_jobs)
         geometry_seconds = time.perf_counter() - t0
-    result, seconds = execute(prep, table, progress=progress)
+    result, seconds = execute(prep, table, progress=progress, initial_state=initial_state)
     loads = run_loads(prep, table, result)
     if loads is not None:
         block = mechanics_summary(loads, table, prep.operating_point.delta_p)
@@ -290,6 +287,15 @@ def simulate_prepared(prep, table=None, n_jobs=1, progress=None):
             block.update(motion_summary(result.motion))
         result.metrics["mechanics"] = block
     return result, table, geometry_seconds, seconds, loads
+
+
+def checked_table(prep, n_jobs=1):
+    """:func:`build_table` of ``prep``; a chamber model that fails is an :class:`InputError`
+    naming the input."""
+    try:
+        return build_table(prep, n_jobs=n_jobs)
+    except ValueError as exc:
+        raise InputError(f"{prep.where}: chamber model: {str(exc).splitlines()[0]}") from None
 
 
 def films_arrays(lateral):
@@ -368,6 +374,17 @@ def forces_frame(loads):
             cols[f"{gear}_tip0_gap_um"] = motion["tip_gap"][:, g, 0] * 1e6
             cols[f"{gear}_tip0_sealed"] = motion["tip_seal"][:, g, 0]
     return pd.DataFrame(cols)
+
+
+def grid_note(steps, teeth, family="involute"):
+    """A note when ``steps`` per revolution is below the recommended (converged) grid of the
+    simulator, :func:`gearmodel.chambers.table.simulation_steps`, else ``None``."""
+    recommended = gt.simulation_steps(teeth, family)
+    if steps is None or int(steps) >= recommended:
+        return None
+    return (f"{int(steps)} steps per revolution is below the recommended {recommended} (the "
+            "converged grid of the ripple metrics; Ref 2 spur's flow ripple changes 6.8 % from "
+            "726 to 1452 steps): a quick look, not an answer; leave --steps out for the default")
 
 
 def run_warnings(prep, result):
@@ -476,8 +493,10 @@ def center_tables(prep, table, n_jobs=1):
     return out
 
 
-def execute(prep, table, progress=None):
-    """Run the simulator; returns ``(SimulationResult, seconds)``.
+def execute(prep, table, progress=None, initial_state=None):
+    """Run the simulator (from ``initial_state``, a warm start: the ``final_state`` of an
+    earlier run of the same pump, or the default start); returns ``(SimulationResult,
+    seconds)``.
 
     The simulator's own input checks (:class:`gearmodel.errors.InputError`, naming the field)
     are prefixed with the input's name; any other exception (a
@@ -493,7 +512,7 @@ def execute(prep, table, progress=None):
                                   fluid=prep.fluid, ports=prep.ports),
                        Physics(leakage=prep.leakage, mechanics=prep.mechanics,
                                lateral=prep.lateral),
-                       prep.options, progress=progress)
+                       prep.options, progress=progress, initial_state=initial_state)
     except InputError as exc:
         raise InputError(f"{prep.where}: {first_line(exc)}") from None
     return res, time.perf_counter() - t0

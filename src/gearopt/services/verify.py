@@ -182,6 +182,13 @@ def _verify_design(data, ops, where):
     return rows
 
 
+def design_steps(steps, teeth):
+    """The angular steps of a design of ``teeth`` for ``--steps``: rounded up to a multiple
+    of 2N, at least three of them."""
+    per = 2 * int(teeth)
+    return per * max(math.ceil(int(steps) / per), 3)
+
+
 def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutions=None,
                n_jobs=2, execution=None, out=None, progress=None, grooves="section4.4-overlap"):
     """Simulate the picks of ``run_dir`` at the operating points ``ops`` (speed rpm, bar,
@@ -209,8 +216,7 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
             pair = size_pair(row, **sizing)
             data = {"design": pair_mapping(pair), "grooves": grooves}
             if steps is not None:               # a multiple of 2N for every tooth count
-                per = 2 * pair.teeth
-                data["geometry"] = {"steps": per * max(math.ceil(int(steps) / per), 3)}
+                data["geometry"] = {"steps": design_steps(steps, pair.teeth)}
             if max_revolutions is not None:
                 k = int(max_revolutions)
                 data["solver"] = {"max_revolutions": k, "min_revolutions": min(k, 3)}

@@ -49,7 +49,7 @@ def test_map_writes_every_point(small_map, gearopt_cli, tmp_path):
     # a point equals the same run of gearopt simulate
     code, text, err = gearopt_cli("simulate", "ref2-spur", "--steps", "110", "--max-revolutions",
                                   "1", "--speed-rpm", "3000", "--delta-p-bar", "50", "--n-jobs",
-                                  "1", "--out", str(tmp_path / "sim"))
+                                  "1", "--json", "--out", str(tmp_path / "sim"))
     assert code == 0, err
     alone = json.loads(text)
     row = frame[frame["speed_rpm"] == 3000].iloc[0]
@@ -63,7 +63,7 @@ def test_resume_runs_only_the_missing_points(small_map, gearopt_cli):
     before = pd.read_csv(out / "map.csv")
     (out / "points" / "001_000.json").unlink()          # as if killed before that point ended
     code, text, err = gearopt_cli("map", *BASE, "--speeds", "2000,3000", "--pressures", "50",
-                                  "--resume", str(out))
+                                  "--resume", str(out), "--json")
     assert code == 0, err
     info = json.loads(text)
     assert info["simulated"] == 1 and info["reused"] == 1

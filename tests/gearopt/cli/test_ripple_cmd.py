@@ -42,8 +42,8 @@ def test_ripple_writes_its_folder(helical_rt, gearopt_cli, tmp_path):
         assert key in summary
     assert summary["harmonics"]["order_per_rev"][:2] == [11, 22]
     assert api["tau1_s"] == pytest.approx(summary["tau1_s"])
-    code, text, err = gearopt_cli("ripple", "ref2-spur", "--delta-p-bar", "50", "--out",
-                                  str(tmp_path / "cli"))
+    code, text, err = gearopt_cli("ripple", "ref2-spur", "--delta-p-bar", "50", "--json",
+                                  "--out", str(tmp_path / "cli"))
     assert code == 0, err
     printed = json.loads(text)
     assert printed["delta_p_bar"] == 50 and (tmp_path / "cli" / "report.html").is_file()
@@ -137,7 +137,7 @@ def test_figure196_superposition_of_the_single_dc_problem(tmp_path, gearopt_cli)
     RMS of the simulated ripple RMS."""
     out = tmp_path / "fig196"
     code, text, err = gearopt_cli("ripple", str(SIMULATIONS / "ref2-helical-rt-single-dc.yaml"),
-                                  "--validate", "--n-jobs", "2", "--out", str(out))
+                                  "--validate", "--n-jobs", "2", "--json", "--out", str(out))
     assert code == 0, err
     v = json.loads(text)["validation"]
     assert v["superposition_rms_error"] <= 0.25

@@ -48,7 +48,7 @@ def _cli(argv):
 @pytest.fixture(scope="module")
 def run1(tmp_path_factory):
     out = tmp_path_factory.mktemp("sim") / "ref2"
-    code, stdout, stderr = _cli(RUN + ["--out", str(out)])
+    code, stdout, stderr = _cli(RUN + ["--json", "--out", str(out)])
     assert code == 0, stderr
     return out, stdout, stderr
 
@@ -63,7 +63,7 @@ def test_end_to_end_files_and_numbers(run1):
     out, stdout, _ = run1
     assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
     s = json.loads((out / "summary.json").read_text())
-    assert json.loads(stdout) == s                       # the summary is printed
+    assert json.loads(stdout) == s                       # --json prints the summary
     for k in KEYS:
         assert k in s and isinstance(s[k], (int, float)) and math.isfinite(s[k]), k
     assert (s["design"], s["circuit"], s["fluid"], s["grooves"]) == (
@@ -362,7 +362,7 @@ def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypa
 
     monkeypatch.chdir(tmp_path)
     flags = [a if a != "2" else "1" for a in RUN]            # --max-revolutions 1
-    code, from_flags, err = _cli(flags + ["--out", "f"])
+    code, from_flags, err = _cli(flags + ["--json", "--out", "f"])
     assert code == 0, err
     from_flags = json.loads(from_flags)
     f = tmp_path / "same.yaml"
@@ -371,9 +371,10 @@ def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypa
         "operating_point": {"speed_rpm": 3000, "delta_p_bar": 50},
         "geometry": {"center_distance_mm": 31.79, "steps": 110},
         "solver": {"max_revolutions": 1, "min_revolutions": 1}}, sort_keys=False))
-    code, from_yaml, err = _cli(["simulate", str(f), "--n-jobs", "1", "--out", "y"])
+    code, from_yaml, err = _cli(["simulate", str(f), "--n-jobs", "1", "--json", "--out", "y"])
     assert code == 0, err
-    code, again, err = _cli(["simulate", "f/simulation.yaml", "--n-jobs", "1", "--out", "a"])
+    code, again, err = _cli(["simulate", "f/simulation.yaml", "--n-jobs", "1", "--json",
+                             "--out", "a"])
     assert code == 0, err
     _same_summary(from_flags, json.loads(from_yaml))
     _same_summary(from_flags, json.loads(again))
@@ -395,7 +396,7 @@ def test_the_same_inputs_give_the_same_summary_by_every_route(tmp_path, monkeypa
     monkeypatch.setattr(gearmodel.chambers.revolution, "chamber_areas", boom)
     monkeypatch.setattr(gearopt.services.simulate, "build_table", boom)
     argv = [a for a in flags if a not in ("--steps", "110")]
-    code, reused, err = _cli(argv + ["--geometry", "f/geometry.npz", "--out", "g"])
+    code, reused, err = _cli(argv + ["--geometry", "f/geometry.npz", "--json", "--out", "g"])
     assert code == 0, err
     reused = json.loads(reused)
     assert reused["geometry_reused"] is True and reused["geometry_seconds"] == 0.0
