@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from importlib import resources
 
+from shapely.ops import unary_union
+
 from gearmodel.grooves.placement import helical_section44_layout, section44_layout
 from gearmodel.grooves.shapes import (
     GrooveLayout,
@@ -57,7 +59,7 @@ def layout_from_mapping(data, pair):
     * ``polygons``: ``delivery``, ``suction`` (both plates) or ``delivery_top``,
       ``delivery_bottom``, ``suction_top``, ``suction_bottom``, optional ``backflow`` /
       ``backflow_top`` / ``backflow_bottom``: vertex lists in ``units`` (``module`` or
-      ``mm``).
+      ``mm``), or lists of vertex lists for a groove of several parts.
 
     A helical pair gets the ``section4.4`` plates of :func:`helical_section44_layout` (as the
     simulator's ``section4.4`` keyword does). Any kind may add ``backflow_sectors``: a mapping
@@ -131,7 +133,12 @@ def _base_layout(data, pair):
 
         def poly(key, fallback):
             v = data.get(key, data.get(fallback))
-            return None if v is None else polygon_groove(v, scale)
+            if v is None:
+                return None
+            if len(v) and len(v[0]) and isinstance(v[0][0], (list, tuple)):
+                # a list of rings: the groove of several parts (their union)
+                return unary_union([polygon_groove(ring, scale) for ring in v])
+            return polygon_groove(v, scale)
 
         return GrooveLayout(poly("delivery_top", "delivery"), poly("delivery_bottom", "delivery"),
                             poly("suction_top", "suction"), poly("suction_bottom", "suction"),

@@ -19,7 +19,6 @@ Example (all keys but ``name`` and ``teeth`` have defaults)::
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Literal
 
@@ -32,55 +31,14 @@ from gearmodel.data.validation import (
     validate_model,
 )
 from gearmodel.errors import InputError
+from gearopt.inputs.bounds import Bounds, check_teeth, tooth_range
 from gearopt.inputs.common import CampaignBase, Strict
 from gearopt.inputs.grooves import GrooveCampaign
-from gearopt.problems.space import TABLE14_BOUNDS, DesignSpace
+from gearopt.inputs.pump import PumpCampaign
+from gearopt.problems.space import DesignSpace
 from gearopt.search.mcdm import METHODS
 
 __all__ = ["METHODS", "Campaign", "load_campaign"]
-
-
-#: allowed range of each variable bound (module units, degrees)
-BOUND_LIMITS = {"x": (-3, 5), "ha": (0, 5), "hb": (0, 5), "alpha_d_deg": (0, 45),
-                "alpha_c_deg": (0, 45), "rho_d": (0, 1.5), "rho_c": (0, 1.5), "beta": (0.5, 5)}
-_TEETH_LIMITS = (3, 200)
-
-
-def _check_bound(value, info):
-    if value is None:
-        return value
-    lo, hi = value
-    amin, amax = BOUND_LIMITS[info.field_name]
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"bounds must be finite numbers within [{amin}, {amax}], got [{lo}, {hi}]")
-    if not lo < hi:
-        raise ValueError(f"lower bound {lo} must be below upper bound {hi}")
-    if lo < amin or hi > amax:
-        raise ValueError(f"bounds [{lo}, {hi}] must lie within [{amin}, {amax}]")
-    return value
-
-
-
-class Bounds(Strict):
-    x: tuple[float, float] | None = None
-    ha: tuple[float, float] | None = None
-    hb: tuple[float, float] | None = None
-    alpha_d_deg: tuple[float, float] | None = None
-    alpha_c_deg: tuple[float, float] | None = None
-    rho_d: tuple[float, float] | None = None
-    rho_c: tuple[float, float] | None = None
-    #: cosine family: beta = A/m (default: Eq 57 to Eq 49 for each tooth count)
-    beta: tuple[float, float] | None = None
-
-    _bounds = field_validator(*BOUND_LIMITS)(_check_bound)
-
-    def resolved(self, family="involute-asymmetric"):
-        given = {k: tuple(v) for k, v in self.model_dump().items() if v is not None}
-        if family == "cosine":
-            return {k: v for k, v in given.items() if k == "beta"}
-        out = dict(TABLE14_BOUNDS)
-        out.update({k: v for k, v in given.items() if k != "beta"})
-        return out
 
 
 class Constraints(Strict):
@@ -161,35 +119,8 @@ class Campaign(CampaignBase):
                              "families (allowed: involute-asymmetric, involute-symmetric)")
         return self
 
-    @field_validator("teeth", mode="before")
-    @classmethod
-    def _tooth_range(cls, v):
-        lo, hi = _TEETH_LIMITS
-        if isinstance(v, dict):
-            extra = sorted(map(str, set(v) - {"from", "to"}))
-            if extra or not {"from", "to"} <= set(v):
-                raise ValueError("a range needs exactly the keys 'from' and 'to' "
-                                 f"(whole numbers within [{lo}, {hi}])")
-            a, b = v["from"], v["to"]
-            if not all(isinstance(t, int) and not isinstance(t, bool) for t in (a, b)):
-                raise ValueError(f"'from' and 'to' must be whole numbers within [{lo}, {hi}]")
-            if b < a:
-                raise ValueError(f"'to' ({b}) must be >= 'from' ({a})")
-            return list(range(a, b + 1))
-        return v
-
-    @field_validator("teeth")
-    @classmethod
-    def _teeth(cls, v):
-        lo, hi = _TEETH_LIMITS
-        if not v:
-            raise ValueError(f"needs at least one tooth count (whole numbers within [{lo}, {hi}])")
-        bad = [z for z in v if not lo <= z <= hi]
-        if bad:
-            raise ValueError(f"tooth counts must lie within [{lo}, {hi}], got {bad}")
-        if len(set(v)) != len(v):
-            raise ValueError("tooth counts must not repeat")
-        return v
+    _tooth_range = field_validator("teeth", mode="before")(tooth_range)
+    _teeth = field_validator("teeth")(check_teeth)
 
     @property
     def tooth_counts(self):
@@ -217,7 +148,8 @@ def load_campaign(path):
     """Read and validate a campaign file; errors are one-line :class:`InputError`.
 
     ``problem: grooves`` gives a :class:`gearopt.inputs.grooves.GrooveCampaign` (relief
-    grooves optimised by the simulator); without ``problem`` (or ``problem: kinematic``) a
+    grooves optimised by the simulator), ``problem: pump`` a
+    :class:`gearopt.inputs.pump.PumpCampaign` (requirements to a pump); without ``problem`` (or ``problem: kinematic``) a
     kinematic :class:`Campaign`.
     """
     data = read_yaml(path, "campaign")
@@ -226,8 +158,10 @@ def load_campaign(path):
     problem = data.get("problem", "kinematic")
     if problem == "grooves":
         return validate_model(GrooveCampaign, data, where)
+    if problem == "pump":
+        return validate_model(PumpCampaign, data, where)
     if problem != "kinematic":
-        raise InputError(f"{where}: problem = {problem!r}: allowed 'kinematic' (the default) "
-                         "or 'grooves'")
+        raise InputError(f"{where}: problem = {problem!r}: allowed 'kinematic' (the default), "
+                         "'grooves' or 'pump'")
     data = {k: v for k, v in data.items() if k != "problem"}
     return validate_model(Campaign, data, where)

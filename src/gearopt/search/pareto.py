@@ -1,4 +1,4 @@
-"""Two-objective Pareto filtering (minimisation)."""
+"""Pareto filtering (minimisation): two objectives in O(n log n), any number in O(n^2)."""
 
 from __future__ import annotations
 
@@ -36,3 +36,20 @@ def hypervolume_2d(F, ref):
     F = F[np.argsort(F[:, 0], kind="stable")]
     widths = np.diff(np.append(F[:, 0], ref[0]))
     return float(np.sum(widths * (ref[1] - F[:, 1])))
+
+
+def nondominated_mask(F):
+    """Mask of the non-dominated rows of ``F`` (n, k) for any ``k`` (minimisation); exact
+    duplicates keep their first row. O(n^2 k): for the fronts of simulated designs (a few
+    hundred rows)."""
+    F = np.asarray(F, dtype=float)
+    n = len(F)
+    mask = np.ones(n, dtype=bool)
+    for i in range(n):
+        # a row dominates i: no worse everywhere, better somewhere; or an earlier duplicate
+        le = np.all(F <= F[i], axis=1)
+        lt = np.any(F < F[i], axis=1)
+        dup = np.all(F == F[i], axis=1) & (np.arange(n) < i)
+        if np.any(le & lt) or np.any(dup):
+            mask[i] = False
+    return mask
