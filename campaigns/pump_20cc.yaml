@@ -31,7 +31,7 @@ search:
   teeth: {from: 10, to: 16}
   kinematic: {sobol_designs: 16384, pop_size: 40, generations: 60, islands: 2}
   rerank: {per_teeth: 5}
-  simulated: {pop_size: 16, generations: 4}
+  simulated: {pop_size: 16, generations: 8}
   steps: 440
   picks: 2
   grooves: {initial: 6, pop_size: 6, generations: 2}

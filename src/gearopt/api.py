@@ -206,8 +206,9 @@ def evaluate_designs(designs: PathLike, out: PathLike,
                      overwrite: bool = False) -> tuple[Path, int]:
     """Evaluate every row of a CSV of designs into the metrics CSV ``out`` (what ``gearopt
     evaluate DESIGNS.csv --out METRICS.csv`` runs); returns ``(out, number of designs)``.
-    An existing ``out`` is refused unless ``overwrite``."""
-    path, n = evaluate_csv(designs, out, settings=settings, overwrite=overwrite)
+    A row that cannot be evaluated has its reason in the ``input_error`` column and empty
+    metrics. An existing ``out`` is refused unless ``overwrite``."""
+    path, n, _ = evaluate_csv(designs, out, settings=settings, overwrite=overwrite)
     return Path(path), int(n)
 
 

@@ -38,7 +38,7 @@ import pandas as pd
 from gearmodel import evaluate
 from gearmodel.data.validation import json_ready
 from gearopt.campaign.checks import check_output, run_jobs
-from gearopt.campaign.pump_picks import stage_picks
+from gearopt.campaign.pump_picks import rank_correlation, stage_picks
 from gearopt.campaign.pump_records import (
     RECORD_COLUMNS,
     margin_vector,
@@ -180,16 +180,6 @@ def stage_sizing(ctx, kinematic):
 def spread(n, k):
     """``k`` indices evenly along ``0 .. n-1`` (all of them when ``k >= n``)."""
     return sorted(set(np.round(np.linspace(0, n - 1, min(k, n))).astype(int).tolist()))
-
-
-def rank_correlation(a, b):
-    """Spearman's rank correlation of two samples (NaN below three points)."""
-    from scipy.stats import spearmanr
-
-    if len(a) < 3:
-        return float("nan")
-    rho = spearmanr(a, b).statistic
-    return float(rho) if np.isfinite(rho) else float("nan")
 
 
 def stage_rerank(ctx):

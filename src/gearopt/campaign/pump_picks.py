@@ -331,9 +331,45 @@ def stage_picks(ctx):
     selected = pd.DataFrame(rows)
     write_csv(selected, ctx.run_dir / "selected.csv")
     kin = table[table["kinematic_pick"]]
+    score = dict(zip(table["key"], table["score"])) if "score" in table else {}
+    ok = table[table["status"] == "ok"]
     return {"picks": [r["key"] for r in picks], "meet_requirements": met,
             "kinematic_picks": kin["key"].tolist(),
             "picks_changed": int(len({r["key"] for r in picks} - set(kin["key"]))),
             "tip_width_kinematic_picks": kin["tip_width"].tolist(),
             "tip_width_picks": [r["tip_width"] for r in picks],
+            "score_picks": [score.get(r["key"]) for r in picks],
+            "score_kinematic_picks": [score.get(k) for k in kin["key"]],
+            "kinematic_picks_feasible": kin["feasible"].astype(bool).tolist(),
+            "rank_correlation_of1_ripple": {
+                str(z): rank_correlation(g["of1"], g["flow_ripple_rms_lpm"])
+                for z, g in ok.groupby("teeth")},
+            "no_design_meets": unmet_by_all(records, ctx.judge.limits),
             "front": int(table["on_front"].sum())}
+
+
+def rank_correlation(a, b):
+    """Spearman's rank correlation of two samples (NaN below three points)."""
+    from scipy.stats import spearmanr
+
+    if len(a) < 3:
+        return float("nan")
+    rho = spearmanr(a, b).statistic
+    return float(rho) if np.isfinite(rho) else float("nan")
+
+
+def unmet_by_all(records, limits):
+    """The requirements no simulated design meets, each with the best value reached and by how
+    much it falls short (in the limit's unit)."""
+    ok = [r for r in records if r["status"] == "ok"]
+    out = []
+    for margin, key, unit, _ in REQUIREMENTS:
+        if not ok or any(r["margins"].get(margin, UNJUDGED) <= 0.0 for r in ok):
+            continue
+        best = min(ok, key=lambda r: r["margins"].get(margin, UNJUDGED))
+        check = next(c for c in requirement_checks(best, limits) if c["requirement"] == key)
+        out.append({"requirement": key, "unit": unit, "limit": check.get("limit"),
+                    "best": check.get("value"), "short_by": (None if check.get("by") is None
+                                                             else -check["by"]),
+                    "design": best["key"]})
+    return out
