@@ -21,7 +21,8 @@ holds which are done and their seconds):
 
 Every judgement is cached in ``cache/<key>.json`` (atomically, by the worker), so a killed
 run resumed with ``resume=RUN_DIR`` re-runs no finished simulation and ends with the same
-files. ``meta.json`` holds the stage split; ``report.html`` the report.
+files. ``meta.json`` holds the stage split; ``report.html`` the report
+(:func:`gearopt.reports.pump.build_pump_report`).
 """
 
 from __future__ import annotations
@@ -49,8 +50,9 @@ from gearopt.campaign.pump_records import (
 from gearopt.campaign.runner import run_campaign
 from gearopt.errors import InputError
 from gearopt.inputs.campaign import Campaign
-from gearopt.inputs.pump import OBJECTIVES
+from gearopt.inputs.pump import OBJECTIVES, STAGES
 from gearopt.problems.space import DesignSpace
+from gearopt.reports.pump import build_pump_report
 from gearopt.services.pump import MARGINS, Judge, design_key, judge_design, size_design
 from gearopt.storage import store
 from gearopt.storage.atomic import new_run_dir, write_text
@@ -58,8 +60,6 @@ from gearopt.storage.execution import executor
 
 __all__ = ["STAGES", "run_pump_campaign"]
 
-#: the stages in order (``stages.json``, ``meta.json``)
-STAGES = ("kinematic", "sizing", "rerank", "search", "picks")
 @dataclass
 class Context:
     """A run's shared state: the campaign, its folder, the task map and the judgement cache."""
@@ -352,6 +352,7 @@ def run_pump_campaign(campaign, campaign_path=None, out_dir=None, n_jobs=None, v
             "judged": len(ctx.cache), "simulated_now": ctx.simulated_now,
             "seconds_this_run": time.perf_counter() - t0}
     store.write_json(run_dir / "meta.json", meta)
+    write_text(run_dir / "report.html", build_pump_report(run_dir))
     split = ", ".join(f"{k} {v:.0f} s" for k, v in meta["stages"].items())
     ctx.say(f"stages: {split} (total {sum(meta['stages'].values()):.0f} s)")
     return run_dir

@@ -157,8 +157,10 @@ def _grooves(ctx, k, pdir, pair):
             "simulation": "simulation.yaml",
             "operating_points": [{"speed_rpm": s, "delta_p_bar": dp, "inlet_bar": i,
                                   "weight": w, "circuit": j.circuit} for s, dp, i, w in j.duty],
+            # the pre-compression notch: at 200 bar the step pressurization of each space as
+            # its radial passage opens dominates the delivered ripple (the README's grooves)
             "variables": {"symmetry": "free", "faces": "same", "backflow": False,
-                          "notch": False},
+                          "notch": True},
             "search": {"initial": g.initial, "pop_size": g.pop_size,
                        "generations": g.generations,
                        "steps": design_steps(j.steps, pair.teeth), "min_revolutions": 1,
@@ -173,9 +175,35 @@ def _grooves(ctx, k, pdir, pair):
                                verbose=ctx.verbose, resume=earlier[-1] if earlier else None)
 
 
-def _selected_layout(gdir):
+def _weighted(row, key, weights):
+    """The weighted mean over the duty points of a groove ``selected.csv`` column ``key``
+    (``key@i`` per point; ``key`` alone for one point)."""
+    if len(weights) == 1:
+        return float(row[key])
+    return float(sum(w * row[f"{key}@{i}"] for i, w in enumerate(weights)))
+
+
+def _improves(row, weights):
+    """Whether the groove campaign's pick is better than the baseline on the full grid: a
+    lower weighted flow-ripple RMS and a weighted peak chamber pressure at most 5 % above the
+    baseline's (a pick that looked better on the search grid may not be)."""
+    rms, rms0 = (_weighted(row, k, weights) for k in ("flow_ripple_rms_lpm",
+                                                      "baseline_flow_ripple_rms_lpm"))
+    peak, peak0 = (_weighted(row, k, weights) for k in ("max_chamber_pressure_bar",
+                                                        "baseline_max_chamber_pressure_bar"))
+    if not rms < rms0:
+        return False, (f"the groove campaign's layout does not lower the flow-ripple RMS on the "
+                       f"full grid ({rms:.4g} against {rms0:.4g} L/min)")
+    if peak > 1.05 * peak0:
+        return False, (f"the groove campaign's layout raises the peak chamber pressure on the "
+                       f"full grid ({peak:.4g} against {peak0:.4g} bar)")
+    return True, ""
+
+
+def _selected_layout(gdir, weights):
     """``(mapping or None, summary)``: the groove campaign's confirmed pick as a polygons
-    layout (mm, both plates the same) and its change of the first objective."""
+    layout (mm, both plates the same) and its change of the first objective, if it is better
+    than the baseline on the full grid (:func:`_improves`)."""
     sel = gdir / "selected.csv"
     drawing = gdir / "drawing.json"
     if not (sel.is_file() and drawing.is_file()):
@@ -186,7 +214,10 @@ def _selected_layout(gdir):
         rows = pd.DataFrame()
     if rows.empty or not bool(rows.iloc[0].get("confirmed", False)):
         return None, {"grooves": "section4.4-overlap",
-                      "grooves_reason": "no layout better than the baseline confirmed"}
+                      "grooves_reason": "no layout that meets the constraints confirmed"}
+    better, why = _improves(rows.iloc[0], weights)
+    if not better:
+        return None, {"grooves": "section4.4-overlap", "grooves_reason": why}
     polys = json.loads(drawing.read_text(encoding="utf-8"))["layouts"]["selected-0"]
     mapping = {"name": "selected", "source": f"groove campaign {gdir.name}", "kind": "polygons",
                "units": "mm", "delivery": polys["delivery"], "suction": polys["suction"]}
@@ -255,7 +286,7 @@ def finish_pick(ctx, k, rec):
         _simulation_data(ctx, pair, ctx.judge.grooves, ctx.judge.duty[0]), sort_keys=False))
     ctx.say(f"  pick {k} (z = {rec['teeth']}): groove campaign")
     gdir = _grooves(ctx, k, pdir, pair)
-    mapping, summary = _selected_layout(gdir)
+    mapping, summary = _selected_layout(gdir, ctx.judge.weights)
     grooves = ctx.judge.grooves
     if mapping is not None:
         _write_once(pdir / "grooves.yaml", yaml.safe_dump(mapping, sort_keys=False))
@@ -323,9 +354,7 @@ def stage_picks(ctx):
         (ctx.run_dir / "picks" / f"pick-{k}").mkdir(parents=True, exist_ok=True)
         store.write_json(ctx.run_dir / "picks" / f"pick-{k}" / "requirements.json", checks)
         row.update(label=f"pick-{k}", meets_requirements=all(ch["met"] for ch in checks),
-                   unmet="; ".join(f"{ch['requirement']} (by {ch['by']:.3g} {ch['unit']})"
-                                   if ch.get("by") is not None else ch["requirement"]
-                                   for ch in checks if not ch["met"]))
+                   unmet="; ".join(_shortfall(ch) for ch in checks if not ch["met"]))
         row.update(finish_pick(ctx, k, rec))
         rows.append(row)
     selected = pd.DataFrame(rows)
@@ -346,6 +375,14 @@ def stage_picks(ctx):
                 for z, g in ok.groupby("teeth")},
             "no_design_meets": unmet_by_all(records, ctx.judge.limits),
             "front": int(table["on_front"].sum())}
+
+
+def _shortfall(check):
+    """``"min_volumetric_efficiency (short by 0.099)"`` of a requirement a pick misses."""
+    if check.get("by") is None:
+        return check["requirement"]
+    unit = f" {check['unit']}" if check["unit"] else ""
+    return f"{check['requirement']} (short by {-check['by']:.3g}{unit})"
 
 
 def rank_correlation(a, b):

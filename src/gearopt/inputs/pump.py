@@ -53,7 +53,10 @@ from pydantic import Field, field_validator, model_validator
 from gearopt.inputs.bounds import Bounds, check_teeth, tooth_range
 from gearopt.inputs.common import CampaignBase, Strict
 
-__all__ = ["OBJECTIVES", "PumpCampaign"]
+__all__ = ["OBJECTIVES", "STAGES", "PumpCampaign"]
+
+#: the stages of a pump campaign in order (:mod:`gearopt.campaign.pump`; ``stages.json``)
+STAGES = ("kinematic", "sizing", "rerank", "search", "picks")
 
 #: the simulated objectives of a pump campaign, in the order of ``mcdm.weights``
 OBJECTIVES = ("leakage", "flow_ripple_rms_lpm", "max_chamber_pressure_bar",

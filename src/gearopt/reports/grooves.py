@@ -54,7 +54,7 @@ def _front_figure(evals, meta, selected):
     return fig
 
 
-def _drawing_figure(drawing):
+def drawing_figure(drawing):
     import plotly.graph_objects as go
     from plotly.subplots import make_subplots
 
@@ -126,7 +126,7 @@ def build_groove_report(run_dir):
     selected = (pd.read_csv(sel_path) if sel_path.stat().st_size > 1 else pd.DataFrame())
     drawing = json.loads((run_dir / "drawing.json").read_text())
     figs = [("Front", _front_figure(evals, meta, selected)),
-            ("Groove layouts", _drawing_figure(drawing)),
+            ("Groove layouts", drawing_figure(drawing)),
             ("Baseline against the selected layout", _series_figure(run_dir, selected))]
     body = "".join(f"<h2>{esc(t)}</h2><div class='figure'>{render(f, f'g{k}', k == 0)}</div>"
                    for k, (t, f) in enumerate(figs))
