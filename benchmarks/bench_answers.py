@@ -5,8 +5,10 @@ python benchmarks/bench_answers.py [--files NAME ...] [--steps N] [--n-jobs 2]
 
 For each file of ``campaigns/simulations`` (all by default) the table is built once, then the
 run is simulated with ``solver.kernel: numpy`` and ``compiled`` (the file's own solver
-settings); the files with the lateral films or the dynamic cavitation model run the numpy
-model with either setting and are listed, not run. Prints per file: the seconds of each, the
+settings); the files with floating gears (``lateral.axial: dynamic``) or the dynamic
+cavitation model run the numpy model with either setting and are listed, not run (the films on
+gears held axially run compiled, and their assembly differs too: scikit-fem's with
+``kernel: numpy``). Prints per file: the seconds of each, the
 difference in eta_v and the largest relative difference in each group of the summary: ripple
 (flow and pressure, peak-to-peak and RMS), chamber peaks (maximum and minimum chamber
 pressure), flows (mean outlet, inlet, drained), forces (the ``mechanics`` block: axial forces,
@@ -44,8 +46,9 @@ def one(path, steps):
     from gearopt.services.simulate import build_table, prepare_with_options, simulate_prepared
 
     prep, _ = prepare_with_options(path, {"steps": steps})
-    if (prep.lateral is not None and prep.lateral.on) or prep.options.cavitation != "static":
-        # the lateral films and the dynamic cavitation model run the numpy model with either
+    floating = prep.lateral is not None and prep.lateral.on and prep.lateral.axial == "dynamic"
+    if floating or prep.options.cavitation != "static":
+        # floating gears and the dynamic cavitation model run the numpy model with either
         # setting: the same code, nothing to compare
         return path.stem, None
     table = build_table(prep)
@@ -65,8 +68,9 @@ def compare(a, b):
     for g, keys in GROUPS.items():
         worst[g] = max((abs(b[k] - a[k]) / max(abs(a[k]), 1e-12) for k in keys if k in a),
                        default=0.0)
-    forces = [k for k in a if k.startswith("mechanics.") and abs(a[k]) > 1e-6]
-    worst["forces"] = max((abs(b[k] - a[k]) / abs(a[k]) for k in forces if k in b), default=0.0)
+    for g, prefix in (("forces", "mechanics."), ("films", "lateral.")):
+        keys = [k for k in a if k.startswith(prefix) and abs(a[k]) > 1e-6]
+        worst[g] = max((abs(b[k] - a[k]) / abs(a[k]) for k in keys if k in b), default=0.0)
     return d_eta, worst
 
 
@@ -83,7 +87,7 @@ def main():
     ok = True
     for name, out in rows:
         if out is None:
-            print(f"{name:32s} numpy model with either kernel (lateral films or dynamic "
+            print(f"{name:32s} numpy model with either kernel (floating gears or dynamic "
                   "cavitation): not compared")
             continue
         (a, sa), (b, sb) = out["numpy"], out["compiled"]
