@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import copy
 import io
 from importlib import resources
 from pathlib import Path
@@ -120,3 +121,39 @@ def pytest_collection_modifyitems(config, items):
     times, about 12 minutes) first, so that the two xdist workers of ``.ci/run`` do not wait
     for it at the end of the slow suite; the order is otherwise unchanged."""
     items.sort(key=lambda item: not item.nodeid.startswith("tests/integration/"))
+
+
+#: a pump campaign small enough for the slow suite (two tooth counts, tiny budgets, 220 steps)
+TINY_PUMP = {
+    "name": "tiny", "problem": "pump",
+    "requirements": {"displacement_cc": 20,
+                     "duty_points": [{"speed_rpm": 1500, "delta_p_bar": 200, "weight": 0.6},
+                                     {"speed_rpm": 2500, "delta_p_bar": 100, "weight": 0.4}],
+                     "limits": {"min_volumetric_efficiency": 0.7, "min_tip_land_mm": 0.1,
+                                "module_mm": [2.0, 4.0], "face_width_mm": [10, 40],
+                                "max_outer_diameter_mm": 60}},
+    "search": {"teeth": [12, 13],
+               "kinematic": {"sobol_designs": 1024, "pop_size": 12, "generations": 5,
+                             "islands": 1},
+               "rerank": {"per_teeth": 2}, "simulated": {"pop_size": 4, "generations": 1},
+               "steps": 220, "picks": 1, "grooves": {"initial": 2, "pop_size": 2, "generations": 0},
+               "map": {"speeds_rpm": [1500, 2500], "pressures_bar": [200]}},
+    "n_jobs": 2}
+
+
+@pytest.fixture(scope="session")
+def tiny_pump_spec():
+    """A copy of :data:`TINY_PUMP` (the campaign's mapping)."""
+    return copy.deepcopy(TINY_PUMP)
+
+
+@pytest.fixture(scope="session")
+def tiny_pump(tmp_path_factory, gearopt_cli):
+    """``(spec, run_dir)``: :data:`TINY_PUMP` and its run folder, made once by ``gearopt run``
+    (about two minutes; the modules that use it share an xdist group)."""
+    root = tmp_path_factory.mktemp("tiny-pump")
+    (root / "tiny.yaml").write_text(yaml.safe_dump(TINY_PUMP))
+    code, _, err = gearopt_cli("run", root / "tiny.yaml", "--out", root / "runs", "--quiet")
+    assert code == 0, err
+    (folder,) = [p for p in (root / "runs").iterdir() if p.is_dir()]
+    return TINY_PUMP, folder

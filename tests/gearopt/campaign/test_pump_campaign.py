@@ -1,8 +1,8 @@
 """The pump campaign (problem: pump): its file, the choice of the picks on known records, and
 (slow) a small campaign end to end, killed in every stage and resumed, and on a Dask cluster."""
-
 from __future__ import annotations
 
+import copy
 import os
 import signal
 import subprocess
@@ -23,22 +23,9 @@ from gearopt.inputs.campaign import load_campaign
 from gearopt.inputs.pump import PumpCampaign
 from gearopt.services.pump import MARGINS, UNJUDGED
 
+pytestmark = pytest.mark.xdist_group("tiny-pump")
+
 ROOT = Path(__file__).resolve().parents[3]
-TINY = {"name": "tiny", "problem": "pump",
-        "requirements": {"displacement_cc": 20,
-                         "duty_points": [{"speed_rpm": 1500, "delta_p_bar": 200, "weight": 0.6},
-                                         {"speed_rpm": 2500, "delta_p_bar": 100, "weight": 0.4}],
-                         "limits": {"min_volumetric_efficiency": 0.7, "min_tip_land_mm": 0.1,
-                                    "module_mm": [2.0, 4.0], "face_width_mm": [10, 40],
-                                    "max_outer_diameter_mm": 60}},
-        "search": {"teeth": [12, 13],
-                   "kinematic": {"sobol_designs": 1024, "pop_size": 12, "generations": 5,
-                                 "islands": 1},
-                   "rerank": {"per_teeth": 2}, "simulated": {"pop_size": 4, "generations": 1},
-                   "steps": 220, "picks": 1,
-                   "grooves": {"initial": 2, "pop_size": 2, "generations": 0},
-                   "map": {"speeds_rpm": [1500], "pressures_bar": [200]}},
-        "n_jobs": 2}
 
 
 def test_the_shipped_pump_campaign_reads():
@@ -48,17 +35,23 @@ def test_the_shipped_pump_campaign_reads():
     assert [d.speed_rpm for d in c.requirements.duty_points] == [1500, 2500, 800]
 
 
-@pytest.mark.parametrize("change, match", [
-    ({"requirements": {"displacement_cc": 20, "duty_points": []}}, "duty_points"),
-    ({"requirements": {**TINY["requirements"], "limits": {"module_mm": [4, 2]}}},
+@pytest.mark.parametrize("where, value, match", [
+    ("requirements.duty_points", [], "duty_points"),
+    ("requirements.limits.module_mm", [4, 2],
      r"module_mm: two values \[low, high\] with 0.05 <= low < high <= 100"),
-    ({"mcdm": {"weights": [0.5, 0.5]}}, "weights"),
-    ({"search": {"teeth": [12], "steps": 10}}, "search.steps"),
-    ({"search": {"teeth": [12], "colour": 1}}, "colour"),
+    ("mcdm.weights", [0.5, 0.5], "weights"),
+    ("search.steps", 10, "search.steps"),
+    ("search.colour", 1, "colour"),
 ])
-def test_bad_pump_files_name_the_field(tmp_path, change, match):
+def test_bad_pump_files_name_the_field(tmp_path, tiny_pump_spec, where, value, match):
+    data = copy.deepcopy(tiny_pump_spec)
+    *path, last = where.split(".")
+    node = data
+    for k in path:
+        node = node.setdefault(k, {})
+    node[last] = value
     path = tmp_path / "c.yaml"
-    path.write_text(yaml.safe_dump({**TINY, **change}))
+    path.write_text(yaml.safe_dump(data))
     with pytest.raises(InputError, match=match):
         load_campaign(path)
 
@@ -130,10 +123,8 @@ def test_requirement_checks_say_by_how_much():
 # a small campaign end to end (slow)
 # ----------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
-    out = tmp_path_factory.mktemp("pump-reference")
-    c = PumpCampaign(**{**TINY, "output": str(out)})
-    return run_pump_campaign(c, verbose=False)
+def reference(tiny_pump):
+    return tiny_pump[1]
 
 
 @pytest.mark.slow
@@ -197,11 +188,11 @@ def _run_until(cmd, cwd, log, trigger, timeout=600):
 
 
 @pytest.mark.slow
-def test_sigkill_in_every_stage_then_resume(reference, tmp_path):
+def test_sigkill_in_every_stage_then_resume(reference, tiny_pump_spec, tmp_path):
     """Killed in stages 1, 3, 4 and 5 and resumed each time: no finished simulation is run
     again and the final selected.csv equals the uninterrupted run's."""
     spec = tmp_path / "tiny.yaml"
-    spec.write_text(yaml.safe_dump({**TINY, "output": str(tmp_path / "runs")}))
+    spec.write_text(yaml.safe_dump({**tiny_pump_spec, "output": str(tmp_path / "runs")}))
     cmd = [sys.executable, "-m", "gearopt.cli", "run", str(spec)]
     triggers = ["run: z=", "stage 3 rerank: 1/", "generation 1/1: 1/", "pick 0: loads"]
     run = None
@@ -225,9 +216,9 @@ def test_sigkill_in_every_stage_then_resume(reference, tmp_path):
 
 
 @pytest.mark.slow
-def test_dask_scheduler_and_workers_match_loky(reference, tmp_path, dask_apart):
+def test_dask_scheduler_and_workers_match_loky(reference, tiny_pump_spec, tmp_path, dask_apart):
     with dask_apart(tmp_path) as address:
-        c = PumpCampaign(**{**TINY, "output": str(tmp_path / "runs"),
+        c = PumpCampaign(**{**tiny_pump_spec, "output": str(tmp_path / "runs"),
                             "execution": {"backend": "dask", "scheduler": address}})
         run = run_pump_campaign(c, verbose=False)
     assert (run / "selected.csv").read_bytes() == (Path(reference) / "selected.csv").read_bytes()

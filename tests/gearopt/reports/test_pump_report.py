@@ -16,41 +16,20 @@ from html.parser import HTMLParser
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 
 from gearopt.reports.pump import PICK_ROWS, SECTION_IDS, build_pump_report
 from gearopt.reports.pump_data import STAGES
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("tiny-pump")]
 
-TINY = {"name": "tiny", "problem": "pump",
-        "requirements": {"displacement_cc": 20,
-                         "duty_points": [{"speed_rpm": 1500, "delta_p_bar": 200, "weight": 0.6},
-                                         {"speed_rpm": 2500, "delta_p_bar": 100, "weight": 0.4}],
-                         "limits": {"min_volumetric_efficiency": 0.7, "min_tip_land_mm": 0.1,
-                                    "module_mm": [2.0, 4.0], "face_width_mm": [10, 40],
-                                    "max_outer_diameter_mm": 60}},
-        "search": {"teeth": [12, 13],
-                   "kinematic": {"sobol_designs": 1024, "pop_size": 12, "generations": 5,
-                                 "islands": 1},
-                   "rerank": {"per_teeth": 2}, "simulated": {"pop_size": 4, "generations": 1},
-                   "steps": 220, "picks": 1,
-                   "grooves": {"initial": 2, "pop_size": 2, "generations": 0},
-                   "map": {"speeds_rpm": [1500, 2500], "pressures_bar": [200]}},
-        "n_jobs": 2}
 #: the bulky files a copy of the run folder leaves out (the report reads none of them)
 BULK = shutil.ignore_patterns("cache", "*.npz", "*.parquet", "series", "points", "cases",
                               "baseline", "final")
 
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory, gearopt_cli):
-    root = tmp_path_factory.mktemp("pump-report")
-    (root / "tiny.yaml").write_text(yaml.safe_dump(TINY))
-    code, _, err = gearopt_cli("run", root / "tiny.yaml", "--out", root / "runs", "--quiet")
-    assert code == 0, err
-    (folder,) = [p for p in (root / "runs").iterdir() if p.is_dir()]
-    return folder
+def run_dir(tiny_pump):
+    return tiny_pump[1]
 
 
 @pytest.fixture(scope="module")
@@ -104,14 +83,14 @@ def number(text):
     return float(t)
 
 
-def test_the_answer_card_comes_first(page, run_dir):
+def test_the_answer_card_comes_first(page, run_dir, tiny_pump_spec):
     heads = re.findall(r"<h2 id='([^']+)'", page)
     assert heads[0] == "answer"
     first_table = re.search(r"<table[^>]*id='([^']+)'", page).group(1)
     assert first_table == "requirements-table"
     rows = Tables(page).tables["requirements-table"]
     text = "\n".join(r[0] for r in rows)
-    for key in TINY["requirements"]["limits"]:
+    for key in tiny_pump_spec["requirements"]["limits"]:
         assert key in text, key
     assert "duty point 1" in text and "duty point 2" in text
     assert "circuit and fluid" in text and "displacement" in text
@@ -125,10 +104,10 @@ def test_every_stage_has_a_section_in_order(page):
     assert [i for i in ids if i in SECTION_IDS] == list(SECTION_IDS)
 
 
-def test_the_picks_numbers_are_those_of_selected_csv(page, run_dir):
+def test_the_picks_numbers_are_those_of_selected_csv(page, run_dir, tiny_pump_spec):
     selected = pd.read_csv(run_dir / "selected.csv")
     rows = {r[0]: r[1:] for r in Tables(page).tables["picks-table"]}
-    duty = TINY["requirements"]["duty_points"]
+    duty = tiny_pump_spec["requirements"]["duty_points"]
     checked = 0
     for col, label, f in PICK_ROWS:
         if col.endswith("@"):
