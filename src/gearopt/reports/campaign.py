@@ -59,6 +59,7 @@ from gearopt.reports.campaign_fronts import (
     fig_parcoords,
     fig_pareto,
     fig_selected,
+    teeth_front,
     tip_widths,
 )
 from gearopt.reports.campaign_verified import (
@@ -68,7 +69,7 @@ from gearopt.reports.campaign_verified import (
     fig_verified_tip_width,
     with_tip_widths,
 )
-from gearopt.reports.html import CSS, TEMPLATE, color, esc, render
+from gearopt.reports.html import CSS, TEMPLATE, answer_card, color, esc, is_finite, render, scroll
 from gearopt.storage.atomic import write_text
 
 __all__ = ["build_report", "REPORT_NAME", "FIGURE_IDS"]
@@ -94,7 +95,41 @@ def _summary_table(ev, selected, teeth):
             "yes" if z in sel else "no")) + "</tr>")
     head = ("<tr><th>z</th><th>Sobol designs</th><th>feasible Sobol</th><th>NSGA-II evaluations</th>"
             "<th>feasible in total</th><th>selected design</th></tr>")
-    return f"<table class='summary'>{head}{''.join(rows)}</table>"
+    return scroll(f"<table class='summary'>{head}{''.join(rows)}</table>")
+
+
+def _answer(ev, pareto, selected, teeth):
+    """The card the report opens with: the pick of each tooth count with its objectives and
+    the global front."""
+    front = pareto["front"].astype(str) if "front" in pareto.columns else pd.Series(dtype=str)
+    glob = pareto[front == "global"]
+    on_glob = (", ".join(f"z = {int(z)}: {n}" for z, n in glob["teeth"].value_counts().sort_index().items())
+               if len(glob) else "")
+    items = [("tooth counts", ", ".join(str(z) for z in teeth) or "none"),
+             ("evaluated designs", f"{len(ev)} ({int(ev['feasible'].sum())} feasible)"
+              if "feasible" in ev.columns and len(ev) else ""),
+             ("global front (all tooth counts)",
+              f"{len(glob)} designs" + (f" ({on_glob})" if on_glob else "") if len(pareto) else "")]
+    picks = ""
+    if not selected.empty and {"teeth", "of1", "of2"}.issubset(selected.columns):
+        rows = []
+        sweep = len(tip_widths(selected)) > 1
+        for i, r in selected.sort_values("teeth").iterrows():
+            of1 = f"{100.0 * float(r['of1']):.4f}" if is_finite(r["of1"]) else "–"
+            of2 = f"{float(r['of2']):.4f}" if is_finite(r["of2"]) else "–"
+            tw = ([f"{float(r['tip_width_min']):g}" if is_finite(r["tip_width_min"]) else ""]
+                  if sweep else [])
+            method = r.get("mcdm_method", "")
+            rows.append("<tr>" + "".join(f"<td>{esc(v)}</td>" for v in (
+                int(r["teeth"]), *tw, of1, of2, "" if pd.isna(method) else method, i)) + "</tr>")
+        head = ("<tr><th>z</th>" + ("<th>TW bound [module]</th>" if sweep else "")
+                + "<th>OF1 [%]</th><th>OF2 [-]</th><th>MCDM</th><th>selected.csv row</th></tr>")
+        picks = ("<p>The design picked on each tooth count's Pareto front (variables in (c), "
+                 "the gear pairs in (d)):</p>"
+                 + scroll(f"<table class='summary'>{head}{''.join(rows)}</table>"))
+    else:
+        picks = "<p class='note'>No design was selected.</p>"
+    return answer_card(items, "The answer", picks)
 
 
 _FAMILY_TEXT = {
@@ -141,6 +176,7 @@ def _page(run_dir):
 <h1>GearOpt report: {esc(name)}</h1>
 <p class="meta">Campaign <b>{esc(name)}</b>, run folder <code>{esc(run_dir.name)}</code>, report written {esc(stamp)}.
 Tooth counts: {esc(", ".join(str(z) for z in teeth) or "none")}.</p>
+{_answer(ev, pareto, selected, teeth)}
 {f"<p>{esc(desc)}</p>" if desc else ""}
 <p>{esc(_FAMILY_TEXT.get(family, _FAMILY_TEXT["involute-asymmetric"]))}</p>
 {summary}
@@ -184,8 +220,9 @@ def _front_sections(ev, pareto, selected, designs, teeth, notes):
         "(a) Pareto fronts",
         "Non-dominated designs of each tooth count in the objective plane, flow non-uniformity "
         "OF1 = δ/Q_mean (Eq 303, in %) against pump volume per displacement OF2 (Eq 306), with "
-        "the global front over all tooth counts (dashed) and the designs chosen by the MCDM "
-        "(stars); compare Figure 202 of the dissertation.",
+        "the global front over all tooth counts (thin black, drawn over the others) and the designs "
+        "chosen by the MCDM (stars); hover over a point for its design variables and its row in "
+        "pareto.csv; click a legend entry to hide a front, or zoom on one front with the menu at the top right. Compare Figure 202 of the dissertation.",
         _safe(fig_pareto, notes, pareto, selected, teeth), FIGURE_IDS[0],
         "No Pareto front is available.")]
     cloud = _safe(fig_cloud, notes, ev, pareto, teeth)
@@ -198,7 +235,7 @@ def _front_sections(ev, pareto, selected, designs, teeth, notes):
     sections.append((
         "(c) Selected designs",
         "One design per tooth count, chosen on its Pareto front by the MCDM method named in the "
-        "table. Lengths are in module units (multiply by the module), pressure angles in "
+        "table. Lengths are in module units ([module]: multiply by the module), pressure angles in "
         "degrees, OF1 in %. CR is the profile contact ratio (Eq 19), BC the backlash check "
         "(Eq 25); 'active constraints' are those at their bound.",
         _safe(fig_selected, notes, designs), FIGURE_IDS[2], "No selected design is available."))
@@ -268,10 +305,13 @@ def _search_sections(campaign, pareto, selected, conv, teeth, notes):
         "(i) MCDM pick against the weights",
         f"The design the MCDM method '{method}' picks on each tooth count's front as the weight "
         "of OF1 goes from 0 to 1 in 21 steps (weights (w, 1 − w); w = 1 picks the OF1 minimum, "
-        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. Choose "
-        "one tooth count in the menu to zoom in on its front.",
+        "w = 0 the OF2 minimum); the stars mark the pick with the campaign's weights. The fronts "
+        "of different tooth counts lie far apart, so one is shown at a time: choose the tooth "
+        "count (or all) in the menu.",
         _safe(fig_mcdm, notes, pareto, teeth, tws, method, weights), FIGURE_IDS[8],
-        "No Pareto front is available."))
+        "No Pareto front is available." if teeth_front(pareto).empty else
+        "The MCDM pick is the same design for every weight on every front: the weight sweep "
+        "has nothing to show, so the panel is left out."))
     return sections
 
 

@@ -64,9 +64,9 @@ def fig_pairs(curves, notes):
                                      hoverinfo="skip"), row=r + 1, col=c + 1)
         idx = "" if k == 0 else str(k + 1)
         fig.update_xaxes(range=[-ra * 1.05, 2 * rw + ra * 1.05], showgrid=False, zeroline=False,
-                         title_text="x / m", row=r + 1, col=c + 1)
+                         title_text="x [module]", row=r + 1, col=c + 1)
         fig.update_yaxes(scaleanchor=f"x{idx}", scaleratio=1.0, showgrid=False, zeroline=False,
-                         title_text="y / m" if c == 0 else None, row=r + 1, col=c + 1)
+                         title_text="y [module]" if c == 0 else None, row=r + 1, col=c + 1)
     fig.update_layout(template=TEMPLATE, height=120 + 400 * nrow,
                       title="Selected gear pairs at the dual-flank centre distance (module units)",
                       showlegend=False)

@@ -12,7 +12,7 @@ from gearmodel.design.constraints import DESCRIPTIONS, EXPLICIT, IMPLICIT
 from gearopt.reports.html import TEMPLATE, color, is_finite, is_missing
 from gearopt.search.mcdm import METHODS, select
 
-__all__ = ["mcdm_sweep", "active_fractions"]
+__all__ = ["mcdm_sweep", "active_fractions", "teeth_front"]
 # --------------------------------------------------------------------------------------
 # figures
 
@@ -53,6 +53,30 @@ def _groups(df, teeth, tws):
     return out
 
 
+#: hover labels of the design variables (lengths in module units)
+_HOVER_VARS = (("x", "x", "{:.4f}"), ("ha", "h_a", "{:.4f}"), ("hb", "h_b", "{:.4f}"),
+               ("alpha_d_deg", "α_d", "{:.3f}°"), ("alpha_c_deg", "α_c", "{:.3f}°"),
+               ("rho_d", "ρ_d", "{:.4f}"), ("rho_c", "ρ_c", "{:.4f}"), ("beta", "β", "{:.6f}"),
+               ("tip_width_min", "TW", "{:g}"))
+
+
+def _hover(df, source):
+    """Per row of ``df``: its design variables (module units, degrees) and its row in
+    ``source`` (``pareto.csv`` or ``selected.csv``), for the hover boxes."""
+    out = []
+    for i, r in df.iterrows():
+        parts = [f"{lab} = {fmt.format(float(r[c]))}" for c, lab, fmt in _HOVER_VARS
+                 if c in df.columns and is_finite(r[c])]
+        lines = [", ".join(parts[k:k + 4]) for k in range(0, len(parts), 4)]
+        out.append("<br>".join(lines + [f"{source} row {i}"]))
+    return out
+
+
+def teeth_front(pareto):
+    """The per-tooth-count front rows of ``pareto.csv`` (``front == "teeth"``)."""
+    return _teeth_front(pareto)
+
+
 def _teeth_front(pareto):
     if not {"front", "teeth", "of1", "of2"}.issubset(pareto.columns):
         return pareto.iloc[0:0]
@@ -70,11 +94,13 @@ def fig_pareto(pareto, selected, teeth):
     for label, f, i, j in _groups(front, teeth, tws):
         f = f.sort_values("of1")
         fig.add_trace(go.Scatter(x=100.0 * f["of1"], y=f["of2"], mode="lines+markers",
-                                 name=label, line=dict(color=color(i), width=1.5,
+                                 name=label, line=dict(color=color(i), width=3,
                                                        dash=_DASHES[j % len(_DASHES)]),
-                                 marker=dict(size=5, color=color(i),
+                                 marker=dict(size=8, color=color(i),
                                              symbol=_SYMBOLS[j % len(_SYMBOLS)]),
-                                 hovertemplate=f"{label}<br>OF1 %{{x:.4f}} %<br>OF2 %{{y:.4f}}<extra></extra>"))
+                                 text=_hover(f, "pareto.csv"),
+                                 hovertemplate=f"{label}<br>OF1 %{{x:.4f}} %, OF2 %{{y:.4f}}"
+                                               "<br>%{text}<extra></extra>"))
     glob = pareto[pareto["front"].astype(str) == "global"].sort_values("of1") if have and "front" in pareto else pareto.iloc[0:0]
     glob_sets = ([(f"global front, TW = {tw:g}", g) for tw, g in
                   ((tw, glob[np.isclose(glob["tip_width_min"].to_numpy(dtype=float), tw, rtol=0.0, atol=1e-12)])
@@ -85,23 +111,29 @@ def fig_pareto(pareto, selected, teeth):
             continue
         fig.add_trace(go.Scatter(
             x=100.0 * g["of1"], y=g["of2"], mode="lines+markers", name=gname,
-            line=dict(color="black", width=2.5, dash="dot"),
-            marker=dict(size=7, color="black", symbol=("diamond-open", "square-open", "circle-open",
-                                                       "triangle-up-open")[j % 4]),
-            text=[f"z = {int(z)}" for z in g["teeth"]] if "teeth" in g else None,
-            hovertemplate=f"{gname}, %{{text}}<br>OF1 %{{x:.4f}} %<br>OF2 %{{y:.4f}}<extra></extra>"))
+            line=dict(color="black", width=1, dash="dot"),
+            marker=dict(size=3, color="black", symbol=("circle", "square", "diamond",
+                                                       "triangle-up")[j % 4]),
+            text=[f"z = {int(r['teeth'])}<br>{h}" for (_, r), h in zip(g.iterrows(), _hover(g, "pareto.csv"))]
+            if "teeth" in g else None,
+            hovertemplate=f"{gname}, %{{text}}<br>OF1 %{{x:.4f}} %, OF2 %{{y:.4f}}<extra></extra>"))
     if not selected.empty and {"of1", "of2"}.issubset(selected.columns):
         text = [f"z = {int(z)}" for z in selected["teeth"]]
         if sweep and "tip_width_min" in selected.columns:
             text = [f"TW = {tw:g}, {t}" if is_finite(tw) else t
                     for tw, t in zip(selected["tip_width_min"], text)]
+        text = [f"{t}<br>{h}" for t, h in zip(text, _hover(selected, "selected.csv"))]
         fig.add_trace(go.Scatter(
             x=100.0 * selected["of1"], y=selected["of2"], mode="markers", name="selected (MCDM)",
-            marker=dict(size=13, symbol="star", color="gold", line=dict(color="black", width=1)),
+            marker=dict(size=15, symbol="star-open", color="#b8860b", line=dict(width=2)),
             text=text,
-            hovertemplate="selected, %{text}<br>OF1 %{x:.4f} %<br>OF2 %{y:.4f}<extra></extra>"))
+            hovertemplate="selected, %{text}<br>OF1 %{x:.4f} %, OF2 %{y:.4f}<extra></extra>"))
     if not fig.data:
         return None
+    zoom = _zoom_buttons(_groups(front, teeth, tws))
+    if zoom:
+        fig.update_layout(updatemenus=[dict(type="dropdown", buttons=zoom, x=1.0, xanchor="right",
+                                            y=1.12, yanchor="top", showactive=True, active=0)])
     fig.update_layout(template=TEMPLATE, height=560,
                       title="Pareto fronts per tooth count and global front"
                             + (" (tip-width sweep: line style = TW)" if sweep else ""),
@@ -109,6 +141,26 @@ def fig_pareto(pareto, selected, teeth):
                       yaxis_title="OF2: pump volume / displacement V̂_pump/Q̂_mean [-]",
                       legend=dict(orientation="v"))
     return fig
+
+
+def _zoom_buttons(groups):
+    """Dropdown buttons that zoom the objective plane on one front (the fronts of different
+    tooth counts lie far apart, each is a short curve at the scale of all)."""
+    if len(groups) < 2:
+        return []
+    buttons = [dict(label="all fronts", method="relayout",
+                    args=[{"xaxis.autorange": True, "yaxis.autorange": True}])]
+    for label, f, _, _ in groups:
+        x, y = 100.0 * f["of1"].to_numpy(dtype=float), f["of2"].to_numpy(dtype=float)
+        x, y = x[np.isfinite(x)], y[np.isfinite(y)]
+        if not x.size or not y.size:
+            continue
+        px = max(0.08 * (x.max() - x.min()), 1e-6 * max(abs(x.max()), 1e-12))
+        py = max(0.08 * (y.max() - y.min()), 1e-6 * max(abs(y.max()), 1e-12))
+        buttons.append(dict(label=f"zoom on {label}", method="relayout",
+                            args=[{"xaxis.range": [x.min() - px, x.max() + px],
+                                   "yaxis.range": [y.min() - py, y.max() + py]}]))
+    return buttons
 
 
 def fig_cloud(ev, pareto, teeth, max_points=20000):
@@ -177,21 +229,21 @@ def fig_selected(selected):
 
     spec = [  # column, header, formatter
         ("teeth", "z", lambda v: _fmt(v, 0)),
-        ("x", "x [m]", lambda v: _fmt(v, 4)),
-        ("ha", "h_a [m]", lambda v: _fmt(v, 4)),
-        ("hb", "h_b [m]", lambda v: _fmt(v, 4)),
+        ("x", "x [module]", lambda v: _fmt(v, 4)),
+        ("ha", "h_a [module]", lambda v: _fmt(v, 4)),
+        ("hb", "h_b [module]", lambda v: _fmt(v, 4)),
         ("alpha_d_deg", "α_d [deg]", lambda v: _fmt(v, 3)),
         ("alpha_c_deg", "α_c [deg]", lambda v: _fmt(v, 3)),
-        ("rho_d", "ρ_d [m]", lambda v: _fmt(v, 4)),
-        ("rho_c", "ρ_c [m]", lambda v: _fmt(v, 4)),
+        ("rho_d", "ρ_d [module]", lambda v: _fmt(v, 4)),
+        ("rho_c", "ρ_c [module]", lambda v: _fmt(v, 4)),
         ("beta", "β = A/m [-]", lambda v: _fmt(v, 6)),
         ("beta_min", "β min (Eq 57)", lambda v: _fmt(v, 6)),
         ("beta_max", "β max (Eq 49)", lambda v: _fmt(v, 6)),
-        ("tip_radius", "tip radius [m]", lambda v: _fmt(v, 4)),
+        ("tip_radius", "tip radius [module]", lambda v: _fmt(v, 4)),
         ("of1", "OF1 [%]", lambda v: _fmt(100.0 * float(v), 4) if is_finite(v) else "–"),
         ("of2", "OF2 [-]", lambda v: _fmt(v, 4)),
         ("contact_ratio", "CR [-]", lambda v: _fmt(v, 4)),
-        ("tip_width", "tip width [m]", lambda v: _fmt(v, 4)),
+        ("tip_width", "tip width [module]", lambda v: _fmt(v, 4)),
         ("backlash_check", "BC [-]", lambda v: _fmt(v, 4)),
         ("active_constraints", "active constraints", lambda v: "" if is_missing(v) else str(v).replace(";", "; ")),
         ("mcdm_method", "MCDM", lambda v: "" if is_missing(v) else str(v)),
@@ -209,7 +261,7 @@ def fig_selected(selected):
         cells=dict(values=values, align="center", font=dict(size=12), height=24)))
     fig.update_layout(template=TEMPLATE, height=120 + 26 * len(selected),
                       margin=dict(l=10, r=10, t=40, b=10),
-                      title="Selected designs (lengths in module units m, angles in degrees)")
+                      title="Selected designs (lengths in module units [module], angles in degrees)")
     return fig
 
 
@@ -268,11 +320,11 @@ def fig_parcoords(pareto, teeth, tws):
     if front.empty:
         return None
     front = front.assign(of1_pct=100.0 * front["of1"])
-    spec = [("teeth", "z"), ("x", "x [m]"), ("ha", "h_a [m]"), ("hb", "h_b [m]"),
-            ("alpha_d_deg", "α_d [deg]"), ("alpha_c_deg", "α_c [deg]"), ("rho_d", "ρ_d [m]"),
-            ("rho_c", "ρ_c [m]"), ("of1_pct", "OF1 [%]"), ("of2", "OF2 [-]")]
+    spec = [("teeth", "z"), ("x", "x [module]"), ("ha", "h_a [module]"), ("hb", "h_b [module]"),
+            ("alpha_d_deg", "α_d [deg]"), ("alpha_c_deg", "α_c [deg]"), ("rho_d", "ρ_d [module]"),
+            ("rho_c", "ρ_c [module]"), ("of1_pct", "OF1 [%]"), ("of2", "OF2 [-]")]
     if len(tws) > 1 and "tip_width_min" in front.columns:
-        spec.insert(1, ("tip_width_min", "TW [m]"))
+        spec.insert(1, ("tip_width_min", "TW [module]"))
     spec = [(c, h) for c, h in spec if c in front.columns
             and np.isfinite(front[c].to_numpy(dtype=float)).any()]
     if len(spec) < 2 or spec[0][0] != "teeth":
@@ -439,6 +491,7 @@ def fig_mcdm(pareto, teeth, tws, method, weights):
                         subplot_titles=("picked OF1 [%]", "picked OF2 [-]"))
     star_legend = True
     owner = []          # group label of each trace, for the dropdown
+    moves = False       # does any pick change with the weight?
     for label, g, i, j in _groups(front, teeth, tws):
         g = g[np.isfinite(g[["of1", "of2"]].to_numpy(dtype=float)).all(axis=1)]
         if g.empty:
@@ -446,6 +499,7 @@ def fig_mcdm(pareto, teeth, tws, method, weights):
         owner += [label] * 4
         F = g[["of1", "of2"]].to_numpy(dtype=float)
         w, idx = mcdm_sweep(F, method)
+        moves = moves or len(set(idx.tolist())) > 1
         own = select(F, method, weights).index
         for r, (col, scale, fmt) in enumerate(((0, 100.0, ".4f"), (1, 1.0, ".4f"))):
             fig.add_trace(go.Scatter(
@@ -464,16 +518,18 @@ def fig_mcdm(pareto, teeth, tws, method, weights):
                 hovertemplate=(f"{label}, campaign weights {weights}<br>%{{y:{fmt}}}<extra></extra>")),
                 row=r + 1, col=1)
             star_legend = False
-    if not fig.data:
+    if not fig.data or not moves:       # flat lines: nothing to show
         return None
     fig.add_vline(x=w0, line=dict(color="gray", dash="dash", width=1))
     shown = list(dict.fromkeys(owner))
     if len(shown) > 1:   # fronts of different z lie far apart: one at a time shows the steps
+        for t, o in zip(fig.data, owner):
+            t.visible = o == shown[0]
         buttons = [dict(label="all", method="restyle", args=[{"visible": [True] * len(owner)}])]
         buttons += [dict(label=g, method="restyle", args=[{"visible": [o == g for o in owner]}])
                      for g in shown]
         fig.update_layout(updatemenus=[dict(type="dropdown", buttons=buttons, x=1.0,
-                                            xanchor="right", y=1.1, yanchor="top", active=0)])
+                                            xanchor="right", y=1.1, yanchor="top", active=1)])
     fig.update_xaxes(range=[-0.02, 1.02], row=1, col=1)
     fig.update_xaxes(title_text="weight of OF1, w (weights (w, 1 − w))", range=[-0.02, 1.02],
                      row=2, col=1)

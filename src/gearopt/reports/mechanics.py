@@ -10,7 +10,9 @@ BEARINGS = ("driver_bottom", "driver_top", "driven_bottom", "driven_top")
 
 
 def mechanics_figures(forces, summary, casing=None):
-    """Plotly figures of the loads and, with moving gears, of the motion.
+    """Plotly figures of the loads and, with moving gears, of the motion; an all-zero view
+    (the axial forces and tilting moments of a spur pump) is replaced by a sentence (a
+    ``str``) saying why it is left out.
 
     Parameters
     ----------
@@ -24,8 +26,20 @@ def mechanics_figures(forces, summary, casing=None):
     """
     deg = forces["phi_deg"].to_numpy()
     mech = summary.get("mechanics") or {}
-    figs = [_axial_forces(forces, deg, mech), _tilting_moments(forces, deg),
-            _bearing_loads(forces, deg)]
+    figs = []
+    if _all_zero(forces, ("driver_Fz_", "driven_Fz_")):
+        figs.append("Axial forces on the gears (Figure 137): zero over the whole revolution, "
+                    "as for every spur pump (no helix: the pressure and the contact push "
+                    "radially only), so the panel is left out.")
+    else:
+        figs.append(_axial_forces(forces, deg, mech))
+    if _all_zero(forces, ("driver_Mx_", "driver_My_", "driven_Mx_", "driven_My_")):
+        figs.append("Tilting moments from pressure and contact (Figure 152): zero over the "
+                    "whole revolution (the loads of a spur pump act in the mid-plane of the "
+                    "gears), so the panel is left out.")
+    else:
+        figs.append(_tilting_moments(forces, deg))
+    figs.append(_bearing_loads(forces, deg))
     if "bearing_driver_top_ex_um" not in forces.columns:
         return figs
     figs += [_journal_orbits(forces, mech), _micro_motion(forces, deg, mech),
@@ -33,6 +47,15 @@ def mechanics_figures(forces, summary, casing=None):
     if casing is not None:
         figs.append(_casing_wear(casing))
     return figs
+
+
+def _all_zero(forces, prefixes):
+    """True when every column starting with one of ``prefixes`` is zero (to round-off)."""
+    cols = [c for c in forces.columns if c.startswith(prefixes)]
+    if not cols:
+        return False
+    v = np.abs(forces[cols].to_numpy(dtype=float))
+    return bool(np.all(np.nan_to_num(v) <= 1e-9))
 
 
 def _axial_forces(forces, deg, mech):
@@ -80,11 +103,23 @@ def _bearing_loads(forces, deg):
 
     total = "_total" if "bearing_driver_top_Fx_total_N" in forces.columns else ""
     fig = go.Figure()
-    for name in BEARINGS:
-        f = np.hypot(forces[f"bearing_{name}_Fx{total}_N"], forces[f"bearing_{name}_Fy{total}_N"])
-        fig.add_trace(go.Scatter(x=deg, y=f, mode="lines", name=name.replace("_", " ")))
+    merged = []
+    for gear in ("driver", "driven"):
+        f = {face: np.hypot(forces[f"bearing_{gear}_{face}_Fx{total}_N"],
+                            forces[f"bearing_{gear}_{face}_Fy{total}_N"]).to_numpy()
+             for face in ("bottom", "top")}
+        scale = max(float(np.max(np.abs(f["top"]))), 1.0)
+        if np.allclose(f["top"], f["bottom"], rtol=0.0, atol=1e-9 * scale):
+            merged.append(gear)
+            fig.add_trace(go.Scatter(x=deg, y=f["top"], mode="lines",
+                                     name=f"{gear} top = bottom"))
+            continue
+        for face in ("bottom", "top"):
+            fig.add_trace(go.Scatter(x=deg, y=f[face], mode="lines", name=f"{gear} {face}"))
+    note = (f" (top and bottom bearings carry the same load: one curve for the {' and '.join(merged)})"
+            if merged else "")
     fig.update_layout(title="Bearing loads" + (" (pressure, contact, mesh correction and casing)"
-                                               if total else " (pressure and contact)"),
+                                               if total else " (pressure and contact)") + note,
                       xaxis_title="shaft angle of gear 1 [deg]", yaxis_title="load [N]")
     return fig
 

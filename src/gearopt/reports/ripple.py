@@ -9,7 +9,7 @@ import json
 
 import numpy as np
 
-from gearopt.reports.html import CSS, TEMPLATE, color, esc, render
+from gearopt.reports.html import CSS, TEMPLATE, answer_card, appendix, color, esc, render, scroll
 
 
 def _fmt(v):
@@ -99,14 +99,16 @@ def _superposition_figure(frame, window):
     import plotly.graph_objects as go
 
     fig = go.Figure()
+    simulated = "simulated_lpm" in frame.columns
     _line(fig, frame, window, "simulated_lpm", "full simulation", width=3, i=3)
     _line(fig, frame, window, "total_lpm", "S1 + S2 (model)", i=0)
     _line(fig, frame, window, "s1_lpm", "S1 kinematic, delivered", "dash", i=2)
     _line(fig, frame, window, "s2_lpm", "S2 pressurization", "dash", i=1)
     _line(fig, frame, window, "simulated_s1_lpm", "S1 simulated (dp = 0)", "dot", i=4)
     _line(fig, frame, window, "simulated_s2_lpm", "S2 simulated (full - S1)", "dot", i=5)
-    fig.update_layout(title="Delivered flow ripple: S1 + S2 against the simulation "
-                            "(Figures 186, 196), means removed",
+    fig.update_layout(title=("Delivered flow ripple: S1 + S2 against the simulation "
+                             if simulated else "Delivered flow ripple: S1 + S2 (model) ")
+                            + "(Figures 186, 196), means removed",
                       xaxis_title="shaft angle of gear 1 [deg]",
                       yaxis_title="flow ripple [L/min]", template=TEMPLATE, height=480)
     return fig
@@ -234,20 +236,74 @@ def _impedance_figure(imp):
     return fig
 
 
+#: harmonic amplitudes below this share of the largest one are round-off: shown as 0
+NOISE_FLOOR = 1e-9
+
+
+def clean_harmonics(harmonics):
+    """``harmonics.csv`` for the page: the amplitude columns below :data:`NOISE_FLOOR` of
+    their largest value set to 0 (and their phases, then meaningless, left empty)."""
+    out = harmonics.copy()
+    for col in [c for c in out.columns if c.endswith("_amp_lpm")]:
+        a = out[col].to_numpy(dtype=float)
+        top = float(np.nanmax(np.abs(a))) if a.size else 0.0
+        small = np.abs(a) < NOISE_FLOOR * top
+        out[col] = np.where(small, 0.0, a)
+        phase = col.replace("_amp_lpm", "_phase_deg")
+        if phase in out.columns:
+            out[phase] = np.where(small, np.nan, out[phase].to_numpy(dtype=float))
+    return out
+
+
+def _answer(harmonics, summary):
+    """The card the report opens with: S1, S2 and total ripple, the largest harmonics."""
+    def g(key, fmt="{:.4g}"):
+        v = summary.get(key)
+        return fmt.format(v) if isinstance(v, (int, float)) else ""
+
+    items = [("S1 kinematic ripple p2p / RMS", f"{g('s1_p2p_lpm')} / {g('s1_rms_lpm')} L/min"),
+             ("S2 pressurization ripple p2p / RMS",
+              f"{g('s2_p2p_lpm')} / {g('s2_rms_lpm')} L/min"),
+             ("S1 + S2 ripple p2p / RMS", f"{g('total_p2p_lpm')} / {g('total_rms_lpm')} L/min"),
+             ("S2 mean (Eq 270: " + g("eq270_mean_lpm") + ")", g("s2_mean_lpm", "{:.4g} L/min")),
+             ("phase delay of Eq 288", g("phase_delay_deg", "{:.4g} deg"))]
+    val = summary.get("validation") or {}
+    if "simulated_p2p_lpm" in val:
+        items.append(("simulated ripple p2p / RMS", f"{val['simulated_p2p_lpm']:.4g} / "
+                                                    f"{val.get('simulated_rms_lpm', float('nan')):.4g} L/min"))
+    h = clean_harmonics(harmonics)
+    extra = ""
+    if "total_amp_lpm" in h.columns and len(h):
+        top = h.sort_values("total_amp_lpm", ascending=False).head(3)
+        extra = "<p>" + esc("Largest harmonics of S1 + S2: " + ", ".join(
+            f"order {int(o)} per rev {a:.3g} L/min"
+            for o, a in zip(top["order_per_rev"], top["total_amp_lpm"]) if a > 0) + ".") + "</p>"
+    return answer_card(items, extra=extra)
+
+
 def _page(figs, harmonics, summary):
-    """The HTML page of the ``(section name, figure)`` list, the summary table, the harmonics
-    and ``summary.json``."""
+    """The HTML page: the answer card, the ``(section name, figure)`` list, the harmonics
+    table and, collapsed, the summary table and ``summary.json``."""
     body = []
+    simulated = bool(summary.get("validation"))
     for k, (name, fig) in enumerate(figs):
-        body.append(f"<h2>{esc(name)}</h2><div class='figure'>{render(fig, f'fig{k}', k == 0)}</div>")
+        body.append(f"<h2>{esc(name)}</h2>")
+        if k == 0 and not simulated:
+            body.append("<p class='note'>No full simulation in this run (gearopt ripple "
+                        "--validate adds it): the model's S1 + S2 only.</p>")
+        body.append(f"<div class='figure'>{render(fig, f'fig{k}', k == 0)}</div>")
     title = esc(f"{summary.get('design')}: {summary.get('circuit')} "
                 f"{summary.get('speed_rpm', 0):g} rpm, {summary.get('delta_p_bar', 0):g} bar")
-    hsum = harmonics.to_html(index=False, float_format=lambda v: f"{v:.4g}",
-                             classes="summary", border=0)
+    hsum = clean_harmonics(harmonics).to_html(
+        index=False, float_format=lambda v: "0" if v == 0 else f"{v:.4g}", na_rep="",
+        classes="summary", border=0)
     dump = esc(json.dumps({k: v for k, v in summary.items() if k != "figure195"}, indent=2,
                           default=str))
+    details = (f"<h3>Model values</h3>{scroll(f'<table class=summary>{_rows(summary)}</table>')}"
+               f"<h3>summary.json</h3><pre>{dump}</pre>")
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt ripple</title>"
             f"<style>{CSS}</style></head><body><h1>Ripple-source model (Chapter 7)</h1>"
-            f"<p class='meta'>{title}</p><table class='summary'>{_rows(summary)}</table>"
-            f"{''.join(body)}<h2>Harmonics</h2>{hsum}<h2>summary.json</h2><pre>{dump}</pre>"
-            "</body></html>")
+            f"<p class='meta'>{title}</p>{_answer(harmonics, summary)}"
+            f"{''.join(body)}<h2>Harmonics table</h2><p>Amplitudes below {NOISE_FLOOR:g} of the "
+            f"largest of their column are round-off and shown as 0.</p>{scroll(hsum)}"
+            f"{appendix('Appendix: model values and summary.json', details)}</body></html>")

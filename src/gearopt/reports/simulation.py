@@ -25,6 +25,7 @@ from gearmodel.mechanics.casing import CasingProfile
 from gearmodel.units import BAR
 from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.reports.films import film_figures, film_rows, load_films
+from gearopt.reports.html import CSS, answer_card, appendix, render, scroll
 from gearopt.reports.mechanics import casing_views, mechanics_figures, motion_rows
 from gearopt.storage.atomic import write_text
 
@@ -127,28 +128,95 @@ def build_report(frame, summary, history, forces=None, casing=None, films=None):
         ``films.npz`` of a run with the Reynolds films: adds the film pressure and gap maps,
         the axial force components and the axial motion (:mod:`gearopt.reports.films`).
     """
-    import plotly.io as pio
-
     figs = _figures(frame, summary, history)
     if forces is not None:
         figs.extend(mechanics_figures(forces, summary, casing))
     if films is not None:
         figs.extend(film_figures(films, summary))
-    body = []
-    for i, f in enumerate(figs):
+    body, first = [], True
+    for f in figs:
+        if isinstance(f, str):              # a view left out, with the reason
+            body.append(f"<p class='note'>{html.escape(f)}</p>")
+            continue
         f.update_layout(template="plotly_white")
-        body.append(pio.to_html(f, include_plotlyjs=(i == 0), full_html=False))
-    rows = _summary_rows(summary)
-    inputs = html.escape(json.dumps(summary.get("inputs", {}), indent=2))
+        f.update_yaxes(exponentformat="power")
+        body.append(f"<div class='figure'>{render(f, None, first)}</div>")
+        first = False
     title = html.escape(f"{summary.get('design', 'design')}: {summary.get('circuit', '')} "
                         f"{_num(summary.get('speed_rpm'))} rpm, "
                         f"{_num(summary.get('delta_p_bar'))} bar")
+    details = (f"<h3>Summary</h3>{scroll('<table class=summary>' + ''.join(_summary_rows(summary)) + '</table>')}"
+               f"<h3>Inputs (simulation.yaml, resolved)</h3>{_inputs_table(summary.get('inputs') or {})}")
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>GearOpt simulation"
-            f"</title><style>body{{font-family:sans-serif;margin:1.5em}}td{{padding:2px 12px}}"
-            f"tr:nth-child(even){{background:#f3f3f3}}</style></head><body>"
-            f"<h1>Lumped-parameter simulation (Chapter 5)</h1><h2>{title}</h2>"
-            f"<table>{''.join(rows)}</table>{''.join(body)}"
-            f"<h3>Inputs (simulation.yaml)</h3><pre>{inputs}</pre></body></html>")
+            f"</title><style>{CSS}table.summary td:first-child{{text-align:left}}</style></head>"
+            f"<body><h1>Lumped-parameter simulation (Chapter 5)</h1><p class='meta'>{title}</p>"
+            f"{_answer(summary)}{''.join(body)}"
+            f"{appendix('Appendix: every summary value and the inputs', details)}</body></html>")
+
+
+def _answer(summary):
+    """The card the report opens with: efficiency, flows, ripple, pressures, torque, loads."""
+    def g(key, fmt, scale=1.0, src=summary):
+        v = src.get(key)
+        return fmt.format(scale * v) if isinstance(v, (int, float)) and math.isfinite(v) else ""
+
+    mech = summary.get("mechanics") or {}
+    items = [
+        ("volumetric efficiency η_v", g("volumetric_efficiency", "{:.2f} %", 100.0)),
+        ("mean outlet flow", g("mean_outlet_flow_lpm", "{:.4g} L/min")),
+        ("mean inlet flow", g("mean_inlet_flow_lpm", "{:.4g} L/min")),
+        ("kinematic mean flow", g("kinematic_mean_flow_lpm", "{:.4g} L/min")),
+        ("flow ripple peak-to-peak / RMS", (g("flow_ripple_p2p_lpm", "{:.4g}") + " / "
+                                            + g("flow_ripple_rms_lpm", "{:.4g} L/min"))
+         if "flow_ripple_p2p_lpm" in summary else ""),
+        ("pressure ripple peak-to-peak", g("pressure_ripple_p2p_bar", "{:.3g} bar")),
+        ("peak / min chamber pressure", (g("max_chamber_pressure_bar", "{:.4g}") + " / "
+                                         + g("min_chamber_pressure_bar", "{:.3g} bar abs"))
+         if "max_chamber_pressure_bar" in summary else ""),
+        ("shaft torque (ideal)", (g("shaft_torque_Nm", "{:.4g} N m", src=mech)
+                                  + g("ideal_torque_Nm", " ({:.4g})", src=mech))),
+    ]
+    items += _bearing_items(mech)
+    periodic = summary.get("periodic")
+    extra = ""
+    if periodic is not None:
+        extra = ("<p>" + html.escape(
+            f"{summary.get('revolutions')} revolutions, {summary.get('steps')} steps per "
+            "revolution; " + ("periodic steady state reached." if periodic else
+                              "the periodic steady state was not reached (the values are those "
+                              "of the last revolution).")) + "</p>")
+    return answer_card(items, "The answer", extra)
+
+
+def _bearing_items(mech):
+    """Card items of the peak bearing loads per gear (one value when top = bottom)."""
+    loads = mech.get("bearing_load_max_N") or {}
+    out = []
+    for gear in ("driver", "driven"):
+        mags = {face: math.hypot(*loads[f"{gear}_{face}"]) for face in ("top", "bottom")
+                if f"{gear}_{face}" in loads}
+        if not mags:
+            continue
+        if len(mags) == 2 and math.isclose(mags["top"], mags["bottom"], rel_tol=1e-9):
+            text = f"{mags['top']:.4g} N (top = bottom)"
+        else:
+            text = " / ".join(f"{v:.4g}" for v in mags.values()) + " N (" + " / ".join(mags) + ")"
+        out.append((f"peak bearing load, {gear}", text))
+    return out
+
+
+def _inputs_table(inputs, prefix=""):
+    """The resolved inputs as a two-column table of dotted keys (instead of raw JSON)."""
+    rows = []
+
+    def walk(d, pre):
+        for k, v in d.items():
+            if isinstance(v, dict) and v:
+                walk(v, f"{pre}{k}.")
+            else:
+                rows.append(_row(f"{pre}{k}", json.dumps(v) if not isinstance(v, str) else v))
+    walk(inputs, prefix)
+    return scroll(f"<table class='summary'>{''.join(rows)}</table>") if rows else "<p>none</p>"
 
 
 def _figures(frame, summary, history):
@@ -230,8 +298,8 @@ def _spectra_figure(frame, q, ports, teeth):
         sel = k <= kmax
         fig.add_trace(go.Bar(x=k[sel], y=a[sel], name=f"{lab} [bar]"), row=2, col=1)
     fig.update_xaxes(title_text="harmonic order [per revolution]", row=2, col=1)
-    fig.update_yaxes(title_text="amplitude [L/min]", row=1, col=1)
-    fig.update_yaxes(title_text="amplitude [bar]", row=2, col=1)
+    fig.update_yaxes(title_text="amplitude [L/min]", exponentformat="power", row=1, col=1)
+    fig.update_yaxes(title_text="amplitude [bar]", exponentformat="power", row=2, col=1)
     fig.update_layout(title="Amplitude spectra of the ripple (harmonic order per revolution)",
                       height=650, barmode="group")
     return fig
@@ -254,8 +322,8 @@ def _history_figure(history, summary):
     fig.add_trace(go.Scatter(x=revs, y=[h["mean_outlet_flow"] * LPM for h in history],
                              mode="lines+markers", name="mean outlet flow"), row=1, col=2)
     fig.update_yaxes(type="log", row=1, col=1)
-    fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=1)
-    fig.update_xaxes(title_text="revolution", tickformat="d", row=1, col=2)
+    fig.update_xaxes(title_text="revolution", tickformat="d", dtick=1, tick0=1, row=1, col=1)
+    fig.update_xaxes(title_text="revolution", tickformat="d", dtick=1, tick0=1, row=1, col=2)
     fig.update_layout(title="Convergence to the periodic steady state", height=420)
     return fig
 
