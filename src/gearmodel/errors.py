@@ -25,3 +25,8 @@ class GeometryError(GearModelError, ValueError):
 
 class SolverError(GearModelError, RuntimeError):
     """A simulation that failed to integrate; ``str()`` names the cause and the time."""
+
+
+class NoReliefGroovesWarning(UserWarning):
+    """An involute pump simulated without relief grooves (``Pump(table)``): its tooth spaces
+    are trapped at the mesh and their pressure runs to thousands of bar."""

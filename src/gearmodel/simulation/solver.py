@@ -38,12 +38,13 @@ from __future__ import annotations
 
 import dataclasses
 import time
+import warnings
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from gearmodel import fluid as fl
-from gearmodel.errors import InputError, SolverError
+from gearmodel.errors import InputError, NoReliefGroovesWarning, SolverError
 from gearmodel.fluid.table import TabulatedFluid
 from gearmodel.lubrication.films import LateralFilms
 from gearmodel.mechanics.micromotion import MicroMotion
@@ -105,7 +106,10 @@ def simulate(pump, conditions, physics=None, options=None, *, initial_state=None
     ----------
     pump : Pump
         The geometry table with its groove openings, design, centre-distance tables and
-        CCHGP axial leakage areas (:class:`gearmodel.simulation.inputs.Pump`).
+        CCHGP axial leakage areas (:class:`gearmodel.simulation.inputs.Pump`). An involute
+        pump without grooves (``grooves=None``, the default) runs with a
+        :class:`gearmodel.errors.NoReliefGroovesWarning`: its trapped spaces reach thousands
+        of bar; ``grooves={}`` asks for no grooves on purpose.
     conditions : Conditions
         Operating point, circuit, fluid and ports
         (:class:`gearmodel.simulation.inputs.Conditions`).
@@ -132,6 +136,14 @@ def simulate(pump, conditions, physics=None, options=None, *, initial_state=None
         (:func:`gearmodel.simulation.motion.motion_samples`) and, after a wear run,
         ``casing`` (the worn :class:`gearmodel.mechanics.casing.CasingProfile`).
     """
+    if (isinstance(pump, Pump) and pump.grooves is None
+            and getattr(pump.table, "family", "") != "cchgp"):
+        warnings.warn("simulate: an involute pump without relief grooves (Pump(table), "
+                      "grooves=None): its tooth spaces are trapped at the mesh and their "
+                      "pressure runs to thousands of bar; give the openings of a layout, "
+                      "grooves=lateral_openings(table, section44_layout(pair)).as_dict("
+                      "table.module), or grooves={} for none on purpose",
+                      NoReliefGroovesWarning, stacklevel=2)
     run = _set_up(pump, conditions, physics, options, initial_state)
     t0 = time.perf_counter()
     for rev in range(1, run.opt.max_revolutions + 1):
