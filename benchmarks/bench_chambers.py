@@ -17,21 +17,34 @@ one core) built by the pipeline before the chamber speed-up and by this tree. Th
 (``git archive REF src``) into a temporary folder; each repeat runs one build there in a fresh
 interpreter with ``PYTHONPATH=<tmp>/src`` (after a small warm-up build in the same process),
 which prints its seconds and saves its table (:meth:`GeometryTable.save`), interleaved with the
-same build in this process (after a warm-up). Printed: the best of ``--repeat`` of each, the
-ratio, and the largest difference between the two tables of the arrays the golden-file test
-compares (``tests/gearmodel/chambers/test_golden_table.py``: phi, variable volumes, kinematic
-flow, displacement, volumes, openings), relative to each array's largest value.
+same build in this process (after a warm-up). Printed: the best of ``--repeat`` of each, wall
+and processor time (``time.process_time``: the machine's other jobs stretch the wall time of
+either build, and not by the same factor), the ratios, and the largest difference between the
+two tables of the arrays the golden-file test compares
+(``tests/gearmodel/chambers/test_golden_table.py``: phi, variable volumes, kinematic flow,
+displacement, volumes, openings), relative to each array's largest value.
 
-Measured on the development machine (2 cores shared with other jobs, load 6.5-7.5, so both
-numbers are inflated and noisy): ``ref2-spur table, 1452 steps, 1 core: baseline ae308ce^
-7.38 s, this tree 2.72 s, ratio 2.71x (best of 3); largest difference 1.1e-11 of the array's
-largest value (kinematic_flow)`` (``--repeat 1`` at load 8: 6.55 s against 3.41 s, 1.92x).
-When the change was made (load 3.5), against the old pipeline then kept in the tree: 5.47 s
-against 2.14 s, 2.56x, the same 1.1e-11. Before the change the same table took 8.4 s in a fresh
-process and 8.0 s warm on a quieter machine (``chamber_areas`` 7.3 s of it: 3.0 s evaluating
-every window phase, 3.5 s overlaying the variable areas and openings step by step, 0.6 s
-bisecting the Rule 2 switches); the original code run in separate processes alongside took
-5.8-6.9 s against 2.3-2.9 s for the new one.
+Measured on the development machine (2 cores shared with other jobs), ``--repeat 4`` at load
+1.6-1.9: ``baseline ae308ce^ 6.80 s, this tree 1.35 s, ratio 5.02x (best of 4; processor time
+6.65 s against 1.33 s, 4.99x); largest difference 1.7e-10 of the array's largest value
+(opening_LV1)`` and, the next run, 7.57 s against 1.44 s, 5.26x (processor time 7.07 s against
+1.30 s, 5.44x). At load 4-6 the tree's builds stretch more than the baseline's: 4.1x-4.9x wall.
+The 1.7e-10 are the located changes of neighbour of the openings (bisected to 6e-10 module
+units, a last step that rounding turns the other way) where a DC's openings are taken from its
+half-turn partner; the golden-file tolerance is 1e-9. Where the tree's time goes (processor
+time, the best of 3 in one process, load 2-4, 1.2-1.35 s): the deformed DCs clipped to the
+domain (GEOS overlays, about 240 chambers) 0.33-0.4 s, the step overlays and Figure 57
+openings 0.29-0.35 s (of it the variable parts' overlays 0.07 s), the sectors' leftover pieces
+0.12-0.14 s (GEOS), the force groups 0.12-0.15 s, the rest of the window (segments, rings, the
+Rule 2 walk) 0.05-0.07 s, the Rule 2 bisection 0.07-0.09 s, ``ChamberGeometry.from_pair``
+0.07-0.08 s (the interlocking phase of ``gearmodel.profiles.outline.mesh_phase``), the fixed
+port areas 0.035 s.
+
+The last session's figures, for comparison: ``baseline ae308ce^ 7.38 s, this tree 2.72 s,
+ratio 2.71x`` (load 6.5-7.5). Before ae308ce the same table took 8.4 s in a fresh process and
+8.0 s warm on a quieter machine (``chamber_areas`` 7.3 s of it: 3.0 s evaluating every window
+phase, 3.5 s overlaying the variable areas and openings step by step, 0.6 s bisecting the Rule 2
+switches).
 """
 import argparse
 import os
@@ -68,9 +81,9 @@ from gearmodel.data.design_files import load_design
 design, steps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 p = load_design(design)
 involute_table(p, n_steps=2 * p.teeth * 6, n_jobs=1)
-t = time.perf_counter()
+t, c = time.perf_counter(), time.process_time()
 table = involute_table(p, n_steps=steps, n_jobs=1)
-print(time.perf_counter() - t)
+print(time.perf_counter() - t, time.process_time() - c)
 table.save(out)
 """
 
@@ -86,14 +99,15 @@ def _table_arrays(t):
 
 
 def _baseline_build(src, design, steps, out):
-    """Seconds of one table build by the baseline ``src`` (a fresh interpreter), table saved
-    to ``out``."""
+    """Seconds (wall, processor) of one table build by the baseline ``src`` (a fresh
+    interpreter), table saved to ``out``."""
     env = {**os.environ, "PYTHONPATH": str(src)}
     run = subprocess.run([sys.executable, "-c", BASELINE_BUILD, design, str(steps), str(out)],
                          env=env, capture_output=True, text=True)
     if run.returncode:
         raise RuntimeError(f"the baseline build failed:\n{run.stderr}")
-    return float(run.stdout.split()[-1])
+    wall, cpu = run.stdout.split()[-2:]
+    return np.array([float(wall), float(cpu)])
 
 
 def bench_table(steps, repeat, baseline=DEFAULT_BASELINE, design="ref2-spur"):
@@ -103,24 +117,27 @@ def bench_table(steps, repeat, baseline=DEFAULT_BASELINE, design="ref2-spur"):
     tables."""
     p = load_design(design)
     involute_table(p, n_steps=2 * p.teeth * 6, n_jobs=1)         # warm-up: imports, caches
-    best = {"baseline": np.inf, "tree": np.inf}
+    best = {"baseline": np.full(2, np.inf), "tree": np.full(2, np.inf)}
     with tempfile.TemporaryDirectory() as tmp:
         src = _export(baseline, Path(tmp))
         saved = Path(tmp) / "baseline-table.npz"
         for _ in range(repeat):
-            best["baseline"] = min(best["baseline"], _baseline_build(src, design, steps, saved))
-            t = time.perf_counter()
+            best["baseline"] = np.minimum(best["baseline"],
+                                          _baseline_build(src, design, steps, saved))
+            t, c = time.perf_counter(), time.process_time()
             table = involute_table(p, n_steps=steps, n_jobs=1)
-            best["tree"] = min(best["tree"], time.perf_counter() - t)
+            best["tree"] = np.minimum(best["tree"], [time.perf_counter() - t,
+                                                     time.process_time() - c])
         old = _table_arrays(GeometryTable.load(saved))
     new = _table_arrays(table)
     worst = max(((float(np.nanmax(np.abs(new[k] - old[k])))
                   / max(float(np.nanmax(np.abs(old[k]))), 1e-300), k) for k in old),
                 default=(0.0, ""))
-    print(f"{design} table, {steps} steps, 1 core: baseline {baseline} {best['baseline']:.2f} s, "
-          f"this tree {best['tree']:.2f} s, ratio {best['baseline'] / best['tree']:.2f}x "
-          f"(best of {repeat}); largest difference {worst[0]:.1e} of the array's largest "
-          f"value ({worst[1]})", flush=True)
+    (bw, bc), (tw, tc) = best["baseline"], best["tree"]
+    print(f"{design} table, {steps} steps, 1 core: baseline {baseline} {bw:.2f} s, "
+          f"this tree {tw:.2f} s, ratio {bw / tw:.2f}x (best of {repeat}; processor time "
+          f"{bc:.2f} s against {tc:.2f} s, {bc / tc:.2f}x); largest difference "
+          f"{worst[0]:.1e} of the array's largest value ({worst[1]})", flush=True)
 
 
 def main():

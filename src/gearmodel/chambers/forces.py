@@ -80,6 +80,7 @@ from gearmodel.chambers.interfaces import (
     edge_labels,
     outline_edges,
 )
+from gearmodel.chambers.symmetry import half_turn_shift, half_turn_steps
 from gearmodel.profiles.helical import helix_rotation
 
 __all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "cchgp_groups",
@@ -88,8 +89,6 @@ __all__ = ["GROUPS", "RadialForceGroups", "TransverseGroups", "axial_moment", "c
 
 #: the transverse groups of Eq 200, in the order of the last axis of ``TransverseGroups.groups``
 GROUPS = ("s_x", "s_y", "k_x", "k_y", "k_r", "j_x", "j_y")
-#: outline edges (steps times edges) integrated at a time by :func:`transverse_groups`
-_EDGE_CHUNK = 32768
 
 #: outward offset [module units] of the edge midpoints that probe the neighbouring volume
 
@@ -177,16 +176,6 @@ class TransverseGroups:
         return self.groups[..., GROUPS.index(name)]
 
 
-def _centred(geometry, gear, phi, pts):
-    """Gear-frame points placed at gear-1 rotations ``phi`` (n,), relative to the gear
-    centre: ``(n, E, 2)``."""
-    if gear == 1:
-        return geometry.gear1(phi, pts)
-    X = geometry.gear2(phi, pts)
-    X[..., 0] -= geometry.center_distance
-    return X
-
-
 def transverse_groups(result, max_edge=0.02):
     """Transverse groups of Eq 200 of every control area on both gears over the revolution.
 
@@ -209,7 +198,9 @@ def transverse_groups(result, max_edge=0.02):
     touching a gear on both sides of a DC). When ``N`` divides the step count the partition
     repeats every pitch (pair ``k`` at step ``i + n/N`` is pair ``k + 1`` at step ``i``, in the
     same pump-frame position), so it is evaluated on the first ``n/N`` steps and tiled, as in
-    :func:`gearmodel.chambers.revolution.chamber_areas`.
+    :func:`gearmodel.chambers.revolution.chamber_areas`. Where the gear-2 phase lies on the
+    grid (:mod:`gearmodel.chambers.symmetry`) half of those steps are the half-turn images of
+    the others (:func:`_half_turn_groups`).
     """
     g = result.geometry
     z = g.teeth
@@ -218,23 +209,21 @@ def transverse_groups(result, max_edge=0.02):
     edges = outline_edges(g, max_edge)
     n_b = n // z if n % z == 0 else n
     base = np.arange(n_b)
+    shift = half_turn_shift(g, n)
+    if shift is not None:
+        partner, pairs, canonical = half_turn_steps(n_b, n, shift)
+        base = base[canonical]
     labels, _ = edge_labels(result, edges, base)                     # (n_b, 2, E)
     phi_b = result.phi[base]
-    out = np.empty((n_b, 2, C, 7))
-    # a few steps at a time: the same sums, with the per-edge arrays small enough to stay in
-    # the processor's caches
-    step = max(1, _EDGE_CHUNK // max(edges.size, 1))
-    for s0 in range(0, n_b, step):
-        s1 = min(n_b, s0 + step)
-        m = s1 - s0
-        for gi in range(2):
-            P0 = _centred(g, gi + 1, phi_b[s0:s1], edges.p0)
-            P1 = _centred(g, gi + 1, phi_b[s0:s1], edges.p1)
-            eg = edge_groups(P0, P1).reshape(-1, 7)                    # (m E, 7)
-            flat_idx = (np.arange(m)[:, None] * C + labels[s0:s1, gi]).ravel()
-            for q in range(7):
-                out[s0:s1, gi, :, q] = np.bincount(flat_idx, weights=eg[:, q],
-                                                   minlength=m * C).reshape(m, C)
+    moments = np.ascontiguousarray(_frame_moments(edges).T)          # (8, E), gear frame
+    out = np.empty((base.size, 2, C, 7))
+    for gi, angle in enumerate((-phi_b, phi_b + g.phase + np.pi)):
+        # the gear-frame sums per control area, turned with the gear
+        sums = np.array([[np.bincount(lab, weights=w, minlength=C) for w in moments]
+                         for lab in labels[:, gi]])                          # (n, 8, C)
+        out[:, gi] = _turned_groups(np.swapaxes(sums, 1, 2), angle)
+    if shift is not None:
+        out = _half_turn_groups(out, canonical, partner, pairs, z)
     if n_b < n:
         full = np.empty((n, 2, C, 7))
         for j in range(z):
@@ -246,6 +235,56 @@ def transverse_groups(result, max_edge=0.02):
         out = full
     return TransverseGroups(phi=np.asarray(result.phi, dtype=float), labels=control_labels(z),
                             groups=out, teeth=z)
+
+
+def _frame_moments(edges):
+    """Per outline edge in the gear frame (:class:`OutlineEdges`, coordinates ``(u, v)``):
+    ``s_u, s_v, k_uu, k_vv, k_uv, k_r, j_u, j_v`` (E, 8), the groups of :func:`edge_groups`
+    with ``k_uv = (u_1 v_1 - u_0 v_0) / 2``, from which the groups of the turned edge follow
+    (:func:`_turned_groups`)."""
+    eg = edge_groups(edges.p0, edges.p1)
+    k_uv = 0.5 * (edges.p1[:, 0] * edges.p1[:, 1] - edges.p0[:, 0] * edges.p0[:, 1])
+    return np.column_stack([eg[:, :4], k_uv, eg[:, 4:]])
+
+
+def _turned_groups(sums, angle):
+    """The groups of :data:`GROUPS` of outline pieces turned counter-clockwise by ``angle``
+    (m,) [rad] about the gear centre, from their gear-frame sums ``sums`` (m, C, 8) of
+    :func:`_frame_moments`: ``s`` and ``j`` turn as vectors, ``k_x = int x dx`` and
+    ``k_y = int y dy`` as the diagonal of the tensor ``(k_uu, k_uv; k_uv, k_vv)``, and
+    ``k_r`` does not change."""
+    c = np.cos(angle)[:, None]
+    s = np.sin(angle)[:, None]
+    su, sv, kuu, kvv, kuv, kr, ju, jv = np.moveaxis(sums, -1, 0)
+    cs = c * s
+    return np.stack([c * su - s * sv, s * su + c * sv,
+                     c * c * kuu - 2.0 * cs * kuv + s * s * kvv,
+                     s * s * kuu + 2.0 * cs * kuv + c * c * kvv, kr,
+                     c * ju - s * jv, s * ju + c * jv], axis=-1)
+
+
+#: sign of each group of :data:`GROUPS` under the half turn about the pitch point, which
+#: turns every position from a gear centre ``(x, y)`` into ``(-x, -y)`` (odd degree: -1)
+_HALF_TURN_SIGN = np.array([-1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0])
+
+
+def _half_turn_groups(out, canonical, partner, pairs, teeth):
+    """The groups of every step of a pitch from those of the canonical steps ``out``
+    (:func:`gearmodel.chambers.symmetry.half_turn_steps`): at a step ``i`` that is the
+    half-turn image of step ``r = partner[i]`` with its pairs moved on by ``q = pairs[i]``,
+    gear 1's groups are gear 2's at ``r`` (``V1_k`` from ``V2_(q - k)``, ``V2_k`` from
+    ``V1_(q - k)``, ``in`` from ``out`` and back) with the signs :data:`_HALF_TURN_SIGN`,
+    and gear 2's gear 1's."""
+    z = int(teeth)
+    full = np.empty((canonical.size,) + out.shape[1:])
+    full[canonical] = out
+    src = (pairs[:, None] - np.arange(z)[None, :]) % z                # (n_b, N)
+    for i in np.nonzero(~canonical)[0]:
+        perm = np.concatenate([z + src[i], src[i], [2 * z + 1, 2 * z]])
+        r = partner[i]
+        full[i, 0] = _HALF_TURN_SIGN * full[r, 1][perm]
+        full[i, 1] = _HALF_TURN_SIGN * full[r, 0][perm]
+    return full
 
 
 # --------------------------------------------------------------------------------------------

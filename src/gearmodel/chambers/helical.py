@@ -126,6 +126,10 @@ def helical_hydraulic_diameters(lengths, phi, rotation, module, width, n_z=17):
     which the partition lengths do not carry; it is neglected, so a side is the open axial
     length (exact for spur gears, where ``D_h = 2 s H / (s + H)``).
     """
+    if rotation == 0.0:
+        # a rectangular slot: the area s H and the perimeter 2 (s + H) of every section
+        s = np.maximum(np.asarray(lengths, dtype=float), 0.0) * module
+        return hydraulic_diameter(s * width, 2.0 * (s + width))
     z = np.linspace(0.0, width, n_z)
     x = phi[:, None, None] + rotation * (0.5 - z[None, None, :] / width)   # (n, 1, nz)
     x = np.broadcast_to(x, (len(phi), lengths.shape[1], n_z))

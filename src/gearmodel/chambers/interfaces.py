@@ -12,6 +12,7 @@ import numpy as np
 import shapely
 
 from gearmodel.chambers.openings import PROBE
+from gearmodel.chambers.probes import locate, polygon_index
 
 __all__ = ["OutlineEdges", "cchgp_control_labels", "control_labels", "edge_labels", "outline_edges"]
 
@@ -184,15 +185,11 @@ def _step_labels(result, edges, i, probes=None):
     IN, OUT = 2 * z, 2 * z + 1
     phi = float(result.phi[i])
     psi = phi + 2.0 * np.pi * np.arange(z) / z
-    polys = list(result.dc_polygons(1, psi)) + list(result.dc_polygons(2, psi))
     deformed = np.concatenate([result.deformed1[i], result.deformed2[i]])
-    polys = np.array(polys, dtype=object)
-    bad = np.nonzero(~shapely.is_valid(polys))[0]
-    if bad.size:
-        polys[bad] = shapely.make_valid(polys[bad])
     # undeformed first, deformed last (later wins: a deformed DC over a sliver)
     order = np.concatenate([np.nonzero(~deformed)[0], np.nonzero(deformed)[0]])
-    bounds = shapely.bounds(polys)[order]
+    areas = _dc_areas(result, psi)
+    index = polygon_index([areas[j] for j in order])
     labels = np.empty((2, edges.size), dtype=int)
     if probes is None:
         probes = [(q[0], inside[0]) for q, inside in _probes(g, edges, np.array([phi]))]
@@ -206,16 +203,10 @@ def _step_labels(result, edges, i, probes=None):
         ring_def[ks if gear == 1 else (-ks) % z] = True
         body_def = ring_def[np.maximum(edges.space, 0)] & (edges.space >= 0)
         cand = np.nonzero(edges.land | in_other | body_def)[0]
-        code = np.full(cand.size, -1)
         qx, qy = q[cand, 0], q[cand, 1]
-        # the probes inside each DC's bounding box, DCs in ``order``
-        near = ((qx >= bounds[:, 0, None]) & (qx <= bounds[:, 2, None])
-                & (qy >= bounds[:, 1, None]) & (qy <= bounds[:, 3, None]))
-        for j in np.nonzero(near.any(axis=1))[0]:
-            c = order[j]
-            sel = np.nonzero(near[j])[0]
-            inside = shapely.contains_xy(polys[c], qx[sel], qy[sel])
-            code[sel[inside]] = c
+        # the last DC in ``order`` that holds each probe
+        at = locate(index, q[cand])
+        code = np.where(at >= 0, order[np.maximum(at, 0)], -1)
         rest = np.nonzero(code < 0)[0]
         if rest.size:
             x, y = qx[rest], qy[rest]
@@ -233,6 +224,31 @@ def _step_labels(result, edges, i, probes=None):
         lab[cand] = code
         labels[gi] = lab
     return labels
+
+
+def _dc_areas(result, psi):
+    """The DC outlines of :meth:`gearmodel.chambers.results.ChamberResult.dc_polygons` of
+    gear 1 and then gear 2 at the pair phases ``psi`` (N,): the deformed ones as polygons
+    (made valid where their rings are not), the undeformed ones as the vertices of their
+    placed sector (the same ring)."""
+    g = result.geometry
+    out = []
+    for which in (1, 2):
+        row = np.empty(psi.size, dtype=object)
+        deformed = result.deformed_at(which, psi)
+        und = np.nonzero(~deformed)[0]
+        ring = (g.gear1 if which == 1 else g.gear2)(psi[und], g.undeformed_coords())
+        for j, k in enumerate(und):
+            row[k] = ring[j]
+        ids = np.nonzero(deformed)[0]
+        if ids.size:
+            polys = result.dc_polygons(which, psi[ids])
+            bad = ~shapely.is_valid(polys)
+            if bad.any():
+                polys[bad] = shapely.make_valid(polys[bad])
+            row[ids] = polys
+        out += list(row)
+    return out
 
 
 def edge_labels(result, edges=None, steps=None, max_edge=0.02):

@@ -7,7 +7,9 @@ from typing import NamedTuple
 
 import numpy as np
 import shapely
+from numba import njit
 
+from gearmodel.chambers.probes import OutlineIndex, locate_point, polar_bins, polygon_index
 from gearmodel.numerics import wrap_angle
 
 
@@ -65,14 +67,13 @@ PROBE = 1e-6
 #: bisection steps that locate a change of neighbour inside a boundary edge: 0.01 / 2^24,
 #: 6e-10 module units
 _BISECT = 24
-#: bisection steps of :func:`_bisect_change` probed in one batch
-_BISECT_LEVELS = 4
 #: distance [module units] either side of a vertex at which a change of neighbour is taken
 #: to be at the vertex itself (shared segments end at common vertices)
 _AT_VERTEX = 1e-9
 
 
-def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None):
+def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None, placed=None,
+                      own=None):
     """Opening lengths of the DCs of one step (Figure 57).
 
     Every boundary edge of each DC (split to at most ``_EDGE``) is assigned to the control
@@ -87,6 +88,9 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None):
 
     Parameters
     ----------
+    G1, G2 : shapely.Polygon or gearmodel.chambers.probes.OutlineIndex
+        The two gears at this step (a placed outline:
+        :meth:`gearmodel.chambers.placement.ChamberGeometry.gear_index`).
     dcs : list of shapely geometries
         The DCs in the mesh window at this step.
     labels : list of (k, which)
@@ -95,15 +99,23 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None):
         Per DC, None or the runs ``(first, count)`` of consecutive ring vertices (as the
         polygon was built) that are points of a gear outline: the edges between them are
         walls and are not probed (:func:`_outline_walls`).
+    placed : tuple, optional
+        ``(template, where)``: the :func:`undeformed_template` of ``g`` and per DC None or
+        ``(gear, psi)`` where the DC is the undeformed one placed by :meth:`ChamberGeometry.gear1
+        <gearmodel.chambers.placement.ChamberGeometry.gear1>` (1) or ``gear2`` (2) at the pair
+        phase ``psi``: its edges and walls are the template's, placed.
+    own : array_like of int, optional
+        The DCs whose openings are wanted (default all; the others are only neighbours).
 
     Returns
     -------
     dict (k, which) -> (out, in, L to its FG partner, L to its CL partner)
+        For the DCs ``own``.
     """
     arr = np.array(dcs, dtype=object)
-    e = _boundary_edges(arr)
+    own = np.arange(len(arr)) if own is None else np.asarray(own, dtype=int)
+    e, wall = _dc_edges(g, arr, walls, placed, own)
     vols = _neighbour_volumes(g, G1, G2, arr, var_out, var_in)
-    wall = _outline_walls(arr, e, walls)
     code = np.full(len(e.p0), -1, dtype=int)
     probe = np.nonzero(~wall)[0]
     code[probe] = _neighbour_codes(vols, e.p0[probe] + 0.5 * e.d[probe] + PROBE * e.nrm[probe],
@@ -114,7 +126,7 @@ def classify_openings(g, G1, G2, dcs, labels, var_out, var_in, walls=None):
         owner = np.concatenate([owner] + extra_owner)
         code = np.concatenate([code] + extra_code)
         length = np.concatenate([length] + extra_len)
-    return _opening_sums(labels, g.teeth, owner, code, length)
+    return _opening_sums(labels, g.teeth, owner, code, length, own)
 
 
 class _Edges(NamedTuple):
@@ -145,6 +157,48 @@ def _boundary_edges(arr):
     u = d / length[:, None]                       # unit tangents
     nrm = np.column_stack([u[:, 1], -u[:, 0]])     # outward normals
     return _Edges(p0, d, length, owner, ring, u, nrm)
+
+
+def undeformed_template(g, ug, body):
+    """The :func:`_boundary_edges` and wall flags (:func:`_outline_walls`) of the undeformed
+    DC ``ug`` (:meth:`~gearmodel.chambers.placement.ChamberGeometry.undeformed_coords`, gear
+    frame) whose first ``body`` vertices are gear outline points."""
+    U = shapely.polygons(np.asarray(ug, dtype=float)[None])
+    e = _boundary_edges(U)
+    return e, _outline_walls(U, e, [((0, body),)])
+
+
+def _dc_edges(g, arr, walls, placed, own):
+    """:class:`_Edges` of the DCs ``arr[own]`` and their wall flags; those that ``placed``
+    names (:func:`classify_openings`) from the template, turned and moved as their gear."""
+    where = [None] * len(arr) if placed is None else placed[1]
+    built = np.zeros(len(arr), dtype=bool)
+    built[own] = [where[j] is None for j in own]
+    ids = np.nonzero(built)[0]
+    e = _boundary_edges(arr[ids])
+    wall = _outline_walls(arr[ids], e, None if walls is None else [walls[j] for j in ids])
+    e = e._replace(owner=ids[e.owner])
+    rest = np.array([j for j in own if where[j] is not None], dtype=int)
+    if not rest.size:
+        return e, wall
+    t, t_wall = placed[0]
+    which = np.array([where[j][0] for j in rest])
+    psi = np.array([where[j][1] for j in rest], dtype=float)
+    ang = np.where(which == 1, -psi, psi + g.phase + np.pi)
+    c, sn = np.cos(ang)[:, None], np.sin(ang)[:, None]
+
+    def turn(v):                                    # (K, E, 2): each template edge turned
+        return np.stack([c * v[:, 0] - sn * v[:, 1], sn * v[:, 0] + c * v[:, 1]], axis=-1)
+
+    p0 = turn(t.p0)
+    p0[..., 0] += np.where(which == 1, 0.0, g.center_distance)[:, None]
+    n_t, rings = len(t.p0), int(t.ring.max()) + 1
+    ring0 = (int(e.ring.max()) + 1 if len(e.ring) else 0) + rings * np.arange(rest.size)
+    placed_e = _Edges(p0.reshape(-1, 2), turn(t.d).reshape(-1, 2), np.tile(t.length, rest.size),
+                      np.repeat(rest, n_t), (ring0[:, None] + t.ring[None]).ravel(),
+                      turn(t.u).reshape(-1, 2), turn(t.nrm).reshape(-1, 2))
+    e = _Edges(*(np.concatenate(pair) for pair in zip(e, placed_e)))
+    return e, np.concatenate([wall, np.tile(t_wall, rest.size)])
 
 
 def _outline_walls(arr, e, walls):
@@ -185,53 +239,99 @@ def _outline_walls(arr, e, walls):
 def _neighbour_volumes(g, G1, G2, arr, var_out, var_in):
     """The control volumes a probe point can fall in: the gears, the variable areas and the
     DCs with their neighbour codes (-2 outlet, -3 inlet, ``j >= 0`` DC ``j``; later wins, so
-    a DC over a sliver of a variable area) and bounding boxes."""
+    a DC over a sliver of a variable area), indexed for point location
+    (:mod:`gearmodel.chambers.probes`): the arguments of :func:`_codes` after the points."""
     geoms = list(var_out) + list(var_in) + list(arr)
     kind = np.concatenate([np.full(len(var_out), -2), np.full(len(var_in), -3),
-                           np.arange(len(arr))]).astype(int)
-    bounds = shapely.bounds(np.array(geoms, dtype=object)) if geoms else np.zeros((0, 4))
-    return dict(g=g, G1=G1, G2=G2, geoms=geoms, kind=kind, bounds=bounds,
-                gear_bounds=shapely.bounds(np.array([G1, G2], dtype=object)))
+                           np.arange(len(arr))]).astype(np.int64)
+    if isinstance(G1, OutlineIndex):        # one gear outline, placed as either gear
+        gears, owner = G1, np.zeros(len(G1.edges), dtype=np.int64)
+        rows = [(G.r_in, G.r_out, G.cos, G.sin, G.x0, 0.0) for G in (G1, G2)]
+    else:                                   # two polygons as they lie, one outline each
+        gears, owner = _polygon_outlines(G1, G2)
+        rows = [(0.0, np.inf, 1.0, 0.0, 0.0, float(k)) for k in (0, 1)]
+    return (gears.start, gears.items, gears.edges, owner, np.array(rows), *polygon_index(geoms),
+            kind, len(var_out) + len(var_in), float(g.center_distance), float(g.opening_angle))
+
+
+def _polygon_outlines(G1, G2):
+    """:class:`gearmodel.chambers.probes.OutlineIndex` of the exteriors of two polygons as
+    they lie (the gears given as polygons; an empty one contains nothing) and the polygon
+    (0, 1) of each of its edges."""
+    rings = [shapely.get_coordinates(shapely.get_exterior_ring(G))[:-1] if not G.is_empty
+             else np.zeros((0, 2)) for G in (G1, G2)]
+    edges = np.concatenate([np.column_stack([r, np.roll(r, -1, axis=0)]).reshape(-1, 4)
+                            for r in rings])
+    owner = np.concatenate([np.full(len(r), k, dtype=np.int64) for k, r in enumerate(rings)])
+    return OutlineIndex(*polar_bins(edges), edges, 0.0, np.inf), owner
 
 
 def _neighbour_codes(vols, q, qo):
     """Neighbour code of each probe point ``q`` (M, 2) of an edge of DC ``qo`` (M,): -1 wall,
-    -2 outlet, -3 inlet, -4 sealed by the casing, ``j >= 0`` DC ``j`` (never its own DC).
+    -2 outlet, -3 inlet, -4 sealed by the casing, ``j >= 0`` DC ``j`` (never its own DC)
+    (:func:`_codes`)."""
+    q = np.ascontiguousarray(q, dtype=float).reshape(-1, 2)
+    return _codes(q, np.ascontiguousarray(qo, dtype=np.int64), *vols)
 
-    Points in no control volume lie in the annulus outside the addendum discs: open to the
-    port whose opening sector (at the nearer gear centre) contains them, sealed elsewhere.
-    """
-    g, G1, G2 = vols["g"], vols["G1"], vols["G2"]
-    code = np.full(len(q), -9, dtype=int)
-    # only the probes inside a gear's bounding box and not yet in the other gear are tested
-    # against its outline
-    solid = np.zeros(len(q), dtype=bool)
-    for G, b in zip((G1, G2), vols["gear_bounds"]):
-        test = np.nonzero(~solid & (q[:, 0] >= b[0]) & (q[:, 0] <= b[2]) & (q[:, 1] >= b[1])
-                          & (q[:, 1] <= b[3]))[0]
-        if test.size:
-            solid[test] = shapely.contains_xy(G, q[test, 0], q[test, 1])
-    code[solid] = -1
-    free = np.nonzero(~solid)[0]
-    if free.size:
-        qx, qy, qf = q[free, 0], q[free, 1], qo[free]
-        b, kind = vols["bounds"], vols["kind"]
-        # the probes inside each volume's bounding box (volumes in order: later wins)
-        near = ((qx >= b[:, 0, None]) & (qx <= b[:, 2, None]) & (qy >= b[:, 1, None])
-                & (qy <= b[:, 3, None]) & (qf != kind[:, None]))
-        for j in np.nonzero(near.any(axis=1))[0]:
-            cand = np.nonzero(near[j])[0]
-            inside = shapely.contains_xy(vols["geoms"][j], qx[cand], qy[cand])
-            code[free[cand[inside]]] = kind[j]
-        rest = free[code[free] == -9]
-        if rest.size:
-            x, y = q[rest, 0], q[rest, 1]
-            a = g.center_distance
-            near1 = np.hypot(x, y) <= np.hypot(x - a, y)
-            th = np.where(near1, np.arctan2(y, x), np.arctan2(y, a - x))
-            inside = np.abs(th) <= g.opening_angle
-            code[rest] = np.where(inside, np.where(y > 0, -2, -3), -4)
-    return code
+
+@njit(cache=True, error_model="numpy")
+def _codes(q, qo, start, items, edges, owner, place, vb, vf, vs, vi, ve, kind, n_parts, a, oa):
+    """Neighbour code of every probe point ``q`` (M, 2) of an edge of DC ``qo`` (M,): -1
+    inside a gear (a wall; an outline of ``start, items, edges`` placed by a row ``(r_in,
+    r_out, cos, sin, x0, polygon)`` of ``place`` holds it: the test of
+    :func:`gearmodel.chambers.probes.in_outline` on the edges of that ``owner``, written out),
+    else the code ``kind`` of the last volume (index ``vb .. ve``) that holds it, never the
+    DC itself (volume ``qo + n_parts``). A point in no control volume lies in the annulus
+    outside the addendum discs: open to the port whose opening sector (``oa`` from the line
+    of centres at the nearer gear centre, centres ``a`` apart) contains it (-2 for
+    ``y > 0``, -3 below), sealed by the casing elsewhere (-4)."""
+    out = np.empty(q.shape[0], dtype=np.int64)
+    nbin = start.shape[0] - 1
+    scale = nbin / (2.0 * np.pi)
+    for i in range(q.shape[0]):
+        x, y = q[i, 0], q[i, 1]
+        solid = False
+        for k in range(place.shape[0]):
+            dx = x - place[k, 4]
+            u = place[k, 2] * dx + place[k, 3] * y
+            v = place[k, 2] * y - place[k, 3] * dx
+            r2 = u * u + v * v
+            if r2 > place[k, 1] * place[k, 1]:
+                continue
+            if r2 < place[k, 0] * place[k, 0]:
+                solid = True
+                break
+            area = int(place[k, 5])
+            b = min(max(int(np.floor((np.arctan2(v, u) + np.pi) * scale)), 0), nbin - 1)
+            for t in range(start[b], start[b + 1]):
+                e = items[t]
+                if owner[e] != area:
+                    continue
+                c0 = u * edges[e, 1] - v * edges[e, 0]
+                c1 = u * edges[e, 3] - v * edges[e, 2]
+                if (c0 > 0.0) != (c1 > 0.0):
+                    f = c0 / (c0 - c1)
+                    if (edges[e, 0] + f * (edges[e, 2] - edges[e, 0])) * u \
+                            + (edges[e, 1] + f * (edges[e, 3] - edges[e, 1])) * v > r2:
+                        solid = not solid
+            if solid:
+                break
+        if solid:
+            out[i] = -1
+            continue
+        j = locate_point(x, y, qo[i] + n_parts, vb, vf, vs, vi, ve)
+        if j >= 0:
+            out[i] = kind[j]
+            continue
+        if np.hypot(x, y) <= np.hypot(x - a, y):
+            th = np.arctan2(y, x)
+        else:
+            th = np.arctan2(y, a - x)
+        if np.abs(th) <= oa:
+            out[i] = -2 if y > 0 else -3
+        else:
+            out[i] = -4
+    return out
 
 
 def _next_edges(ring):
@@ -282,59 +382,45 @@ def _neighbour_changes(vols, e, code):
 def _bisect_change(vols, e, code, a_, b_):
     """Distance past the shared vertex at which the neighbour changes from edge ``a_``'s code
     to edge ``b_``'s, by ``_BISECT`` bisection steps of the probe from the midpoint of
-    ``a_`` to the midpoint of ``b_``.
-
-    The steps are taken ``_BISECT_LEVELS`` at a time: the midpoints of every path of that
-    many steps (a binary tree of intervals per change, halved exactly as one step after the
-    other would) are probed in one batch and the path the probes choose is followed, so the
-    result is that of the plain bisection with fewer, larger probe batches.
-    """
-    ha, hb = 0.5 * e.length[a_], 0.5 * e.length[b_]
-    lo, hi = np.zeros(a_.size), ha + hb
-    ma = e.p0[a_] + 0.5 * e.d[a_]
-    Jb = e.p0[b_]
-    owner, want = e.owner[a_], code[a_]
-    cols = np.arange(a_.size)
-    done = 0
-    while done < _BISECT:
-        levels = min(_BISECT_LEVELS, _BISECT - done)
-        # level l of the tree: 2^l intervals; interval t halves at S[l][t], its children are
-        # 2t (the change lies past the midpoint: (S, hi)) and 2t + 1 ((lo, S))
-        LO, HI, S = lo[None], hi[None], []
-        for level in range(levels):
-            S.append(0.5 * (LO + HI))
-            if level + 1 < levels:
-                LO = np.stack([S[-1], LO], axis=1).reshape(-1, a_.size)
-                HI = np.stack([HI, S[-1]], axis=1).reshape(-1, a_.size)
-        s_all = np.concatenate(S)                              # (2^levels - 1, M)
-        on_a = s_all < ha
-        q = np.where(on_a[..., None], ma + s_all[..., None] * e.u[a_] + PROBE * e.nrm[a_],
-                     Jb + (s_all - ha)[..., None] * e.u[b_] + PROBE * e.nrm[b_])
-        c = _neighbour_codes(vols, q.reshape(-1, 2), np.tile(owner, len(s_all)))
-        c = c.reshape(len(s_all), a_.size)
-        t = np.zeros(a_.size, dtype=int)
-        for level in range(levels):
-            row = (2 ** level - 1) + t
-            s_ = s_all[row, cols]
-            left = c[row, cols] == want
-            lo = np.where(left, s_, lo)
-            hi = np.where(left, hi, s_)
-            t = np.where(left, 2 * t, 2 * t + 1)
-        done += levels
-    return 0.5 * (lo + hi) - ha        # the change lies this far past the vertex
+    ``a_`` to the midpoint of ``b_`` (all changes at a time, :func:`_bisect_kernel`)."""
+    return _bisect_kernel(e.p0[a_] + 0.5 * e.d[a_], e.u[a_], e.nrm[a_], e.p0[b_], e.u[b_],
+                          e.nrm[b_], 0.5 * e.length[a_], 0.5 * e.length[b_],
+                          e.owner[a_].astype(np.int64), code[a_].astype(np.int64), _BISECT,
+                          PROBE, vols)
 
 
-def _opening_sums(labels, z, owner, code, length):
-    """Per DC ``(k, which)`` the boundary lengths open to the outlet and the inlet and shared
-    with its FG partner (the other DC of pair ``k``) and its CL partner (DC2 of pair
-    ``k - 1`` for DC1, DC1 of pair ``k + 1`` for DC2)."""
-    out = {}
+@njit(cache=True, error_model="numpy")
+def _bisect_kernel(ma, ua, na, jb, ub, nb, ha, hb, owner, want, steps, probe, vols):
+    """Per change ``m``: ``steps`` bisection steps over ``s`` in ``[0, ha + hb]`` of the probe
+    that runs from the midpoint ``ma`` of edge ``a`` (unit tangent ``ua``, outward normal
+    ``na``) through the shared vertex ``jb`` along edge ``b`` (``ub``, ``nb``), ``probe``
+    outside the edges, for where its code (:func:`_codes` with the volumes ``vols``) stops
+    being ``want``; returns how far past the vertex that is, ``s - ha`` (module units)."""
+    lo, hi = np.zeros(ma.shape[0]), ha + hb
+    q = np.empty((ma.shape[0], 2))
+    for _ in range(steps):
+        s = 0.5 * (lo + hi)
+        for m in range(ma.shape[0]):
+            if s[m] < ha[m]:
+                q[m] = ma[m] + s[m] * ua[m] + probe * na[m]
+            else:
+                q[m] = jb[m] + (s[m] - ha[m]) * ub[m] + probe * nb[m]
+        left = _codes(q, owner, *vols) == want
+        lo = np.where(left, s, lo)
+        hi = np.where(left, hi, s)
+    return 0.5 * (lo + hi) - ha
+
+
+def _opening_sums(labels, z, owner, code, length, own):
+    """Per DC ``(k, which)`` of ``own`` the boundary lengths open to the outlet and the inlet
+    and shared with its FG partner (the other DC of pair ``k``) and its CL partner (DC2 of
+    pair ``k - 1`` for DC1, DC1 of pair ``k + 1`` for DC2)."""
+    n = len(labels)
     index = {lab: j for j, lab in enumerate(labels)}
-    for j, (k, which) in enumerate(labels):
-        m = owner == j
-        c, L = code[m], length[m]
-        fg_mate = index.get((k, 3 - which), -99)
-        cl_mate = index.get(((k - 1) % z, 2) if which == 1 else ((k + 1) % z, 1), -99)
-        out[(k, which)] = (L[c == -2].sum(), L[c == -3].sum(), L[c == fg_mate].sum(),
-                           L[c == cl_mate].sum())
-    return out
+    fg = np.array([index.get((k, 3 - w), -99) for k, w in labels], dtype=int)
+    cl = np.array([index.get(((k - 1) % z, 2) if w == 1 else ((k + 1) % z, 1), -99)
+                   for k, w in labels], dtype=int)
+    sums = np.column_stack([np.bincount(owner, weights=np.where(hit, length, 0.0), minlength=n)
+                            for hit in (code == -2, code == -3, code == fg[owner],
+                                        code == cl[owner])])
+    return dict(zip([labels[j] for j in own], map(tuple, sums[own].tolist())))

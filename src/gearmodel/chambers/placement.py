@@ -81,7 +81,15 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from gearmodel.chambers.polylines import drop_overlap_lobes, nearest_points, segment_leaves_discs
+from gearmodel.chambers.polylines import (
+    clip_outlines,
+    clip_to_domain,
+    drop_overlap_lobes,
+    line_locate,
+    nearest_points,
+    segment_leaves_discs,
+)
+from gearmodel.chambers.probes import outline_index
 from gearmodel.design.constraints import check_chamber_geometry
 from gearmodel.errors import GeometryError
 from gearmodel.meshing.contact import DUAL_FLANK_BACKLASH, backlash, single_flank
@@ -92,6 +100,8 @@ from gearmodel.profiles.planar import repeat_teeth, rotate
 __all__ = ["ChamberGeometry", "default_casing_radius", "working_profile_indices"]
 
 OVERLAY_GRID = None                      # snapping grid of the overlay operations [module units]
+#: offset [module units] of the outlines of the fast, area-only clipping (:meth:`pair_areas`)
+_CLIP_OFFSET = 1e-12
 _TIP_CLEARANCE = 0.065 / 2.89      # Ref 2: casing 19.36 mm over r_a = 19.295 mm [module units]
 
 
@@ -373,6 +383,25 @@ class ChamberGeometry:
         shapely.prepare(poly)
         return poly
 
+    @cached_property
+    def _clip_outlines(self):
+        """The outlines of :func:`gearmodel.chambers.polylines.clip_to_domain`: as they are
+        (exact) and moved ``_CLIP_OFFSET`` off the chambers' edges (for areas only)."""
+        return {True: clip_outlines(self, 0.0), False: clip_outlines(self, _CLIP_OFFSET)}
+
+    @cached_property
+    def outline_index(self):
+        """The gear outline :attr:`ring` in its own gear frame indexed for point location
+        (:func:`gearmodel.chambers.probes.outline_index`); place it with :meth:`gear_index`."""
+        return outline_index(self.ring, encloses_origin=True)
+
+    def gear_index(self, which, psi):
+        """:attr:`outline_index` placed as gear ``which`` (1 or 2) at the pair phase ``psi``
+        (as :meth:`gear1` / :meth:`gear2` place the outline)."""
+        if which == 1:
+            return self.outline_index.placed(-float(psi))
+        return self.outline_index.placed(float(psi) + self.phase + np.pi, self.center_distance)
+
     @property
     def undeformed_area(self):
         """Area of the undeformed DC (module units squared)."""
@@ -502,27 +531,26 @@ class ChamberGeometry:
             ia, ib = self._idx(ta, fa), self._idx(tb, fb)
             A = self.placed(turns, 1, rows, self.ring[ia])
             B = self.placed(turns, 2, rows, self.ring[ib])
-            la, lb = shapely.linestrings(A), shapely.linestrings(B)
             pts = nearest_points(A, B)
-            pa, pb = shapely.points(pts[:, 0]), shapely.points(pts[:, 1])
+            pa, pb = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
             segs[name] = dict(p1=pts[:, 0], p2=pts[:, 1],
-                              t1=s[ia[0]] + shapely.line_locate_point(la, pa),
-                              t2=s[ib[0]] + shapely.line_locate_point(lb, pb),
+                              t1=s[ia[0]] + line_locate(A, pa), t2=s[ib[0]] + line_locate(B, pb),
                               length=np.hypot(*(pts[:, 1] - pts[:, 0]).T))
         return segs
 
-    def pair_areas(self, psi, which, clip_above=None):
+    def pair_areas(self, psi, which, clip_above=None, exact=True):
         """Area [module units squared] and simplicity of DC ``which`` of pair 0 at the pair
         phases ``psi``, built from its two segments only (:meth:`pair_chambers`): ``(area,
         valid)``. With ``clip_above`` an area at or below it is that of the DC before its
-        clipping to the domain (:meth:`pair_chambers`): the clipped one is not larger."""
+        clipping to the domain (:meth:`pair_chambers`): the clipped one is not larger. Not
+        ``exact``: the clipped areas within 1e-11 module units squared (faster)."""
         psi = np.atleast_1d(np.asarray(psi, dtype=float))
         turns = self.turns(psi)
         segs = self.pair_segments(psi, turns, ("top", "mid") if which == 1 else ("mid", "bot"))
-        r = self.pair_chambers(psi, segs, (which,), turns, clip_above)
+        r = self.pair_chambers(psi, segs, (which,), turns, clip_above, exact)
         return r[f"area{which}"], r[f"valid{which}"]
 
-    def pair_chambers(self, psi, segs, which=(1, 2), turns=None, clip_above=None):
+    def pair_chambers(self, psi, segs, which=(1, 2), turns=None, clip_above=None, exact=True):
         """Deformed pair-0 DCs at the pair phases ``psi`` from their :meth:`pair_segments`.
 
         DC1 runs from the top segment along gear 1's outline through the root of space 0 to
@@ -530,7 +558,7 @@ class ChamberGeometry:
         segment along gear 2's outline to the mid segment and back over the tip of 1B. A ring
         that is not simple loses the faces inside both gears (:func:`gearmodel.chambers.polylines.drop_overlap_lobes`);
         a simple one whose segments may leave the addendum discs or cut a tooth corner is
-        clipped to the discs and cut by the gears (:func:`_clip_to_domain`).
+        clipped to the discs and cut by the gears (:func:`gearmodel.chambers.polylines.clip_to_domain`).
 
         Parameters
         ----------
@@ -545,6 +573,10 @@ class ChamberGeometry:
             Clip only the DCs whose area as built exceeds this [module units squared] (for a
             comparison of the area with it: clipping only removes area); the others are
             returned as built.
+        exact : bool
+            False: clip to the outlines moved ``_CLIP_OFFSET`` off the chambers' edges, whose
+            overlays GEOS nodes without snapping (several times faster; the areas within
+            1e-11, for comparisons of areas only).
 
         Returns
         -------
@@ -593,7 +625,7 @@ class ChamberGeometry:
                 clip &= area > clip_above
             ids = np.nonzero(clip)[0]
             if ids.size:
-                dc[ids] = self._clip_to_domain(dc[ids], turns, ids)
+                dc[ids] = clip_to_domain(self, dc[ids], turns, ids, self._clip_outlines[exact])
             # the outline chains of the rings kept as built (vertices 1.. and after the two
             # mid points): their edges are walls (:func:`gearmodel.chambers.openings.classify_openings`)
             runs = np.full(psi.size, None, dtype=object)
@@ -638,21 +670,3 @@ class ChamberGeometry:
             at = at + cnt
         index = np.repeat(np.arange(n), lens)
         return shapely.polygons(shapely.linearrings(coords, indices=index)), counts
-
-    def _clip_to_domain(self, dcs, turns, rows):
-        """DCs ``dcs`` at the phases ``rows`` of a batch clipped to the addendum discs and cut
-        by the gears, overlaying only the parts of the outlines inside each chamber's bounding
-        box."""
-        ah = self.addendum_coords()
-        a1 = shapely.polygons(self.placed(turns, 1, rows, ah))
-        a2 = shapely.polygons(self.placed(turns, 2, rows, ah))
-        g1 = shapely.polygons(self.placed(turns, 1, rows))
-        g2 = shapely.polygons(self.placed(turns, 2, rows))
-        bb = shapely.bounds(dcs)
-        bb[:, :2] -= 1e-3
-        bb[:, 2:] += 1e-3
-        clip = np.empty((4, len(rows)), dtype=object)
-        for j, b in enumerate(bb):
-            clip[:, j] = [shapely.clip_by_rect(q[j], *b) for q in (a1, a2, g1, g2)]
-        return shapely.difference(shapely.intersection(dcs, shapely.union(clip[0], clip[1])),
-                                  shapely.union(clip[2], clip[3]))

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
+from numba import njit
 from shapely.geometry import Polygon
 
-__all__ = ["drop_overlap_lobes", "nearest_points", "segment_leaves_discs"]
+__all__ = ["clip_outlines", "clip_to_domain", "cut_outline", "drop_overlap_lobes", "fits_wedge",
+           "line_locate", "nearest_points", "offset_ring", "segment_leaves_discs"]
 
 
 #: segments per block of the coarse pass of :func:`nearest_points`
@@ -23,39 +25,131 @@ def nearest_points(A, B):
     (``(n, P, 2)`` and ``(n, Q, 2)``): ``(n, 2, 2)``, the same numbers.
 
     GEOS takes the first nearest pair of segments in their order (and stops at the first
-    pair that touches). A segment pair lies in a pair of blocks of ``_BLOCK`` consecutive
-    segments whose bounding boxes are no farther apart than the segments; none farther apart
-    than the nearest pair of sampled vertices (the block ends) can hold a nearest pair. The
-    lines are cut to the blocks that can, which keeps every nearest pair in the same order.
+    pair that touches). No segment farther from the other line than the nearest pair of
+    sampled vertices can hold a nearest pair; the lines are cut to the runs of segments that
+    can (:func:`_candidate_runs`), which keeps every nearest pair in the same order, and GEOS
+    finds it there.
     """
-    n, P, _ = A.shape
-    Q = B.shape[1]
-
-    def blocks(X):
-        m = X.shape[1] - 1
-        k = -(-m // _BLOCK)
-        idx = np.minimum(np.arange(k * _BLOCK + 1).reshape(1, -1), m)[0]
-        V = X[:, idx]                                               # padded with the last
-        lo = np.minimum.reduce([V[:, j:j + k * _BLOCK:_BLOCK] for j in range(_BLOCK + 1)])
-        hi = np.maximum.reduce([V[:, j:j + k * _BLOCK:_BLOCK] for j in range(_BLOCK + 1)])
-        ends = V[:, ::_BLOCK]                                      # block end vertices
-        return lo, hi, ends, k
-
-    alo, ahi, aend, ka = blocks(A)
-    blo, bhi, bend, kb = blocks(B)
-    # an upper bound of the distance: the nearest pair of block end vertices
-    dv = np.hypot(aend[:, :, None, 0] - bend[:, None, :, 0], aend[:, :, None, 1] - bend[:, None, :, 1])
-    bound = dv.reshape(n, -1).min(axis=1) * (1.0 + 1e-9) + 1e-12
-    gap = np.maximum(0.0, np.maximum(alo[:, :, None] - bhi[:, None], blo[:, None] - ahi[:, :, None]))
-    near = np.hypot(gap[..., 0], gap[..., 1]) <= bound[:, None, None]      # (n, ka, kb)
-    ka_hit, kb_hit = near.any(axis=2), near.any(axis=1)
-    a0 = np.argmax(ka_hit, axis=1)
-    a1 = ka - 1 - np.argmax(ka_hit[:, ::-1], axis=1)
-    b0 = np.argmax(kb_hit, axis=1)
-    b1 = kb - 1 - np.argmax(kb_hit[:, ::-1], axis=1)
-    la = _sub_lines(A, a0 * _BLOCK, np.minimum((a1 + 1) * _BLOCK, P - 1))
-    lb = _sub_lines(B, b0 * _BLOCK, np.minimum((b1 + 1) * _BLOCK, Q - 1))
+    runs = _candidate_runs(np.ascontiguousarray(A, dtype=float),
+                           np.ascontiguousarray(B, dtype=float), _BLOCK)
+    la = _sub_lines(A, runs[:, 0], runs[:, 1] + 1)
+    lb = _sub_lines(B, runs[:, 2], runs[:, 3] + 1)
     return shapely.get_coordinates(shapely.shortest_line(la, lb)).reshape(-1, 2, 2)
+
+
+@njit(cache=True, error_model="numpy")
+def _candidate_runs(A, B, block):
+    """Per row the first and last segment of ``A`` and of ``B`` that can hold a nearest pair
+    of segments: ``(n, 4)`` (a0, a1, b0, b1).
+
+    The nearest pair of vertices at the ends of blocks of ``block`` segments bounds the
+    distance (times ``1 + 1e-9``, plus 1e-12). A segment of a nearest pair has a bounding box
+    within the bound of its partner's, which lies in a block whose box is within the bound of
+    its own block's: the blocks are paired first, then their segments.
+    """
+    n, P, Q = A.shape[0], A.shape[1] - 1, B.shape[1] - 1
+    ka, kb = (P + block - 1) // block, (Q + block - 1) // block
+    out = np.empty((n, 4), dtype=np.int64)
+    abox, bbox = np.empty((ka, 4)), np.empty((kb, 4))
+    for i in range(n):
+        bound = np.inf
+        for j in range(ka + 1):
+            xa, ya = A[i, min(j * block, P), 0], A[i, min(j * block, P), 1]
+            for k in range(kb + 1):
+                d = np.hypot(xa - B[i, min(k * block, Q), 0], ya - B[i, min(k * block, Q), 1])
+                bound = min(bound, d)
+        bound = bound * (1.0 + 1e-9) + 1e-12
+        _block_boxes(A[i], block, abox)
+        _block_boxes(B[i], block, bbox)
+        a0, a1, b0, b1 = P, -1, Q, -1
+        for j in range(ka):
+            for k in range(kb):
+                if _box_gap(abox[j], bbox[k]) > bound:
+                    continue
+                for sa in range(j * block, min((j + 1) * block, P)):
+                    boxa = _segment_box(A[i], sa)
+                    for sb in range(k * block, min((k + 1) * block, Q)):
+                        if _box_gap(boxa, _segment_box(B[i], sb)) <= bound:
+                            a0, a1 = min(a0, sa), max(a1, sa)
+                            b0, b1 = min(b0, sb), max(b1, sb)
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = a0, a1, b0, b1
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _block_boxes(X, block, box):
+    """Bounding boxes (xmin, ymin, xmax, ymax) of the blocks of ``block`` segments of the
+    polyline ``X`` (K, 2), into ``box``."""
+    m = X.shape[0] - 1
+    for j in range(box.shape[0]):
+        lo, hi = j * block, min((j + 1) * block, m)
+        box[j, 0], box[j, 1] = X[lo, 0], X[lo, 1]
+        box[j, 2], box[j, 3] = X[lo, 0], X[lo, 1]
+        for v in range(lo + 1, hi + 1):
+            box[j, 0] = min(box[j, 0], X[v, 0])
+            box[j, 1] = min(box[j, 1], X[v, 1])
+            box[j, 2] = max(box[j, 2], X[v, 0])
+            box[j, 3] = max(box[j, 3], X[v, 1])
+
+
+@njit(cache=True, error_model="numpy")
+def _segment_box(X, s):
+    """Bounding box of segment ``s`` of the polyline ``X``."""
+    return (min(X[s, 0], X[s + 1, 0]), min(X[s, 1], X[s + 1, 1]),
+            max(X[s, 0], X[s + 1, 0]), max(X[s, 1], X[s + 1, 1]))
+
+
+@njit(cache=True, error_model="numpy")
+def _box_gap(p, q):
+    """Distance between two bounding boxes (0 where they overlap)."""
+    dx = max(0.0, max(p[0] - q[2], q[0] - p[2]))
+    dy = max(0.0, max(p[1] - q[3], q[1] - p[3]))
+    return np.hypot(dx, dy)
+
+
+@njit(cache=True, error_model="numpy")
+def line_locate(X, p):
+    """``shapely.line_locate_point`` of the points ``p[i]`` (n, 2) on the polylines ``X[i]``
+    (n, K, 2): the arc length [module units] from the start of the line to the point of it
+    nearest to ``p[i]`` (the first such in the line's order), as GEOS computes it (the same
+    operations in the same order: its ``LengthIndexOfPoint``), bit for bit."""
+    out = np.empty(X.shape[0])
+    for i in range(X.shape[0]):
+        px, py = p[i, 0], p[i, 1]
+        best, at, start = np.finfo(np.float64).max, -1.0, 0.0
+        for k in range(X.shape[1] - 1):
+            ax, ay, bx, by = X[i, k, 0], X[i, k, 1], X[i, k + 1, 0], X[i, k + 1, 1]
+            d = _point_to_segment(px, py, ax, ay, bx, by)
+            if px == ax and py == ay:
+                f = 0.0
+            elif px == bx and py == by:
+                f = 1.0
+            else:
+                dx, dy = bx - ax, by - ay
+                f = ((px - ax) * dx + (py - ay) * dy) / (dx * dx + dy * dy)
+            length = np.sqrt((ax - bx) * (ax - bx) + (ay - by) * (ay - by))
+            m = start if f <= 0.0 else (start + f * length if f <= 1.0 else start + length)
+            if d < best and m > -1.0:
+                at, best = m, d
+            start += length
+        out[i] = at
+    return out
+
+
+@njit(cache=True, error_model="numpy")
+def _point_to_segment(px, py, ax, ay, bx, by):
+    """Distance of ``(px, py)`` from the segment ``a -> b``, as GEOS's
+    ``Distance::pointToSegment`` computes it."""
+    if ax == bx and ay == by:
+        return np.sqrt((px - ax) * (px - ax) + (py - ay) * (py - ay))
+    len2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay)
+    r = ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / len2
+    if r <= 0.0:
+        return np.sqrt((px - ax) * (px - ax) + (py - ay) * (py - ay))
+    if r >= 1.0:
+        return np.sqrt((px - bx) * (px - bx) + (py - by) * (py - by))
+    s = ((ay - py) * (bx - ax) - (ax - px) * (by - ay)) / len2
+    return np.abs(s) * np.sqrt(len2)
 
 
 def _sub_lines(X, first, last):
@@ -123,3 +217,110 @@ def drop_overlap_lobes(dcs, X1, X2):
             continue
         out[j] = big[0] if len(big) == 1 else shapely.MultiPolygon(big)
     return out
+
+
+#: ring units (teeth) that :func:`cut_outline` keeps, about ring unit 0: every chamber of pair
+#: 0 lies at ring teeth 0 to 2 of either gear
+_KEPT_UNITS = (-2, -1, 0, 1, 2, 3)
+#: angular margin [rad] of :func:`fits_wedge`
+_WEDGE_MARGIN = 1e-6
+
+
+def cut_outline(ring, teeth):
+    """A closed gear-frame ring of ``teeth`` equal units (a gear outline or its addendum
+    outline) cut down to the units :data:`_KEPT_UNITS` and closed through the centre.
+
+    Returns
+    -------
+    cut : ndarray (K, 2)
+        Units 0 to 3, the centre, units ``N - 2`` and ``N - 1``: it starts where ``ring``
+        starts and runs as it does.
+    wedge : (float, float)
+        Centre and half width [rad] of the polar-angle wedge in which the cut and the whole
+        ring bound the same area: outside the angles of the units left out and of the two
+        chords through the centre.
+
+    None for fewer than 9 units (too few to leave any out).
+    """
+    z = int(teeth)
+    if z < len(_KEPT_UNITS) + 3:
+        return None
+    per = len(ring) // z
+    cut = np.vstack([ring[:4 * per], np.zeros((1, 2)), ring[(z - 2) * per:]])
+    out = ring[4 * per - 1:(z - 2) * per + 1]            # units 4 .. N - 3 and the chord ends
+    ang = np.unwrap(np.arctan2(out[:, 1], out[:, 0]))
+    lo, hi = float(ang.min()), float(ang.max())
+    return cut, (0.5 * (lo + hi) + np.pi, np.pi - 0.5 * (hi - lo))
+
+
+def fits_wedge(rects, c, s, x0, wedge):
+    """Whether each rectangle ``rects`` (M, 4: xmin, ymin, xmax, ymax; pump frame) lies in the
+    polar-angle wedge ``(centre, half width)`` [rad] of a gear frame placed by the rotation
+    ``(c, s)`` (M,) about its centre ``(x0, 0)`` (with :data:`_WEDGE_MARGIN`): it leaves the
+    centre out and its four corners, which then span less than a half turn about it, lie in
+    the wedge."""
+    r = np.asarray(rects, dtype=float)
+    x = r[:, [0, 2, 2, 0]] - x0
+    y = r[:, [1, 1, 3, 3]]
+    u = c[:, None] * x + s[:, None] * y
+    v = c[:, None] * y - s[:, None] * x
+    phi = np.angle(np.exp(1j * (np.arctan2(v, u) - wedge[0])))     # from the wedge centre
+    holds = (r[:, 0] <= x0) & (r[:, 2] >= x0) & (r[:, 1] <= 0.0) & (r[:, 3] >= 0.0)
+    return (~holds & (np.abs(phi).max(axis=1) < wedge[1] - _WEDGE_MARGIN)
+            & (phi.max(axis=1) - phi.min(axis=1) < np.pi))
+
+
+def offset_ring(ring, eps):
+    """The clockwise closed ring ``ring`` (K, 2; the area on its right) moved ``eps`` [module
+    units] to its left (out of the area) along the normal at each vertex, the mean of the
+    unit directions of the vertex's two edges (repeated points skipped)."""
+
+    def unit(d):
+        n = np.hypot(d[:, 0], d[:, 1])
+        return np.divide(d, n[:, None], out=np.zeros_like(d), where=n[:, None] > 0.0)
+
+    t = unit(ring - np.roll(ring, 1, axis=0)) + unit(np.roll(ring, -1, axis=0) - ring)
+    t = unit(t)
+    return ring + eps * np.column_stack([-t[:, 1], t[:, 0]])
+
+
+def clip_outlines(g, eps=0.0):
+    """The outlines that :func:`clip_to_domain` clips a chamber of the geometry ``g``
+    (:class:`gearmodel.chambers.placement.ChamberGeometry`) to: ``[(gear, ring, cut), ...]``
+    for the addendum outline (gear 1, gear 2) and the gear outline (gear 1, gear 2), each
+    with its :func:`cut_outline`. ``eps`` > 0 grows the addendum outline and shrinks the gear
+    by ``eps`` [module units] (:func:`offset_ring`), off every edge a chamber shares with
+    them."""
+    out = []
+    for ring in (offset_ring(g.addendum_coords(), eps) if eps else g.addendum_coords(),
+                 offset_ring(g.ring, -eps) if eps else g.ring):
+        cut = cut_outline(ring, g.teeth)
+        out += [(1, ring, cut), (2, ring, cut)]
+    return out
+
+
+def clip_to_domain(g, dcs, turns, rows, outlines):
+    """Chambers ``dcs`` at the phases ``rows`` of a batch (:meth:`ChamberGeometry.turns
+    <gearmodel.chambers.placement.ChamberGeometry.turns>` ``turns``) clipped to the addendum
+    discs and cut by the gears (:func:`clip_outlines` ``outlines``), overlaying only the parts
+    of the outlines inside each chamber's bounding box.
+
+    Where that box lies at the teeth near the mesh (:func:`fits_wedge`), the outlines are
+    placed cut down to those teeth (:func:`cut_outline`): the clipped parts are the same,
+    vertex for vertex.
+    """
+    bb = shapely.bounds(dcs)
+    bb[:, :2] -= 1e-3
+    bb[:, 2:] += 1e-3
+    clip = np.empty((4, len(rows)), dtype=object)
+    for q, (which, ring, cut) in enumerate(outlines):
+        c, s = (turns[0], turns[1]) if which == 1 else (turns[2], turns[3])
+        near = np.zeros(len(rows), dtype=bool) if cut is None else fits_wedge(
+            bb, c[rows], s[rows], 0.0 if which == 1 else g.center_distance, cut[1])
+        polys = np.empty(len(rows), dtype=object)
+        for sel, pts in ((near, None if cut is None else cut[0]), (~near, ring)):
+            if sel.any():
+                polys[sel] = shapely.polygons(g.placed(turns, which, rows[sel], pts))
+        clip[q] = [shapely.clip_by_rect(poly, *b) for poly, b in zip(polys, bb)]
+    return shapely.difference(shapely.intersection(dcs, shapely.union(clip[0], clip[1])),
+                              shapely.union(clip[2], clip[3]))

@@ -15,8 +15,9 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon, box
 
-from gearmodel.chambers.openings import classify_openings
+from gearmodel.chambers.openings import classify_openings, undeformed_template
 from gearmodel.chambers.placement import OVERLAY_GRID
+from gearmodel.chambers.polylines import offset_ring
 
 #: ring teeth of the other gear, about the tooth in a DC's space (ring tooth 1), that
 #: :func:`leftover_areas` takes as the part of that gear which can reach the DC's sector (the
@@ -34,17 +35,8 @@ _OFFSET = 1e-12
 
 def _offset_ring(g, eps):
     """The gear-frame outline :attr:`ChamberGeometry.ring` moved ``eps`` [module units] into
-    the fluid along the normal at each vertex (the clockwise ring has the gear on its right),
-    the mean of the unit directions of the vertex's two edges (repeated points skipped)."""
-    ring = g.ring
-
-    def unit(d):
-        n = np.hypot(d[:, 0], d[:, 1])
-        return np.divide(d, n[:, None], out=np.zeros_like(d), where=n[:, None] > 0.0)
-
-    t = unit(ring - np.roll(ring, 1, axis=0)) + unit(np.roll(ring, -1, axis=0) - ring)
-    t = unit(t)
-    return ring + eps * np.column_stack([-t[:, 1], t[:, 0]])
+    the fluid (:func:`gearmodel.chambers.polylines.offset_ring`)."""
+    return offset_ring(g.ring, eps)
 
 
 def _near_teeth(g, psi, which, ring=None):
@@ -62,7 +54,7 @@ def _near_teeth(g, psi, which, ring=None):
     return shapely.polygons(place(psi, pts))
 
 
-def leftover_areas(g, psi, dcs, which, ug, neighbours=()):
+def leftover_areas(g, psi, dcs, which, ug, neighbours=(), known=None):
     """The parts of the sectors of the deformed DCs ``dcs`` (DC ``which`` of pair 0 at the
     pair phases ``psi``) that neither the DC nor the other gear covers (module units).
 
@@ -86,6 +78,9 @@ def leftover_areas(g, psi, dcs, which, ug, neighbours=()):
         :meth:`ChamberGeometry.undeformed_coords`.
     neighbours : sequence of ndarray of object (M,)
         DCs to remove as well (any that cover part of the sector).
+    known : tuple, optional
+        ``(dcs_valid, [neighbours_valid, ...])``: bool arrays marking the DCs known to be
+        valid polygons (not tested, :func:`_valid`).
 
     Returns
     -------
@@ -104,10 +99,12 @@ def leftover_areas(g, psi, dcs, which, ug, neighbours=()):
     bb[:, :2] -= 1e-3
     bb[:, 2:] += 1e-3
     part = np.array([shapely.clip_by_rect(o, *b) for o, b in zip(other, bb)], dtype=object)
-    out = shapely.difference(shapely.difference(sect, _valid(dcs), grid_size=OVERLAY_GRID),
+    known_dcs, known_nbs = (None, [None] * len(neighbours)) if known is None else known
+    out = shapely.difference(shapely.difference(sect, _valid(dcs, known_dcs),
+                                                grid_size=OVERLAY_GRID),
                              part, grid_size=OVERLAY_GRID)
-    for other_dcs in neighbours:
-        out = shapely.difference(out, _valid(other_dcs), grid_size=OVERLAY_GRID)
+    for other_dcs, valid in zip(neighbours, known_nbs):
+        out = shapely.difference(out, _valid(other_dcs, valid), grid_size=OVERLAY_GRID)
     return out
 
 
@@ -130,10 +127,12 @@ def _clip_one(geom, rect, frame):
         return shapely.intersection(geom, frame, grid_size=OVERLAY_GRID)
 
 
-def _valid(geoms):
-    """``geoms`` (object array) with the invalid ones made valid (for the overlays)."""
+def _valid(geoms, known=None):
+    """``geoms`` (object array) with the invalid ones made valid (for the overlays); ``known``
+    (bool per geometry) marks those known to be valid (not tested)."""
     out = np.array(geoms, dtype=object)
-    bad = np.nonzero(~shapely.is_valid(out))[0]
+    test = np.arange(len(out)) if known is None else np.nonzero(~np.asarray(known))[0]
+    bad = test[~shapely.is_valid(out[test])]
     if bad.size:
         out[bad] = shapely.make_valid(out[bad])
     return out
@@ -194,52 +193,62 @@ def step_areas(tasks, ctx):
     Parameters
     ----------
     tasks : list
-        Per step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...], leftovers, walls)``:
-        the pairs ``k`` in the mesh window with their deformed DCs (None: undeformed), the
-        :func:`leftover_areas` of the deformed ones and per pair the outline runs of the
-        deformed DCs as built (``ChamberGeometry.pair_chambers``, None where unknown).
+        Per step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...], leftovers, walls,
+        parts, direct)``: the pairs ``k`` in the mesh window with their deformed DCs (None:
+        undeformed), the :func:`leftover_areas` of the deformed ones, per pair the outline
+        runs of the deformed DCs as built (``ChamberGeometry.pair_chambers``, None where
+        unknown), the step's variable parts when they are known (``(var_in, var_out,
+        out_parts, in_parts)``, the leftovers are then not overlaid), else None, and the DCs
+        whose openings are wanted (per DC1, DC2 of each pair in turn: bool; None: all).
     ctx : dict
         ``g`` (ChamberGeometry), ``ug`` (:meth:`~ChamberGeometry.undeformed_coords`).
 
     Returns
     -------
     list
-        Per step ``((var_in, var_out), rows)`` with the Figure 57 lengths of each pair
-        (``out1, in1, out2, in2, fg1, cl1, fg2, cl2``).
+        Per step ``((var_in, var_out), rows, parts)`` with the Figure 57 lengths of each pair
+        (``out1, in1, out2, in2, fg1, cl1, fg2, cl2``; NaN for a DC not wanted) and the
+        variable parts.
     """
     g, ug = ctx["g"], ctx["ug"]
     if not tasks:
         return []
-    phis = np.array([t[1] for t in tasks], dtype=float)
-    G1s, G2s = shapely.polygons(g.gear1(phis)), shapely.polygons(g.gear2(phis))
     nb = g.tooth_points + g.coast[1] + 1 - g.drive[0]          # body vertices of ``ug``
+    template = undeformed_template(g, ug, nb)
     out = []
-    for (i, phi, items, lefts, walls), G1, G2 in zip(tasks, G1s, G2s):
-        shapely.prepare(G1)
-        shapely.prepare(G2)
+    for i, phi, items, lefts, walls, parts, direct in tasks:
+        G1, G2 = g.gear_index(1, phi), g.gear_index(2, phi)
         psi = np.array([it[0] for it in items], dtype=float)
         U1, U2 = shapely.polygons(g.gear1(psi, ug)), shapely.polygons(g.gear2(psi, ug))
-        dcs, labels, runs = [], [], []
-        for j, ((_, p1, p2, k), (w1, w2)) in enumerate(zip(items, walls)):
+        dcs, labels, runs, where = [], [], [], []
+        for j, ((ph, p1, p2, k), (w1, w2)) in enumerate(zip(items, walls)):
             dcs += [U1[j] if p1 is None else p1, U2[j] if p2 is None else p2]
             labels += [(k, 1), (k, 2)]
             runs += [((0, nb),) if p1 is None else w1, ((0, nb),) if p2 is None else w2]
+            where += [(1, ph) if p1 is None else None, (2, ph) if p2 is None else None]
+        want = np.ones(len(dcs), dtype=bool) if direct is None else np.array(direct, bool)
         if g.repair_invalid:
             valid = [d.is_valid for d in dcs]
             dcs = [d if ok else shapely.make_valid(d) for d, ok in zip(dcs, valid)]
             runs = [r if ok else None for r, ok in zip(runs, valid)]
-        vin, vout, out_parts, in_parts = _variable_parts(dcs, lefts)
-        ops = classify_openings(g, G1, G2, dcs, labels, out_parts, in_parts, runs)
-        rows = [ops[(k, 1)][:2] + ops[(k, 2)][:2] + ops[(k, 1)][2:] + ops[(k, 2)][2:]
-                for _, _, _, k in items]
-        out.append(((vin, vout), rows))
+            where = [w if ok else None for w, ok in zip(where, valid)]
+            want |= ~np.array(valid, dtype=bool)
+        if parts is None:                # the undeformed sectors are valid polygons
+            parts = _variable_parts(dcs, lefts, [w is not None for w in where])
+        vin, vout, out_parts, in_parts = parts
+        ops = classify_openings(g, G1, G2, dcs, labels, out_parts, in_parts, runs,
+                                (template, where), np.nonzero(want)[0])
+        none = (np.nan,) * 4
+        rows = [ops.get((k, 1), none)[:2] + ops.get((k, 2), none)[:2]
+                + ops.get((k, 1), none)[2:] + ops.get((k, 2), none)[2:] for _, _, _, k in items]
+        out.append(((vin, vout), rows, parts))
     return out
 
 
-def _variable_parts(dcs, lefts):
+def _variable_parts(dcs, lefts, valid=None):
     """``(var_in, var_out, out_parts, in_parts)`` of one step: the ``lefts`` pieces
-    (:func:`leftover_areas`) less the DCs ``dcs``, split by the sign of each part's
-    centroid ``y``.
+    (:func:`leftover_areas`) less the DCs ``dcs`` (``valid``: those known to be valid
+    polygons, :func:`_valid`), split by the sign of each part's centroid ``y``.
 
     Each piece is overlaid with the DCs near it only, clipped to its bounding box (the
     pieces lie at either end of the mesh, far apart), and the results are merged (the
@@ -248,7 +257,7 @@ def _variable_parts(dcs, lefts):
     pieces = [q for q in shapely.get_parts(np.array(lefts, dtype=object)) if not q.is_empty]
     if not pieces:
         return 0.0, 0.0, [], []
-    arr = _valid(dcs)
+    arr = _valid(dcs, valid)
     b = shapely.bounds(arr)
     rest = []
     for piece in pieces:

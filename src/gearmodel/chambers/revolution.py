@@ -3,7 +3,11 @@ switching, Rule 5 clipping and the evaluation over the angle grid.
 
 The deformed DCs are built only where Rule 2 can need them: from the middle of the mesh
 outwards on either side of each DC until its first Rule 2 switch (:class:`_WindowDC`), the
-phases beyond it being undeformed whatever their deformed shape."""
+phases beyond it being undeformed whatever their deformed shape. Where the gear-2 phase is a
+whole number of grid steps (a symmetric dual-flank pair on a grid of a multiple of ``2N``
+steps), the half-turn symmetry of the pump (:mod:`gearmodel.chambers.symmetry`) gives DC2's
+Rule 2 flags and switch phases from DC1's and half the steps of a pitch from the others
+(:func:`_variable_areas`)."""
 
 from __future__ import annotations
 
@@ -19,6 +23,12 @@ from gearmodel.chambers.openings import (
 from gearmodel.chambers.placement import ChamberGeometry
 from gearmodel.chambers.ports import leftover_areas, port_areas, step_areas
 from gearmodel.chambers.results import ChamberResult
+from gearmodel.chambers.symmetry import (
+    half_turn,
+    half_turn_partners,
+    half_turn_shift,
+    half_turn_steps,
+)
 from gearmodel.numerics import wrap_angle
 
 __all__ = ["chamber_areas", "rule2_switch_phases"]
@@ -72,22 +82,26 @@ def chamber_areas(pair, n_steps=1000, center_distance=None, casing_radius=None,
     phi, psi_all, inwin, psi_list, inv = _pair_phases(g, n_steps, window)
     ug = g.undeformed_coords()
     A_u1 = A_u2 = float(shapely.area(Polygon(ug)))
-    ev, def1, def2, needs_shift = _window_chambers(g, psi_list, ug, A_u1)
+    # the half-turn partner of every window phase where the gear-2 phase is on the grid
+    # (:mod:`gearmodel.chambers.symmetry`): DC2's Rule 2 flags and switches are then DC1's
+    # images, and half the steps of a pitch are overlaid
+    shift = half_turn_shift(g, n_steps)
+    mirror = None if shift is None else half_turn_partners(psi_list, g)
+    ev, def1, def2, needs_shift = _window_chambers(g, psi_list, ug, A_u1, mirror)
     _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug)
-    transitions = _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2)
+    transitions = _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2, mirror)
     n = n_steps
     area1, area2, d1, d2, top, mid, bot = _dc_arrays(n, z, inwin, inv, def1, def2, ev, A_u1,
                                                      A_u2)
     # variable areas and Rule 5 -----------------------------------------------------------
     pos = np.full((n, z), -1)
     pos[inwin] = inv
-    tasks, res = _variable_areas(g, phi, psi_all, inwin, pos, ev, (def1, def2), d1, d2, ug,
-                                 n_jobs)
-    scal = np.array([r[0] for r in res])
-    if len(tasks) < n:
-        scal = np.tile(scal, (n // len(tasks), 1))
+    scal, per_psi = _variable_areas(g, phi, psi_all, inwin, pos, ev, (def1, def2), d1, d2, ug,
+                                    n_jobs, None if mirror is None else (shift, mirror))
+    if len(scal) < n:
+        scal = np.tile(scal, (n // len(scal), 1))
     var_in, var_out, fixed_in, fixed_out, total = scal.T
-    hv1, lv1, hv2, lv2, fg, cl = _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res)
+    hv1, lv1, hv2, lv2, fg, cl = _openings(g, psi_all, inwin, inv, per_psi)
     cv_sum = area1.sum(axis=1) + area2.sum(axis=1) + var_in + var_out + fixed_in + fixed_out
     port1, port2 = _port_flags(g, psi_all)
     return ChamberResult(g, phi, area1, area2, d1, d2, var_in, var_out, top, mid, bot,
@@ -119,10 +133,17 @@ def _pair_phases(g, n_steps, window):
     return phi, psi_all, inwin, psi_list, inv
 
 
-def _window_chambers(g, psi_list, ug, A_u):
+def _window_chambers(g, psi_list, ug, A_u, mirror=None):
     """Segments at every phase of the window, the deformed DCs where Rule 2 needs them and
     the deformed flags of DC1 and DC2 (Rule 2, Figure 48), and whether Section 3.2.4 would
     be needed (a DC deformed although larger than undeformed).
+
+    With ``mirror`` (the half-turn partner of every phase,
+    :func:`gearmodel.chambers.symmetry.half_turn_partners`) DC2's flags are DC1's at the
+    partner phases and DC2 is built at its deformed phases only. Its polygons are built, not
+    mapped: the overlays of :meth:`ChamberGeometry.pair_chambers` leave hairline parts
+    (area 1e-17, perimeter up to 0.1 module units) that differ between a DC and the image of
+    its partner, and the openings count their perimeter.
 
     Returns
     -------
@@ -143,10 +164,18 @@ def _window_chambers(g, psi_list, ug, A_u):
     flags = []
     for which, mid in ((1, 0.0), (2, g.dc2_mid_phase)):
         dc = _WindowDC(g, psi_list, segs, turns, which, ug, A_u)
-        deformed = _transition_mask(psi_list, _rule2_switches(dc, mid), mid)
+        if which == 2 and mirror is not None:
+            deformed = flags[0][0][mirror]
+            # built as the walk builds them: out to the first undeformed phase either side
+            # (:meth:`ChamberResult.dc_polygons` may read it there, an ulp inside)
+            ids = np.nonzero(deformed)[0]
+            dc.build(np.arange(ids.min() - 1, ids.max() + 2))
+            flags.append((deformed, flags[0][1][mirror]))
+        else:
+            deformed = _transition_mask(psi_list, _rule2_switches(dc, mid), mid)
+            flags.append((deformed, dc.candidate(np.arange(psi_list.size))))
         ev.update({f"dc{which}": dc.dc, f"area{which}": dc.area, f"valid{which}": dc.valid,
                    f"walls{which}": dc.walls})
-        flags.append((deformed, dc.candidate(np.arange(psi_list.size))))
     (def1, cand1), (def2, cand2) = flags
     # Section 3.2.4 would be needed where a DC stays deformed although larger than undeformed
     needs_shift = bool(np.any(def1 & cand1) or np.any(def2 & cand2))
@@ -282,21 +311,28 @@ def _rule2_switches(dc, mid):
         head = order[:first]
         falls = np.zeros(head.size, dtype=bool)
         falls[1:] = dc.area[head[1:]] < dc.area[head[:-1]]
-        cand = np.nonzero(falls & dc.free(head))[0]
+        cand = np.nonzero(falls)[0]                 # the freedom tested where it can count
+        cand = cand[dc.free(head[cand])]
         if cand.size:
             crit[head[cand[0]]] = True
     return crit
 
 
-def _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2):
+def _transitions(g, psi_list, def1, def2, ug, A_u1, A_u2, mirror=None):
     """``ChamberResult.transitions``: the last deformed grid phases of DC1 and DC2 on either
-    side of their deformed intervals and the bisected Rule 2 switch phases."""
+    side of their deformed intervals and the bisected Rule 2 switch phases (with ``mirror``,
+    DC2's are the half-turn images ``-psi - phase`` of DC1's)."""
+    lo1, hi1 = rule2_switch_phases(g, psi_list, def1, 1, ug, A_u1)
+    if mirror is None:
+        switch2 = rule2_switch_phases(g, psi_list, def2, 2, ug, A_u2)
+    else:
+        switch2 = (-hi1 - g.phase, -lo1 - g.phase)
     return {
         "dc1": (psi_list[~def1 & (psi_list < 0)].max(), psi_list[~def1 & (psi_list > 0)].min()),
         "dc2": (psi_list[~def2 & (psi_list < g.dc2_mid_phase)].max(),
                 psi_list[~def2 & (psi_list > g.dc2_mid_phase)].min()),
-        "dc1_switch": rule2_switch_phases(g, psi_list, def1, 1, ug, A_u1),
-        "dc2_switch": rule2_switch_phases(g, psi_list, def2, 2, ug, A_u2),
+        "dc1_switch": (lo1, hi1),
+        "dc2_switch": switch2,
     }
 
 
@@ -318,67 +354,151 @@ def _dc_arrays(n, z, inwin, inv, def1, def2, ev, A_u1, A_u2):
     return area1, area2, d1, d2, top, mid, bot
 
 
-def _variable_areas(g, phi, psi_all, inwin, pos, ev, deformed, d1, d2, ug, n_jobs):
-    """Variable and fixed areas and the Figure 57 openings of the DCs of each step
-    (:func:`gearmodel.chambers.ports.step_areas`), over ``n_jobs`` processes.
+#: the Figure 57 lengths of a window phase (``out1, in1, out2, in2, fg1, cl1, fg2, cl2``) from
+#: those of its half-turn partner: DC1 is the partner's DC2 with the outlet and inlet exchanged
+#: (its CL partner, DC2 of pair ``k - 1``, is the image of the partner's DC1 of pair ``k + 1``)
+_HALF_TURN_ROWS = [3, 2, 1, 0, 6, 7, 4, 5]
+
+
+def _variable_areas(g, phi, psi_all, inwin, pos, ev, deformed, d1, d2, ug, n_jobs, half=None):
+    """Variable and fixed areas of the steps of a pitch and the Figure 57 openings of every
+    window phase (:func:`gearmodel.chambers.ports.step_areas`), over ``n_jobs`` processes.
 
     They repeat every pitch: with ``N | n`` only the first ``n/N`` steps are computed. The
     parts of the deformed DCs' sectors that neither the DC nor the other gear covers are
-    found once per window phase (:func:`gearmodel.chambers.ports.leftover_areas`) and the
-    fixed port areas for all computed steps at once (:func:`~gearmodel.chambers.ports.port_areas`).
+    found once per window phase (:func:`_leftovers`) and the fixed port areas for all
+    computed steps at once (:func:`~gearmodel.chambers.ports.port_areas`). With ``half =
+    (shift, mirror)`` (:func:`gearmodel.chambers.symmetry.half_turn_steps` and
+    ``half_turn_partners``) the variable parts of one step of each half-turn pair are
+    overlaid; the other step's are their half-turn images (inlet and outlet exchanged, the
+    fixed port areas too). Of its DCs only those that the overlays of
+    :meth:`~gearmodel.chambers.placement.ChamberGeometry.pair_chambers` changed are
+    classified (built, not mapped, :func:`_window_chambers`: their hairline parts count in
+    the openings); the openings of the others are their partners' (:data:`_HALF_TURN_ROWS`).
 
     Returns
     -------
-    tasks : list
-        Per computed step ``(i, phi_i, [(psi, dc1 or None, dc2 or None, k), ...], leftovers,
-        walls)`` (:func:`gearmodel.chambers.ports.step_areas`).
-    res : list
-        Per computed step the ``step_areas`` result ``(scalars, openings)``.
+    scal : ndarray (n_var, 5)
+        ``var_in, var_out, fixed_in, fixed_out, total`` of the computed steps
+        [module units squared].
+    per_psi : ndarray (M, 8)
+        Per window phase the Figure 57 lengths ``out1, in1, out2, in2, fg1, cl1, fg2, cl2``
+        [module units] (:func:`gearmodel.chambers.ports.step_areas`).
     """
     n, z = psi_all.shape
     n_var = n // z if n % z == 0 else n
+    ctx = dict(ug=ug, g=g)
+    steps, canonical = np.arange(n_var), np.ones(n_var, dtype=bool)
+    if half is not None:
+        partner, _, canonical = half_turn_steps(n_var, n, half[0])
+    # the leftovers of the phases of the steps whose variable parts are overlaid
+    need = np.zeros(ev["psi"].size, dtype=bool)
+    need[pos[:n_var][canonical][inwin[:n_var][canonical]]] = True
+    left = _leftovers(g, ev, deformed, ug, need)
+
+    def task(i, parts=None):
+        return _step_task(i, phi[i], inwin[i], pos[i], psi_all[i], ev, left, d1[i], d2[i],
+                          parts, None if half is None else half[1])
+
+    tasks = [task(i) for i in steps[canonical]]
+    res = _run_steps(tasks, ctx, n_jobs)
+    if half is not None:
+        parts = {t[0]: r[2] for t, r in zip(tasks, res)}
+        more = [task(i, _half_turn_parts(parts[partner[i]], g)) for i in steps[~canonical]]
+        tasks, res = tasks + more, res + _run_steps(more, ctx, n_jobs)
+    scal = np.empty((n_var, 5))
+    per_psi = np.full((ev["psi"].size, 8), np.nan)
+    for t, ((vin, vout), rows, _) in zip(tasks, res):
+        scal[t[0], :2] = vin, vout
+        for (_, _, _, k), row in zip(t[2], rows):
+            per_psi[pos[t[0], k]] = row
+    if half is not None:                 # the DCs not classified: their partners' images
+        per_psi = np.where(np.isnan(per_psi), per_psi[half[1]][:, _HALF_TURN_ROWS], per_psi)
+    scal[canonical, 2:] = port_areas(g, phi[:n_var][canonical])
+    if half is not None:                 # fixed inlet and outlet areas exchanged, same total
+        scal[~canonical, 2:] = scal[partner[~canonical]][:, [3, 2, 4]]
+    return scal, per_psi
+
+
+def _half_turn_parts(parts, g):
+    """The variable parts ``(var_in, var_out, out_parts, in_parts)`` of a step
+    (:func:`gearmodel.chambers.ports.step_areas`) for its half-turn partner step: the images,
+    inlet and outlet exchanged."""
+    vin, vout, out_parts, in_parts = parts
+    image = [list(half_turn(np.array(q, dtype=object), g.center_distance))
+             for q in (in_parts, out_parts)]
+    return vout, vin, image[0], image[1]
+
+
+def _leftovers(g, ev, deformed, ug, need):
+    """Per window phase the :func:`gearmodel.chambers.ports.leftover_areas` of DC1 and DC2
+    where deformed and ``need`` (bool per phase; None elsewhere): ``{1: ndarray of object,
+    2: ...}``.
+
+    Both are overlaid, also where DC2 is the half-turn image of DC1: the image of DC1's
+    pieces runs within rounding of DC2's edges (not on them), which GEOS's later overlays
+    of the pieces with the DCs cannot always node (a TopologyException for the CCHGP)."""
     psi_list = ev["psi"]
-    pitch = 2.0 * np.pi / z
+    pitch = 2.0 * np.pi / g.teeth
     left = {}
     for which, dfm in zip((1, 2), deformed):
-        ids = np.nonzero(dfm)[0]
+        ids = np.nonzero(dfm & need)[0]
         # the other gear's DCs across the mid segment (same pair) and across the top (DC1:
         # DC2 of pair k - 1) or bot segment (DC2: DC1 of pair k + 1)
         shift = -pitch if which == 1 else pitch
         nbs = [_dc_at(g, psi_list, ev, deformed, 3 - which, psi_list[ids] + s, ug)
                for s in (0.0, shift)]
+        # a DC whose ring was simple as built is a valid polygon (clipped or not)
+        known = (ev[f"valid{which}"][ids], [valid for _, valid in nbs])
         left[which] = np.full(dfm.size, None, dtype=object)
         left[which][ids] = leftover_areas(g, psi_list[ids], ev[f"dc{which}"][ids], which, ug,
-                                          nbs)
-    tasks = []
-    for i in range(n_var):
-        ks = np.nonzero(inwin[i])[0]
-        items, lefts, walls = [], [], []
-        for k in ks:
-            j = pos[i, k]
-            items.append((psi_all[i, k], ev["dc1"][j] if d1[i, k] else None,
-                          ev["dc2"][j] if d2[i, k] else None, int(k)))
-            lefts += [left[1][j] if d1[i, k] else None, left[2][j] if d2[i, k] else None]
-            walls.append((ev["walls1"][j] if d1[i, k] else None,
-                          ev["walls2"][j] if d2[i, k] else None))
-        tasks.append((i, phi[i], items, [q for q in lefts if q is not None], walls))
-    fixed = port_areas(g, phi[:n_var])
-    ctx = dict(ug=ug, g=g)
-    if n_jobs and n_jobs > 1:
+                                          [dcs for dcs, _ in nbs], known)
+    return left
+
+
+def _step_task(i, phi_i, inwin, pos, psi, ev, left, d1, d2, parts=None, mirror=None):
+    """The :func:`gearmodel.chambers.ports.step_areas` task of step ``i`` from its rows of the
+    window mask, phase index, pair phases and deformed flags: ``(i, phi_i, [(psi, dc1 or
+    None, dc2 or None, k), ...], leftovers, walls, parts, direct)``.
+
+    ``parts``: the variable parts when known (a half-turn image, :func:`_variable_areas`),
+    else None. With them only the DCs that the overlays changed are classified (``direct``:
+    the deformed DCs that are not kept as built, or whose half-turn partner at ``mirror`` is
+    not); every other DC is the exact image of its partner (``direct`` None: all
+    classified)."""
+    items, lefts, walls, direct = [], [], [], []
+    for k in np.nonzero(inwin)[0]:
+        j = pos[k]
+        items.append((psi[k], ev["dc1"][j] if d1[k] else None,
+                      ev["dc2"][j] if d2[k] else None, int(k)))
+        if parts is None:
+            lefts += [left[1][j] if d1[k] else None, left[2][j] if d2[k] else None]
+        w = (ev["walls1"][j] if d1[k] else None, ev["walls2"][j] if d2[k] else None)
+        walls.append(w)
+        if parts is not None:
+            m = mirror[j]
+            direct += [bool(d1[k]) and (w[0] is None or ev["walls2"][m] is None),
+                       bool(d2[k]) and (w[1] is None or ev["walls1"][m] is None)]
+    return (i, phi_i, items, [q for q in lefts if q is not None], walls, parts,
+            None if parts is None else direct)
+
+
+def _run_steps(tasks, ctx, n_jobs):
+    """:func:`gearmodel.chambers.ports.step_areas` of ``tasks`` over ``n_jobs`` processes."""
+    if n_jobs and n_jobs > 1 and len(tasks) > 1:
         from joblib import Parallel, delayed
-        chunks = np.array_split(np.arange(n_var), n_jobs)
+        chunks = np.array_split(np.arange(len(tasks)), n_jobs)
         outs = Parallel(n_jobs=n_jobs)(delayed(step_areas)([tasks[i] for i in c], ctx)
                                        for c in chunks)
-        res = [r for o in outs for r in o]
-    else:
-        res = step_areas(tasks, ctx)
-    res = [((vin, vout) + tuple(f), rows) for ((vin, vout), rows), f in zip(res, fixed)]
-    return tasks, res
+        return [r for o in outs for r in o]
+    return step_areas(tasks, ctx)
 
 
 def _dc_at(g, psi_list, ev, deformed, which, phases, ug):
     """DC ``which`` of pair 0 at the pair ``phases``: the window's deformed DC where it is
-    deformed, else the undeformed shape (placed at the window's phase when it is one)."""
+    deformed, else the undeformed shape (placed at the window's phase when it is one); and
+    whether each is known to be a valid polygon (the undeformed ones, the deformed ones whose
+    ring was simple as built)."""
     j, hit = phase_index(psi_list, phases)
     dfm = hit & deformed[which - 1][j]
     out = np.empty(len(phases), dtype=object)
@@ -387,20 +507,15 @@ def _dc_at(g, psi_list, ev, deformed, which, phases, ug):
     if und.size:
         ph = np.where(hit, psi_list[j], wrap_angle(phases))[und]
         out[und] = shapely.polygons((g.gear1 if which == 1 else g.gear2)(ph, ug))
-    return out
+    return out, ~dfm | ev[f"valid{which}"][j]
 
 
-def _openings(g, psi_list, psi_all, inwin, inv, pos, tasks, res):
+def _openings(g, psi_all, inwin, inv, per_psi):
     """Segment lengths of Figure 57 (n, N): ``hv1, lv1, hv2, lv2`` (the DCs' boundary open to
     the outlet and inlet), ``fg`` and ``cl`` (shared with the paired DCs), per distinct phase
-    from the computed steps inside the window and from the addendum arcs outside it
-    (:func:`arc_openings`)."""
+    from the computed steps inside the window (``per_psi``, :func:`_variable_areas`) and from
+    the addendum arcs outside it (:func:`arc_openings`)."""
     n, z = psi_all.shape
-    per_psi = np.full((psi_list.size, 8), np.nan)
-    for task, (_, ops) in zip(tasks, res):
-        i, items = task[0], task[2]
-        for (_, _, _, k), row in zip(items, ops):
-            per_psi[pos[i, k]] = row
     op = np.full((n, z, 8), np.nan)
     op[inwin] = per_psi[inv]
     arc = arc_openings(g, psi_all[~inwin])
@@ -433,9 +548,19 @@ def _rule2_criterion(g, psi, which, ug, A_u):
     if ids.size:
         # a DC not larger than the undeformed one as built stays so when clipped (the margin
         # covers the round-off of the clipped area)
-        area, valid = g.pair_areas(psi[ids], which, clip_above=A_u * (1.0 - 1e-12))
+        area, valid = g.pair_areas(psi[ids], which, clip_above=A_u * (1.0 - 1e-12),
+                                   exact=False)
+        near = np.abs(area - A_u) <= _AREA_MARGIN * A_u
+        if near.any():
+            area[near] = g.pair_areas(psi[ids][near], which, clip_above=A_u * (1.0 - 1e-12))[0]
         crit[ids] = (area > A_u) | ~valid
     return crit
+
+
+#: where the fast clipped areas of the bisection (:meth:`ChamberGeometry.pair_areas`, 1e-11
+#: off) come within this share of the undeformed area of what they are compared with, they
+#: are computed exactly: the comparisons are those of the exact areas
+_AREA_MARGIN = 1e-10
 
 
 def _undeformed_free(g, psi, ug, A_u, which):
@@ -481,7 +606,11 @@ def _peak_criterion(g, m, direction, which, ug, A_u, dpsi=1e-6):
     ids = np.nonzero(out)[0]
     if ids.size:
         both = np.concatenate([m[ids], m[ids] + direction[ids] * dpsi])
-        area = g.pair_areas(both, which)[0]
+        area = g.pair_areas(both, which, exact=False)[0]
+        near = np.abs(area[ids.size:] - area[:ids.size]) <= _AREA_MARGIN * A_u
+        if near.any():
+            redo = np.concatenate([near, near])
+            area[redo] = g.pair_areas(both[redo], which)[0]
         out[ids] = area[ids.size:] < area[:ids.size]
     return out
 
@@ -519,7 +648,7 @@ def rule2_switch_phases(g, psi_list, deformed, which, ug, A_u):
     return float(0.5 * (a[0] + b[0])), float(0.5 * (a[1] + b[1]))
 
 
-def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
+def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug, which=(1, 2)):
     """End every deformed DC at the boundary of its undeformed neighbours (Rule 5).
 
     A DC switches to its undeformed shape (Rule 2, Figure 48) once that shape is free of the
@@ -527,7 +656,8 @@ def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
     reach into it (Ref 3: 9e-5 module units squared, Rule 5 off by 2.7e-6). The undeformed DC
     is a fixed region, so the deformed neighbour is cut back to it. Neighbours of pair-0 DC1
     at phase ``psi``: DC2 at ``psi`` (mid segment) and at ``psi - pitch`` (top); of DC2: DC1 at
-    ``psi`` and at ``psi + pitch`` (bot). Modifies ``ev`` in place.
+    ``psi`` and at ``psi + pitch`` (bot). Only the DCs ``which`` are cut. Modifies ``ev`` in
+    place.
     """
     pitch = 2.0 * np.pi / g.teeth
 
@@ -537,6 +667,8 @@ def _clip_by_undeformed_neighbours(g, psi_list, ev, def1, def2, ug):
 
     for key, own_def, others in (("1", def1, ((def2, g.gear2, 0.0), (def2, g.gear2, -pitch))),
                                  ("2", def2, ((def1, g.gear1, 0.0), (def1, g.gear1, pitch)))):
+        if int(key) not in which:
+            continue
         ids = np.nonzero(own_def)[0]
         for other_def, place, shift in others:
             if not ids.size:

@@ -391,6 +391,27 @@ def _ragged(polys):
     return {"xy": out, "offsets": np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)}
 
 
+def _dc_outlines(result, which):
+    """:func:`_ragged` of the pair-0 DC ``which`` outlines at the table's phases
+    (:meth:`gearmodel.chambers.results.ChamberResult.dc_polygons`), the undeformed ones
+    straight from their placed ring (the closed ring of that polygon, the same numbers)."""
+    g, phi = result.geometry, result.phi
+    deformed = result.deformed_at(which, phi)
+    und = np.nonzero(~deformed)[0]
+    ring = (g.gear1 if which == 1 else g.gear2)(phi[und], g.undeformed_coords())
+    ring = np.concatenate([ring, ring[:, :1]], axis=1)                     # closed
+    part = _ragged(result.dc_polygons(which, phi[deformed]))
+    pieces = [None] * phi.size
+    for k, i in enumerate(und):
+        pieces[i] = ring[k]
+    cut = part["offsets"]
+    for k, i in enumerate(np.nonzero(deformed)[0]):
+        pieces[i] = part["xy"][cut[k]:cut[k + 1]]
+    counts = np.array([len(q) for q in pieces], dtype=np.int64)
+    return {"xy": np.concatenate(pieces) if pieces else np.zeros((0, 2)),
+            "offsets": np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)}
+
+
 def _common(result, module, width):
     """Scalars and arrays shared by both families from a transverse ``ChamberResult``."""
     g = result.geometry
@@ -553,8 +574,7 @@ def involute_table_from_chambers(pair, transverse, outlines=True):
     var_in, var_out = result.var_in * vol, result.var_out * vol
     out = {}
     if outlines:
-        out = {"dc1": _ragged(transverse.dc_polygons(1, result.phi)),
-               "dc2": _ragged(transverse.dc_polygons(2, result.phi))}
+        out = {"dc1": _dc_outlines(transverse, 1), "dc2": _dc_outlines(transverse, 2)}
     groups = radial_groups_for_pair(pair, transverse)
     g = transverse.geometry
     inputs = {"design": pair.name, "n_steps": n, "gear2_phase_rad": g.phase,
@@ -632,8 +652,7 @@ def cchgp_table_from_chambers(tc, pressure_angle, transverse_module, width, heli
     var_in, var_out = vol.var_in * s, vol.var_out * s
     out = {}
     if outlines:
-        out = {"dc1": _ragged(tc.result.dc_polygons(1, tc.phi)),
-               "dc2": _ragged(tc.result.dc_polygons(2, tc.phi))}
+        out = {"dc1": _dc_outlines(tc.result, 1), "dc2": _dc_outlines(tc.result, 2)}
     g = tc.result.geometry
     inputs = {"teeth": z, "pressure_angle_rad": float(pressure_angle), "n_steps": n,
               "gear2_phase_rad": g.phase, "transverse_module_m": m, "width_m": H,
