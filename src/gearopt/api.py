@@ -53,6 +53,8 @@ from gearopt.api_results import (
     RunResult,
     SimulationFolderResult,
     load_run,
+    run_kind,
+    run_label,
 )
 from gearopt.campaign.grooves import run_groove_campaign
 from gearopt.campaign.pump import run_pump_campaign
@@ -69,6 +71,7 @@ from gearopt.inputs.pump import PumpCampaign
 from gearopt.inputs.simulation import SimulationFile, validate
 from gearopt.inputs.simulation_si import load_table, prepare, resolved_dict
 from gearopt.reports.campaign import build_report as _build
+from gearopt.reports.pump import build_pump_report
 from gearopt.services.curves import ensure_curves
 from gearopt.services.opmap import run_map
 from gearopt.services.ripple import run_ripple, write_ripple_folder
@@ -83,6 +86,7 @@ from gearopt.services.simulate import (
     write_folder,
 )
 from gearopt.services.verify import verify_run
+from gearopt.storage.atomic import write_text
 
 __all__ = [
     "N_JOBS",
@@ -206,8 +210,8 @@ def evaluate_designs(designs: PathLike, out: PathLike,
                      overwrite: bool = False) -> tuple[Path, int]:
     """Evaluate every row of a CSV of designs into the metrics CSV ``out`` (what ``gearopt
     evaluate DESIGNS.csv --out METRICS.csv`` runs); returns ``(out, number of designs)``.
-    A row that cannot be evaluated has its reason in the ``input_error`` column and empty
-    metrics. An existing ``out`` is refused unless ``overwrite``."""
+    A row that cannot be evaluated has ``input: REASON`` in the ``reasons`` column and
+    empty metrics. An existing ``out`` is refused unless ``overwrite``."""
     path, n, _ = evaluate_csv(designs, out, settings=settings, overwrite=overwrite)
     return Path(path), int(n)
 
@@ -333,9 +337,21 @@ def run_grooves(campaign: PathLike, *, out_dir: PathLike | None = None,
 
 def build_report(run_dir: PathLike) -> Path:
     """Rebuild ``run_dir/report.html`` from the files of a finished kinematic campaign run (an
-    older run without ``curves.parquet`` gets it first) and return its path; a folder that is
-    not such a run is refused and nothing in it is written."""
+    older run without ``curves.parquet`` gets it first) or pump campaign run
+    (:func:`gearopt.reports.pump.build_pump_report`) and return its path; a folder that is not
+    such a run is refused and nothing in it is written."""
     folder = Path(_path_text(run_dir, "build_report", "a run folder"))
+    if not folder.is_dir():
+        raise InputError(f"{folder}: not a run folder (allowed: the folder of gearopt run or "
+                         "api.run_campaign)")
+    kind = run_kind(folder)          # a folder of another kind keeps its own report.html
+    if kind == "pump":
+        write_text(folder / "report.html", build_pump_report(folder))
+        return folder / "report.html"
+    if kind != "campaign":
+        raise InputError(f"{folder}: a {run_label(kind)} folder, not a kinematic campaign run "
+                         "(allowed: the folder of gearopt run or api.run_campaign; nothing "
+                         "was written)")
     for name in RUN_FILES:
         if not (folder / name).is_file():
             raise InputError(f"{folder}: not a run folder ({name} missing)")
@@ -610,13 +626,15 @@ def map_design(design: PathLike, speeds_rpm: Iterable[float], pressures_bar: Ite
                steps: int | None = None, grooves: str | None = None,
                max_revolutions: int | None = None, n_jobs: int | None = None,
                resume: bool = False, scheduler: str | None = None,
+               max_points: int | None = None,
                ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """An operating map (what ``gearopt map`` runs): the simulator over every speed [rpm] and
     pressure rise [bar] of the grid, one point per process (``n_jobs``, default
     :data:`N_JOBS`) or per Dask task (``scheduler``: ``"local"`` or ``"tcp://HOST:PORT"``),
-    into the folder ``out`` (new, or with ``resume`` a map folder of the same grid).
-    Returns ``(frame, info)``: ``map.csv`` and ``map.json`` (:func:`load_run` reads the
-    folder)."""
+    into the folder ``out`` (new, or with ``resume`` a map folder of the same grid). A grid
+    of more than ``max_points`` points (default 400, ``gearopt map --max-points``) is
+    refused. Returns ``(frame, info)``: ``map.csv`` and ``map.json`` (:func:`load_run`
+    reads the folder)."""
     target = _path_text(design, "map_design",
                         "a shipped design name, a design YAML or a simulation YAML")
     speeds, pressures = _grid(speeds_rpm, "speeds_rpm"), _grid(pressures_bar, "pressures_bar")
@@ -626,5 +644,5 @@ def map_design(design: PathLike, speeds_rpm: Iterable[float], pressures_bar: Ite
     execution = (SimpleNamespace(backend="dask", scheduler=scheduler, workers=jobs)
                  if scheduler else None)
     frame, info = run_map(prep, speeds, pressures, out, n_jobs=jobs, execution=execution,
-                          resume=resume)
+                          resume=resume, max_points=max_points)
     return frame, info

@@ -31,7 +31,8 @@ import yaml
 from gearopt.errors import InputError
 
 __all__ = ["CampaignResult", "GrooveCampaignResult", "MapResult", "PumpCampaignResult",
-           "RippleResult", "RunResult", "SimulationFolderResult", "load_run"]
+           "RippleResult", "RunResult", "SimulationFolderResult", "load_run", "run_kind",
+           "run_label"]
 
 #: a folder argument: a path as a string or a path object
 PathLike = str | os.PathLike[str]
@@ -435,6 +436,17 @@ class PumpCampaignResult(RunResult):
                               .read_text(encoding="utf-8"))
             out.append(list(data))
         return out
+
+
+def run_kind(folder: Path) -> str:
+    """The kind of a run folder (``"campaign"``, ``"grooves"``, ``"pump"``, ``"simulation"``,
+    ``"ripple"``, ``"map"``) from the files it holds; :class:`InputError` for any other."""
+    return _kind(Path(folder))
+
+
+def run_label(kind: str) -> str:
+    """How messages name a folder of ``kind`` (``"groove campaign"``)."""
+    return _LABELS.get(kind, kind)
 
 
 def _kind(folder: Path) -> str:

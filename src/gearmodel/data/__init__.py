@@ -14,8 +14,10 @@ if TYPE_CHECKING:  # the face's names, imported on first use (gearmodel._exports
         read_design,
     )
     from gearmodel.data.families import FAMILY_MODELS, CchgpDesign, CosineDesign
+    from gearmodel.data.groove_files import load_groove_layout, read_groove_layout
     from gearmodel.data.validation import (
         check_keys,
+        check_values,
         format_validation_error,
         json_ready,
         read_yaml,

@@ -23,6 +23,8 @@ from gearmodel.design.pair import GearPair
 from gearmodel.errors import InputError
 
 FAMILIES = ("involute-asymmetric", "involute-symmetric")
+#: the largest addendum, dedendum or fillet radius of a design file [modules]
+MAX_LENGTH_MODULES = 10.0
 _LENGTHS = ("addendum", "dedendum", "fillet_radius_drive", "fillet_radius_coast")
 DESIGN_KEYS = ("name", "source", "family", "teeth", "module_mm", "profile_shift",
                "pressure_angle_drive_deg", "pressure_angle_coast_deg", "width_mm",
@@ -41,14 +43,16 @@ class DesignFile(BaseModel):
     profile_shift: float = Field(ge=-10.0, le=10.0)
     pressure_angle_drive_deg: float = Field(ge=0.0, lt=90.0)
     pressure_angle_coast_deg: float | None = Field(default=None, ge=0.0, lt=90.0)
-    addendum: float | None = None
-    dedendum: float | None = None
-    fillet_radius_drive: float | None = None
-    fillet_radius_coast: float | None = None
-    addendum_mm: float | None = None
-    dedendum_mm: float | None = None
-    fillet_radius_drive_mm: float | None = None
-    fillet_radius_coast_mm: float | None = None
+    # a tooth has a positive addendum and dedendum, a fillet a radius >= 0 (module units: the
+    # largest value is ten modules, far beyond any rack of [1])
+    addendum: float | None = Field(default=None, gt=0.0, le=MAX_LENGTH_MODULES)
+    dedendum: float | None = Field(default=None, gt=0.0, le=MAX_LENGTH_MODULES)
+    fillet_radius_drive: float | None = Field(default=None, ge=0.0, le=MAX_LENGTH_MODULES)
+    fillet_radius_coast: float | None = Field(default=None, ge=0.0, le=MAX_LENGTH_MODULES)
+    addendum_mm: float | None = Field(default=None, gt=0.0, le=1e4)
+    dedendum_mm: float | None = Field(default=None, gt=0.0, le=1e4)
+    fillet_radius_drive_mm: float | None = Field(default=None, ge=0.0, le=1e4)
+    fillet_radius_coast_mm: float | None = Field(default=None, ge=0.0, le=1e4)
     width_mm: float | None = Field(default=None, gt=0.0, le=1e4)
     center_distance_mm: float | None = Field(default=None, gt=0.0, le=1e5)
     helix_angle_deg: float = Field(default=0.0, ge=-60.0, le=60.0)
@@ -119,6 +123,10 @@ def read_design(name_or_path):
                              f"({', '.join(parameter_set_names())})")
         data, where = read_yaml(text, "design"), text
     check_keys(data, where)
+    family = data.get("family")
+    if family is not None and not isinstance(family, str):       # a list, a mapping, a number
+        raise InputError(f"{where}: family: {family!r} is not a name (allowed: "
+                         f"{', '.join(FAMILIES)}, cosine, cchgp)")
     return data, where
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gearmodel.design.constraints import ConstraintSettings
+from gearmodel.design.constraints import DESCRIPTIONS, ConstraintSettings
 from gearmodel.design.evaluation import VARIABLES, evaluate, reason_lists
 from gearmodel.errors import InputError
 from gearmodel.kinematics.analytic import (
@@ -314,3 +314,55 @@ def check_operating_geometry(pair, center_distance=None, casing_radius=None, whe
             raise InputError(
                 f"{where}.casing_radius_mm = {casing_radius * 1e3:g}: allowed above the tip "
                 f"radius {ra * m * 1e3:.4f} mm")
+
+
+#: the constraints whose failure leaves no tooth to draw: the rack cutter (Eqs 291-295) and
+#: the involute itself (Eq 296)
+_OUTLINE_CONSTRAINTS = ("eq291", "eq292", "eq293", "eq294", "eq295", "eq296")
+
+
+def outline_problems(pair, chambers=False):
+    """Why the gear of ``pair`` cannot be drawn (or, with ``chambers``, its chambers built):
+    a list of one-line reasons with the numbers, empty when it can. Cheap: no polygon is built.
+
+    The outline needs the rack cutter and the involute of Eqs 291-296, a root circle on the
+    gear (``r_f = z/2 + x - h_b > 0``) and a tip land (tip width ``>= 0``: otherwise the two
+    flanks cross below the tip and the outline crosses itself). The chambers also need a
+    continuous contact (contact ratio ``>= 1`` at the operating centre distance, Eq 19: with
+    less, the tooth spaces are not sealed from each other).
+    """
+    settings = ConstraintSettings()
+    e = evaluate(pair.teeth, pair.variables()[None, :], settings)
+    if not bool(e.finite[0]):
+        return ["the profile has no finite geometry (a tangent or square root of its "
+                "variables is undefined)"]
+    names = settings.names()
+    out = [f"{c} fails: {DESCRIPTIONS[c]} (margin {e.G[0, names.index(c)]:+.4g})"
+           for c in _OUTLINE_CONSTRAINTS if c in names and e.G[0, names.index(c)] > 0.0]
+    rf, tw = float(e.root_radius[0]), float(e.tip_width[0])
+    if rf <= 0.0:
+        out.append(f"root radius r_f = z/2 + x - h_b = {rf:.4g} module units: the root circle "
+                   "would lie on the other side of the centre (allowed: r_f > 0)")
+    if tw < 0.0:
+        out.append(f"tip width {tw:.4g} module units: the flanks cross below the tip, the "
+                   "tooth is pointed (Eq 298; allowed: tip width >= 0)")
+    if chambers and not out:
+        nan = np.nan
+        m = pair.module if pair.module is not None else nan
+        a = pair.center_distance if pair.center_distance is not None else nan
+        cr = float(evaluate_pairs([pair.teeth], pair.variables()[None, :], module=[m],
+                                  center_distance=[a])["contact_ratio_operating"][0])
+        if not cr >= 1.0:
+            out.append(f"contact ratio {cr:.4g} at the operating centre distance: the contact "
+                       "is not continuous and the tooth spaces are not sealed (Eq 19; "
+                       "allowed: >= 1)")
+    return out
+
+
+def check_outline(pair, where="design", chambers=False):
+    """Raise :class:`gearmodel.errors.InputError` with the first of
+    :func:`outline_problems` (``where: reason``), before any polygon is built."""
+    problems = outline_problems(pair, chambers=chambers)
+    if problems:
+        more = f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise InputError(f"{where}: cannot be built: {problems[0]}{more}")

@@ -34,6 +34,18 @@ def groove_layout_names():
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
+def _number(data, key, default=None):
+    """``float(data[key])`` (``default`` when absent or None); a value that is not a number
+    raises ``ValueError`` naming the key."""
+    v = data.get(key)
+    if v is None:
+        return default
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        raise ValueError(f"{key}: {v!r} is not a number") from None
+
+
 def _length(data, key, pair, default=None):
     """Length ``key`` (module units) or ``key_mm`` (needs ``pair.module``)."""
     if key in data and f"{key}_mm" in data:
@@ -41,8 +53,8 @@ def _length(data, key, pair, default=None):
     if f"{key}_mm" in data:
         if pair.module is None:
             raise ValueError(f"'{key}_mm' needs a pair with a module")
-        return float(data[f"{key}_mm"]) / (pair.module * 1e3)
-    return float(data[key]) if key in data and data[key] is not None else default
+        return _number(data, f"{key}_mm") / (pair.module * 1e3)
+    return _number(data, key, default)
 
 
 def layout_from_mapping(data, pair):
@@ -84,9 +96,9 @@ def layout_from_mapping(data, pair):
         raise ValueError("backflow_sectors needs lead_deg, inner (or inner_mm) and outer "
                          "(or outer_mm)")
     geom = backflow_sectors(pair.center_distance_module_units(),
-                            math.radians(float(spec.get("edge_deg", 60.0))),
-                            math.radians(float(spec["lead_deg"])),
-                            math.radians(float(spec.get("lag_deg", 0.0))), inner, outer)
+                            math.radians(_number(spec, "edge_deg", 60.0)),
+                            math.radians(_number(spec, "lead_deg")),
+                            math.radians(_number(spec, "lag_deg", 0.0)), inner, outer)
     out = layout.with_backflow(geom)
     out.parameters["backflow_sectors"] = dict(spec)
     return out
@@ -97,13 +109,12 @@ def _base_layout(data, pair):
     kind = data.get("kind")
     name, src = str(data.get("name", "")), str(data.get("source", ""))
     if kind == "section4.4":
-        eta1 = float(data.get("eta1", data.get("eta", 0.0)))
-        eta2 = data.get("eta2")
+        eta1 = _number(data, "eta1", _number(data, "eta", 0.0))
         kw = {"name": name, "contact": data.get("contact", "auto"),
               "align": data.get("align", "contacts"), "width": _length(data, "width", pair),
               "outer": _length(data, "outer", pair),
-              "overlap": math.radians(float(data.get("overlap_deg", 0.0)))}
-        eta2 = None if eta2 is None else float(eta2)
+              "overlap": math.radians(_number(data, "overlap_deg", 0.0))}
+        eta2 = _number(data, "eta2")
         if pair.helix_angle:
             rot = float(helix_rotation(pair.width, pair.helix_angle, pair.teeth, pair.module))
             return helical_section44_layout(pair, rot, eta1, eta2, source=src or
@@ -118,7 +129,7 @@ def _base_layout(data, pair):
             return {"distance": _length(d, "distance", pair),
                     "offset": _length(d, "offset", pair, 0.0),
                     "width": _length(d, "width", pair, 2.0),
-                    "tilt": math.radians(float(d.get("tilt_deg", 0.0)))}
+                    "tilt": math.radians(_number(d, "tilt_deg", 0.0))}
 
         return figure212_layout(a, groove(data["delivery"]), groove(data.get("suction")),
                                 data.get("symmetry", "mirror"), _length(data, "outer", pair),

@@ -8,6 +8,9 @@ import time
 
 from gearopt.errors import InputError
 
+#: the refused rows of a batch printed one per line (the rest are counted)
+MAX_REFUSED_LINES = 10
+
 
 def add_parser(subparsers):
     """Add ``gearopt evaluate`` to an argparse ``subparsers`` object."""
@@ -40,10 +43,15 @@ def cmd_evaluate(args):
         if not args.out:
             raise InputError("evaluate DESIGNS.csv needs --out METRICS.csv")
         t0 = time.perf_counter()
-        out, n = evaluate_csv(target, args.out, overwrite=args.overwrite)
+        out, n, refused = evaluate_csv(target, args.out, overwrite=args.overwrite)
         dt = time.perf_counter() - t0
         print(f"{n} designs -> {out} ({dt:.2f} s, {n / max(dt, 1e-9):,.0f} designs/s)",
               file=sys.stderr)
+        for row, why in refused[:MAX_REFUSED_LINES]:
+            print(f"gearopt: data row {row} not evaluated: {why}", file=sys.stderr)
+        if len(refused) > MAX_REFUSED_LINES:
+            print(f"gearopt: {len(refused) - MAX_REFUSED_LINES} more rows not evaluated (their "
+                  f"reasons are in the reasons column of {out})", file=sys.stderr)
         return 0
     from gearopt.inputs.design import evaluate_any
 

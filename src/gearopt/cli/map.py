@@ -38,6 +38,9 @@ def add_parser(subparsers):
     p.add_argument("--n-jobs", type=int, default=2, metavar="J", help="processes (default 2)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT|local",
                    help="run the points on a Dask cluster instead of local processes")
+    p.add_argument("--max-points", type=int, metavar="N",
+                   help="allow a grid of up to N points (default 400: every point is a whole "
+                        "simulation; the estimate of the time is printed before the start)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--json", action="store_true",
                    help="print map.json (counts and timings) instead of the grid summary")
@@ -62,7 +65,7 @@ def run(args):
     values = {"circuit": args.circuit, "steps": args.steps, "grooves": args.grooves,
               "max_revolutions": args.max_revolutions, "micromotion": args.micromotion,
               "casing": args.casing and str(Path(args.casing).resolve())}
-    prep = prepare_input(args.design, values)
+    prep = prepare_input(args.design, values, "map")
     # the grid warning waits for the first point: run_map checks the folder, the scheduler
     # and --n-jobs first, and an input error is one line
     pending = [grid_note(prep.steps, prep.teeth, prep.family)]
@@ -88,7 +91,9 @@ def run(args):
 
     out = args.resume or args.out
     frame, info = run_map(prep, speeds, pressures, out, n_jobs=args.n_jobs,
-                          execution=execution, resume=bool(args.resume), progress=progress)
+                          execution=execution, resume=bool(args.resume), progress=progress,
+                          max_points=args.max_points,
+                          announce=lambda text: log.say(text, timed=False))
     warn_once()
     brief = {k: v for k, v in info.items() if k != "spec"}
     emit(map_lines(frame.to_dict("records"), brief, out), brief, args.json)

@@ -60,7 +60,7 @@ def run(args):
         raise InputError(f"ripple: --n-jobs {args.n_jobs}: allowed >= 1")
     values = {"speed_rpm": args.speed_rpm, "delta_p_bar": args.delta_p_bar,
               "circuit": args.circuit, "grooves": args.grooves, "steps": args.steps}
-    prep = prepare_input(args.design, values)
+    prep = prepare_input(args.design, values, "ripple")
     for note in prep.warnings:
         warn(note, "note")
     if args.validate or args.impedance:             # the simulations run on prep's grid

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from gearmodel import ConstraintSettings, evaluate_pairs
+from gearmodel.design.objectives import OBJECTIVE_CAP
 from gearmodel.data.design_files import load_design, read_design
 from gearmodel.data.families import FAMILY_MODELS
 from gearmodel.data.validation import (
@@ -82,9 +83,44 @@ def output_record(res, module, settings=None):
     }
     for name in settings.names():
         out[name] = res[name]
-    out["feasible"] = res["feasible"]
-    out["reasons"] = np.array([";".join(r) for r in res["reasons"]], dtype=object)
+    blanked = _blank_unphysical(out, res)
+    out["feasible"] = res["feasible"] & ~blanked.any(axis=1)
+    reasons = [list(r) for r in res["reasons"]]
+    for j, text in enumerate(_UNPHYSICAL):
+        for i in np.flatnonzero(blanked[:, j]):
+            reasons[i].append(text)
+    out["reasons"] = np.array([";".join(r) for r in reasons], dtype=object)
     return out
+
+
+#: what :func:`_blank_unphysical` removes from the record of a design, as its reason
+_UNPHYSICAL = (
+    "no physical displacement (the mean flow is not between 0 and the tooth annulus "
+    "r_a^2 - r_f^2 at the operating centre distance: displacement_cc_rev and "
+    "non_uniformity_operating not reported)",
+    "no physical contact ratio (negative or undefined: not reported)",
+    "no objective value (the design model has no positive mean flow: of1 and of2 not reported)",
+)
+
+
+def _blank_unphysical(out, res):
+    """Set to NaN, in place, the derived numbers of ``out`` that no gear pair can have (a
+    negative displacement or contact ratio, a capped objective); returns ``(n, 3)`` flags
+    in the order of :data:`_UNPHYSICAL`."""
+    q = res["mean_flow_operating_mu"]
+    ra, rf = res["outer_radius_mu"], res["root_radius_mu"]
+    with np.errstate(invalid="ignore"):
+        flow = ~((q > 0.0) & (q < ra * ra - rf * rf))
+        cr = ~(np.asarray(out["contact_ratio"], dtype=float) >= 0.0) | ~(
+            np.asarray(out["contact_ratio_operating"], dtype=float) >= 0.0)
+        objectives = ~((out["of1"] < OBJECTIVE_CAP) & (out["of2"] < OBJECTIVE_CAP))
+    for key in ("displacement_cc_rev", "non_uniformity_operating"):
+        out[key] = np.where(flow, np.nan, out[key])
+    for key in ("contact_ratio", "contact_ratio_operating", "total_contact_ratio"):
+        out[key] = np.where(cr, np.nan, out[key])
+    for key in ("of1", "of2"):
+        out[key] = np.where(objectives, np.nan, out[key])
+    return np.column_stack([flow, cr, objectives])
 
 
 def evaluate_design(pair, settings=None):

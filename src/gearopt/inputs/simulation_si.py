@@ -20,8 +20,9 @@ from gearmodel.data.validation import (
     check_keys,
     validate_model,
 )
-from gearmodel.design.pair import check_operating_geometry
-from gearmodel.grooves.layouts import get_groove_layout, layout_from_file
+from gearmodel.design.pair import check_operating_geometry, check_outline
+from gearmodel.data.groove_files import load_groove_layout
+from gearmodel.grooves.layouts import get_groove_layout
 from gearmodel.grooves.placement import helical_section44_layout, section44_layout
 from gearmodel.lubrication.films import LateralSettings
 from gearmodel.mechanics.casing import CasingProfile
@@ -35,6 +36,7 @@ from gearmodel.simulation.options import OperatingPoint, SimulationOptions
 from gearmodel.units import BAR, MM, UM
 from gearopt.errors import InputError
 from gearopt.inputs.limits import MAX_STEPS
+from gearopt.inputs.table_record import check_table, cchgp_design_record, involute_design_record
 from gearopt.inputs.simulation import (
     MIN_STEPS,
     PORTING_OVERLAP_DEG,
@@ -82,6 +84,8 @@ class Prepared:
     #: the relief grooves (:class:`gearmodel.grooves.shapes.GrooveLayout`), built once for
     #: ``pair``; None for a CCHGP or ``grooves: none``
     layout: object = None
+    #: the design as a saved table records it (:mod:`gearopt.inputs.table_record`)
+    design_record: dict | None = None
 
     @property
     def grooves(self):
@@ -118,7 +122,7 @@ def _involute_pair(data, where):
 
 
 def _cchgp_design(data, where):
-    return validate_model(CchgpDesign, data, where)
+    return validate_model(CchgpDesign, data, where).check(where)
 
 
 def prepare(spec, where="simulation", base_dir=None, geometry_table=None):
@@ -161,6 +165,7 @@ def _cchgp_geometry(prep, data, dwhere):
     spec, where, g = prep.spec, prep.where, prep.spec.geometry
     d = _cchgp_design(data, dwhere)
     prep.cchgp, prep.teeth, prep.design_name = d, d.teeth, d.name or str(spec.design)
+    prep.design_record = cchgp_design_record(d)
     if g.center_distance_mm is not None:
         raise InputError(f"{where}: geometry.center_distance_mm: not available for family "
                          "cchgp (the pitch centre distance m_t N is used; open the axial "
@@ -189,6 +194,7 @@ def _involute_geometry(prep, data, dwhere, base_dir):
     checked to run in its casing); its :class:`_Geometry`."""
     spec, where, g = prep.spec, prep.where, prep.spec.geometry
     pair = _involute_pair(data, dwhere)
+    prep.design_record = involute_design_record(pair)
     if pair.module is None or pair.width is None:
         raise InputError(f"{dwhere}: the simulator needs 'module_mm' and 'width_mm'")
     module_mm = pair.module * 1e3
@@ -202,6 +208,7 @@ def _involute_geometry(prep, data, dwhere, base_dir):
                                   else 60.0)
     # refuse a centre distance or casing the gears cannot run in before any work
     check_operating_geometry(pair, pair.center_distance, to_si(rc, MM), where=f"{where}: geometry")
+    check_outline(pair, where=dwhere, chambers=True)
     return _Geometry(grooves, module_mm, pair.center_distance, rc, oa, 20.0)
 
 
@@ -238,9 +245,11 @@ def _groove_layout(prep):
                 return helical_section44_layout(pair, rot, eta=0.0, name=name, **extra)
             return section44_layout(pair, eta=0.0, name=name, **extra)
         if name.lower().endswith((".yaml", ".yml")):
-            layout = layout_from_file(name, pair)
+            layout = load_groove_layout(name, pair)
         else:
             layout = get_groove_layout(name, pair)
+    except InputError as exc:                   # the file itself: named by the reader
+        raise InputError(f"{prep.where}: grooves: {exc}") from None
     except (ValueError, KeyError, TypeError) as exc:
         raise InputError(f"{prep.where}: grooves: '{name}': {first_line(exc)}") from None
     made_for = layout.parameters.get("design")
@@ -471,6 +480,15 @@ def _adopt_table(prep, table, g, module_mm):
         if given is not None and not _close(float(given), float(have)):
             raise InputError(f"{where}: geometry.{key} = {given:g} differs from the saved "
                              f"table's {have:g} (leave it out to use the table)")
+    design = prep.design_record
+    cd = (None if g.center_distance_mm is None else to_si(g.center_distance_mm, MM))
+    rc = (None if g.casing_radius_mm is None else to_si(g.casing_radius_mm, MM))
+    oa = (None if g.opening_angle_deg is None else math.radians(g.opening_angle_deg))
+    given = {"center_distance_m": cd if cd is not None else design.get("center_distance_m"),
+             "casing_radius_m": rc if rc is not None else design.get("casing_radius_m"),
+             "opening_angle_rad": oa if oa is not None else design.get("opening_angle_rad"),
+             "steps": g.steps}
+    check_table(table, design, given, where)
     prep.steps = table.n_steps
     prep.casing_radius = table.casing_radius
     prep.opening_angle = table.opening_angle

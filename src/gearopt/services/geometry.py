@@ -9,6 +9,8 @@ numerical against the analytical flow).
 
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import time
 from pathlib import Path
@@ -27,7 +29,7 @@ from gearmodel.chambers.table import (
 from gearmodel.data.design_files import load_design, read_design
 from gearmodel.data.families import CchgpDesign
 from gearmodel.data.validation import validate_model
-from gearmodel.design.pair import check_operating_geometry
+from gearmodel.design.pair import check_operating_geometry, check_outline
 from gearmodel.kinematics.analytic import (
     flow_over_pitch,
     flow_peak_to_peak,
@@ -43,6 +45,7 @@ from gearopt.errors import InputError
 from gearopt.reports.geometry import chamber_snapshots, geometry_page
 from gearopt.inputs.limits import MAX_STEPS
 from gearopt.inputs.simulation import MIN_STEPS
+from gearopt.inputs.table_record import cchgp_design_record, involute_design_record, stamp
 from gearopt.storage.atomic import atomic_path, check_writable, write_text
 from gearopt.storage.execution import check_n_jobs, processes
 
@@ -118,7 +121,7 @@ def load_geometry(path):
 def run_cchgp(design, data, where, out, steps, n_jobs):
     """Ref 3-type pumps: transverse chambers, sealing surfaces and the four-chamber flow."""
 
-    d = validate_model(CchgpDesign, data, where)
+    d = validate_model(CchgpDesign, data, where).check(f"geometry: {where}")
     N, mt, H = d.teeth, d.transverse_module_mm, d.width_mm
     alpha, beta = np.radians(d.transverse_pressure_angle_deg), np.radians(d.helix_angle_deg)
     t0 = time.perf_counter()
@@ -138,6 +141,7 @@ def run_cchgp(design, data, where, out, steps, n_jobs):
     out.mkdir(parents=True, exist_ok=True)
     table = cchgp_table_from_chambers(tc, alpha, mt * 1e-3, H * 1e-3, beta)
     table.inputs.update({"design": str(design), "steps": steps})
+    stamp(table, cchgp_design_record(d))
     with atomic_path(out / "geometry.npz") as tmp:
         table.save(tmp)
     lines = ["phi_deg,q_numerical"] + [f"{np.degrees(p):.6f},{q:.10g}"
@@ -176,6 +180,10 @@ def run_geometry(design, out, steps=1000, center_distance_mm=None, casing_radius
     check_operating_geometry(pair, None if center_distance_mm is None else center_distance_mm / 1e3,
                              None if casing_radius_mm is None else casing_radius_mm / 1e3,
                              where="geometry: --center-distance-mm/--casing-radius-mm: geometry")
+    design_record = involute_design_record(pair)      # the design file's own pair
+    if center_distance_mm is not None:
+        pair = dataclasses.replace(pair, center_distance=center_distance_mm / 1e3)
+    check_outline(pair, where=f"geometry: {design}", chambers=True)   # before any polygon
     a = None if center_distance_mm is None else center_distance_mm / mm
     rc = None if casing_radius_mm is None else casing_radius_mm / mm
     t0 = time.perf_counter()
@@ -191,6 +199,7 @@ def run_geometry(design, out, steps=1000, center_distance_mm=None, casing_radius
     summary = geometry_summary(pair, result, flow, seconds)
     out.mkdir(parents=True, exist_ok=True)
     table.inputs.update({"design": design, "steps": steps})
+    stamp(table, design_record)
     with atomic_path(out / "geometry.npz") as tmp:
         table.save(tmp)
     single = summary["contact_mode"] == "single-flank"

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from gearmodel.data.validation import read_yaml
+from gearmodel.data.groove_files import read_groove_layout
 from gearmodel.kinematics.ripple import ripple
 from gearmodel.ripple import numerical_impedance
 from gearmodel.units import LPM_PER_M3S as LPM
@@ -128,9 +128,6 @@ def _study_orders(runs, teeth):
 
 
 def _layout_mapping(path):
-    data = read_yaml(path, "groove layout")
-    if not isinstance(data, dict):
-        raise InputError(f"grooves: {path}: a layout mapping is needed")
-    return data
+    return read_groove_layout(path)
 
 

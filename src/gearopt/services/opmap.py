@@ -22,6 +22,7 @@ import numpy as np
 
 from gearmodel.data.validation import json_ready
 from gearopt.errors import InputError
+from gearopt.inputs.limits import MAX_MAP_POINTS, SECONDS_PER_REVOLUTION
 from gearopt.reports.opmap import build_map_report
 from gearopt.services.simulate import (
     check_out,
@@ -32,6 +33,7 @@ from gearopt.services.simulate import (
 )
 from gearopt.storage.atomic import atomic_path, write_text
 from gearopt.storage.execution import check_n_jobs, check_scheduler, executor, processes
+from gearopt.storage.progress import clock
 
 #: the summary keys of every row of map.csv (then the mechanics keys)
 KEYS = ("volumetric_efficiency", "mean_outlet_flow_lpm", "kinematic_mean_flow_lpm",
@@ -98,6 +100,58 @@ def _run_point(prep, table, speed, dp, path):
     return rec
 
 
+def point_seconds(prep):
+    """``(low, high)``: the estimated seconds of one map point on one core, from the
+    revolution bounds of its solver (``min_revolutions`` when it is periodic at once,
+    ``max_revolutions`` when it never is) and the cost of its sub-models per revolution
+    (:data:`gearopt.inputs.limits.SECONDS_PER_REVOLUTION`)."""
+    spec = prep.spec
+    per_rev = SECONDS_PER_REVOLUTION["fixed"]
+    numpy_model = (spec.solver.kernel == "numpy" or spec.mechanics.casing.profile
+                   or spec.mechanics.casing.wear == "record" or spec.lateral.axial == "dynamic")
+    if numpy_model:
+        per_rev *= SECONDS_PER_REVOLUTION["numpy"]
+    elif spec.lateral.model == "reynolds":
+        per_rev *= SECONDS_PER_REVOLUTION["reynolds"]
+    elif spec.mechanics.micromotion:
+        per_rev *= SECONDS_PER_REVOLUTION["micromotion"]
+    return spec.solver.min_revolutions * per_rev, spec.solver.max_revolutions * per_rev
+
+
+def map_estimate(prep, n_speeds, n_pressures, n_jobs):
+    """``(seconds low, seconds high, text)``: the number of simulations of a map and the
+    estimated time on ``n_jobs`` processes, said before it starts."""
+    n = n_speeds * n_pressures
+    lo, hi = point_seconds(prep)
+    workers = max(min(processes(n_jobs), n), 1)
+    rounds = math.ceil(n / workers)
+    low, high = rounds * lo, rounds * hi
+    solver = prep.spec.solver
+    text = (f"{n} simulation{'s' if n > 1 else ''} ({n_speeds} speed{'s' if n_speeds > 1 else ''}"
+            f" x {n_pressures} pressure{'s' if n_pressures > 1 else ''}) on {workers} "
+            f"process{'es' if workers > 1 else ''}: about {clock(low)} to {clock(high)} "
+            f"({solver.min_revolutions} to {solver.max_revolutions} revolutions a point, "
+            f"about {lo / solver.min_revolutions:g} s each)")
+    return low, high, text
+
+
+def check_map_size(prep, speeds, pressures, n_jobs, max_points=None):
+    """Refuse a map of more than ``max_points`` points (default
+    :data:`gearopt.inputs.limits.MAX_MAP_POINTS`), naming the count, the time it would take
+    and how to ask for it; returns the estimate's text."""
+    limit = MAX_MAP_POINTS if max_points is None else int(max_points)
+    if limit < 1:
+        raise InputError(f"map: --max-points {limit}: allowed >= 1")
+    n = len(speeds) * len(pressures)
+    _, _, text = map_estimate(prep, len(speeds), len(pressures), n_jobs)
+    if n > limit:
+        raise InputError(f"map: {n} points ({len(speeds)} speeds x {len(pressures)} pressures)"
+                         f": more than the {limit} allowed (allowed: at most {limit} points, "
+                         f"each a whole simulation; this map: {text.split(': ', 1)[1]}); give "
+                         f"--max-points {n} (api: max_points={n}) to run it")
+    return text
+
+
 def map_spec(prep, speeds, pressures):
     """What defines a map (compared on resume)."""
     return {"design": prep.design_name, "input": prep.spec.model_dump(mode="json"),
@@ -105,16 +159,19 @@ def map_spec(prep, speeds, pressures):
 
 
 def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False,
-            progress=None):
+            progress=None, max_points=None, announce=None):
     """Simulate the grid into ``out``; returns ``(frame, info)``.
 
     ``out`` is a new (or empty) folder, or with ``resume`` a map folder of the same grid and
-    input: its finished points are kept and only the others run.
+    input: its finished points are kept and only the others run. A grid of more than
+    ``max_points`` points (default :data:`MAX_MAP_POINTS`) is refused before anything is
+    written; ``announce(text)`` is told the number of simulations and the time estimated.
     """
     import pandas as pd
 
     out = Path(out)
     check_n_jobs(n_jobs, "map: --n-jobs: ")
+    estimate = check_map_size(prep, speeds, pressures, n_jobs, max_points)
     if execution is not None and getattr(execution, "backend", "loky") == "dask":
         check_scheduler(execution.scheduler, "map: --scheduler")
         if getattr(execution, "workers", 1) == -1:          # --n-jobs -1: every core
@@ -134,6 +191,8 @@ def run_map(prep, speeds, pressures, out, n_jobs=2, execution=None, resume=False
         for speed in speeds:                      # every point checked before any work
             for dp in pressures:
                 _point_prep(prep, speed, dp)
+    if announce is not None:
+        announce(estimate)
     out.mkdir(parents=True, exist_ok=True)
     (out / "points").mkdir(exist_ok=True)
     t0 = time.perf_counter()

@@ -20,6 +20,7 @@ import numpy as np
 from gearmodel.data.design_files import load_design, read_design
 from gearmodel.data.families import FAMILY_MODELS
 from gearmodel.data.validation import validate_model
+from gearmodel.design.pair import check_outline
 from gearmodel.profiles import cchgp, cosine
 from gearmodel.profiles.cutting import cut_involute_gear
 from gearmodel.profiles.outline import gear_outline, tooth_outline
@@ -84,6 +85,7 @@ def family_outline_mm(data, where):
             raise InputError("profile: the design has no 'module_mm'; an outline in mm needs it")
         pts = np.asarray(cosine.gear_points(d.teeth, d.beta)) * d.module_mm
     else:
+        d.check(f"profile: {where}")
         R = d.transverse_module_mm * d.teeth / 2.0
         pts = np.asarray(cchgp.gear_outline(R, d.teeth, np.radians(d.transverse_pressure_angle_deg)))
     if not np.allclose(pts[0], pts[-1]):
@@ -148,6 +150,7 @@ def write_profile(design, out, generator="analytic", steps=DEFAULT_STEPS, part="
         pts, closed = family_outline_mm(data, design)
     else:
         pair = load_design(design)
+        check_outline(pair, where=f"profile: {design}")       # before any polygon
         pts, closed = outline_mm(pair, generator, steps, part)
     if ext == ".csv":
         write_csv(path, pts)

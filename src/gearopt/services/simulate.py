@@ -18,9 +18,11 @@ from gearmodel.chambers import table as gt
 from gearmodel.data.design_files import parameter_set_names
 from gearmodel.data.validation import (
     check_keys,
+    check_values,
     format_validation_error,
     json_ready,
     read_yaml,
+    value_problem,
 )
 from gearmodel.errors import GearModelError
 from gearmodel.grooves.openings import backflow_openings, lateral_openings
@@ -36,6 +38,7 @@ from gearmodel.units import LPM_PER_M3S as LPM
 from gearopt.errors import InputError
 from gearopt.inputs.simulation import SimulationFile, is_simulation_data, validate
 from gearopt.inputs.simulation_si import first_line, load_table, prepare, to_si
+from gearopt.inputs.table_record import check_table, stamp
 from gearopt.reports.mechanics import casing_views
 from gearopt.reports.simulation import build_report
 from gearopt.storage.atomic import atomic_path, check_writable, write_text
@@ -73,15 +76,15 @@ OVERRIDES = {
 # ----------------------------------------------------------------------------------------
 # input
 # ----------------------------------------------------------------------------------------
-def read_input(target):
+def read_input(target, command="simulate"):
     """``(data, where, base_dir)``: the simulation mapping of a design name, design YAML or
-    simulation YAML (before validation)."""
+    simulation YAML (before validation); ``command`` names the command in the messages."""
     text = str(target)
     if text in parameter_set_names():
         return {"design": text}, text, None
     path = Path(text)
     if not path.exists() and not text.endswith((".yaml", ".yml")):
-        raise InputError(f"simulate: '{text}' is neither a file nor a shipped design "
+        raise InputError(f"{command}: '{text}' is neither a file nor a shipped design "
                          f"({', '.join(parameter_set_names())})")
     data = read_yaml(path, "design or simulation")
     if is_simulation_data(data):
@@ -89,12 +92,14 @@ def read_input(target):
     return {"design": text}, text, None
 
 
-def prepare_input(target, values=None):
+def prepare_input(target, values=None, command="simulate"):
     """A :class:`Prepared` of a design name, design YAML or simulation YAML with the
-    command-line ``values`` (as ``gearopt simulate``'s options) applied."""
-    data, where, base = read_input(target)
-    data = apply_overrides(data, dict(values or {}))
-    return prepare(validate(data, where), where, base)
+    command-line ``values`` (as ``gearopt simulate``'s options) applied; a bad value set by an
+    option names the option, ``command`` the command."""
+    data, where, base = read_input(target, command)
+    values = dict(values or {})
+    data = apply_overrides(data, values)
+    return prepare(validate_with_options(data, where, values), where, base)
 
 
 def variant(data, where, base, **sections):
@@ -114,18 +119,26 @@ def option_flag(opt):
     return "--" + ("no-leakage" if opt == "no_leakage" else opt.replace("_", "-"))
 
 
+def _option_where(where, values, loc):
+    """``where`` with the command-line option that set the value at ``loc`` (if one did)."""
+    loc = tuple(str(p) for p in loc)
+    for opt, value in values.items():
+        path = OVERRIDES.get(opt, ("leakage", "enabled") if opt == "no_leakage" else None)
+        if value is not None and path == loc:
+            return f"{where}: {option_flag(opt)} {value}"
+    return where
+
+
 def validate_with_options(data, where, values):
     """:class:`SimulationFile` of ``data``; a bad value set by an option names the option."""
     check_keys(data, where)
+    found = value_problem(SimulationFile, data)
+    if found:
+        check_values(data, _option_where(where, values, found[0]), SimulationFile)
     try:
         return SimulationFile(**data)
     except ValidationError as err:
-        loc = tuple(str(p) for p in err.errors()[0].get("loc", ()))
-        for opt, value in values.items():
-            path = OVERRIDES.get(opt, ("leakage", "enabled") if opt == "no_leakage" else None)
-            if value is not None and path == loc:
-                where = f"{where}: {option_flag(opt)} {value}"
-                break
+        where = _option_where(where, values, err.errors()[0].get("loc", ()))
         raise InputError(format_validation_error(err, where, SimulationFile)) from None
 
 
@@ -436,15 +449,22 @@ def build_table(prep, n_jobs=1):
                                   casing_radius=prep.casing_radius,
                                   opening_angle=prep.opening_angle, n_jobs=n_jobs)
     table.inputs.update({"design": prep.design_name, "steps": prep.steps})
-    return table
+    return stamp(table, prep.design_record)
 
 
 def table_in(path, prep, n_jobs=1, what="geometry"):
-    """The table saved at ``path`` (a run folder's), or :func:`build_table` of ``prep`` saved
-    there atomically; a chamber model that fails is an :class:`InputError`."""
+    """The table saved at ``path`` (a run folder's: refused unless ``prep`` shaped it), or
+    :func:`build_table` of ``prep`` saved there atomically; a chamber model that fails is an
+    :class:`InputError`."""
     path = Path(path)
     if path.is_file():
-        return load_table(path, what)
+        table = load_table(path, what)
+        check_table(table, prep.design_record,
+                    {"center_distance_m": prep.center_distance,
+                     "casing_radius_m": prep.casing_radius,
+                     "opening_angle_rad": prep.opening_angle, "steps": prep.steps},
+                    f"{what} {path}")
+        return table
     try:
         table = build_table(prep, n_jobs=n_jobs)
     except ValueError as exc:

@@ -11,15 +11,27 @@ Layout of a run folder ``RUN/``::
                                          generation until the next checkpoint merges them)
     cases/<case>/island-KK/checkpoint.pkl
                                          pymoo algorithm state and the list of committed parts
+    cases/<case>/island-KK/checkpoint.sha256.json
+                                         the SHA-256 of checkpoint.pkl as it was written
     cases/<case>/island-KK/status.json   generation, front size and hypervolume (progress)
 
 Every file is written to a temporary name and renamed, so a crash leaves whole files only;
 the checkpoint is the truth on resume: parts it does not list are removed and recomputed.
+
+A checkpoint is a pickle, and unpickling runs code named in the file, so a run folder is not
+trusted blindly (issue 27): every checkpoint is written with the SHA-256 of its bytes in a JSON
+file beside it, and :func:`load_checkpoint` refuses a checkpoint whose bytes do not match the
+recorded hash (a file replaced, edited or copied from elsewhere) or that has no record, before
+unpickling it; the unpickler then only builds the classes of pymoo, gearopt and gearmodel and
+the numpy and builtin types a checkpoint holds (:class:`_CheckpointUnpickler`). The record is
+beside the file, so it guards against a swapped or corrupted checkpoint, not against someone
+who rewrites both files: resume only run folders you or your cluster wrote.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
 import pickle
@@ -27,6 +39,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
+from gearopt.errors import InputError
 from gearopt.storage.atomic import atomic_path, write_text
 
 
@@ -82,18 +95,94 @@ def read_json(path):
     return json.loads(Path(path).read_text())
 
 
+def _hash_path(path):
+    path = Path(path)
+    return path.with_name(path.stem + ".sha256.json")
+
+
+def _recorded(path):
+    """The SHA-256 values recorded for the checkpoint ``path`` (empty: no record)."""
+    try:
+        data = json.loads(_hash_path(path).read_text(encoding="utf-8"))
+        return [str(h) for h in data.get("sha256", [])]
+    except (OSError, ValueError, AttributeError, TypeError):
+        return []
+
+
 def save_checkpoint(path, state):
-    """Pickle ``state`` atomically."""
+    """Pickle ``state`` atomically, with the SHA-256 of its bytes in the JSON beside it.
+
+    The JSON lists the old and the new hash while the checkpoint is replaced, then only the
+    new one: a kill at any moment leaves a checkpoint whose hash is recorded."""
+    data = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+    digest = hashlib.sha256(data).hexdigest()
+    old = _recorded(path) if Path(path).exists() else []
+    write_text(_hash_path(path), json.dumps({"file": Path(path).name,
+                                             "sha256": old[-1:] + [digest]}))
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
-            pickle.dump(state, f, protocol=pickle.HIGHEST_PROTOCOL)
+            f.write(data)
             f.flush()
             os.fsync(f.fileno())
+    write_text(_hash_path(path), json.dumps({"file": Path(path).name, "sha256": [digest]}))
+
+
+#: the builtins and numpy globals a checkpoint holds (pymoo's algorithm, numpy arrays and
+#: random generators); any class or function of pymoo, gearopt and gearmodel is allowed too
+_SAFE_GLOBALS = {
+    "builtins": {"set", "frozenset", "slice", "range", "complex", "dict", "list", "tuple",
+                 "int", "float", "str", "bytes", "bytearray", "bool", "object"},
+    "copyreg": {"_reconstructor"},
+    "collections": {"OrderedDict"},
+    "numpy": {"dtype", "ndarray", "sum"},
+    "numpy._core.multiarray": {"_reconstruct", "scalar"},
+    "numpy.core.multiarray": {"_reconstruct", "scalar"},
+    "numpy._core.numeric": {"_frombuffer"},
+    "numpy.core.numeric": {"_frombuffer"},
+    "numpy.random._pickle": {"__generator_ctor", "__bit_generator_ctor",
+                             "__randomstate_ctor"},
+    "numpy.random.bit_generator": {"__pyx_unpickle_SeedSequence", "SeedSequence"},
+    "numpy.random._pcg64": {"PCG64"},
+    "numpy.random._mt19937": {"MT19937"},
+}
+_PACKAGES = ("pymoo", "gearopt", "gearmodel")
+
+
+class _CheckpointUnpickler(pickle.Unpickler):
+    """An unpickler that builds only what a checkpoint holds (:data:`_SAFE_GLOBALS`, and the
+    classes and functions defined in pymoo, gearopt and gearmodel)."""
+
+    def find_class(self, module, name):
+        if name in _SAFE_GLOBALS.get(module, ()):
+            return super().find_class(module, name)
+        if module.split(".")[0] in _PACKAGES:
+            obj = super().find_class(module, name)
+            own = getattr(obj, "__module__", "") or ""
+            if (isinstance(obj, type) or callable(obj)) and own.split(".")[0] in _PACKAGES:
+                return obj
+        raise pickle.UnpicklingError(f"a checkpoint does not hold {module}.{name}")
 
 
 def load_checkpoint(path):
-    with open(path, "rb") as f:
-        return pickle.load(f)
+    """The state of a checkpoint written by :func:`save_checkpoint`; a checkpoint without a
+    recorded hash, whose bytes do not match it, or that names anything a checkpoint does not
+    hold is refused (:class:`gearopt.errors.InputError`) and never unpickled."""
+    path = Path(path)
+    data = path.read_bytes()
+    recorded = _recorded(path)
+    again = "delete its island folder to recompute that island, or start a new run"
+    if not recorded:
+        raise InputError(f"{path}: no recorded SHA-256 ({_hash_path(path).name} missing or "
+                         f"unreadable: a run of an older gearopt, or a file not written by "
+                         f"it); it is not unpickled; {again}")
+    if hashlib.sha256(data).hexdigest() not in recorded:
+        raise InputError(f"{path}: its SHA-256 does not match the one recorded when it was "
+                         f"written (the file was changed or replaced); it is not unpickled; "
+                         f"{again}")
+    try:
+        return _CheckpointUnpickler(io.BytesIO(data)).load()
+    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError) as exc:
+        raise InputError(f"{path}: not a gearopt checkpoint ({exc}); {again}") from None
 
 
 def sobol_parts(case_dir):

@@ -121,7 +121,7 @@ def test_unknown_key_lists_the_allowed_keys():
 def test_wrong_type_names_the_field_and_its_range():
     msg = _one_line_error(validate_model, Outer, {"inner": {"speed_rpm": "fast"}}, "case.yaml")
     assert msg.startswith("case.yaml: inner.speed_rpm: ")
-    assert msg.endswith("(allowed: 0.0 .. 100000.0)")
+    assert msg.endswith("(allowed: above 0.0 .. 100000.0)")      # gt 0: the end is excluded
     msg = _one_line_error(validate_model, Outer, {"inner": {"speed_rpm": 5, "mode": "loose"}},
                           "case.yaml")
     assert msg.startswith("case.yaml: inner.mode: ") and msg.endswith("(allowed: fixed, free)")
@@ -183,7 +183,11 @@ def test_design_field_out_of_range_is_refused_naming_it(tmp_path, gear1_mapping,
     msg = _one_line_error(load_design, path)
     assert msg.startswith(f"{path}: {field}: "), msg
     got_lo, got_hi = msg.split("(allowed: ")[1].rstrip(")").split(" .. ")
-    assert (float(got_lo), float(got_hi)) == (lo, hi)
+    # an excluded end says so: 'above 0.0 .. 1000.0', '0.0 .. below 90.0'
+    assert (float(got_lo.removeprefix("above ")), float(got_hi.removeprefix("below "))) == (lo, hi)
+    assert got_hi.startswith("below ") == (field in ("pressure_angle_drive_deg",
+                                                     "pressure_angle_coast_deg"))
+    assert got_lo.startswith("above ") == (field in ("width_mm", "module_mm"))
     assert not lo < value < hi
 
 

@@ -184,17 +184,23 @@ def test_batch_helical_row_equals_single_evaluation(cli):
     assert not bad, bad
 
 
-def test_batch_nonsense_row_infeasible_with_reasons(cli):
+def test_batch_nonsense_row_gets_its_reason_and_the_others_are_evaluated(cli):
+    """A negative addendum (out of the design-file range) refuses that row, not the file."""
     row = cli["batch"][1]
     assert row["feasible"] == "false"
-    assert row["reasons"].strip() and all(r for r in row["reasons"].split(";"))
+    assert row["reasons"] == "input: addendum_mm = -1: out of range (allowed: above 0.0 .. 10000.0)"
+    assert all(row[k] == "" for k in row if k not in TEXT_COLUMNS), row
+    assert "data row 2 not evaluated: addendum_mm = -1" in cli["batch_stderr"]
     assert cli["batch"][0]["feasible"] == "true" and cli["batch"][0]["reasons"] == ""
+    assert [r["feasible"] for r in cli["batch"]] == ["true", "false", "true", "true"]
 
 
-def test_batch_every_numeric_cell_finite(cli):
+def test_batch_every_numeric_cell_finite_or_empty(cli):
+    """A feasible row has every number; an infeasible one a number or nothing, never an
+    absurd value (issue 27)."""
     for i, row in enumerate(cli["batch"]):
         for k, cell in row.items():
-            if k in TEXT_COLUMNS:
+            if k in TEXT_COLUMNS or (cell == "" and row["feasible"] == "false"):
                 continue
             assert math.isfinite(float(cell)), (i, k, cell)
 

@@ -171,7 +171,7 @@ def _groove_file(tmp_path, **keys):
 BAD = {
     "negative-speed": (["ref2-spur", "--speed-rpm", "-100"],
                        ["--speed-rpm", "operating_point.speed_rpm", "greater than 0",
-                        "allowed: 0.0 .. 100000.0"]),
+                        "allowed: above 0.0 .. 100000.0"]),
     "rt-without-pressure-rise": (["ref2-spur", "--circuit", "RT", "--delta-p-bar", "0"],
                                  ["operating_point.delta_p_bar", "RT", "above the inlet",
                                   "allowed: delta_p_bar > 0"]),
@@ -193,7 +193,7 @@ BAD = {
     "yaml-out-of-range": (lambda t: [_sim_yaml(t, leakage__lateral_gap_um=5000)],
                           ["sim.yaml", "leakage.lateral_gap_um", "allowed: 0.0 .. 1000.0"]),
     "yaml-speed-out-of-range": (lambda t: [_sim_yaml(t, operating_point__speed_rpm=0)],
-                                ["operating_point.speed_rpm", "allowed: 0.0 .. 100000.0"]),
+                                ["operating_point.speed_rpm", "allowed: above 0.0 .. 100000.0"]),
     "yaml-bad-circuit": (lambda t: [_sim_yaml(t, circuit="open")],
                          ["circuit", "allowed: VT, RT"]),
     "yaml-grooves-file-missing": (lambda t: [_sim_yaml(t, grooves="nowhere/min.yaml")],

@@ -52,9 +52,12 @@ VALUES = st.one_of(
 def table_file(tmp_path_factory):
     from gearmodel.chambers.table import involute_table
     from gearmodel.data.design_files import load_design
+    from gearopt.inputs.table_record import involute_design_record, stamp
 
     path = tmp_path_factory.mktemp("fuzz") / "geometry.npz"
-    involute_table(load_design("ref2-spur"), n_steps=110).save(path)
+    pair = load_design("ref2-spur")
+    # the record gearopt writes (issue 27: a table without it is refused)
+    stamp(involute_table(pair, n_steps=110), involute_design_record(pair)).save(path)
     return path
 
 

@@ -66,8 +66,22 @@ def test_prepare_refuses_a_bad_groove_file_in_one_line_with_the_loaders_reason(c
     with pytest.raises(InputError) as err:
         prepare_input("ref2-spur", {"grooves": path})
     text = str(err.value)
-    assert "\n" not in text and f"grooves: '{path}'" in text
-    assert str(loader.value).splitlines()[0] in text
+    assert "\n" not in text
+    if case in READER:          # the shared input reader (issue 27) refuses the file itself
+        assert f"ref2-spur: grooves: {path}: {READER[case]}" in text, text
+    elif case in NAMED:         # a key the kind needs, or a part that is not a mapping, named
+        assert f"grooves: '{path}': {NAMED[case]}" in text, text
+    else:
+        assert f"grooves: '{path}'" in text
+        assert str(loader.value).splitlines()[0] in text
+
+
+#: what the reader of every input file says (gearmodel.data.groove_files)
+READER = {"no-kind": "kind: required (allowed: section4.4, figure212, polygons)",
+          "not-a-mapping": "expected a mapping of keys at the top level",
+          "broken-yaml": "not valid YAML at line 2"}
+NAMED = {"f212-no-delivery": "delivery: required by kind figure212",
+         "backflow-not-a-mapping": "backflow_sectors needs a mapping"}
 
 
 def test_the_layout_is_placed_once_and_reused(tmp_path, monkeypatch):
