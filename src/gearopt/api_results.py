@@ -200,7 +200,29 @@ class CampaignResult(RunResult):
                 f"a global front of {len(self.front)})")
 
 
-class GrooveCampaignResult(RunResult):
+class _SearchRunResult(RunResult):
+    """A campaign run folder with ``config.json`` (``inputs``: the resolved campaign),
+    ``meta.json``, ``selected.csv`` (``selected``) and ``front.csv`` (``front``): a groove
+    or a pump campaign's."""
+
+    __slots__ = ()
+
+    def _read(self) -> None:
+        self.inputs = dict(_json(self.folder / "config.json").get("resolved") or {})
+        self.meta = _json(self.folder / "meta.json")
+
+    @property
+    def selected(self) -> pd.DataFrame:
+        """The picks (``selected.csv``; empty when nothing was feasible)."""
+        return self._frame("selected.csv")
+
+    @property
+    def front(self) -> pd.DataFrame:
+        """The front of the search (``front.csv``)."""
+        return self._frame("front.csv")
+
+
+class GrooveCampaignResult(_SearchRunResult):
     """A groove campaign's run folder (``problem: grooves``).
 
     ``selected`` the pick and the next front layouts re-simulated on the full grid
@@ -215,19 +237,6 @@ class GrooveCampaignResult(RunResult):
     __slots__ = ()
     kind = "grooves"
 
-    def _read(self) -> None:
-        self.inputs = dict(_json(self.folder / "config.json").get("resolved") or {})
-        self.meta = _json(self.folder / "meta.json")
-
-    @property
-    def selected(self) -> pd.DataFrame:
-        """The selected layouts on the full grid (``selected.csv``)."""
-        return self._frame("selected.csv")
-
-    @property
-    def front(self) -> pd.DataFrame:
-        """The front of the search (``front.csv``)."""
-        return self._frame("front.csv")
 
     @property
     def evaluations(self) -> pd.DataFrame:
@@ -378,7 +387,7 @@ class MapResult(RunResult):
         return path if path.is_file() else None
 
 
-class PumpCampaignResult(RunResult):
+class PumpCampaignResult(_SearchRunResult):
     """A pump campaign's run folder (``problem: pump``, :mod:`gearopt.campaign.pump`).
 
     ``selected`` the picks with their requirement checks, grooves, loads and map
@@ -393,24 +402,11 @@ class PumpCampaignResult(RunResult):
     __slots__ = ()
     kind = "pump"
 
-    def _read(self) -> None:
-        self.inputs = dict(_json(self.folder / "config.json").get("resolved") or {})
-        self.meta = _json(self.folder / "meta.json")
-
-    @property
-    def selected(self) -> pd.DataFrame:
-        """The picks (``selected.csv``)."""
-        return self._frame("selected.csv")
 
     @property
     def evaluations(self) -> pd.DataFrame:
         """Every judged design (``evaluations.csv``)."""
         return self._frame("evaluations.csv")
-
-    @property
-    def front(self) -> pd.DataFrame:
-        """The simulated front (``front.csv``)."""
-        return self._frame("front.csv")
 
     @property
     def sized(self) -> pd.DataFrame:

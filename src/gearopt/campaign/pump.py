@@ -48,14 +48,13 @@ from gearopt.campaign.pump_records import (
     write_csv,
 )
 from gearopt.campaign.runner import run_campaign
-from gearopt.errors import InputError
 from gearopt.inputs.campaign import Campaign
 from gearopt.inputs.pump import OBJECTIVES, STAGES
 from gearopt.problems.space import DesignSpace
 from gearopt.reports.pump import build_pump_report
 from gearopt.services.pump import MARGINS, Judge, design_key, judge_design, size_design
 from gearopt.storage import store
-from gearopt.storage.atomic import new_run_dir, write_text
+from gearopt.storage.atomic import write_text
 from gearopt.storage.execution import executor
 
 __all__ = ["STAGES", "run_pump_campaign"]
@@ -296,32 +295,6 @@ class StageBook:
         return self.done[name]["result"]
 
 
-def _run_folder(campaign, out_dir, resume):
-    resolved = campaign.resolved()
-    digest = store.config_hash(resolved)
-    if resume is None:
-        run_dir = new_run_dir(out_dir or campaign.output, campaign.name)
-        write_text(run_dir / "campaign.yaml", yaml_dump(resolved))
-        store.write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
-        return run_dir
-    run_dir = Path(resume)
-    cfg = run_dir / "config.json"
-    if not cfg.is_file():
-        raise InputError(f"--resume {run_dir}: not a run folder (config.json missing)")
-    stored = store.read_json(cfg)
-    if stored.get("hash") != digest:
-        diff = "; ".join(store.flat_diff(stored.get("resolved", {}), resolved))
-        raise InputError(f"--resume {run_dir}: the campaign differs from the run's: "
-                         f"{diff or '(the hash differs)'}")
-    return run_dir
-
-
-def yaml_dump(data):
-    import yaml
-
-    return yaml.safe_dump(data, sort_keys=False)
-
-
 def run_pump_campaign(campaign, campaign_path=None, out_dir=None, n_jobs=None, verbose=True,
                       resume=None, stop_after=None):
     """Run a pump campaign (or resume the run folder ``resume``); returns the run folder.
@@ -333,7 +306,8 @@ def run_pump_campaign(campaign, campaign_path=None, out_dir=None, n_jobs=None, v
     if resume is None:
         check_output(campaign, out_dir)
     with executor(campaign.execution, n_jobs) as map_tasks:
-        run_dir = _run_folder(campaign, out_dir, resume)
+        run_dir = store.open_run_folder(campaign.resolved(), out_dir or campaign.output,
+                                        campaign.name, resume)
         ctx = Context(campaign, run_dir, map_tasks, n_jobs, verbose, Judge.of(campaign),
                       _read_cache(run_dir))
         book = StageBook(run_dir, ctx.say)

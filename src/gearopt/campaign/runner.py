@@ -30,12 +30,10 @@ import numpy as np
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
-import yaml
 
 from gearmodel.design.constraints import EXPLICIT, explicit_margins
 from gearmodel.design.evaluation import USER_VARIABLES
 from gearopt.campaign.checks import check_output, run_jobs
-from gearopt.errors import InputError
 from gearopt.reports.campaign import build_report
 from gearopt.search.islands import (
     CaseSpec,
@@ -50,7 +48,7 @@ from gearopt.search.seeding import initial_population, island_pools
 from gearopt.search.sobol import CHUNK, MAX_DRAW_FACTOR, evaluate_chunk, sobol_points
 from gearopt.services.curves import write_curves
 from gearopt.storage import store
-from gearopt.storage.atomic import atomic_path, new_run_dir, write_text
+from gearopt.storage.atomic import atomic_path
 from gearopt.storage.execution import executor
 from gearopt.storage.progress import CampaignProgress
 from gearopt.storage.records import decision_matrix, evaluation_records
@@ -450,24 +448,8 @@ def _outputs(run_dir, campaign, cases, refs, versions, seconds):
 # ---- the run ---------------------------------------------------------------------------
 
 def _prepare(campaign, out_dir, resume):
-    resolved = campaign.resolved()
-    digest = store.config_hash(resolved)
-    if resume is None:
-        run_dir = new_run_dir(out_dir or campaign.output, campaign.name)
-        write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
-        store.write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
-        return run_dir
-    run_dir = Path(resume)
-    cfg = run_dir / "config.json"
-    if not cfg.is_file():
-        raise InputError(f"--resume {run_dir}: not a run folder (config.json missing)")
-    stored = store.read_json(cfg)
-    if stored["hash"] != digest:
-        keep = {k: v for k, v in stored["resolved"].items() if k not in store._NOT_RESULT_KEYS}
-        new = {k: v for k, v in resolved.items() if k not in store._NOT_RESULT_KEYS}
-        diff = "; ".join(store.flat_diff(keep, new)) or "(the hash differs)"
-        raise InputError(f"--resume {run_dir}: the campaign differs from the run's: {diff}")
-    return run_dir
+    return store.open_run_folder(campaign.resolved(), out_dir or campaign.output, campaign.name,
+                                 resume)
 
 
 def run_campaign(campaign, out_dir=None, n_jobs=None, verbose=True, report=True, resume=None,

@@ -38,9 +38,10 @@ import pickle
 from pathlib import Path
 
 import pyarrow.parquet as pq
+import yaml
 
 from gearopt.errors import InputError
-from gearopt.storage.atomic import atomic_path, write_text
+from gearopt.storage.atomic import atomic_path, new_run_dir, write_text
 
 
 def case_id(teeth, tip_width_min):
@@ -191,3 +192,28 @@ def sobol_parts(case_dir):
 
 def island_dirs(case_dir):
     return sorted(Path(case_dir).glob("island-*"))
+
+
+def open_run_folder(resolved, parent, name, resume=None):
+    """The run folder of a campaign whose resolved mapping is ``resolved``: a new
+    ``parent/name-YYYYmmdd-HHMMSS`` with ``campaign.yaml`` and ``config.json`` (the mapping and
+    its :func:`config_hash`), or the folder ``resume`` checked to hold the same campaign (a
+    different one is an :class:`InputError` naming the keys that differ)."""
+    digest = config_hash(resolved)
+    if resume is None:
+        run_dir = new_run_dir(parent, name)
+        write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
+        write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
+        return run_dir
+    run_dir = Path(resume)
+    cfg = run_dir / "config.json"
+    if not cfg.is_file():
+        raise InputError(f"--resume {run_dir}: not a run folder (config.json missing)")
+    stored = read_json(cfg)
+    if stored.get("hash") != digest:
+        keep = {k: v for k, v in (stored.get("resolved") or {}).items()
+                if k not in _NOT_RESULT_KEYS}
+        new = {k: v for k, v in resolved.items() if k not in _NOT_RESULT_KEYS}
+        diff = "; ".join(flat_diff(keep, new)) or "(the hash differs)"
+        raise InputError(f"--resume {run_dir}: the campaign differs from the run's: {diff}")
+    return run_dir

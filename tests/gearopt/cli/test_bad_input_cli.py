@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -36,28 +35,6 @@ QUICK = ["--steps", "112", "--max-revolutions", "1", "--n-jobs", "1"]
 SYS = Path("/sys")
 
 
-def _tree(folder):
-    return {str(p.relative_to(folder)): (p.read_bytes() if p.is_file() else None)
-            for p in sorted(Path(folder).rglob("*"))}
-
-
-def _refused(gearopt_cli, folder, *argv, parts=(), seconds=5.0):
-    """Run ``gearopt *argv``: status 2, one error line holding every part, nothing written
-    into ``folder``, within ``seconds``; returns the line."""
-    before = _tree(folder)
-    t0 = time.perf_counter()
-    code, out, err = gearopt_cli(*argv)
-    elapsed = time.perf_counter() - t0
-    assert "Traceback" not in err, err
-    assert code == 2, (code, err)
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("gearopt: error: "), err
-    for part in parts:
-        assert part in lines[0], (part, lines[0])
-    assert out == ""
-    assert _tree(folder) == before, "something was written or changed"
-    assert elapsed < seconds, f"refused only after {elapsed:.1f} s"
-    return lines[0]
 
 
 @pytest.fixture
@@ -112,15 +89,15 @@ def fake_run(tmp_path):
                  id="map-file"),
     pytest.param(["run", "{f}", "--out", "{d}/runs"], id="run-campaign"),
 ])
-def test_a_binary_input_file_is_not_a_text_yaml_file(gearopt_cli, tmp_path, binary, argv):
+def test_a_binary_input_file_is_not_a_text_yaml_file(gearopt_cli, refused, tmp_path, binary, argv):
     argv = [a.format(f=binary, d=tmp_path) for a in argv]
-    _refused(gearopt_cli, tmp_path, *argv, parts=[str(binary), "not a text YAML file"])
+    refused(tmp_path, *argv, parts=[str(binary), "not a text YAML file"])
 
 
-def test_a_file_with_control_characters_is_not_a_text_yaml_file(gearopt_cli, tmp_path):
+def test_a_file_with_control_characters_is_not_a_text_yaml_file(gearopt_cli, refused, tmp_path):
     f = tmp_path / "d.yaml"
     f.write_bytes(b"name: x\nteeth: \x00\x01\x02\n")           # valid UTF-8, but NUL
-    _refused(gearopt_cli, tmp_path, "evaluate", f, parts=["d.yaml", "not a text YAML file"])
+    refused(tmp_path, "evaluate", f, parts=["d.yaml", "not a text YAML file"])
 
 
 def test_a_binary_campaign_is_refused_by_load_campaign(binary):
@@ -142,11 +119,11 @@ def test_a_binary_campaign_is_refused_by_load_campaign(binary):
                  "/sys/gearopt-test", id="map"),
     pytest.param(["run", "{camp}", "--quiet", "--out"], "/sys/gearopt-test", id="run"),
 ])
-def test_an_out_that_cannot_be_written_is_refused_at_once(gearopt_cli, tmp_path, campaign,
+def test_an_out_that_cannot_be_written_is_refused_at_once(gearopt_cli, refused, tmp_path, campaign,
                                                           argv, out):
     (tmp_path / "d.csv").write_text(CSV)
     argv = [a.format(csv=tmp_path / "d.csv", camp=campaign()) for a in argv]
-    line = _refused(gearopt_cli, tmp_path, *argv, out, parts=["--out", out, "cannot write"],
+    line = refused(tmp_path, *argv, out, parts=["--out", out, "cannot write"],
                     seconds=2.0)
     assert "allowed:" in line
     assert not Path(out).exists()
@@ -159,24 +136,24 @@ def test_an_out_that_cannot_be_written_is_refused_at_once(gearopt_cli, tmp_path,
     pytest.param(["simulate", "gear1", *QUICK, "--out", "{d}/afile/s"], id="simulate"),
     pytest.param(["simulate", "gear1", *QUICK, "--out", "{d}/afile"], id="simulate-on-a-file"),
 ])
-def test_an_out_below_a_file_is_refused_at_once(gearopt_cli, tmp_path, argv):
+def test_an_out_below_a_file_is_refused_at_once(gearopt_cli, refused, tmp_path, argv):
     (tmp_path / "d.csv").write_text(CSV)
     (tmp_path / "afile").write_text("keep me\n")
     argv = [a.format(csv=tmp_path / "d.csv", d=tmp_path) for a in argv]
-    line = _refused(gearopt_cli, tmp_path, *argv, parts=["--out", "afile"], seconds=2.0)
+    line = refused(tmp_path, *argv, parts=["--out", "afile"], seconds=2.0)
     assert "is a file" in line or "exists and is not empty" in line
 
 
 # ---- 3. evaluate DESIGNS.csv --out FOLDER --overwrite ------------------------------------
 
 @pytest.mark.parametrize("overwrite", [True, False])
-def test_a_folder_as_metrics_file_is_refused_even_with_overwrite(gearopt_cli, tmp_path,
+def test_a_folder_as_metrics_file_is_refused_even_with_overwrite(gearopt_cli, refused, tmp_path,
                                                                  overwrite):
     (tmp_path / "d.csv").write_text(CSV)
     (tmp_path / "m.csv").mkdir()
     (tmp_path / "m.csv" / "kept.txt").write_text("earlier\n")
     argv = ["evaluate", tmp_path / "d.csv", "--out", tmp_path / "m.csv"]
-    _refused(gearopt_cli, tmp_path, *argv, *(["--overwrite"] if overwrite else []),
+    refused(tmp_path, *argv, *(["--overwrite"] if overwrite else []),
              parts=["evaluate: --out", "m.csv", "is a folder", "allowed:"])
 
 
@@ -188,23 +165,23 @@ def test_a_folder_as_metrics_file_is_refused_even_with_overwrite(gearopt_cli, tm
                   "--steps"], id="profile-cutting"),
 ])
 @pytest.mark.parametrize("steps", [10_000_000, 100_001])
-def test_steps_are_capped_as_simulate_caps_them(gearopt_cli, tmp_path, argv, steps):
+def test_steps_are_capped_as_simulate_caps_them(gearopt_cli, refused, tmp_path, argv, steps):
     argv = [a.format(d=tmp_path) for a in argv]
-    _refused(gearopt_cli, tmp_path, *argv, steps,
+    refused(tmp_path, *argv, steps,
              parts=[f"--steps {steps}", "too large", ".. 100000"], seconds=2.0)
 
 
-def test_simulate_geometry_and_profile_share_one_step_limit(gearopt_cli, tmp_path):
-    _refused(gearopt_cli, tmp_path, "simulate", "gear1", "--steps", "10000000",
+def test_simulate_geometry_and_profile_share_one_step_limit(gearopt_cli, refused, tmp_path):
+    refused(tmp_path, "simulate", "gear1", "--steps", "10000000",
              "--out", tmp_path / "s", parts=["--steps 10000000", ".. 100000"])
 
 
 # ---- 5. map --scheduler in a form no scheduler has ---------------------------------------
 
 @pytest.mark.parametrize("scheduler", ["bogus", "tcp://host", "http://host:8786", ""])
-def test_a_malformed_scheduler_is_refused_before_the_map_folder(gearopt_cli, tmp_path,
+def test_a_malformed_scheduler_is_refused_before_the_map_folder(gearopt_cli, refused, tmp_path,
                                                                  scheduler):
-    _refused(gearopt_cli, tmp_path, "map", "ref2-spur", "--steps", "110", "--quiet",
+    refused(tmp_path, "map", "ref2-spur", "--steps", "110", "--quiet",
              "--speeds", "1000", "--pressures", "50", "--scheduler", scheduler,
              "--out", tmp_path / "m", parts=["map: --scheduler", "tcp://HOST:PORT", "local"])
     assert not (tmp_path / "m").exists()
@@ -212,40 +189,40 @@ def test_a_malformed_scheduler_is_refused_before_the_map_folder(gearopt_cli, tmp
 
 # ---- 6. verify: a selected.csv without the design columns --------------------------------
 
-def test_verify_names_the_missing_columns_of_selected_csv(gearopt_cli, tmp_path, fake_run):
+def test_verify_names_the_missing_columns_of_selected_csv(gearopt_cli, refused, tmp_path, fake_run):
     run = fake_run(["teeth", "ha", "hb", "alpha_d_deg", "rho_d"])          # no x
-    line = _refused(gearopt_cli, tmp_path, "verify", run, "--n-jobs", "1", "--quiet",
+    line = refused(tmp_path, "verify", run, "--n-jobs", "1", "--quiet",
                     parts=["selected.csv", "missing column x", "needed:"])
     assert "KeyError" not in line
 
 
-def test_verify_names_every_missing_column(gearopt_cli, tmp_path, fake_run):
+def test_verify_names_every_missing_column(gearopt_cli, refused, tmp_path, fake_run):
     run = fake_run(["teeth"])
-    _refused(gearopt_cli, tmp_path, "verify", run, "--quiet",
+    refused(tmp_path, "verify", run, "--quiet",
              parts=["selected.csv", "missing columns x, ha, hb, alpha_d_deg, rho_d"])
 
 
-def test_verify_refuses_a_selected_csv_that_is_not_a_csv(gearopt_cli, tmp_path, fake_run):
+def test_verify_refuses_a_selected_csv_that_is_not_a_csv(gearopt_cli, refused, tmp_path, fake_run):
     run = fake_run(["teeth", "x", "ha", "hb", "alpha_d_deg", "rho_d"])
     (run / "selected.csv").write_bytes(bytes(range(256)))
-    _refused(gearopt_cli, tmp_path, "verify", run, "--quiet", parts=["selected.csv"])
+    refused(tmp_path, "verify", run, "--quiet", parts=["selected.csv"])
 
 
 # ---- 7. a campaign whose output is a file -------------------------------------------------
 
-def test_a_campaign_output_that_is_a_file_is_refused(gearopt_cli, tmp_path, campaign,
+def test_a_campaign_output_that_is_a_file_isrefused(refused, tmp_path, campaign,
                                                      monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "results").write_text("keep me\n")
     f = campaign(output="results")
-    _refused(gearopt_cli, tmp_path, "run", f, "--quiet",
+    refused(tmp_path, "run", f, "--quiet",
              parts=["output 'results'", "is a file, not a folder", "allowed:"])
     assert (tmp_path / "results").read_text() == "keep me\n"
 
 
-def test_run_out_that_is_a_file_is_refused(gearopt_cli, tmp_path, campaign):
+def test_run_out_that_is_a_file_isrefused(refused, tmp_path, campaign):
     (tmp_path / "results").write_text("keep me\n")
-    _refused(gearopt_cli, tmp_path, "run", campaign(), "--quiet", "--out",
+    refused(tmp_path, "run", campaign(), "--quiet", "--out",
              tmp_path / "results", parts=["run: --out", "is a file, not a folder"])
 
 
@@ -266,10 +243,10 @@ def _jobs_argv(command, tmp_path, campaign, fake_run):
 
 @pytest.mark.parametrize("command", ["run", "verify", "map", "simulate", "geometry"])
 @pytest.mark.parametrize("n_jobs", [0, -5, -2, MAX_JOBS + 1])
-def test_n_jobs_out_of_range_is_refused_before_any_folder(gearopt_cli, tmp_path, campaign,
+def test_n_jobs_out_of_range_is_refused_before_any_folder(gearopt_cli, refused, tmp_path, campaign,
                                                           fake_run, command, n_jobs):
     argv = _jobs_argv(command, tmp_path, campaign, fake_run)
-    _refused(gearopt_cli, tmp_path, *argv, "--n-jobs", n_jobs,
+    refused(tmp_path, *argv, "--n-jobs", n_jobs,
              parts=[f"{command}: --n-jobs", f"n_jobs = {n_jobs}",
                     "allowed a positive number of processes, or -1 for all cores",
                     f"at most {MAX_JOBS}"])

@@ -10,7 +10,6 @@ written or changed in the folder.
 from __future__ import annotations
 
 import re
-import time
 from pathlib import Path
 
 import numpy as np
@@ -26,31 +25,11 @@ DESIGNS = ROOT / "src" / "gearmodel" / "data" / "designs"
 GROOVES = ROOT / "src" / "gearmodel" / "data" / "grooves"
 QUICKSTART = ROOT / "campaigns" / "quickstart.yaml"
 QUICK = ["--steps", "110", "--max-revolutions", "1", "--n-jobs", "1"]
+#: the time a refusal may take here (the ``refused`` fixture's bound)
+REFUSAL_SECONDS = 10.0
 GEAR1_QUICK = ["--steps", "112", "--max-revolutions", "1", "--n-jobs", "1"]     # 2N = 28
 
 
-def _tree(folder):
-    return {str(p.relative_to(folder)): (p.read_bytes() if p.is_file() else None)
-            for p in sorted(Path(folder).rglob("*"))}
-
-
-def _refused(gearopt_cli, folder, *argv, parts=(), seconds=10.0):
-    """Run ``gearopt *argv``: status 2, one error line holding every part, nothing written
-    into ``folder``; returns the line."""
-    before = _tree(folder)
-    t0 = time.perf_counter()
-    code, out, err = gearopt_cli(*argv)
-    elapsed = time.perf_counter() - t0
-    assert "Traceback" not in err, err
-    assert code == 2, (code, err)
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("gearopt: error: "), err
-    for part in parts:
-        assert part in lines[0], (part, lines[0])
-    assert out == ""
-    assert _tree(folder) == before, "something was written or changed"
-    assert elapsed < seconds, f"refused only after {elapsed:.1f} s"
-    return lines[0]
 
 
 def _edit(src, tmp_path, name, *subs):
@@ -98,11 +77,11 @@ COMMANDS = {
 
 @pytest.mark.parametrize("command", list(COMMANDS))
 @pytest.mark.parametrize("case", list(DESIGN_CASES))
-def test_a_design_file_value_pydantic_would_coerce_is_refused(gearopt_cli, tmp_path, case,
+def test_a_design_file_value_pydantic_would_coerce_isrefused(refused, tmp_path, case,
                                                                command):
     sub, parts = DESIGN_CASES[case]
     f = _edit(DESIGNS / "ref2-spur.yaml", tmp_path, "d.yaml", sub)
-    _refused(gearopt_cli, tmp_path, *COMMANDS[command](f, tmp_path), parts=["d.yaml", *parts])
+    refused(tmp_path, *COMMANDS[command](f, tmp_path), parts=["d.yaml", *parts])
 
 
 SIM = "design: ref2-spur\noperating_point: {speed_rpm: 2000, delta_p_bar: 50}\ncircuit: VT\n"
@@ -124,7 +103,7 @@ SIM = "design: ref2-spur\noperating_point: {speed_rpm: 2000, delta_p_bar: 50}\nc
                  id="steps-inf"),
 ])
 @pytest.mark.parametrize("command", ["simulate", "ripple", "map"])
-def test_a_simulation_file_value_pydantic_would_coerce_is_refused(gearopt_cli, tmp_path, text,
+def test_a_simulation_file_value_pydantic_would_coerce_isrefused(refused, tmp_path, text,
                                                                    parts, command):
     f = tmp_path / "sim.yaml"
     f.write_text(text)
@@ -132,12 +111,12 @@ def test_a_simulation_file_value_pydantic_would_coerce_is_refused(gearopt_cli, t
             "ripple": ["ripple", f, "--out", tmp_path / "r"],
             "map": ["map", f, "--speeds", "1000", "--pressures", "50", "--out", tmp_path / "m"],
             }[command]
-    _refused(gearopt_cli, tmp_path, *argv, parts=["sim.yaml", *parts])
+    refused(tmp_path, *argv, parts=["sim.yaml", *parts])
 
 
 @pytest.mark.parametrize("option, value", [("--speed-rpm", "nan"), ("--delta-p-bar", "inf")])
-def test_a_non_finite_option_is_named(gearopt_cli, tmp_path, option, value):
-    _refused(gearopt_cli, tmp_path, "simulate", "ref2-spur", option, value, "--out",
+def test_a_non_finite_option_is_named(gearopt_cli, refused, tmp_path, option, value):
+    refused(tmp_path, "simulate", "ref2-spur", option, value, "--out",
              tmp_path / "s", parts=[f"ref2-spur: {option} {value}", "is not a finite number"])
 
 
@@ -156,9 +135,9 @@ def test_a_non_finite_option_is_named(gearopt_cli, tmp_path, option, value):
     pytest.param((r"teeth: \[12, 14, 16\]", "teeth: [12, true]"),
                  ["teeth.1: true is a YAML boolean, not a number"], id="tooth-true"),
 ])
-def test_a_campaign_value_pydantic_would_coerce_is_refused(gearopt_cli, tmp_path, sub, parts):
+def test_a_campaign_value_pydantic_would_coerce_isrefused(refused, tmp_path, sub, parts):
     f = _edit(QUICKSTART, tmp_path, "c.yaml", sub)
-    _refused(gearopt_cli, tmp_path, "run", f, "--quiet", "--out", tmp_path / "runs",
+    refused(tmp_path, "run", f, "--quiet", "--out", tmp_path / "runs",
              parts=["c.yaml", *parts])
     with pytest.raises(InputError):                       # the API reads it the same way
         api.load_campaign(f)
@@ -174,16 +153,16 @@ def test_a_campaign_value_pydantic_would_coerce_is_refused(gearopt_cli, tmp_path
     pytest.param((r"^kind: section4.4$", "kinds: section4.4"),
                  ["kind: required (allowed: section4.4, figure212, polygons)"], id="no-kind"),
 ])
-def test_a_groove_layout_file_goes_through_the_same_reader(gearopt_cli, tmp_path, sub, parts):
+def test_a_groove_layout_file_goes_through_the_same_reader(gearopt_cli, refused, tmp_path, sub, parts):
     f = _edit(GROOVES / "gear1-section8.3.yaml", tmp_path, "g.yaml", sub)
-    _refused(gearopt_cli, tmp_path, "simulate", "gear1", "--grooves", f, *GEAR1_QUICK, "--out",
+    refused(tmp_path, "simulate", "gear1", "--grooves", f, *GEAR1_QUICK, "--out",
              tmp_path / "s", parts=["gear1: grooves", "g.yaml", *parts])
 
 
-def test_a_binary_groove_layout_is_not_a_text_yaml_file(gearopt_cli, tmp_path):
+def test_a_binary_groove_layout_is_not_a_text_yaml_file(gearopt_cli, refused, tmp_path):
     f = tmp_path / "g.yaml"
     f.write_bytes(bytes(range(256)))
-    _refused(gearopt_cli, tmp_path, "simulate", "gear1", "--grooves", f, *GEAR1_QUICK, "--out",
+    refused(tmp_path, "simulate", "gear1", "--grooves", f, *GEAR1_QUICK, "--out",
              tmp_path / "s", parts=["g.yaml", "not a text YAML file"])
 
 
@@ -194,24 +173,24 @@ def test_a_binary_groove_layout_is_not_a_text_yaml_file(gearopt_cli, tmp_path):
     ("map", ["map", "nosuch", "--speeds", "1000", "--pressures", "50", "--out", "{d}/m"]),
     ("simulate", ["simulate", "nosuch", "--out", "{d}/s"]),
 ])
-def test_each_command_names_itself(gearopt_cli, tmp_path, command, argv):
+def test_each_command_names_itself(gearopt_cli, refused, tmp_path, command, argv):
     argv = [a.format(d=tmp_path) for a in argv]
-    _refused(gearopt_cli, tmp_path, *argv,
+    refused(tmp_path, *argv,
              parts=[f"gearopt: error: {command}: 'nosuch' is neither a file nor a shipped design"])
 
 
-def test_ripple_names_the_option_that_set_a_bad_value(gearopt_cli, tmp_path):
-    _refused(gearopt_cli, tmp_path, "ripple", "gear1", "--speed-rpm", "-5", "--out",
+def test_ripple_names_the_option_that_set_a_bad_value(gearopt_cli, refused, tmp_path):
+    refused(tmp_path, "ripple", "gear1", "--speed-rpm", "-5", "--out",
              tmp_path / "r", parts=["gear1: --speed-rpm -5.0: operating_point.speed_rpm",
                                     "(allowed: above 0.0 .. 100000.0)"])
 
 
 @pytest.mark.parametrize("argv", [["evaluate", "{f}"], ["profile", "{f}", "--out", "{d}/p.csv"],
                                   ["simulate", "{f}", "--out", "{d}/s"]])
-def test_a_folder_given_as_a_design_is_named_a_folder(gearopt_cli, tmp_path, argv):
+def test_a_folder_given_as_a_design_is_named_a_folder(gearopt_cli, refused, tmp_path, argv):
     (tmp_path / "adir").mkdir()
     argv = [a.format(f=tmp_path / "adir", d=tmp_path) for a in argv]
-    _refused(gearopt_cli, tmp_path, *argv, parts=["adir' is a folder",
+    refused(tmp_path, *argv, parts=["adir' is a folder",
                                                   "allowed: a YAML file or a shipped design name"])
 
 
@@ -231,10 +210,10 @@ def _three_teeth(tmp_path):
     pytest.param(["profile", "{f}", "--generator", "cutting", "--out", "{d}/p.csv"],
                  id="profile-cutting"),
 ])
-def test_a_three_tooth_design_is_refused_before_any_polygon(gearopt_cli, tmp_path, argv):
+def test_a_three_tooth_design_is_refused_before_any_polygon(gearopt_cli, refused, tmp_path, argv):
     f = _three_teeth(tmp_path)
     argv = [a.format(f=f, d=tmp_path) for a in argv]
-    _refused(gearopt_cli, tmp_path, *argv,
+    refused(tmp_path, *argv,
              parts=["z3.yaml: cannot be built: tip width -0.4079 module units",
                     "allowed: tip width >= 0"], seconds=5.0)
 
@@ -276,7 +255,7 @@ REF3 = DESIGNS / "ref3.yaml"
                  ["transverse_pressure_angle_deg = 5: the involute does not reach the root arc "
                   "with 8 teeth (Eq 36; allowed: >= 11.1087)"], id="5-deg"),
 ])
-def test_a_cchgp_whose_tip_is_not_on_its_profile(gearopt_cli, tmp_path, sub, parts):
+def test_a_cchgp_whose_tip_is_not_on_its_profile(gearopt_cli, refused, tmp_path, sub, parts):
     """Ref 3's tip check: the truncated tip lies between the involute's end and R + r."""
     f = _edit(REF3, tmp_path, "c.yaml", sub)
     rec = api.evaluate_design(f)
@@ -285,7 +264,7 @@ def test_a_cchgp_whose_tip_is_not_on_its_profile(gearopt_cli, tmp_path, sub, par
     for argv in (["simulate", f, "--out", tmp_path / "s"],
                  ["geometry", f, "--out", tmp_path / "g"], ["profile", f, "--out",
                                                              tmp_path / "p.csv"]):
-        _refused(gearopt_cli, tmp_path, *argv, parts=["c.yaml: cannot be built:", *parts])
+        refused(tmp_path, *argv, parts=["c.yaml: cannot be built:", *parts])
 
 
 def test_ref3_itself_is_feasible_and_its_tip_in_range():
@@ -297,21 +276,21 @@ def test_ref3_itself_is_feasible_and_its_tip_in_range():
 
 
 @pytest.mark.parametrize("end, ok", [(10.0, False), (290.0, True), (300.0, False)])
-def test_a_casing_opening_end_is_honoured_or_refused(gearopt_cli, tmp_path, end, ok):
+def test_a_casing_opening_end_is_honoured_orrefused(refused, tmp_path, end, ok):
     """The chamber model opens the casing symmetrically: end = 360 - start (70 -> 290)."""
     f = _edit(REF3, tmp_path, "c.yaml", (r"^casing_opening_end_deg: 290.0$",
                                          f"casing_opening_end_deg: {end}"))
     if ok:
         assert api.evaluate_design(f)["feasible"] is True
         return
-    _refused(gearopt_cli, tmp_path, "evaluate", f,
+    refused(tmp_path, "evaluate", f,
              parts=[f"casing_opening_end_deg = {end:g}: the chamber model opens the casing "
                     "symmetrically", "(allowed: 360 - casing_opening_start_deg = 290, or omit it)"])
 
 
 # ---- 4. a report over a folder of another kind -----------------------------------------------
 
-def test_build_report_refuses_a_simulation_folder_and_leaves_its_report(gearopt_cli, tmp_path):
+def test_build_report_refuses_a_simulation_folder_and_leaves_its_report(gearopt_cli, refused, tmp_path):
     sim = tmp_path / "sim"
     sim.mkdir()
     (sim / "summary.json").write_text("{}")
@@ -319,19 +298,19 @@ def test_build_report_refuses_a_simulation_folder_and_leaves_its_report(gearopt_
     (sim / "report.html").write_bytes(b"<html>6.6 MB of simulation report</html>")
     for name in ("campaign.yaml", "pareto.csv", "selected.csv", "evaluations.parquet"):
         (sim / name).write_text("")           # even with a campaign's file names beside
-    before = _tree(sim)
+    before = {p: p.read_bytes() for p in sorted(sim.rglob('*')) if p.is_file()}
     with pytest.raises(InputError, match="a simulation folder, not a kinematic campaign run"):
         api.build_report(sim)
-    assert _tree(sim) == before
-    _refused(gearopt_cli, tmp_path, "report", sim,
+    assert {p: p.read_bytes() for p in sorted(sim.rglob('*')) if p.is_file()} == before
+    refused(tmp_path, "report", sim,
              parts=["sim: a simulation folder, not a kinematic campaign run",
                     "allowed: the folder of gearopt run or api.run_campaign"])
 
 
 # ---- 5. the size of an operating map ---------------------------------------------------------
 
-def test_a_map_beyond_400_points_is_refused_with_its_count_and_time(gearopt_cli, tmp_path):
-    line = _refused(gearopt_cli, tmp_path, "map", "ref2-spur", "--speeds", "1000:2000:200",
+def test_a_map_beyond_400_points_is_refused_with_its_count_and_time(gearopt_cli, refused, tmp_path):
+    line = refused(tmp_path, "map", "ref2-spur", "--speeds", "1000:2000:200",
                     "--pressures", "20:250:200", "--out", tmp_path / "m",
                     parts=["map: 40000 points (200 speeds x 200 pressures)",
                            "more than the 400 allowed", "give --max-points 40000"])
@@ -340,11 +319,11 @@ def test_a_map_beyond_400_points_is_refused_with_its_count_and_time(gearopt_cli,
     assert not (tmp_path / "m").exists()
 
 
-def test_max_points_lets_a_larger_map_past_the_limit(gearopt_cli, tmp_path):
+def test_max_points_lets_a_larger_map_past_the_limit(gearopt_cli, refused, tmp_path):
     (tmp_path / "m").mkdir()
     (tmp_path / "m" / "keep.txt").write_text("earlier\n")
     # past the size check, the next one (the folder) refuses: nothing runs
-    _refused(gearopt_cli, tmp_path, "map", "ref2-spur", "--speeds", "1000:2000:30",
+    refused(tmp_path, "map", "ref2-spur", "--speeds", "1000:2000:30",
              "--pressures", "20:250:20", "--max-points", "600", "--out", tmp_path / "m",
              parts=["map: --out", "exists and is not empty"])
 
@@ -391,7 +370,7 @@ def table(tmp_path_factory, gearopt_cli):
     pytest.param((r"^pressure_angle_drive_deg: 22.0$", "pressure_angle_drive_deg: 21.0"),
                  ["alpha_d 22 deg (table) vs 21 deg (input)"], id="pressure-angle"),
 ])
-def test_a_table_of_another_design_is_refused_naming_what_differs(gearopt_cli, tmp_path, table,
+def test_a_table_of_another_design_is_refused_naming_what_differs(gearopt_cli, refused, tmp_path, table,
                                                                    sub, parts):
     """Issue 27: a table of another addendum gave eta_v -49.75 (0.812 on the right design)."""
     f = _edit(DESIGNS / "ref2-spur.yaml", tmp_path, "d.yaml", sub)
@@ -400,13 +379,13 @@ def test_a_table_of_another_design_is_refused_naming_what_differs(gearopt_cli, t
     if "pressure_angle_drive" in sub[1]:
         f = _edit(f, tmp_path, "d.yaml", (r"^pressure_angle_coast_deg: 22.0$",
                                           "pressure_angle_coast_deg: 21.0"))
-    _refused(gearopt_cli, tmp_path, "simulate", f, "--geometry", table[0], "--out",
+    refused(tmp_path, "simulate", f, "--geometry", table[0], "--out",
              tmp_path / "s", parts=["d.yaml: geometry table: built for another input:", *parts,
                                     "rebuild it: leave the saved table out"])
 
 
-def test_a_table_of_another_centre_distance_is_refused(gearopt_cli, tmp_path, table):
-    _refused(gearopt_cli, tmp_path, "simulate", "ref2-spur", "--geometry", table[1], "--out",
+def test_a_table_of_another_centre_distance_isrefused(refused, tmp_path, table):
+    refused(tmp_path, "simulate", "ref2-spur", "--geometry", table[1], "--out",
              tmp_path / "s", parts=["center_distance 32 mm (table) vs 31.79 mm (input)"])
 
 
@@ -424,10 +403,10 @@ def _rewrite(src, dst, change):
     pytest.param(lambda d: d["shaped_by"]["design"].update(addendum=1.14187), "does not match "
                  "its SHA-256 (the file was altered)", id="altered"),
 ])
-def test_a_table_without_its_record_or_with_an_altered_one_is_refused(gearopt_cli, tmp_path,
+def test_a_table_without_its_record_or_with_an_altered_one_isrefused(refused, tmp_path,
                                                                       table, change, part):
     f = _rewrite(table[0], tmp_path / "t.npz", change)
-    _refused(gearopt_cli, tmp_path, "simulate", "ref2-spur", "--geometry", f, "--out",
+    refused(tmp_path, "simulate", "ref2-spur", "--geometry", f, "--out",
              tmp_path / "s", parts=["ref2-spur: geometry table:", part])
 
 
