@@ -55,9 +55,9 @@ from gearopt.services.simulate import (
     table_in,
     variant,
 )
-from gearopt.storage.atomic import atomic_path, new_run_dir, write_text
+from gearopt.storage.atomic import atomic_path, write_text
 from gearopt.storage.execution import executor
-from gearopt.storage.store import config_hash, flat_diff, read_json, write_json
+from gearopt.storage.store import open_run_folder, write_json
 
 #: constraint value of a failed simulation (any positive value makes it infeasible)
 FAILED = 1.0e3
@@ -286,7 +286,7 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     resolved["simulation_input"] = None
     base, points = preparations(campaign, sim)
     resolved["simulation_input"] = base.spec.model_dump(mode="json")
-    run_dir = _run_folder(campaign, resolved, out_dir, resume)
+    run_dir = open_run_folder(resolved, Path(out_dir or campaign.output), campaign.name, resume)
     t_start = time.perf_counter()
     say = (lambda s: print(s, file=sys.stderr, flush=True)) if verbose else (lambda s: None)
 
@@ -334,28 +334,6 @@ def _run(campaign, campaign_path, out_dir, n_jobs, verbose, resume, map_tasks):
     write_json(run_dir / "meta.json", info)
     go.write_drawing(run_dir, base, setup.space, setup.layout0, front, picks)
     write_text(run_dir / "report.html", build_groove_report(run_dir))
-    return run_dir
-
-
-def _run_folder(campaign, resolved, out_dir, resume):
-    """The run folder: ``resume`` checked to hold this campaign, or a new one with its
-    ``config.json`` and ``campaign.yaml``."""
-    digest = config_hash(resolved)
-    if resume is not None:
-        run_dir = Path(resume)
-        cfg = run_dir / "config.json"
-        if not cfg.is_file():
-            raise InputError(f"resume: {run_dir} is not a groove campaign run (no config.json)")
-        old = read_json(cfg)
-        if old.get("hash") != digest:
-            diff = flat_diff(old.get("resolved", {}), json.loads(json.dumps(resolved)))
-            raise InputError(f"resume: {run_dir} holds another campaign ({'; '.join(diff[:3])})")
-        return run_dir
-    run_dir = new_run_dir(Path(out_dir or campaign.output), campaign.name)
-    write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
-    import yaml
-
-    write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
     return run_dir
 
 

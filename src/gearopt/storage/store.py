@@ -215,5 +215,6 @@ def open_run_folder(resolved, parent, name, resume=None):
                 if k not in _NOT_RESULT_KEYS}
         new = {k: v for k, v in resolved.items() if k not in _NOT_RESULT_KEYS}
         diff = "; ".join(flat_diff(keep, new)) or "(the hash differs)"
-        raise InputError(f"--resume {run_dir}: the campaign differs from the run's: {diff}")
+        raise InputError(f"--resume {run_dir}: the folder holds another campaign (this one "
+                         f"differs in {diff})")
     return run_dir
