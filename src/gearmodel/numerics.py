@@ -1,10 +1,10 @@
-"""Small numerical helpers shared by every stage: angle wrapping and bisection."""
+"""Small numerical helpers shared by every stage: angle wrapping, bisection and bracketed Newton."""
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["wrap_angle", "bisect"]
+__all__ = ["wrap_angle", "bisect", "newton_bisect"]
 
 #: bisection steps at the most (every root stops earlier, at machine precision)
 BISECT_STEPS = 200
@@ -69,3 +69,45 @@ def bisect(f, lo, hi, steps=BISECT_STEPS):
         lo, flo = np.where(same, mid, lo), np.where(same, fm, flo)
         hi = np.where(active & ~zero & ~same, mid, hi)
     return 0.5 * (lo + hi)
+
+
+def newton_bisect(f, df, lo, hi, steps=BISECT_STEPS):
+    """Root of ``f`` in the brackets ``[lo, hi]`` by Newton steps kept inside the bracket.
+
+    Parameters
+    ----------
+    f, df : callable
+        ``f(t)`` and its derivative, called with arrays of the brackets' shape; ``f`` is
+        monotone in each bracket with ``f(lo) <= 0 <= f(hi)``.
+    lo, hi : ndarray
+        Brackets, one root each.
+    steps : int
+        Iterations at the most.
+
+    Returns
+    -------
+    ndarray
+        The roots. Each iteration shrinks the bracket by the sign of ``f`` at the iterate; a
+        Newton step that leaves the bracket (a flat ``df`` at a branch end) is replaced by the
+        bracket's mid point, so the iteration converges whenever bisection does, and
+        quadratically near a simple root. It stops where the Newton step is below four ulps of
+        the bracket's ends, the bracket is exhausted or ``f`` is exactly zero: the same root as :func:`bisect` to machine
+        precision in a few iterations instead of about fifty.
+    """
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    x = 0.5 * (lo + hi)
+    done = np.zeros(x.shape, dtype=bool)
+    for _ in range(steps):
+        fx = np.asarray(f(x), dtype=float)
+        lo = np.where(fx < 0.0, x, lo)
+        hi = np.where(fx > 0.0, x, hi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = fx / np.asarray(df(x), dtype=float)
+        ulp = np.spacing(np.maximum(np.abs(lo), np.abs(hi)))
+        done = done | (fx == 0.0) | (np.abs(step) <= 4.0 * ulp) | (hi - lo <= 2.0 * ulp)
+        nx = x - step
+        nx = np.where((nx > lo) & (nx < hi), nx, 0.5 * (lo + hi))     # nan steps fail too
+        x = np.where(done, x, nx)
+        if done.all():
+            break
+    return x

@@ -37,11 +37,10 @@ class CosineDesign(BaseModel):
         if b > hi:
             reasons.append(f"beta {b:g} above the singularity bound {hi:.6g} (Eq 49): the tooth "
                            "tip has a cusp")
-        q = float(cosine.mean_flow(z, b))
+        q, ptp, of1 = (float(v) for v in cosine.flow_summary(z, b))
         out = {
             "family": "cosine", "teeth": z, "beta": b, "beta_min": lo, "beta_max": hi,
-            "of1": float(cosine.non_uniformity(z, b)), "mean_flow": q,
-            "peak_to_peak": float(cosine.flow_peak_to_peak(z, b)),
+            "of1": of1, "mean_flow": q, "peak_to_peak": ptp,
             "tip_radius": float(cosine.tip_radius(z, b)),
             "root_radius": float(cosine.root_radius(z, b)),
             "equivalent_pressure_angle_deg": math.degrees(float(cosine.equivalent_pressure_angle(b))),

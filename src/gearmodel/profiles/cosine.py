@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gearmodel.numerics import bisect
+from gearmodel.numerics import bisect, newton_bisect
 
 # --------------------------------------------------------------------------------------------
 # rack, meshing curve and generated profile (Eqs 42-47, 52)
@@ -406,8 +406,15 @@ def _contacts_from_phase(beta, phase):
     y = np.broadcast_to(y, shape)
     inside = (y >= glo) & (y <= ghi)
     sign = np.where(np.broadcast_to(gc > ga, shape), 1.0, -1.0)
-    root = bisect(lambda t: sign * (g(t) - y), np.broadcast_to(a, shape), np.broadcast_to(c, shape))
-    return np.where(inside, root, np.nan)
+    # roots only where the branch reaches the phase (the others are nan)
+    sign, y = sign[inside], y[inside]
+    b2i = np.broadcast_to(b2, shape)[inside]
+    root = newton_bisect(lambda t: sign * (t + 2.0 * b2i * np.sin(2.0 * t) - y),
+                         lambda t: sign * (1.0 + 4.0 * b2i * np.cos(2.0 * t)),
+                         np.broadcast_to(a, shape)[inside], np.broadcast_to(c, shape)[inside])
+    out = np.full(shape, np.nan)
+    out[inside] = root
+    return out
 
 
 def contact_parameters(teeth, beta, angle):
@@ -495,26 +502,36 @@ def flow_over_pitch(teeth, beta, n=720):
     return phase / z[..., None], (ra * ra - rp * rp)[..., None] - u * u
 
 
-def mean_flow(teeth, beta, n=720):
-    """Mean of :func:`flow_over_pitch` over the pitch, ``Q_mean/(m^2 b omega)``.
+def flow_summary(teeth, beta, n=720):
+    """Mean, peak-to-peak and non-uniformity of :func:`flow_over_pitch` from one flow curve.
 
-    The samples are equally spaced over one period, so their mean is the periodic
-    trapezoidal rule; with ``n`` a multiple of 4 the kinks of ``u`` are nodes and the error is
-    ``O(n^-2)`` (below 1e-6 relative at ``n = 720``).
+    Returns
+    -------
+    mean, peak_to_peak, non_uniformity : ndarray, shape S
+        ``Q_mean/(m^2 b omega)``, ``delta/(m^2 b omega)`` (Figure 207) and ``OF = delta/Q_mean``
+        [-] (Eq 308). The samples are equally spaced over one period, so their mean is the
+        periodic trapezoidal rule; with ``n`` a multiple of 4 the kinks of ``u`` are nodes and
+        the error is ``O(n^-2)`` (below 1e-6 relative at ``n = 720``).
     """
-    return flow_over_pitch(teeth, beta, n)[1].mean(axis=-1)
+    q = flow_over_pitch(teeth, beta, n)[1]
+    mean, ptp = q.mean(axis=-1), q.max(axis=-1) - q.min(axis=-1)
+    return mean, ptp, ptp / mean
+
+
+def mean_flow(teeth, beta, n=720):
+    """Mean of :func:`flow_over_pitch` over the pitch, ``Q_mean/(m^2 b omega)`` (see
+    :func:`flow_summary`)."""
+    return flow_summary(teeth, beta, n)[0]
 
 
 def flow_peak_to_peak(teeth, beta, n=720):
     """Peak-to-peak flow ``delta/(m^2 b omega)`` on the angle grid (Figure 207)."""
-    q = flow_over_pitch(teeth, beta, n)[1]
-    return q.max(axis=-1) - q.min(axis=-1)
+    return flow_summary(teeth, beta, n)[1]
 
 
 def non_uniformity(teeth, beta, n=720):
     """Flow non-uniformity ``OF = delta/Q_mean`` [-] (Eq 308) on the angle grid."""
-    q = flow_over_pitch(teeth, beta, n)[1]
-    return (q.max(axis=-1) - q.min(axis=-1)) / q.mean(axis=-1)
+    return flow_summary(teeth, beta, n)[2]
 
 
 def handover_parameter(beta):

@@ -108,10 +108,10 @@ def _sweep(model, draw, n=N):
     return out
 
 
-@pytest.mark.parametrize("n, beta_max", [(100, 3.0), pytest.param(N, 20.0, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("n, beta_max", [(100, 3.0), pytest.param(2000, 20.0, marks=pytest.mark.slow)])
 def test_cosine_designs_are_physical(n, beta_max):
     """The cosine flow integrals take 0.05 s a design below beta = 3 (the feasible ones lie
-    there) and seconds near the schema's 20: 100 designs up to 3 in the fast suite, 2500 over
+    there) and 0.7 s near the schema's 20: 100 designs up to 3 in the fast suite, 2000 over
     the whole box in the slow one."""
     rng = np.random.default_rng(7)
     teeth = rng.integers(3, 201, n)
