@@ -77,7 +77,6 @@ from gearopt.services.opmap import run_map
 from gearopt.services.ripple import run_ripple, write_ripple_folder
 from gearopt.services.simulate import (
     apply_overrides,
-    check_out,
     prepare_input,
     read_input,
     run_warnings,
@@ -86,7 +85,7 @@ from gearopt.services.simulate import (
     write_folder,
 )
 from gearopt.services.verify import verify_run
-from gearopt.storage.atomic import write_text
+from gearopt.storage.atomic import check_out, write_text
 
 __all__ = [
     "N_JOBS",

@@ -515,4 +515,4 @@ def load_run(folder: PathLike) -> RunResult:
     path = Path(folder)
     if not path.is_dir():
         raise InputError(f"{path}: no such run folder")
-    return _RESULTS[_kind(path)](path)
+    return _RESULTS[_kind(path)](path.absolute())     # a colon in a relative name is no URI

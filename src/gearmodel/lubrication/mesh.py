@@ -23,7 +23,6 @@ import dataclasses
 
 import numpy as np
 import shapely
-from scipy.spatial import Delaunay
 
 from gearmodel.errors import InputError
 
@@ -171,6 +170,8 @@ def face_mesh(outline, bore_radius, triangles=MESH_SIZES["medium"]):
     if nb_in:
         segs.append(nb_out + np.column_stack([np.arange(nb_in), np.roll(np.arange(nb_in), -1)]))
     segs = np.vstack(segs)
+    from scipy.spatial import Delaunay     # here: half a second of every command's start-up
+
     for _ in range(6):
         pts = np.vstack([outer, inner, lattice])
         tri = Delaunay(pts).simplices

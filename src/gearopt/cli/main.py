@@ -37,21 +37,39 @@ class _Version(argparse.Action):
         parser.exit()
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser with a one-line error: what was wrong and where the options are
+    listed (argparse prints its whole usage block first; the sub-commands inherit this)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (the options: {self.prog} --help)\n")
+
+
 def build_parser():
     """The argparse parser of every ``gearopt`` command."""
-    p = argparse.ArgumentParser(prog="gearopt", description="External gear pump design and optimisation")
+    p = _Parser(prog="gearopt", description="External gear pump design and optimisation")
     p.add_argument("--version", action=_Version)
     sub = p.add_subparsers(dest="command", required=True,
                            help="the command; gearopt COMMAND --help describes its options")
     for name in COMMANDS:
         importlib.import_module(f"gearopt.cli.{name}").add_parser(sub)
+    p.set_defaults(commands=sub.choices)
     return p
+
+
+def parse(argv=None):
+    """The parsed ``argv``; an unknown option is refused by its command's parser, so that
+    the one-line error points at ``gearopt COMMAND --help``."""
+    args, extra = build_parser().parse_known_args(argv)
+    if extra:
+        args.commands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
+    return args
 
 
 def main(argv=None):
     """Run ``gearopt`` with ``argv`` (default: ``sys.argv[1:]``); returns the exit status."""
     try:
-        args = build_parser().parse_args(argv)
+        args = parse(argv)
         status = args.func(args)
         sys.stdout.flush()                  # a closed pipe fails here, not at the exit
         return status

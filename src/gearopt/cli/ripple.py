@@ -13,7 +13,6 @@ Into a new (or empty) folder, every file written atomically: ``summary.json`` (e
 
 from __future__ import annotations
 
-from gearopt.errors import InputError
 
 
 def add_parser(subparsers):
@@ -53,11 +52,12 @@ def run(args):
     from gearmodel.data.validation import json_ready
     from gearopt.cli.summary import emit, ripple_lines, warn
     from gearopt.services.ripple import run_ripple, write_ripple_folder
-    from gearopt.services.simulate import check_out, grid_note, prepare_input
+    from gearopt.services.simulate import grid_note, prepare_input
+    from gearopt.storage.atomic import check_out
+    from gearopt.storage.execution import check_n_jobs
 
     out = check_out(args.out, "ripple")
-    if args.n_jobs < 1:
-        raise InputError(f"ripple: --n-jobs {args.n_jobs}: allowed >= 1")
+    check_n_jobs(args.n_jobs, "ripple: --n-jobs: ")
     values = {"speed_rpm": args.speed_rpm, "delta_p_bar": args.delta_p_bar,
               "circuit": args.circuit, "grooves": args.grooves, "steps": args.steps}
     prep = prepare_input(args.design, values, "ripple")

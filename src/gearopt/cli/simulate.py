@@ -208,7 +208,6 @@ def run(args):
     from gearopt.cli.summary import emit, simulate_lines, warn
     from gearopt.inputs.simulation_si import resolved_dict
     from gearopt.services.simulate import (
-        check_out,
         checked_table,
         grid_note,
         run_warnings,
@@ -216,6 +215,7 @@ def run(args):
         summary_record,
         write_folder,
     )
+    from gearopt.storage.atomic import check_out
     from gearopt.storage.execution import check_n_jobs, processes
 
     out = check_out(args.out)

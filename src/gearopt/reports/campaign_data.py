@@ -75,6 +75,7 @@ def _bool(series):
 
 
 def load_run(run_dir):
+    run_dir = Path(run_dir).absolute()        # a colon in a relative name is no URI
     notes = []
     campaign = _read_campaign(run_dir, notes)
     ev = _read_table(run_dir / "evaluations.parquet", notes, pd.read_parquet)

@@ -386,7 +386,7 @@ def rebuild_report(folder):
     ``history.csv``; returns the path."""
     import pandas as pd
 
-    folder = Path(folder)
+    folder = Path(folder).absolute()      # a colon in a relative name is no URI
     frame = pd.read_parquet(folder / "timeseries.parquet")
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     history = pd.read_csv(folder / "history.csv").to_dict("records")

@@ -13,7 +13,6 @@ import dataclasses
 
 import json
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -46,7 +45,7 @@ from gearopt.reports.geometry import chamber_snapshots, geometry_page
 from gearopt.inputs.limits import MAX_STEPS
 from gearopt.inputs.simulation import MIN_STEPS
 from gearopt.inputs.table_record import cchgp_design_record, involute_design_record, stamp
-from gearopt.storage.atomic import atomic_path, check_writable, write_text
+from gearopt.storage.atomic import atomic_path, check_out, write_text
 from gearopt.storage.execution import check_n_jobs, processes
 
 
@@ -159,11 +158,7 @@ def run_geometry(design, out, steps=1000, center_distance_mm=None, casing_radius
     and (involute pumps) ``geometry.html``. Bad input raises :class:`InputError` before any
     work is done.
     """
-    out = Path(out)
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise InputError(f"geometry: --out '{out}' exists and is not empty (earlier results are "
-                         "never overwritten)")
-    check_writable(out, "geometry: --out", folder=True)
+    out = check_out(out, "geometry")
     if steps < MIN_STEPS:
         raise InputError(f"geometry: --steps {steps} is too small (allowed: >= {MIN_STEPS})")
     if steps > MAX_STEPS:

@@ -25,13 +25,12 @@ from gearopt.errors import InputError
 from gearopt.inputs.limits import MAX_MAP_POINTS, SECONDS_PER_REVOLUTION
 from gearopt.reports.opmap import build_map_report
 from gearopt.services.simulate import (
-    check_out,
     run_errors,
     simulate_prepared,
     table_in,
     variant,
 )
-from gearopt.storage.atomic import atomic_path, write_text
+from gearopt.storage.atomic import atomic_path, check_out, write_text
 from gearopt.storage.execution import check_n_jobs, check_scheduler, executor, processes
 from gearopt.storage.progress import clock
 

@@ -60,6 +60,7 @@ from gearopt.services.ripple_circuit import (
 )
 from gearopt.services.simulate import build_table, groove_openings
 from gearopt.storage.atomic import atomic_path, write_text
+from gearopt.storage.execution import check_n_jobs, processes
 
 #: harmonics of the pitch frequency reported (orders N, 2N, ... per revolution)
 HARMONICS = 12
@@ -446,6 +447,7 @@ def run_ripple(prep, validate=False, impedance=False, s2_form="orifice", out=Non
     alone runs the chamber model at :func:`quick_steps`; ``validate`` and ``impedance`` build
     the simulator's table once and use it for the model and every run.
     """
+    n_jobs = processes(check_n_jobs(n_jobs, "ripple: --n-jobs: "))
     if prep.family != "involute":
         raise InputError(f"ripple: {prep.design_name} is a CCHGP design; the ripple-source "
                          "model is built for involute pumps (a CCHGP tooth space is two DCs "

@@ -41,7 +41,7 @@ from gearopt.inputs.simulation_si import first_line, load_table, prepare, to_si
 from gearopt.inputs.table_record import check_table, stamp
 from gearopt.reports.mechanics import casing_views
 from gearopt.reports.simulation import build_report
-from gearopt.storage.atomic import atomic_path, check_writable, write_text
+from gearopt.storage.atomic import atomic_path, check_out, write_text
 from gearopt.storage.execution import check_n_jobs, processes
 
 
@@ -178,17 +178,6 @@ def apply_overrides(data, values):
         if isinstance(solver, dict) and "min_revolutions" not in solver and mx < 3:
             solver["min_revolutions"] = max(int(mx), 1)
     return out
-
-
-def check_out(out, command="simulate"):
-    """``Path(out)``: a new (or empty) folder that can be written, checked before any work so
-    that a long run never ends unable to keep its results; ``command`` names the command in
-    the message (``simulate``, ``map``, ``ripple``)."""
-    out = Path(out)
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise InputError(f"{command}: --out '{out}' exists and is not empty (earlier results are "
-                         "never overwritten)")
-    return check_writable(out, f"{command}: --out", folder=True)
 
 
 # ----------------------------------------------------------------------------------------

@@ -62,7 +62,7 @@ PICK_COLUMNS = ("teeth", "x", "ha", "hb", "alpha_d_deg", "rho_d")
 def load_picks(run_dir, front=False):
     """``(family, designs)``: the selected designs (``selected.csv``) or the global front
     (``pareto.csv`` rows with ``front == global``) of a kinematic run, user variables."""
-    run_dir = Path(run_dir)
+    run_dir = Path(run_dir).absolute()
     camp = run_dir / "campaign.yaml"
     if not camp.is_file():
         raise InputError(f"verify: {run_dir}: no campaign.yaml (not a gearopt run folder)")
@@ -196,7 +196,7 @@ def verify_run(run_dir, ops, front=False, sizing=None, steps=None, max_revolutio
     rebuilds ``run_dir/report.html``. ``grooves``: the layout made for each design
     (``section4.4-overlap``, ``section4.4`` or ``none``), recorded in the ``grooves`` column.
     Returns the frame."""
-    run_dir = Path(run_dir)
+    run_dir = Path(run_dir).absolute()
     check_n_jobs(n_jobs, "verify: --n-jobs: ")
     out = Path(out) if out is not None else run_dir / "verified.csv"
     if out.exists():

@@ -12,8 +12,11 @@ from gearopt.errors import InputError
 
 @contextlib.contextmanager
 def atomic_path(path):
-    """Yield a temporary path beside ``path``; on success it replaces ``path`` atomically."""
-    path = Path(path)
+    """Yield a temporary path beside ``path``; on success it replaces ``path`` atomically.
+
+    The temporary path is absolute: a relative folder whose name holds a colon
+    (``--out tcp:/host``) would otherwise read as a URI to pyarrow's Parquet writer."""
+    path = Path(path).absolute()
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
@@ -67,11 +70,22 @@ def check_writable(path, what, folder=False):
     return path
 
 
+def check_out(out, command="simulate"):
+    """``Path(out)``, absolute: a new (or empty) output folder that can be written, checked
+    before any work so that a long run never ends unable to keep its results; ``command``
+    names the command in the message (``simulate``, ``map``, ``ripple``, ``geometry``)."""
+    out = Path(out)
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise InputError(f"{command}: --out '{out}' exists and is not empty (earlier results are "
+                         "never overwritten)")
+    return check_writable(out, f"{command}: --out", folder=True).absolute()
+
+
 def new_run_dir(parent, name):
     """Create and return a fresh folder ``parent/name-YYYYmmdd-HHMMSS[-k]``; never reuses one."""
     import time
 
-    parent = Path(parent)
+    parent = Path(parent).absolute()     # a name with a colon is no URI to pyarrow
     parent.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     for k in range(1000):

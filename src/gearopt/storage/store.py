@@ -205,7 +205,7 @@ def open_run_folder(resolved, parent, name, resume=None):
         write_text(run_dir / "campaign.yaml", yaml.safe_dump(resolved, sort_keys=False))
         write_json(run_dir / "config.json", {"hash": digest, "resolved": resolved})
         return run_dir
-    run_dir = Path(resume)
+    run_dir = Path(resume).absolute()
     cfg = run_dir / "config.json"
     if not cfg.is_file():
         raise InputError(f"--resume {run_dir}: not a run folder (config.json missing)")

@@ -233,3 +233,35 @@ def test_csv_symmetric_family_consistency(tmp_path, row):
 
 def test_n_jobs_zero_is_an_input_error(tmp_path):
     assert "n_jobs" in _message(tmp_path, _campaign(n_jobs=0))
+
+
+@pytest.mark.parametrize("argv, part", [
+    (["simulate", "ref2-spur", "--steps", "x", "--out", "o"], "argument --steps: invalid int"),
+    (["simulate", "ref2-spur", "--bogus", "--out", "o"], "unrecognized arguments: --bogus"),
+    (["map", "ref2-spur", "--speeds", "1500"], "required: --pressures"),
+    (["no-such-command"], "invalid choice: 'no-such-command'"),
+])
+def test_a_usage_error_is_one_line_that_points_at_the_command_help(argv, part, tmp_path,
+                                                                   monkeypatch, capsys):
+    """argparse's own errors (a bad type, an unknown option, a missing one) are one line too,
+    naming the command whose ``--help`` lists its options, not the usage block."""
+    from gearopt.cli.main import main
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    out, err = capsys.readouterr()
+    assert stop.value.code == 2 and out == ""
+    (line,) = err.splitlines()
+    command = argv[0] if argv[0] != "no-such-command" else ""
+    assert line.startswith(f"gearopt {command}".strip() + ": error: ") and part in line, line
+    assert line.endswith(f"(the options: {('gearopt ' + command).strip()} --help)"), line
+    assert not any(tmp_path.iterdir())
+
+
+def test_a_usage_error_prints_one_line(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "gearopt", "simulate", "ref2-spur", "--bogus",
+                          "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    assert out.returncode == 2 and out.stdout == ""
+    assert out.stderr.splitlines() == ["gearopt simulate: error: unrecognized arguments: --bogus "
+                                       "(the options: gearopt simulate --help)"]
