@@ -192,7 +192,5 @@ def _pump_summary(run_dir, seconds):
         table.add_column(label)
     for _, r in sel.iterrows():
         table.add_row(*[("-" if pd.isna(r.get(k)) else fmt.format(r[k])) for k, _, fmt in cols])
-    _show(table)
-    split = ", ".join(f"{k} {v:.0f} s" for k, v in meta["stages"].items())
-    print(f"stages: {split}", file=sys.stderr)
+    _show(table)                       # the stage split is the campaign's last progress line
     print(run_dir)

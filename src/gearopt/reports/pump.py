@@ -339,12 +339,27 @@ def _changed(run):
               f"{'is' if n == 1 else 'are'} not among the {len(kin)} kinematic picks. Tip width "
               f"w_tip/m of the kinematic picks: {tw_k}; of the final picks: {tw_p}"
               + (f" (stage 1's tip-width bound: {', '.join(num(b, 3) for b in bound)})"
-                 if len(bound) else "") + ". The table sets each kinematic pick beside the "
-              "final picks: what the simulator found under the load and why a kinematic pick "
-              "was or was not kept.")
+                 if len(bound) else "") + "." + _score_sentence(res) + " The table sets each "
+              "kinematic pick beside the final picks: what the simulator found under the load "
+              "and why a kinematic pick was or was not kept.")
     heads, rows = comparison_rows(run)
     return _section("picks-changed", "From the kinematic picks to the final picks",
                     text + table(heads, rows, "changed-table", left=(0, len(heads) - 1)), 3)
+
+
+def _score_sentence(res):
+    """The final picks against the kinematic picks on the MCDM score of the simulated
+    objectives (one normalisation for all, lower is better; all at the displacement)."""
+    final = [v for v in res.get("score_picks") or [] if v is not None]
+    kin = [v for v in res.get("score_kinematic_picks") or [] if v is not None]
+    if not final or not kin:
+        return ""
+    worse = sum(v > max(final) for v in kin)
+    return (" On the weighted simulated objectives (the MCDM score, lower is better, every "
+            "design at the displacement) the final picks score "
+            f"{', '.join(num(v, 3) for v in final)} and the kinematic picks "
+            f"{num(min(kin), 3)} to {num(max(kin), 3)}: {worse} of {len(kin)} kinematic picks "
+            "score worse than every final pick.")
 
 
 # ----------------------------------------------------------------------------------------

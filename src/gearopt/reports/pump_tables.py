@@ -356,12 +356,15 @@ def status_rows(run):
 
 def comparison_rows(run):
     """``(headers, rows)``: each kinematic pick beside the final picks on tip width, tip land,
-    contact ratio, OF1 and the simulated η_v and ripple, with why it was (not) kept."""
+    contact ratio, OF1, the simulated η_v, leakage and ripple and the MCDM score of the
+    simulated objectives (the same normalisation for all: a kinematic pick's higher score is
+    what it loses against the final picks at equal displacement), with why it was (not)
+    kept."""
     ev = run.evaluations
     picks = {k: p.label for k, p in zip(run.result("picks").get("picks") or [], run.picks)}
     heads = ["design", "z", "tip width w_tip/m", "tip land [mm]", "contact ratio",
-             "OF1 [%]", "lowest η_v over the duty points [%]", "flow ripple RMS [L/min]",
-             "status", "outcome"]
+             "OF1 [%]", "lowest η_v over the duty points [%]", "leakage: weighted 1 − η_v [%]",
+             "flow ripple RMS [L/min]", "MCDM score (lower is better)", "status", "outcome"]
     if ev.empty or "key" not in ev.columns:
         return heads, []
     eta = _worst(ev, "volumetric_efficiency", "min")
@@ -379,6 +382,6 @@ def comparison_rows(run):
                          num(r.get("tip_land_mm"), 3), num(r.get("contact_ratio"), 3),
                          num(r.get("of1"), 3, 100.0),
                          num(eta[idx] if eta is not None else None, 3, 100.0),
-                         num(r.get("flow_ripple_rms_lpm"), 3), esc(r.get("status")),
-                         esc(outcome)])
+                         num(r.get("leakage"), 3, 100.0), num(r.get("flow_ripple_rms_lpm"), 3),
+                         num(r.get("score"), 3), esc(r.get("status")), esc(outcome)])
     return heads, rows

@@ -162,6 +162,23 @@ def test_the_picks_link_their_drawings_and_the_stage_table_counts(page, run_dir)
     assert "rank_correlation_of1_ripple" in page
 
 
+def test_the_kinematic_and_final_picks_compare_on_the_simulated_score(page, run_dir):
+    """Must show 3: each kinematic pick beside the final picks with its MCDM score of the
+    simulated objectives, the numbers of the picks stage's result."""
+    res = json.loads((run_dir / "stages.json").read_text())["picks"]["result"]
+    rows = Tables(page).tables["changed-table"]
+    col = rows[0].index("MCDM score (lower is better)")
+    shown = {r[0].split()[-1].strip("()"): r[col] for r in rows[1:]}
+    for key, score in zip(res["kinematic_picks"] + res["picks"],
+                          res["score_kinematic_picks"] + res["score_picks"]):
+        if score is None:
+            continue
+        cell = shown[key]
+        assert number(cell) == pytest.approx(score, rel=2e-3), (key, cell, score)
+    if res["score_picks"] and res["score_kinematic_picks"]:
+        assert "score worse than every final pick" in page
+
+
 def _copy(run_dir, dest):
     shutil.copytree(run_dir, dest, ignore=BULK)
     return dest
