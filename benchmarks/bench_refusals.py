@@ -12,6 +12,12 @@ wall times, the exit status, the error line, and the slowest case against ``--li
 A case fails the run (exit status 1) when it does not end with status 2 and one
 ``gearopt...: error:`` line, when it leaves anything in its scratch folder, or when it is
 slower than ``--limit``.
+
+Measured on the development machine (2 cores, load average 1.3, ``--repeats 2``): all 26
+cases refused in one line, the slowest ``map --scheduler bogus`` 1.54 s and ``map`` of
+40,000 points 1.52 s (the simulation inputs' imports: about 0.9 s of each), ``simulate``
+refusals 1.1-1.2 s, ``run`` refusals 0.4 s (the campaign's checks before its modules load),
+``evaluate`` and ``profile`` 0.3-0.4 s.
 """
 
 from __future__ import annotations

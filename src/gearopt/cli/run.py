@@ -46,10 +46,13 @@ def add_parser(subparsers):
 
 def cmd_run(args):
     """Run ``gearopt run``; returns the exit status (0)."""
-    from gearopt.campaign.runner import run_campaign
+    from gearopt.campaign.checks import check_output, run_jobs
     from gearopt.inputs.campaign import load_campaign
 
     campaign = load_campaign(args.campaign)
+    run_jobs(campaign, args.n_jobs)         # refused before the campaign's modules load
+    if args.resume is None:
+        check_output(campaign, args.out)
     t0 = time.perf_counter()
     if getattr(campaign, "problem", None) == "grooves":
         from gearopt.campaign.grooves import run_groove_campaign
@@ -66,6 +69,8 @@ def cmd_run(args):
                                     resume=args.resume)
         summary = _pump_summary
     else:
+        from gearopt.campaign.runner import run_campaign
+
         run_dir = run_campaign(campaign, out_dir=args.out, n_jobs=args.n_jobs,
                                verbose=not args.quiet, resume=args.resume)
         summary = _summary
