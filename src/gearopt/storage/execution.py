@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import warnings
 
 from joblib import Parallel, delayed, parallel_config
 
@@ -92,5 +93,11 @@ def executor(execution, n_jobs):
     if n_jobs == 1:
         yield lambda fn, tasks: (fn(*t) for t in tasks)
         return
+    # loky recycles a worker whose memory grew by more than 300 MB since it started (a
+    # simulation worker holds chamber tables of that size) and reports the recycling it chose
+    # and handled with a generic "worker stopped" warning: noise in a campaign's log
+    # (joblib/joblib#869 and #883; loky#641 gives it its own message)
+    warnings.filterwarnings("ignore", category=UserWarning,
+                            message="A worker stopped while some jobs were given to the executor")
     yield lambda fn, tasks: Parallel(n_jobs=n_jobs, backend="loky", return_as="generator")(
         delayed(fn)(*t) for t in tasks)

@@ -50,3 +50,22 @@ def test_a_bad_number_of_processes_is_refused_before_any_worker_starts(n_jobs):
     with pytest.raises(InputError, match="allowed a positive number of processes, or -1"):
         with executor(None, n_jobs):
             pass
+
+
+def test_a_recycled_loky_worker_is_not_reported_as_a_stopped_one():
+    """loky recycles a worker grown past 300 MB (a simulation worker with its tables) and
+    warns "A worker stopped while some jobs were given to the executor" for it; the campaign
+    logs leave that out, and only that."""
+    import warnings
+
+    from gearopt.storage.execution import executor
+
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        with executor(None, 2) as run:
+            assert list(run(pow, [(2, 3), (3, 2)])) == [8, 9]
+            warnings.warn("A worker stopped while some jobs were given to the executor. This "
+                          "can be caused by a too short worker timeout or by a memory leak.",
+                          UserWarning)
+            warnings.warn("another warning", UserWarning)
+    assert [str(w.message) for w in seen] == ["another warning"]
