@@ -157,3 +157,50 @@ def tiny_pump(tmp_path_factory, gearopt_cli):
     assert code == 0, err
     (folder,) = [p for p in (root / "runs").iterdir() if p.is_dir()]
     return TINY_PUMP, folder
+
+
+class GrooveSurrogate:
+    """Closed-form stand-in for :func:`gearopt.services.grooves.simulate_point` in a groove
+    campaign, counting its calls: the "ripple" is the distance of the delivery groove's mean
+    opening from a target, the "peak pressure" grows as the opening shrinks; ``fail_after``
+    calls it raises ``KeyboardInterrupt`` (a killed run), every ``fail_every``-th a
+    ``SolverError`` (a failed simulation)."""
+
+    def __init__(self, fail_after=None, fail_every=None):
+        self.calls = 0
+        self.fail_after = fail_after
+        self.fail_every = fail_every
+
+    def __call__(self, prep, table, openings, initial_state=None):
+        self.calls += 1
+        if self.fail_after is not None and self.calls > self.fail_after:
+            raise KeyboardInterrupt("killed")
+        hg = openings["HG1"].mean() * 1e6            # mm^2
+        lg = openings["LG1"].mean() * 1e6
+        if self.fail_every and self.calls > 1 and self.calls % self.fail_every == 0:
+            from gearmodel.errors import SolverError
+
+            raise SolverError("surrogate: integration failed")
+        m = {"volumetric_efficiency": 0.9 - 1e-3 * abs(hg - lg),
+             "flow_ripple_rms_lpm": 1.0 + abs(hg - 1.0),
+             "max_chamber_pressure_bar": 300.0 / (0.2 + hg),
+             "min_chamber_pressure_bar": 0.2, "mean_outlet_flow_lpm": 50.0,
+             "flow_ripple_p2p_lpm": 5.0, "pressure_ripple_p2p_bar": 1.0,
+             "mean_delivery_pressure_bar": 201.0, "max_gas_volume_fraction": 0.1,
+             "mass_balance_error": 0.0, "revolutions": 2, "periodic": True,
+             "shaft_torque_Nm": None}
+        n = len(table.phi)
+        import types
+
+        import numpy as np
+
+        res = types.SimpleNamespace(
+            final_state=np.full(3, 1e5), phi=np.asarray(table.phi), outlet_flow=np.ones(n),
+            pressures={"V1": np.ones((n, 14)) * 1e5})
+        return m, res
+
+
+@pytest.fixture(scope="session")
+def groove_surrogate():
+    """The class :class:`GrooveSurrogate` (the groove campaign tests build their own)."""
+    return GrooveSurrogate

@@ -21,8 +21,9 @@ def test_newton_bisect_on_flat_ends_and_exact_zeros():
     the cosine rack's monotone branches: the Newton steps leave the bracket and bisection
     takes over), a root on the mid point, and a root at an end."""
     lo, hi = np.array([0.0]), np.array([np.pi])
-    r = newton_bisect(lambda t: 1.0 - np.cos(t), np.sin, lo, hi)     # f = f' = 0 at t = 0
-    assert 0.0 <= r[0] < 1e-7 and r[0] == pytest.approx(bisect(lambda t: 1.0 - np.cos(t), lo, hi)[0], abs=1e-7)
+    flat = lambda t: 1.0 - np.cos(t)       # noqa: E731  f = f' = 0 at t = 0
+    r = newton_bisect(flat, np.sin, lo, hi)
+    assert 0.0 <= r[0] < 1e-7 and r[0] == pytest.approx(bisect(flat, lo, hi)[0], abs=1e-7)
     ident = (lambda t: t), (lambda t: np.ones_like(t))
     assert newton_bisect(*ident, np.array([-1.0]), np.array([1.0]))[0] == 0.0
     assert 0.0 <= newton_bisect(*ident, np.array([0.0]), np.array([2.0]))[0] < 1e-15

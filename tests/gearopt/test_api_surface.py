@@ -7,7 +7,6 @@ from __future__ import annotations
 import inspect
 import json
 import pydoc
-import types
 import typing
 from pathlib import Path
 
@@ -114,32 +113,11 @@ def test_load_run_of_ripple_and_map_folders(tmp_path):
     assert grid.inputs["geometry"]["steps"] == 110
 
 
-class _Surrogate:
-    """A closed form of the simulator for a groove campaign (see
-    tests/gearopt/campaign/test_groove_campaign.py): cheap, deterministic."""
-
-    def __call__(self, prep, table, openings, initial_state=None):
-        hg = openings["HG1"].mean() * 1e6
-        lg = openings["LG1"].mean() * 1e6
-        m = {"volumetric_efficiency": 0.9 - 1e-3 * abs(hg - lg),
-             "flow_ripple_rms_lpm": 1.0 + abs(hg - 1.0),
-             "max_chamber_pressure_bar": 300.0 / (0.2 + hg),
-             "min_chamber_pressure_bar": 0.2, "mean_outlet_flow_lpm": 50.0,
-             "flow_ripple_p2p_lpm": 5.0, "pressure_ripple_p2p_bar": 1.0,
-             "mean_delivery_pressure_bar": 201.0, "max_gas_volume_fraction": 0.1,
-             "mass_balance_error": 0.0, "revolutions": 2, "periodic": True,
-             "shaft_torque_Nm": None}
-        n = len(table.phi)
-        res = types.SimpleNamespace(final_state=np.full(3, 1e5), phi=np.asarray(table.phi),
-                                    outlet_flow=np.ones(n),
-                                    pressures={"V1": np.ones((n, 14)) * 1e5})
-        return m, res
-
-
-def test_run_campaign_runs_a_groove_campaign_file_and_load_run_reads_it(tmp_path, monkeypatch):
+def test_run_campaign_runs_a_groove_campaign_file_and_load_run_reads_it(tmp_path, monkeypatch,
+                                                                      groove_surrogate):
     import gearopt.services.grooves as sg
 
-    monkeypatch.setattr(sg, "simulate_point", _Surrogate())
+    monkeypatch.setattr(sg, "simulate_point", groove_surrogate())
     (tmp_path / "sim.yaml").write_text(yaml.safe_dump({
         "name": "g1", "design": "gear1", "circuit": "VT", "grooves": "gear1-section8.3",
         "operating_point": {"speed_rpm": 2000, "delta_p_bar": 200},

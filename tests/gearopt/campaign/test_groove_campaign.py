@@ -2,8 +2,8 @@
 
 The simulator costs about a minute per candidate, so these tests replace
 :func:`gearopt.services.grooves.simulate_point` (in process, ``n_jobs = 1``) by a closed form
-of the openings: the "ripple" is the distance of the delivery groove's mean opening from a
-target and the "peak pressure" grows as the opening shrinks. What is tested is the campaign
+of the openings (the ``groove_surrogate`` fixture of tests/conftest.py): the "ripple" is the
+distance of the delivery groove's mean opening from a target and the "peak pressure" grows as the opening shrinks. What is tested is the campaign
 around it: every candidate logged, a design never simulated twice, a crash resumed without
 re-running a finished simulation and to the same selection, a failed simulation infeasible
 with its reason, the baseline beside the result. The real simulator runs in the shipped
@@ -13,7 +13,6 @@ campaigns (the README's numbers) and in the slow Dask test.
 from __future__ import annotations
 
 import json
-import types
 
 import numpy as np
 import pandas as pd
@@ -31,39 +30,6 @@ SIM = {"name": "g1", "design": "gear1",
 CAMPAIGN = {"name": "g1", "problem": "grooves", "simulation": "sim.yaml",
             "search": {"initial": 5, "pop_size": 4, "generations": 2},
             "final": {"count": 2}, "seed": 3, "n_jobs": 1}
-
-
-class Surrogate:
-    """Closed-form stand-in for the simulator, counting its calls."""
-
-    def __init__(self, fail_after=None, fail_every=None):
-        self.calls = 0
-        self.fail_after = fail_after
-        self.fail_every = fail_every
-
-    def __call__(self, prep, table, openings, initial_state=None):
-        self.calls += 1
-        if self.fail_after is not None and self.calls > self.fail_after:
-            raise KeyboardInterrupt("killed")
-        hg = openings["HG1"].mean() * 1e6            # mm^2
-        lg = openings["LG1"].mean() * 1e6
-        if self.fail_every and self.calls > 1 and self.calls % self.fail_every == 0:
-            from gearmodel.errors import SolverError
-
-            raise SolverError("surrogate: integration failed")
-        m = {"volumetric_efficiency": 0.9 - 1e-3 * abs(hg - lg),
-             "flow_ripple_rms_lpm": 1.0 + abs(hg - 1.0),
-             "max_chamber_pressure_bar": 300.0 / (0.2 + hg),
-             "min_chamber_pressure_bar": 0.2, "mean_outlet_flow_lpm": 50.0,
-             "flow_ripple_p2p_lpm": 5.0, "pressure_ripple_p2p_bar": 1.0,
-             "mean_delivery_pressure_bar": 201.0, "max_gas_volume_fraction": 0.1,
-             "mass_balance_error": 0.0, "revolutions": 2, "periodic": True,
-             "shaft_torque_Nm": None}
-        n = len(table.phi)
-        res = types.SimpleNamespace(
-            final_state=np.full(3, 1e5), phi=np.asarray(table.phi), outlet_flow=np.ones(n),
-            pressures={"V1": np.ones((n, 14)) * 1e5})
-        return m, res
 
 
 @pytest.fixture
@@ -87,10 +53,10 @@ def _run(monkeypatch, path, surrogate, **kw):
 
 
 @pytest.fixture
-def reference(files, monkeypatch):
+def reference(files, monkeypatch, groove_surrogate):
     tmp, write = files
     f = write()
-    s = Surrogate()
+    s = groove_surrogate()
     run = _run(monkeypatch, f, s, out_dir=tmp / "ref")
     return run, s
 
@@ -119,16 +85,16 @@ def test_every_candidate_is_logged_once_with_the_baseline_beside(reference):
 
 
 def test_killed_run_resumes_without_rerunning_and_selects_the_same(files, reference,
-                                                                   monkeypatch):
+                                                                   monkeypatch, groove_surrogate):
     tmp, write = files
     run0, s0 = reference
     f = write()
     with pytest.raises(KeyboardInterrupt):
-        _run(monkeypatch, f, Surrogate(fail_after=6), out_dir=tmp / "killed")
+        _run(monkeypatch, f, groove_surrogate(fail_after=6), out_dir=tmp / "killed")
     run = next((tmp / "killed").iterdir())
     cached = len(list((run / "cache").glob("*.json")))
     assert cached == 5 and not (run / "selected.csv").exists()   # the baseline + 5 finished
-    s = Surrogate()
+    s = groove_surrogate()
     again = _run(monkeypatch, f, s, resume=run)
     assert again == run
     # nothing finished is simulated again: the resumed run does what the killed one left
@@ -141,10 +107,10 @@ def test_killed_run_resumes_without_rerunning_and_selects_the_same(files, refere
     pd.testing.assert_frame_equal(ev_a, ev_b)
 
 
-def test_failed_simulation_is_infeasible_with_its_reason(files, monkeypatch):
+def test_failed_simulation_is_infeasible_with_its_reason(files, monkeypatch, groove_surrogate):
     tmp, write = files
     f = write(search={"initial": 12, "pop_size": 4, "generations": 0})
-    run = _run(monkeypatch, f, Surrogate(fail_every=3), out_dir=tmp / "fail")
+    run = _run(monkeypatch, f, groove_surrogate(fail_every=3), out_dir=tmp / "fail")
     ev = pd.read_parquet(run / "evaluations.parquet")
     failed = ev[ev["status"] == "failed"]
     assert len(failed) and failed["reason"].str.contains("integration failed").all()
@@ -152,10 +118,10 @@ def test_failed_simulation_is_infeasible_with_its_reason(files, monkeypatch):
     assert not failed["feasible"].any() and failed["flow_ripple_rms_lpm"].isna().all()
 
 
-def test_notch_campaign_seeds_the_baseline_with_notches(files, monkeypatch):
+def test_notch_campaign_seeds_the_baseline_with_notches(files, monkeypatch, groove_surrogate):
     tmp, write = files
     f = write(variables={"notch": True}, search={"initial": 2, "pop_size": 4, "generations": 0})
-    run = _run(monkeypatch, f, Surrogate(), out_dir=tmp / "notch")
+    run = _run(monkeypatch, f, groove_surrogate(), out_dir=tmp / "notch")
     ev = pd.read_parquet(run / "evaluations.parquet")
     # the baseline, two Section 4.4 layouts, the baseline with three notches, two Sobol points
     assert len(ev) == 8
@@ -219,12 +185,12 @@ def test_dask_scheduler_apart_matches_loky_with_the_simulator(tmp_path, dask_apa
 
 
 def test_gearopt_run_prints_the_selection_beside_the_baseline(files, monkeypatch, gearopt_cli,
-                                                             chromium):
+                                                             chromium, groove_surrogate):
     import gearopt.services.grooves as sg
 
     tmp, write = files
     f = write(search={"initial": 3, "pop_size": 2, "generations": 1}, output=str(tmp / "cli"))
-    monkeypatch.setattr(sg, "simulate_point", Surrogate())
+    monkeypatch.setattr(sg, "simulate_point", groove_surrogate())
     code, out, err = gearopt_cli("run", f, "--quiet")
     assert code == 0, err
     run = next((tmp / "cli").iterdir())

@@ -15,6 +15,12 @@ def folder_tree(folder):
             for p in sorted(Path(folder).rglob("*"))}
 
 
+@pytest.fixture(scope="session")
+def tree():
+    """:func:`folder_tree`, for the modules that compare a folder before and after."""
+    return folder_tree
+
+
 @pytest.fixture
 def refused(gearopt_cli, request):
     """``refused(folder, *argv, parts=(), seconds=None)``: run ``gearopt *argv`` and check

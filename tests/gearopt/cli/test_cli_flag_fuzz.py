@@ -33,8 +33,6 @@ from hypothesis import strategies as st
 
 from gearopt.cli.main import build_parser, main
 
-from .conftest import folder_tree
-
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("cli-flag-fuzz")]
 
 CI = bool(os.environ.get("CI"))
@@ -63,7 +61,7 @@ class Hang(Exception):
 
 
 @pytest.fixture(scope="module")
-def world(tmp_path_factory, repo_root):
+def world(tmp_path_factory, repo_root, tree):
     """The fixture folder every example may name: files to read, folders to refuse, a
     geometry table, a tiny campaign and its run folder, and a counter for fresh outputs.
     The examples run in a temporary working folder: a relative ``--out 0`` or a dropped
@@ -92,7 +90,7 @@ def world(tmp_path_factory, repo_root):
                      "1", "--quiet"]) == 0, quiet.getvalue()
     (run,) = [p for p in (fix / "runs").iterdir() if p.is_dir()]
     yield {"root": root, "fix": fix, "run": run, "counter": itertools.count(),
-           "geometry": fix / "geo" / "geometry.npz"}
+           "geometry": fix / "geo" / "geometry.npz", "tree": tree}
     os.chdir(home)
 
 
@@ -198,7 +196,7 @@ def _run(argv):
 
 
 def _check(w, argv):
-    before = folder_tree(w["fix"])
+    before = w["tree"](w["fix"])
     code, out, err = _run(argv)
     lines = [line for line in err.splitlines() if line.strip()]
     assert "Traceback" not in err and "Traceback" not in out, (argv, err)
@@ -207,7 +205,7 @@ def _check(w, argv):
         assert len(lines) == 1, (argv, err)
         assert lines[0].startswith("gearopt") and ": error: " in lines[0], (argv, err)
         assert out == "", (argv, out[:200])
-        assert folder_tree(w["fix"]) == before, (argv, "the refusal wrote or changed a file")
+        assert w["tree"](w["fix"]) == before, (argv, "the refusal wrote or changed a file")
     elif code == 1:
         assert lines and lines[-1].startswith("gearopt: failed: "), (argv, err)
     if code != 0:
