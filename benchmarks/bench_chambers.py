@@ -24,27 +24,39 @@ two tables of the arrays the golden-file test compares
 (``tests/gearmodel/chambers/test_golden_table.py``: phi, variable volumes, kinematic flow,
 displacement, volumes, openings), relative to each array's largest value.
 
-Measured on the development machine (2 cores shared with other jobs), ``--repeat 4`` at load
-1.6-1.9: ``baseline ae308ce^ 6.80 s, this tree 1.35 s, ratio 5.02x (best of 4; processor time
-6.65 s against 1.33 s, 4.99x); largest difference 1.7e-10 of the array's largest value
-(opening_LV1)`` and, the next run, 7.57 s against 1.44 s, 5.26x (processor time 7.07 s against
-1.30 s, 5.44x). At load 4-6 the tree's builds stretch more than the baseline's: 4.1x-4.9x wall.
-The 1.7e-10 are the located changes of neighbour of the openings (bisected to 6e-10 module
-units, a last step that rounding turns the other way) where a DC's openings are taken from its
-half-turn partner; the golden-file tolerance is 1e-9. Where the tree's time goes (processor
-time, the best of 3 in one process, load 2-4, 1.2-1.35 s): the deformed DCs clipped to the
-domain (GEOS overlays, about 240 chambers) 0.33-0.4 s, the step overlays and Figure 57
-openings 0.29-0.35 s (of it the variable parts' overlays 0.07 s), the sectors' leftover pieces
-0.12-0.14 s (GEOS), the force groups 0.12-0.15 s, the rest of the window (segments, rings, the
-Rule 2 walk) 0.05-0.07 s, the Rule 2 bisection 0.07-0.09 s, ``ChamberGeometry.from_pair``
-0.07-0.08 s (the interlocking phase of ``gearmodel.profiles.outline.mesh_phase``), the fixed
-port areas 0.035 s.
+Measured on the development machine (2 cores shared with other jobs, load 2-5 throughout),
+``--repeat 3``, after the second round of issue 29, nine runs: the best ``baseline ae308ce^
+5.49 s, this tree 0.93 s, ratio 5.94x (best of 3; processor time 5.28 s against 0.84 s,
+6.30x); largest difference 1.7e-10 of the array's largest value (opening_LV1)`` at load
+4.2-4.9, the others 4.3x-5.8x wall and 4.6x-6.1x processor time. The tree's own processor time
+ran from 0.84 s to 1.27 s as the other jobs came and went (the baseline's 5.3-6.5 s): its
+one-second builds stretch more than the baseline's six-second ones (the caches the two cores
+share, presumably). The round leaves every array of the saved
+table (``GeometryTable.save``: volumes, openings, variable areas, outlines, force groups, ...)
+bit for bit as it was; the 1.7e-10 are the located changes of neighbour of the openings
+(bisected to 6e-10 module units, a last step that rounding turns the other way) where a DC's
+openings are taken from its half-turn partner; the golden-file tolerance is 1e-9.
+Where the tree's time goes (processor time, the best of 5 in one process, load 3-4, 0.89 s):
+the deformed DCs clipped to the domain 0.26 s (about 240 chambers; nearly all of it the GEOS
+difference with the gears, 1.1 ms a chamber, which falls back to GEOS's snapping noder: its
+hairline parts count in the openings, so the overlay stays as it is), the step overlays and
+Figure 57 openings 0.225 s, the sectors' leftover pieces 0.10 s (GEOS), the rest of the window
+(segments, rings, the Rule 2 walk) 0.085 s, the force groups 0.064 s, the Rule 2 bisection
+0.061 s (of it the clipping 0.042 s), ``ChamberGeometry.from_pair`` 0.029 s (the interlocking
+phase, all scan phases in one overlay), the fixed port areas 0.020 s. The gain of the round:
+the outlines that are clipped to a rectangle (the chambers' clipping, the sectors' other gear,
+the lens of the port areas and of the drive-contact lag) are placed with only the vertices the
+clip needs (:func:`gearmodel.chambers.polylines.placed_near_rect`, the same clipped polygons),
+the interlocking phase scans and bisects in vectorized overlays, and the per-step sums of the
+openings and force groups, the edges of the undeformed DCs and the force groups' DC outlines
+are built in fewer, larger array operations.
 
-The last session's figures, for comparison: ``baseline ae308ce^ 7.38 s, this tree 2.72 s,
-ratio 2.71x`` (load 6.5-7.5). Before ae308ce the same table took 8.4 s in a fresh process and
-8.0 s warm on a quieter machine (``chamber_areas`` 7.3 s of it: 3.0 s evaluating every window
-phase, 3.5 s overlaying the variable areas and openings step by step, 0.6 s bisecting the Rule 2
-switches).
+The first round (ae308ce): ``baseline ae308ce^ 6.80 s, this tree 1.35 s, ratio 5.02x``
+(processor time 6.65 s against 1.33 s, 4.99x, load 1.6-1.9; 4.1x-4.9x wall at load 4-6). The
+session before it: ``baseline ae308ce^ 7.38 s, this tree 2.72 s, ratio 2.71x`` (load 6.5-7.5).
+Before ae308ce the same table took 8.4 s in a fresh process and 8.0 s warm on a quieter machine
+(``chamber_areas`` 7.3 s of it: 3.0 s evaluating every window phase, 3.5 s overlaying the
+variable areas and openings step by step, 0.6 s bisecting the Rule 2 switches).
 """
 import argparse
 import os

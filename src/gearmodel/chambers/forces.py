@@ -78,6 +78,7 @@ from gearmodel.chambers.interfaces import (
     cchgp_control_labels,
     control_labels,
     edge_labels,
+    label_sums,
     outline_edges,
 )
 from gearmodel.chambers.symmetry import half_turn_shift, half_turn_steps
@@ -219,9 +220,7 @@ def transverse_groups(result, max_edge=0.02):
     out = np.empty((base.size, 2, C, 7))
     for gi, angle in enumerate((-phi_b, phi_b + g.phase + np.pi)):
         # the gear-frame sums per control area, turned with the gear
-        sums = np.array([[np.bincount(lab, weights=w, minlength=C) for w in moments]
-                         for lab in labels[:, gi]])                          # (n, 8, C)
-        out[:, gi] = _turned_groups(np.swapaxes(sums, 1, 2), angle)
+        out[:, gi] = _turned_groups(label_sums(labels[:, gi], moments, C), angle)
     if shift is not None:
         out = _half_turn_groups(out, canonical, partner, pairs, z)
     if n_b < n:

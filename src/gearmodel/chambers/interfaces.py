@@ -10,11 +10,13 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from numba import njit
 
 from gearmodel.chambers.openings import PROBE
 from gearmodel.chambers.probes import locate, polygon_index
 
-__all__ = ["OutlineEdges", "cchgp_control_labels", "control_labels", "edge_labels", "outline_edges"]
+__all__ = ["OutlineEdges", "cchgp_control_labels", "control_labels", "edge_labels", "label_sums",
+           "outline_edges"]
 
 
 def control_labels(teeth):
@@ -167,19 +169,22 @@ def _probes(g, edges, phi):
     ``(n, E, 2)`` and whether they lie in the other gear's addendum disc ``(n, E)``."""
     out = []
     centres = (np.zeros(2), np.array([g.center_distance, 0.0]))
+    # the probes in the gear frame, placed as the gear (the same points to rounding)
+    d = edges.p1 - edges.p0
+    length = np.hypot(d[:, 0], d[:, 1])
+    local = (0.5 * (edges.p0 + edges.p1)
+             + PROBE * np.column_stack([-d[:, 1], d[:, 0]]) / length[:, None])
     for gi, place in enumerate((g.gear1, g.gear2)):
-        X0, X1 = place(phi, edges.p0), place(phi, edges.p1)
-        d = X1 - X0
-        length = np.hypot(d[..., 0], d[..., 1])
-        q = 0.5 * (X0 + X1) + PROBE * np.stack([-d[..., 1], d[..., 0]], axis=-1) / length[..., None]
+        q = place(phi, local)
         other = centres[1 - gi]
         out.append((q, np.hypot(q[..., 0] - other[0], q[..., 1] - other[1]) < g.outer_radius))
     return out
 
 
-def _step_labels(result, edges, i, probes=None):
+def _step_labels(result, edges, i, probes=None, areas=None):
     """Control index of every outline edge of both gears at step ``i``: ``(2, E)``
-    (``probes``: :func:`_probes` at that step, computed when not given)."""
+    (``probes``: :func:`_probes` at that step, ``areas``: its :func:`_dc_areas`, computed
+    when not given)."""
     g = result.geometry
     z, a, ra = g.teeth, g.center_distance, g.outer_radius
     IN, OUT = 2 * z, 2 * z + 1
@@ -188,7 +193,7 @@ def _step_labels(result, edges, i, probes=None):
     deformed = np.concatenate([result.deformed1[i], result.deformed2[i]])
     # undeformed first, deformed last (later wins: a deformed DC over a sliver)
     order = np.concatenate([np.nonzero(~deformed)[0], np.nonzero(deformed)[0]])
-    areas = _dc_areas(result, psi)
+    areas = _dc_areas(result, psi[None])[0] if areas is None else areas
     index = polygon_index([areas[j] for j in order])
     labels = np.empty((2, edges.size), dtype=int)
     if probes is None:
@@ -228,27 +233,24 @@ def _step_labels(result, edges, i, probes=None):
 
 def _dc_areas(result, psi):
     """The DC outlines of :meth:`gearmodel.chambers.results.ChamberResult.dc_polygons` of
-    gear 1 and then gear 2 at the pair phases ``psi`` (N,): the deformed ones as polygons
-    (made valid where their rings are not), the undeformed ones as the vertices of their
-    placed sector (the same ring)."""
+    gear 1 and then gear 2 at the pair phases ``psi`` (S, N) of ``S`` steps: per step a list,
+    the deformed ones as polygons (made valid where their rings are not), the undeformed
+    ones as the vertices of their placed sector (the same ring)."""
     g = result.geometry
-    out = []
-    for which in (1, 2):
-        row = np.empty(psi.size, dtype=object)
+    rows = np.empty((2,) + psi.shape, dtype=object)
+    for w, which in enumerate((1, 2)):
         deformed = result.deformed_at(which, psi)
-        und = np.nonzero(~deformed)[0]
+        und = np.nonzero(~deformed)
         ring = (g.gear1 if which == 1 else g.gear2)(psi[und], g.undeformed_coords())
-        for j, k in enumerate(und):
-            row[k] = ring[j]
-        ids = np.nonzero(deformed)[0]
-        if ids.size:
-            polys = result.dc_polygons(which, psi[ids])
+        for j, (s, k) in enumerate(zip(*und)):
+            rows[w, s, k] = ring[j]
+        if deformed.any():
+            polys = result.dc_polygons(which, psi[deformed])
             bad = ~shapely.is_valid(polys)
             if bad.any():
                 polys[bad] = shapely.make_valid(polys[bad])
-            row[ids] = polys
-        out += list(row)
-    return out
+            rows[w][deformed] = polys
+    return [list(rows[0, s]) + list(rows[1, s]) for s in range(psi.shape[0])]
 
 
 def edge_labels(result, edges=None, steps=None, max_edge=0.02):
@@ -280,8 +282,47 @@ def edge_labels(result, edges=None, steps=None, max_edge=0.02):
     chunk = max(1, 32768 // max(edges.size, 1))            # probes placed a few steps at a time
     for s0 in range(0, len(steps), chunk):
         blk = steps[s0:s0 + chunk]
-        pr = _probes(result.geometry, edges, np.asarray(result.phi, dtype=float)[blk])
+        phi = np.asarray(result.phi, dtype=float)[blk]
+        pr = _probes(result.geometry, edges, phi)
+        z = result.geometry.teeth
+        areas = _dc_areas(result, phi[:, None] + (2.0 * np.pi * np.arange(z) / z)[None, :])
         for j, i in enumerate(blk):
             out[s0 + j] = _step_labels(result, edges, int(i),
-                                       [(q[j], inside[j]) for q, inside in pr])
+                                       [(q[j], inside[j]) for q, inside in pr], areas[j])
     return out, edges
+
+
+def label_sums(labels, values, size):
+    """Sums of edge values over the edges of each control area, step by step.
+
+    Parameters
+    ----------
+    labels : ndarray of int (n, E)
+        Control index ``0 .. size - 1`` of every outline edge at each of ``n`` steps
+        (:func:`edge_labels`).
+    values : ndarray (K, E)
+        ``K`` values per edge (any unit).
+    size : int
+        Number of control areas.
+
+    Returns
+    -------
+    ndarray (n, size, K)
+        The sums, each taken in the edges' order: the numbers of
+        ``np.bincount(labels[i], weights=values[k], minlength=size)``.
+    """
+    return _label_sums(np.ascontiguousarray(labels, dtype=np.int64),
+                       np.ascontiguousarray(values, dtype=float), int(size))
+
+
+@njit(cache=True, error_model="numpy")
+def _label_sums(labels, values, size):
+    """:func:`label_sums` as a compiled loop."""
+    n, e = labels.shape
+    out = np.zeros((n, size, values.shape[0]))
+    for i in range(n):
+        for j in range(e):
+            lab = labels[i, j]
+            for k in range(values.shape[0]):
+                out[i, lab, k] += values[k, j]
+    return out

@@ -186,19 +186,25 @@ def _dc_edges(g, arr, walls, placed, own):
     psi = np.array([where[j][1] for j in rest], dtype=float)
     ang = np.where(which == 1, -psi, psi + g.phase + np.pi)
     c, sn = np.cos(ang)[:, None], np.sin(ang)[:, None]
-
-    def turn(v):                                    # (K, E, 2): each template edge turned
-        return np.stack([c * v[:, 0] - sn * v[:, 1], sn * v[:, 0] + c * v[:, 1]], axis=-1)
-
-    p0 = turn(t.p0)
-    p0[..., 0] += np.where(which == 1, 0.0, g.center_distance)[:, None]
-    n_t, rings = len(t.p0), int(t.ring.max()) + 1
-    ring0 = (int(e.ring.max()) + 1 if len(e.ring) else 0) + rings * np.arange(rest.size)
-    placed_e = _Edges(p0.reshape(-1, 2), turn(t.d).reshape(-1, 2), np.tile(t.length, rest.size),
-                      np.repeat(rest, n_t), (ring0[:, None] + t.ring[None]).ravel(),
-                      turn(t.u).reshape(-1, 2), turn(t.nrm).reshape(-1, 2))
-    e = _Edges(*(np.concatenate(pair) for pair in zip(e, placed_e)))
-    return e, np.concatenate([wall, np.tile(t_wall, rest.size)])
+    # the built edges, then each template edge turned (and moved) as its DC's gear, written
+    # in place: (K, E, 2) blocks after the built ones
+    nb, n_t, k = len(e.p0), len(t.p0), rest.size
+    vec = {}
+    for name in ("p0", "d", "u", "nrm"):
+        v, out = getattr(t, name), np.empty((nb + k * n_t, 2))
+        out[:nb] = getattr(e, name)
+        tail = out[nb:].reshape(k, n_t, 2)
+        np.subtract(c * v[:, 0], sn * v[:, 1], out=tail[..., 0])
+        np.add(sn * v[:, 0], c * v[:, 1], out=tail[..., 1])
+        vec[name] = out
+    vec["p0"][nb:].reshape(k, n_t, 2)[..., 0] += np.where(which == 1, 0.0,
+                                                          g.center_distance)[:, None]
+    ring0 = (int(e.ring.max()) + 1 if len(e.ring) else 0) + (int(t.ring.max()) + 1) * np.arange(k)
+    e = _Edges(vec["p0"], vec["d"], np.concatenate([e.length, np.tile(t.length, k)]),
+               np.concatenate([e.owner, np.repeat(rest, n_t)]),
+               np.concatenate([e.ring, (ring0[:, None] + t.ring[None]).ravel()]),
+               vec["u"], vec["nrm"])
+    return e, np.concatenate([wall, np.tile(t_wall, k)])
 
 
 def _outline_walls(arr, e, walls):
@@ -215,11 +221,15 @@ def _outline_walls(arr, e, walls):
     wall = np.zeros(len(e.p0), dtype=bool)
     if walls is None:
         return wall
+    # the edges of each DC: consecutive (the rings come DC by DC), else found one by one
+    ordered = bool(np.all(e.owner[1:] >= e.owner[:-1]))
+    lo = np.searchsorted(e.owner, np.arange(len(walls)), side="left")
+    hi = np.searchsorted(e.owner, np.arange(len(walls)), side="right")
     for j, runs in enumerate(walls):
         if not runs:
             continue
         xy = shapely.get_coordinates(arr[j])
-        own = np.nonzero(e.owner == j)[0]
+        own = np.arange(lo[j], hi[j]) if ordered else np.nonzero(e.owner == j)[0]
         if not own.size or not np.array_equal(e.p0[own[0]], xy[0]):
             continue
         px, py = e.p0[own, 0], e.p0[own, 1]
@@ -420,7 +430,11 @@ def _opening_sums(labels, z, owner, code, length, own):
     fg = np.array([index.get((k, 3 - w), -99) for k, w in labels], dtype=int)
     cl = np.array([index.get(((k - 1) % z, 2) if w == 1 else ((k + 1) % z, 1), -99)
                    for k, w in labels], dtype=int)
-    sums = np.column_stack([np.bincount(owner, weights=np.where(hit, length, 0.0), minlength=n)
-                            for hit in (code == -2, code == -3, code == fg[owner],
-                                        code == cl[owner])])
+    # one sum per DC and kind (the kinds exclude each other: a port code is negative, the FG
+    # and CL partners are two different DCs), in the edges' order as four bincounts would add
+    kind = np.select([code == -2, code == -3, code == fg[owner], code == cl[owner]],
+                     [0, 1, 2, 3], -1)
+    hit = kind >= 0
+    sums = np.bincount(4 * owner[hit] + kind[hit], weights=length[hit],
+                       minlength=4 * n).reshape(n, 4)
     return dict(zip([labels[j] for j in own], map(tuple, sums[own].tolist())))

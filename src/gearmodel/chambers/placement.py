@@ -87,6 +87,7 @@ from gearmodel.chambers.polylines import (
     drop_overlap_lobes,
     line_locate,
     nearest_points,
+    placed_near_rect,
     segment_leaves_discs,
 )
 from gearmodel.chambers.probes import outline_index
@@ -338,15 +339,23 @@ class ChamberGeometry:
         pitch = 2.0 * np.pi / z
         psi = np.arange(n_psi) * pitch / n_psi
         rect = (a - ra - 1e-6, -ra, ra + 1e-6, ra)
-        G1 = shapely.clip_by_rect(shapely.polygons(self.gear1(psi)), *rect)
+        rects = np.tile(rect, (n_psi, 1))
+
+        def lens(which, phase):
+            # the gear placed as gear1 / gear2 at ``phase``, clipped to the lens box (only
+            # the vertices the clip needs: the same clipped polygons, placed_near_rect)
+            t = -phase if which == 1 else phase + self.phase + np.pi
+            return shapely.clip_by_rect(placed_near_rect(
+                self.ring, np.cos(t), np.sin(t), 0.0 if which == 1 else a, rects), *rect)
+
+        G1 = lens(1, psi)
         lo = np.full(n_psi, 0.5 * pitch)     # overlapping lag (teeth on teeth)
         hi = np.zeros(n_psi)                # free lag (mid of the free interval)
-        if np.any(shapely.intersects(G1, shapely.clip_by_rect(
-                shapely.polygons(self.gear2(psi)), *rect))):
+        if np.any(shapely.intersects(G1, lens(2, psi))):
             return 0.0, 0.0                 # no free interval (dual flank or interference)
         for _ in range(n_iter):
             mid = 0.5 * (lo + hi)
-            G2 = shapely.clip_by_rect(shapely.polygons(self.gear2(psi - mid)), *rect)
+            G2 = lens(2, psi - mid)
             hit = shapely.intersects(G1, G2)
             lo = np.where(hit, mid, lo)
             hi = np.where(hit, hi, mid)
@@ -402,7 +411,7 @@ class ChamberGeometry:
             return self.outline_index.placed(-float(psi))
         return self.outline_index.placed(float(psi) + self.phase + np.pi, self.center_distance)
 
-    @property
+    @cached_property
     def undeformed_area(self):
         """Area of the undeformed DC (module units squared)."""
         return float(shapely.area(Polygon(self.undeformed_coords())))
@@ -420,6 +429,20 @@ class ChamberGeometry:
         coast tip corner of tooth 1, closed by the addendum arc (Figure 45). Placed with
         :meth:`gear1` it is DC1 of pair 0, with :meth:`gear2` DC2 of pair 0.
         """
+        if n_arc == 120:
+            return self._undeformed_ring
+        return self._undeformed_ring_of(n_arc)
+
+    @cached_property
+    def _undeformed_ring(self):
+        """:meth:`undeformed_coords` at its default arc resolution (computed once; read
+        only)."""
+        ring = self._undeformed_ring_of(120)
+        ring.flags.writeable = False
+        return ring
+
+    def _undeformed_ring_of(self, n_arc):
+        """:meth:`undeformed_coords` with ``n_arc`` points on the addendum arc."""
         nt = self.tooth_points
         d_tip, c_tip = self.drive[0], nt + self.coast[1]
         body = self.ring[d_tip:c_tip + 1]

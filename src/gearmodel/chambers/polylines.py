@@ -1,6 +1,8 @@
 """Polygon and polyline helpers of the chamber placement (:mod:`gearmodel.chambers.placement`):
 the nearest points of many polyline pairs at once, the segments of a gear outline that leave
-both addendum discs, and the faces of a deformed chamber that lie inside both gears.
+both addendum discs, the faces of a deformed chamber that lie inside both gears, and placed
+outlines cut down to the vertices that their clips to a rectangle need
+(:func:`placed_near_rect`).
 
 Lengths in module units, as in the placement.
 """
@@ -13,7 +15,8 @@ from numba import njit
 from shapely.geometry import Polygon
 
 __all__ = ["clip_outlines", "clip_to_domain", "cut_outline", "drop_overlap_lobes", "fits_wedge",
-           "line_locate", "nearest_points", "offset_ring", "segment_leaves_discs"]
+           "line_locate", "nearest_points", "offset_ring", "placed_near_rect",
+           "segment_leaves_discs"]
 
 
 #: segments per block of the coarse pass of :func:`nearest_points`
@@ -306,8 +309,9 @@ def clip_to_domain(g, dcs, turns, rows, outlines):
     of the outlines inside each chamber's bounding box.
 
     Where that box lies at the teeth near the mesh (:func:`fits_wedge`), the outlines are
-    placed cut down to those teeth (:func:`cut_outline`): the clipped parts are the same,
-    vertex for vertex.
+    placed cut down to those teeth (:func:`cut_outline`), and each with only the vertices its
+    clip to the box needs (:func:`placed_near_rect`): the clipped parts are the same, vertex
+    for vertex.
     """
     bb = shapely.bounds(dcs)
     bb[:, :2] -= 1e-3
@@ -318,9 +322,83 @@ def clip_to_domain(g, dcs, turns, rows, outlines):
         near = np.zeros(len(rows), dtype=bool) if cut is None else fits_wedge(
             bb, c[rows], s[rows], 0.0 if which == 1 else g.center_distance, cut[1])
         polys = np.empty(len(rows), dtype=object)
+        x0 = 0.0 if which == 1 else float(g.center_distance)
         for sel, pts in ((near, None if cut is None else cut[0]), (~near, ring)):
             if sel.any():
-                polys[sel] = shapely.polygons(g.placed(turns, which, rows[sel], pts))
+                polys[sel] = placed_near_rect(pts, c[rows[sel]], s[rows[sel]], x0, bb[sel])
         clip[q] = [shapely.clip_by_rect(poly, *b) for poly, b in zip(polys, bb)]
     return shapely.difference(shapely.intersection(dcs, shapely.union(clip[0], clip[1])),
                               shapely.union(clip[2], clip[3]))
+
+
+def placed_near_rect(ring, c, s, x0, rects):
+    """Polygons of a gear-frame ring placed per row, each with only the vertices that
+    ``shapely.clip_by_rect`` to its rectangle needs (:func:`_near_rect`): the clipped
+    polygons are those of the whole placed ring, vertex for vertex, at a fraction of the
+    vertices.
+
+    Parameters
+    ----------
+    ring : ndarray (K, 2)
+        Closed ring in the gear frame [module units], the first point not repeated.
+    c, s : ndarray (M,)
+        Cosine and sine of the rotation of each row about the gear centre.
+    x0 : float
+        The gear centre ``(x0, 0)`` [module units]: the coordinates are those of
+        :meth:`ChamberGeometry.placed <gearmodel.chambers.placement.ChamberGeometry.placed>`
+        (``c x - s y + x0, s x + c y``; no addition for ``x0 = 0``).
+    rects : ndarray (M, 4)
+        The rectangle of each row (xmin, ymin, xmax, ymax) [module units].
+
+    Returns
+    -------
+    ndarray of object (M,)
+        Polygons.
+    """
+    pts = np.ascontiguousarray(ring, dtype=float)
+    xy, cnt = _near_rect(pts, np.ascontiguousarray(c, dtype=float),
+                         np.ascontiguousarray(s, dtype=float), float(x0),
+                         np.ascontiguousarray(rects, dtype=float), x0 != 0.0)
+    index = np.repeat(np.arange(len(cnt)), cnt)
+    return shapely.polygons(shapely.linearrings(xy, indices=index))
+
+
+@njit(cache=True, error_model="numpy")
+def _near_rect(ring, c, s, x0, rects, shifted):
+    """The vertices of ``ring`` placed per row (``c * x - s * y (+ x0), s * x + c * y``) that
+    a rectangle clip needs: those inside or on the rectangle, and the two ends of every edge
+    whose region outside it (left, right, below, above or a corner: a convex region that
+    leaves the rectangle out) changes; the first vertex always. A run of vertices in one
+    outside region becomes the chord between its ends, which stays in that region: the ring
+    keeps its crossings of the rectangle's boundary, and its winding about every point of
+    the rectangle. A ring left with fewer than three vertices (all in one outside region) is
+    kept whole. Returns the kept vertices (rows one after the other) and the count per row.
+    """
+    m, k = c.shape[0], ring.shape[0]
+    out = np.empty((m * k, 2))            # an upper bound: only the kept rows are written
+    cnt = np.zeros(m, dtype=np.int64)
+    xy = np.empty((k, 2))
+    code = np.empty(k, dtype=np.int64)
+    n = 0
+    for i in range(m):
+        for v in range(k):
+            x = c[i] * ring[v, 0] - s[i] * ring[v, 1]
+            if shifted:
+                x = x + x0
+            y = s[i] * ring[v, 0] + c[i] * ring[v, 1]
+            xy[v, 0], xy[v, 1] = x, y
+            code[v] = ((1 if x < rects[i, 0] else 0) + (2 if x > rects[i, 2] else 0)
+                       + (4 if y < rects[i, 1] else 0) + (8 if y > rects[i, 3] else 0))
+        start = n
+        for v in range(k):
+            before, after = code[v - 1] if v > 0 else code[k - 1], code[(v + 1) % k]
+            if v == 0 or code[v] == 0 or code[v] != before or code[v] != after:
+                out[n, 0], out[n, 1] = xy[v, 0], xy[v, 1]
+                n += 1
+        if n - start < 3:
+            n = start
+            for v in range(k):
+                out[n, 0], out[n, 1] = xy[v, 0], xy[v, 1]
+                n += 1
+        cnt[i] = n - start
+    return out[:n], cnt

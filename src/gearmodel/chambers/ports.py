@@ -17,7 +17,7 @@ from shapely.geometry import Point, Polygon, box
 
 from gearmodel.chambers.openings import classify_openings, undeformed_template
 from gearmodel.chambers.placement import OVERLAY_GRID
-from gearmodel.chambers.polylines import offset_ring
+from gearmodel.chambers.polylines import offset_ring, placed_near_rect
 
 #: ring teeth of the other gear, about the tooth in a DC's space (ring tooth 1), that
 #: :func:`leftover_areas` takes as the part of that gear which can reach the DC's sector (the
@@ -39,19 +39,25 @@ def _offset_ring(g, eps):
     return offset_ring(g.ring, eps)
 
 
-def _near_teeth(g, psi, which, ring=None):
+def _near_teeth(g, psi, which, ring=None, rects=None):
     """Gear ``which`` at the pair phases ``psi`` cut down to the ring teeth ``_NEAR_TEETH``,
     closed through its centre: one polygon per phase, equal to the whole gear within the
     other gear's addendum disc (``ring``: the gear-frame outline to place, default
-    :attr:`ChamberGeometry.ring`)."""
+    :attr:`ChamberGeometry.ring`). With ``rects`` (one rectangle per phase) each polygon
+    keeps only the vertices that its clip to that rectangle needs
+    (:func:`gearmodel.chambers.polylines.placed_near_rect`, the same clipped polygons)."""
     z, nt = g.teeth, g.tooth_points
     ring = g.ring if ring is None else ring
-    place = g.gear1 if which == 1 else g.gear2
-    if z <= len(_NEAR_TEETH) + 1:
-        return shapely.polygons(place(psi, ring))
-    idx = np.concatenate([np.arange(nt) + (t % z) * nt for t in _NEAR_TEETH])
-    pts = np.vstack([ring[idx], np.zeros((1, 2))])              # the gear centre closes it
-    return shapely.polygons(place(psi, pts))
+    pts = ring
+    if z > len(_NEAR_TEETH) + 1:
+        idx = np.concatenate([np.arange(nt) + (t % z) * nt for t in _NEAR_TEETH])
+        pts = np.vstack([ring[idx], np.zeros((1, 2))])          # the gear centre closes it
+    if rects is not None:
+        psi = np.asarray(psi, dtype=float)
+        t = -psi if which == 1 else psi + g.phase + np.pi       # as ChamberGeometry.gear1/2
+        return placed_near_rect(pts, np.cos(t), np.sin(t),
+                                0.0 if which == 1 else g.center_distance, rects)
+    return shapely.polygons((g.gear1 if which == 1 else g.gear2)(psi, pts))
 
 
 def leftover_areas(g, psi, dcs, which, ug, neighbours=(), known=None):
@@ -94,10 +100,10 @@ def leftover_areas(g, psi, dcs, which, ug, neighbours=(), known=None):
     lo, hi = g.drive[0], nt + g.coast[1] + 1                  # the body of ``ug``
     sect_ring = np.vstack([_offset_ring(g, _OFFSET)[lo:hi], ug[hi - lo:]])
     sect = shapely.polygons(place(psi, sect_ring))
-    other = _near_teeth(g, psi, 3 - which, _offset_ring(g, 2.0 * _OFFSET))
     bb = shapely.bounds(sect)
     bb[:, :2] -= 1e-3
     bb[:, 2:] += 1e-3
+    other = _near_teeth(g, psi, 3 - which, _offset_ring(g, 2.0 * _OFFSET), bb)
     part = np.array([shapely.clip_by_rect(o, *b) for o, b in zip(other, bb)], dtype=object)
     known_dcs, known_nbs = (None, [None] * len(neighbours)) if known is None else known
     out = shapely.difference(shapely.difference(sect, _valid(dcs, known_dcs),
@@ -176,7 +182,11 @@ def port_areas(g, phi):
     a_all = 2.0 * add_area - shapely.area(lens)
     fixed_out = cas_up - a_up
     fixed_in = (cas_area - cas_up) - (a_all - a_up)
-    G1, G2 = shapely.polygons(g.gear1(phi)), shapely.polygons(g.gear2(phi))
+    # the gears with only the vertices their clips to the lens box need (the same clips)
+    rects = np.tile(lens_box, (phi.size, 1))
+    t2 = phi + g.phase + np.pi                              # as ChamberGeometry.gear2
+    G1 = placed_near_rect(g.ring, np.cos(-phi), np.sin(-phi), 0.0, rects)
+    G2 = placed_near_rect(g.ring, np.cos(t2), np.sin(t2), a, rects)
     gear_lens = shapely.area(shapely.intersection(shapely.clip_by_rect(G1, *lens_box),
                                                   shapely.clip_by_rect(G2, *lens_box)))
     total = cas_area - (2.0 * gear_area - gear_lens)
@@ -219,7 +229,9 @@ def step_areas(tasks, ctx):
     for i, phi, items, lefts, walls, parts, direct in tasks:
         G1, G2 = g.gear_index(1, phi), g.gear_index(2, phi)
         psi = np.array([it[0] for it in items], dtype=float)
-        U1, U2 = shapely.polygons(g.gear1(psi, ug)), shapely.polygons(g.gear2(psi, ug))
+        # the undeformed DCs where the pair has them (placed for all, built where needed)
+        U1, U2 = (_undeformed_polygons(place(psi, ug), [it[j] is None for it in items])
+                  for j, place in ((1, g.gear1), (2, g.gear2)))
         dcs, labels, runs, where = [], [], [], []
         for j, ((ph, p1, p2, k), (w1, w2)) in enumerate(zip(items, walls)):
             dcs += [U1[j] if p1 is None else p1, U2[j] if p2 is None else p2]
@@ -242,6 +254,16 @@ def step_areas(tasks, ctx):
         rows = [ops.get((k, 1), none)[:2] + ops.get((k, 2), none)[:2]
                 + ops.get((k, 1), none)[2:] + ops.get((k, 2), none)[2:] for _, _, _, k in items]
         out.append(((vin, vout), rows, parts))
+    return out
+
+
+def _undeformed_polygons(rings, need):
+    """Polygons of the placed rings ``rings`` (M, K, 2) where ``need`` (M,) holds, None
+    elsewhere (an object array)."""
+    out = np.full(len(rings), None, dtype=object)
+    need = np.asarray(need, dtype=bool)
+    if need.any():
+        out[need] = shapely.polygons(rings[need])
     return out
 
 

@@ -110,6 +110,13 @@ def polygon_index(areas):
     xy, cidx = shapely.get_coordinates(rings, return_index=True)
     owner = [geo[pidx[ridx]]]
     xys, ring_of = [xy], [cidx.astype(np.int64)]
+    if raw and len({np.shape(areas[j]) for j in raw}) == 1:     # rings of one shape at once
+        ring = np.asarray([areas[j] for j in raw], dtype=float)
+        xys.append(np.concatenate([ring, ring[:, :1]], axis=1).reshape(-1, 2))
+        ring_of.append(np.repeat(len(rings) + np.arange(len(raw), dtype=np.int64),
+                                 ring.shape[1] + 1))
+        owner.append(np.array(raw, dtype=np.int64))
+        raw = []
     for k, j in enumerate(raw):                        # each ring closed, its own ring id
         ring = np.asarray(areas[j], dtype=float)
         xys.append(np.vstack([ring, ring[:1]]))

@@ -21,6 +21,7 @@ from gearmodel.chambers.openings import (
     phase_index,
 )
 from gearmodel.chambers.placement import ChamberGeometry
+from gearmodel.chambers.polylines import placed_near_rect
 from gearmodel.chambers.ports import leftover_areas, port_areas, step_areas
 from gearmodel.chambers.results import ChamberResult
 from gearmodel.chambers.symmetry import (
@@ -593,7 +594,10 @@ def _undeformed_free(g, psi, ug, A_u, which):
         bb = shapely.bounds(us[ids])
         bb[:, :2] -= 1e-3
         bb[:, 2:] += 1e-3
-        part = np.array([shapely.clip_by_rect(gear, *b) for b in bb], dtype=object)
+        # the outline with only the vertices its clip to each box needs (the same clips)
+        one = np.ones(ids.size)
+        part = np.array([shapely.clip_by_rect(q, *b) for q, b in zip(
+            placed_near_rect(g.ring, one, 0.0 * one, 0.0, bb), bb)], dtype=object)
         free[ids] = shapely.area(shapely.intersection(us[ids], part)) <= 1e-10 * A_u
     return free
 

@@ -293,12 +293,43 @@ def mesh_phase(teeth, x, ha, hb, alpha_d, alpha_c, rho_d, rho_c, center_distance
     return phase, overlap
 
 
+def _overlap_areas(g1, base, center_distance, window, phases):
+    """Overlap areas of gear 1 (``g1``, a polygon inside ``window``) with the reflected gear
+    2 ``base`` (the coordinates of its closed ring about the origin) turned
+    counter-clockwise by each of ``phases`` [rad] and moved to ``(center_distance, 0)``.
+
+    The coordinates are those of ``shapely.affinity.rotate`` about the origin and
+    ``translate`` (the same operations, for all phases at once); gear 2 is clipped to
+    ``window`` (xmin, ymin, xmax, ymax) before the overlay, which leaves the overlap with
+    ``g1`` as it is and the overlay a few times cheaper.
+
+    Returns
+    -------
+    ndarray
+        Areas [area units], one per phase.
+    """
+    import shapely
+
+    ph = np.atleast_1d(np.asarray(phases, dtype=float))
+    c, s = np.cos(ph), np.sin(ph)
+    c = np.where(np.abs(c) < 2.5e-16, 0.0, c)[:, None]
+    s = np.where(np.abs(s) < 2.5e-16, 0.0, s)[:, None]
+    x, y = base[:, 0], base[:, 1]
+    xr = c * x + -s * y + (0.0 - 0.0 * c + 0.0 * s)
+    yr = s * x + c * y + (0.0 - 0.0 * s - 0.0 * c)
+    xy = np.stack([1.0 * xr + 0.0 * yr + float(center_distance), 0.0 * xr + 1.0 * yr + 0.0],
+                  axis=-1)
+    g2 = shapely.clip_by_rect(shapely.polygons(xy), *window)
+    return shapely.area(shapely.intersection(g1, g2))
+
+
 def interlock_phase(ring, teeth, center_distance, outer_radius, n_scan=72):
     """Interlocking phase of two identical gears of any outline ``ring`` (closed or open).
 
     Gear 2 is the point reflection of ``ring`` rotated counter-clockwise by the phase and
     moved to ``(center_distance, 0)``. The overlap area inside the lens box is scanned over
-    one pitch; the free (zero-overlap) interval's edges are refined by bisection.
+    one pitch (:func:`_overlap_areas`); the free (zero-overlap) interval's edges are refined
+    by bisection (:func:`_free_edges`).
 
     Returns
     -------
@@ -311,7 +342,7 @@ def interlock_phase(ring, teeth, center_distance, outer_radius, n_scan=72):
         Width of the free interval [rad]: ``2 pi / z`` when the gears never touch, 0 when
         they always overlap.
     """
-    from shapely import affinity
+    import shapely
     from shapely.geometry import Polygon, box
 
     z = int(teeth)
@@ -319,20 +350,20 @@ def interlock_phase(ring, teeth, center_distance, outer_radius, n_scan=72):
     a = float(center_distance)
     ra = float(outer_radius)
     # only the region where both addendum discs overlap matters
-    window = box(a - ra - 1e-9, -ra, ra + 1e-9, ra)
-    g1 = Polygon(poly1).intersection(window)
-    g2_base = Polygon(-poly1)             # reflected gear 2, still centred at the origin
+    bounds = (a - ra - 1e-9, -ra, ra + 1e-9, ra)
+    g1 = Polygon(poly1).intersection(box(*bounds))
+    shapely.prepare(g1)
+    # reflected gear 2, still centred at the origin: its closed ring
+    base = shapely.get_coordinates(Polygon(-poly1).exterior)
     tooth_area = Polygon(poly1).area / z
     zero_tol = 1e-13 * max(tooth_area, 1e-300)
 
     def area(phase):
-        g2 = affinity.rotate(g2_base, phase, origin=(0.0, 0.0), use_radians=True)
-        g2 = affinity.translate(g2, a, 0.0)
-        return float(g1.intersection(g2).area)
+        return float(_overlap_areas(g1, base, a, bounds, phase)[0])
 
     pitch = 2.0 * np.pi / z
     phases = np.arange(n_scan) * pitch / n_scan
-    areas = np.array([area(p) for p in phases])
+    areas = _overlap_areas(g1, base, a, bounds, phases)
     zero = areas <= zero_tol
     if zero.all():                        # gears do not touch at all (far apart)
         return 0.0, 0.0, pitch
@@ -367,24 +398,42 @@ def interlock_phase(ring, teeth, center_distance, outer_radius, n_scan=72):
         inside = phases[k] + 0.5 * (m - 1) * pitch / n_scan
         left_out = phases[k] - pitch / n_scan
         right_out = phases[k] + m * pitch / n_scan
-
-    def edge(outside, ins):
-        for _ in range(BISECT_STEPS):
-            mid = 0.5 * (outside + ins)
-            if mid == outside or mid == ins:
-                break
-            if area(mid) <= zero_tol:
-                ins = mid
-            else:
-                outside = mid
-            if abs(outside - ins) < 1e-13:
-                break
-        return ins
-
-    lo = edge(left_out, inside)
-    hi = edge(right_out, inside)
+    lo, hi = _free_edges(lambda p: _overlap_areas(g1, base, a, bounds, p) <= zero_tol,
+                         np.array([left_out, right_out]), np.array([inside, inside]))
     phase = 0.5 * (lo + hi)
     return float(np.mod(phase, pitch)), area(phase), float(hi - lo)
+
+
+def _free_edges(free, outside, inside):
+    """Edges of a free interval by bisection, both at once: per edge, between a phase
+    ``outside`` it (overlap) and one ``inside`` (free), ``BISECT_STEPS`` halvings (each
+    edge stops where the midpoint no longer moves or the bracket is below 1e-13 rad).
+
+    Parameters
+    ----------
+    free : callable
+        Phases [rad] (array) -> whether the gears are free there (bool array).
+    outside, inside : ndarray (2,)
+        Brackets [rad] of the two edges.
+
+    Returns
+    -------
+    lo, hi : float
+        The free ends of the two brackets [rad].
+    """
+    out, ins = outside.astype(float).copy(), inside.astype(float).copy()
+    active = np.ones(out.size, dtype=bool)
+    for _ in range(BISECT_STEPS):
+        mid = 0.5 * (out + ins)
+        active &= (mid != out) & (mid != ins)
+        ids = np.nonzero(active)[0]
+        if not ids.size:
+            break
+        ok = free(mid[ids])
+        ins[ids] = np.where(ok, mid[ids], ins[ids])
+        out[ids] = np.where(ok, out[ids], mid[ids])
+        active[ids] &= ~(np.abs(out[ids] - ins[ids]) < 1e-13)
+    return float(ins[0]), float(ins[1])
 
 
 

@@ -1,8 +1,10 @@
 """The compiled shortcuts of the chamber model (issue 29) against what they replace: point
 location against ``shapely.contains_xy``, the arc-length location against
 ``shapely.line_locate_point``, the clipping to outlines cut down to the teeth near the mesh
-against the whole outlines, and the half-turn symmetry of a symmetric dual-flank pump
-against the model run without it."""
+against the whole outlines, the rectangle clips of rings cut down to the vertices the clip
+needs against the whole rings, the vectorized overlap areas of the interlocking phase against
+``shapely.affinity`` and the half-turn symmetry of a symmetric dual-flank pump against the
+model run without it."""
 
 from __future__ import annotations
 
@@ -14,10 +16,16 @@ import shapely
 
 import gearmodel.chambers.revolution as revolution
 from gearmodel.chambers.placement import ChamberGeometry
-from gearmodel.chambers.polylines import clip_to_domain, line_locate, nearest_points
+from gearmodel.chambers.polylines import (
+    clip_to_domain,
+    line_locate,
+    nearest_points,
+    placed_near_rect,
+)
 from gearmodel.chambers.probes import in_outline, locate, outline_index, polygon_index
 from gearmodel.chambers.symmetry import half_turn_shift, half_turn_steps
 from gearmodel.data.design_files import load_design
+from gearmodel.profiles.outline import _overlap_areas
 
 #: a result array of the half-turn path against the plain one, on the golden-file scale
 #: (``test_golden_table.py``); measured 2e-13 (the located neighbour changes differ by
@@ -104,6 +112,66 @@ def test_clipping_to_cut_outlines_is_the_same(ref2):
     cut = clip_to_domain(g, dcs[rows], turns, rows, exact)
     full = clip_to_domain(g, dcs[rows], turns, rows, whole)
     assert all(a.equals_exact(b, 0.0) for a, b in zip(cut, full))
+
+
+def _rects(rng, n, centre, size):
+    """``n`` random rectangles (xmin, ymin, xmax, ymax) about ``centre`` of sides up to
+    ``size``."""
+    c = centre + rng.uniform(-1.0, 1.0, (n, 2)) * size
+    h = rng.uniform(1e-3, 1.0, (n, 2)) * size
+    return np.column_stack([c - h, c + h])
+
+
+@pytest.mark.parametrize("which", [1, 2])
+def test_rectangle_clips_of_the_reduced_rings_are_the_same(ref2, which):
+    """The rings placed with only the vertices a rectangle clip needs
+    (:func:`placed_near_rect`) clip to the polygons of the whole placed rings, vertex for
+    vertex: the gear outline, its addendum outline and the cut outline of
+    :func:`clip_to_domain`, for rectangles in the mesh, across a tooth, inside the gear body
+    (the clip is the rectangle), beyond the gear (empty) and around the whole gear."""
+    g = ref2
+    rng = np.random.default_rng(7)
+    psi = rng.uniform(-0.7, 0.7, 60)
+    turns = g.turns(psi)
+    rows = np.arange(psi.size)
+    c, s = (turns[0], turns[1]) if which == 1 else (turns[2], turns[3])
+    x0 = 0.0 if which == 1 else g.center_distance
+    centre = np.array([0.5 * g.center_distance, 0.0])
+    rects = np.vstack([_rects(rng, 20, centre, 1.0), _rects(rng, 20, centre, 4.0),
+                       _rects(rng, 10, np.array([x0, 0.0]), 2.0),
+                       _rects(rng, 5, np.array([x0, 0.0]), 30.0),
+                       np.tile([x0 - 50.0, -50.0, x0 + 50.0, 50.0], (5, 1))])
+    cut = g._clip_outlines[True][2][2][0]
+    for ring in (g.ring, g.addendum_coords(), cut):
+        whole = shapely.polygons(g.placed(turns, which, rows, ring))
+        fewer = placed_near_rect(ring, c, s, x0, rects)
+        assert shapely.get_num_coordinates(fewer).sum() < shapely.get_num_coordinates(whole).sum()
+        for a, b, r in zip(whole, fewer, rects):
+            want, got = shapely.clip_by_rect(a, *r), shapely.clip_by_rect(b, *r)
+            assert got.geom_type == want.geom_type
+            np.testing.assert_array_equal(shapely.get_coordinates(got),
+                                          shapely.get_coordinates(want))
+
+
+def test_vectorized_overlap_areas_are_those_of_the_placed_polygons(ref2):
+    """The overlap areas of the interlocking-phase search
+    (:func:`gearmodel.profiles.outline._overlap_areas`: all phases at once, gear 2 clipped to
+    the lens box) are those of the reflected gear rotated and moved by
+    ``shapely.affinity`` and overlaid whole, bit for bit."""
+    from shapely import affinity
+    from shapely.geometry import Polygon, box
+
+    g = ref2
+    a, ra = g.center_distance, g.outer_radius
+    bounds = (a - ra - 1e-9, -ra, ra + 1e-9, ra)
+    g1 = Polygon(g.ring).intersection(box(*bounds))
+    base = Polygon(-g.ring)
+    phases = np.concatenate([np.linspace(0.0, 2.0 * np.pi / g.teeth, 24),
+                             g.phase + np.linspace(-1e-5, 1e-5, 9)])
+    got = _overlap_areas(g1, shapely.get_coordinates(base.exterior), a, bounds, phases)
+    want = [g1.intersection(affinity.translate(affinity.rotate(
+        base, p, origin=(0.0, 0.0), use_radians=True), a, 0.0)).area for p in phases]
+    np.testing.assert_array_equal(got, want)
 
 
 def test_half_turn_steps_pair_up():
