@@ -28,7 +28,10 @@ Measured on the development machine (2 cores shared with other jobs, load 2-5 th
 ``--repeat 3``, after the second round of issue 29, nine runs: the best ``baseline ae308ce^
 5.49 s, this tree 0.93 s, ratio 5.94x (best of 3; processor time 5.28 s against 0.84 s,
 6.30x); largest difference 1.7e-10 of the array's largest value (opening_LV1)`` at load
-4.2-4.9, the others 4.3x-5.8x wall and 4.6x-6.1x processor time. The tree's own processor time
+4.2-4.9, the others 4.3x-5.8x wall and 4.6x-6.1x processor time. On the quiet machine
+(load 0.7-1.0, nothing else running): ``baseline ae308ce^ 6.20 s, this tree 1.08 s, ratio
+5.72x`` (``--repeat 3``) and ``6.17 s against 1.13 s, 5.46x`` (``--repeat 5``), processor
+time the same ratios. The tree's own processor time
 ran from 0.84 s to 1.27 s as the other jobs came and went (the baseline's 5.3-6.5 s): its
 one-second builds stretch more than the baseline's six-second ones (the caches the two cores
 share, presumably). The round leaves every array of the saved
