@@ -23,3 +23,7 @@ lateral:
   steps: 90
 solver:
   max_revolutions: 4
+  # the film metrics are not converged to 0.5 % at the default rtol 1e-4: from 1e-4 to 1e-5
+  # the pressure ripple moves 0.9 % and the flow-ripple RMS 0.5 % (numpy model); at 1e-5 the
+  # numpy model and the compiled kernels agree to 0.2 % in every metric, for 30 % more time
+  rtol: 1.0e-5
