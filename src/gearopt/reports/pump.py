@@ -341,10 +341,13 @@ def _changed(run):
               + (f" (stage 1's tip-width bound: {', '.join(num(b, 3) for b in bound)})"
                  if len(bound) else "") + "." + _score_sentence(res) + " The table sets each "
               "kinematic pick beside the final picks: what the simulator found under the load "
-              "and why a kinematic pick was or was not kept.")
+              "and why a kinematic pick was or was not kept (w_tip/m the tip width, CR the "
+              "contact ratio, the lowest η_v over the duty points, the leakage the weighted "
+              "1 − η_v, the ripple the weighted flow-ripple RMS, the score the MCDM score).")
     heads, rows = comparison_rows(run)
     return _section("picks-changed", "From the kinematic picks to the final picks",
-                    text + table(heads, rows, "changed-table", left=(0, len(heads) - 1)), 3)
+                    text + table(heads, rows, "changed-table", left=(0, len(heads) - 1),
+                                 wrap=(len(heads) - 1,)), 3)
 
 
 def _score_sentence(res):

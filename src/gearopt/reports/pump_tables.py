@@ -362,9 +362,8 @@ def comparison_rows(run):
     kept."""
     ev = run.evaluations
     picks = {k: p.label for k, p in zip(run.result("picks").get("picks") or [], run.picks)}
-    heads = ["design", "z", "tip width w_tip/m", "tip land [mm]", "contact ratio",
-             "OF1 [%]", "lowest η_v over the duty points [%]", "leakage: weighted 1 − η_v [%]",
-             "flow ripple RMS [L/min]", "MCDM score (lower is better)", "status", "outcome"]
+    heads = ["design", "z", "w_tip/m", "tip land [mm]", "CR", "OF1 [%]", "lowest η_v [%]",
+             "leakage [%]", "ripple RMS [L/min]", "score", "status", "outcome"]
     if ev.empty or "key" not in ev.columns:
         return heads, []
     eta = _worst(ev, "volumetric_efficiency", "min")

@@ -167,7 +167,7 @@ def test_the_kinematic_and_final_picks_compare_on_the_simulated_score(page, run_
     simulated objectives, the numbers of the picks stage's result."""
     res = json.loads((run_dir / "stages.json").read_text())["picks"]["result"]
     rows = Tables(page).tables["changed-table"]
-    col = rows[0].index("MCDM score (lower is better)")
+    col = rows[0].index("score")
     shown = {r[0].split()[-1].strip("()"): r[col] for r in rows[1:]}
     for key, score in zip(res["kinematic_picks"] + res["picks"],
                           res["score_kinematic_picks"] + res["score_picks"]):
