@@ -8,7 +8,9 @@ run is simulated with ``solver.kernel: numpy`` and ``compiled`` (the file's own 
 settings); the files with floating gears (``lateral.axial: dynamic``) or the dynamic
 cavitation model run the numpy model with either setting and are listed, not run (the films on
 gears held axially run compiled, and their assembly differs too: scikit-fem's with
-``kernel: numpy``). Prints per file: the seconds of each, the
+``kernel: numpy``); a file the compiled model does not cover once it is set up (a casing
+profile or recorded wear, e.g. ``ref2-helical-breakin``) runs the numpy model twice and is
+marked identical. Prints per file: the seconds of each, the
 difference in eta_v and the largest relative difference in each group of the summary: ripple
 (flow and pressure, peak-to-peak and RMS), chamber peaks (maximum and minimum chamber
 pressure), flows (mean outlet, inlet, drained), forces (the ``mechanics`` block: axial forces,
@@ -94,10 +96,13 @@ def main():
         d_eta, worst = compare(a, b)
         good = d_eta <= 1e-4 and all(v <= 5e-3 for v in worst.values())
         ok &= good
+        # a casing profile or wear: the numpy model under either setting (times apart)
+        same = all(b.get(k) == v for k, v in a.items() if "second" not in k)
         print(f"{name:32s} numpy {sa:6.1f} s  "
               f"compiled {sb:6.1f} s  eta_v {d_eta:.1e}  "
               + "  ".join(f"{g} {v:.1e}" for g, v in worst.items())
-              + ("" if good else "  MISSED"))
+              + ("" if good else "  MISSED")
+              + ("  (identical: the numpy model with either kernel)" if same else ""))
     print("all within eta_v 1e-4 and 0.5 %" if ok else "some file missed the goal")
     return 0 if ok else 1
 
