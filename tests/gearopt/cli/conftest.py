@@ -1,9 +1,9 @@
 """Shared checks of the command-line tests: a bad input is refused with one line and leaves
-its folder as it was."""
+its folder as it was. How long a refusal takes a user (under 2 s) is measured in fresh
+processes by ``benchmarks/bench_refusals.py``, not asserted here."""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import pytest
@@ -22,19 +22,14 @@ def tree():
 
 
 @pytest.fixture
-def refused(gearopt_cli, request):
-    """``refused(folder, *argv, parts=(), seconds=None)``: run ``gearopt *argv`` and check
-    status 2, one ``gearopt: error:`` line holding every part, nothing on stdout, nothing
-    written into ``folder`` and the refusal within ``seconds`` (default: the test module's
-    ``REFUSAL_SECONDS``, else 5 s); returns the line."""
-    default = getattr(request.module, "REFUSAL_SECONDS", 5.0)
+def refused(gearopt_cli):
+    """``refused(folder, *argv, parts=())``: run ``gearopt *argv`` and check status 2, one
+    ``gearopt: error:`` line holding every part, nothing on stdout and nothing written into
+    ``folder``; returns the line."""
 
-    def check(folder, *argv, parts=(), seconds=None):
-        seconds = default if seconds is None else seconds
+    def check(folder, *argv, parts=()):
         before = folder_tree(folder)
-        t0 = time.perf_counter()
         code, out, err = gearopt_cli(*argv)
-        elapsed = time.perf_counter() - t0
         assert "Traceback" not in err, err
         assert code == 2, (code, err)
         lines = err.splitlines()
@@ -43,7 +38,6 @@ def refused(gearopt_cli, request):
             assert part in lines[0], (part, lines[0])
         assert out == ""
         assert folder_tree(folder) == before, "something was written or changed"
-        assert elapsed < seconds, f"refused only after {elapsed:.1f} s"
         return lines[0]
 
     return check

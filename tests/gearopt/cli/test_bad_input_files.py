@@ -25,8 +25,6 @@ DESIGNS = ROOT / "src" / "gearmodel" / "data" / "designs"
 GROOVES = ROOT / "src" / "gearmodel" / "data" / "grooves"
 QUICKSTART = ROOT / "campaigns" / "quickstart.yaml"
 QUICK = ["--steps", "110", "--max-revolutions", "1", "--n-jobs", "1"]
-#: the time a refusal may take here (the ``refused`` fixture's bound)
-REFUSAL_SECONDS = 10.0
 GEAR1_QUICK = ["--steps", "112", "--max-revolutions", "1", "--n-jobs", "1"]     # 2N = 28
 
 
@@ -215,7 +213,7 @@ def test_a_three_tooth_design_is_refused_before_any_polygon(gearopt_cli, refused
     argv = [a.format(f=f, d=tmp_path) for a in argv]
     refused(tmp_path, *argv,
              parts=["z3.yaml: cannot be built: tip width -0.4079 module units",
-                    "allowed: tip width >= 0"], seconds=5.0)
+                    "allowed: tip width >= 0"])
 
 
 def test_a_three_tooth_design_evaluates_infeasible_without_a_negative_contact_ratio(tmp_path):
