@@ -53,16 +53,17 @@ def build_parser():
                            help="the command; gearopt COMMAND --help describes its options")
     for name in COMMANDS:
         importlib.import_module(f"gearopt.cli.{name}").add_parser(sub)
-    p.set_defaults(commands=sub.choices)
+    p.commands = sub.choices                # each command's parser, by name
     return p
 
 
 def parse(argv=None):
     """The parsed ``argv``; an unknown option is refused by its command's parser, so that
     the one-line error points at ``gearopt COMMAND --help``."""
-    args, extra = build_parser().parse_known_args(argv)
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
     if extra:
-        args.commands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
+        parser.commands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
     return args
 
 

@@ -14,7 +14,6 @@ Into a new (or empty) folder, every file written atomically: ``summary.json`` (e
 from __future__ import annotations
 
 
-
 def add_parser(subparsers):
     """Add the ``ripple`` sub-command to an argparse ``subparsers`` object."""
     p = subparsers.add_parser(
@@ -54,10 +53,8 @@ def run(args):
     from gearopt.services.ripple import run_ripple, write_ripple_folder
     from gearopt.services.simulate import grid_note, prepare_input
     from gearopt.storage.atomic import check_out
-    from gearopt.storage.execution import check_n_jobs
 
     out = check_out(args.out, "ripple")
-    check_n_jobs(args.n_jobs, "ripple: --n-jobs: ")
     values = {"speed_rpm": args.speed_rpm, "delta_p_bar": args.delta_p_bar,
               "circuit": args.circuit, "grooves": args.grooves, "steps": args.steps}
     prep = prepare_input(args.design, values, "ripple")
