@@ -168,7 +168,9 @@ def report(label, prep, table, kernel, res, spr, counts):
           f"{rhs * 1e6:.1f} us = {parts['rhs']:.2f} s, {counts['ode_jacobians']:.0f} Jacobians x "
           f"{jac * 1e6:.0f} us = {parts['jacobian']:.2f} s, {counts['ode_factorizations']:.0f} "
           f"LU x {lu * 1e6:.1f} us = {parts['lu']:.2f} s, integrator + sampling "
-          f"{rest:.2f} s")
+          + (f"{rest:.2f} s" if rest >= 0 else
+             f"not resolved (the per-call costs, timed apart on the final state, sum to "
+             f"{-rest:.2f} s more than the revolution: the machine's load changed)"))
 
 
 def compare(case, steps, revolutions, submodel=None):
