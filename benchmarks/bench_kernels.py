@@ -23,26 +23,28 @@ lumped model between them). ``--judge`` times a new geometry judged end to end o
 kernel: Ref 2 spur's chamber table on its grid plus its periodic state at 2000 rpm / 200 bar
 from the default start (default solver settings), goal <= 15 s on a core.
 
-Measured on the development machine (2 cores, the other core busy), 1452 steps, 3 revolutions:
+Measured on the development machine (2 cores, the other core busy), 1452 steps, 3 revolutions
+(session 17; the previous session's ratios were 23.3x, 29.0x, 10.9x, 16.6x, 5.5x, 13.0x):
 
 ==========================================  ===========  ==============  ======  ================
 case                                        numpy s/rev  compiled s/rev  ratio   largest change
 ==========================================  ===========  ==============  ======  ================
-ref2-helical-rt                             8.17         0.35            23.3x   eta_v 1.7e-7
-ref2-spur-vt                                16.66        0.57            29.0x   eta_v 9.6e-8
-ref2-helical-rt --micromotion               12.56        1.15            10.9x   eta_v 3.2e-9
-ref2-spur-vt --micromotion                  37.46        2.26            16.6x   eta_v 3.4e-7
-ref2-helical-rt --lateral reynolds          14.38        2.60             5.5x   eta_v 1.6e-8
-ref2-spur-vt --lateral reynolds             33.83        2.60            13.0x   eta_v 7.5e-9
+ref2-helical-rt                             11.05        0.42            26.4x   eta_v 1.3e-7
+ref2-spur-vt                                21.91        0.68            32.2x   eta_v 2.4e-9
+ref2-helical-rt --micromotion               19.97        1.40            14.2x   eta_v 1.6e-7
+ref2-spur-vt --micromotion                  30.33        2.09            14.5x   eta_v 8.4e-8
+ref2-helical-rt --lateral reynolds          11.46        1.68             6.8x   eta_v 8.5e-8
+ref2-spur-vt --lateral reynolds             19.35        2.02             9.6x   eta_v 7.8e-8
 ==========================================  ===========  ==============  ======  ================
 
-(the largest relative change of the ripple, peak and flow metrics 0.25 % at most). Compiled, a
+(the largest relative change of the ripple, peak and flow metrics 0.35 % at most). Compiled, a
 right-hand side costs 16-20 us (fixed gears) or 41-55 us (micro-motion) against 365-950 us;
 the rest of a compiled revolution is the numpy sampling of the revolution's output (0.01-0.04 s
 with fixed gears, 0.2-0.7 s with moving gears). With the films, the 91 film solves of a
 revolution (four faces each, 21 ms against 40 ms with scikit-fem's assembly; half of it the
 sparse LU of each face) are now 75 % of a compiled revolution. A new geometry judged end to
-end: table 4.1 s + periodic state 2.6 s (3 revolutions) = 6.7 s. Floating gears
+end: table 1.0 s + periodic state 1.9 s (3 revolutions) = 2.9 s (6.7 s before this session's
+chamber-table round). Floating gears
 (``lateral.axial: dynamic``) and dynamic cavitation run the numpy model with either kernel.
 """
 import argparse
